@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# The whole test suite, exactly as CI runs it (.ci/run calls this script).
+#
+# 1. installs what the tests need (a Python virtualenv with rosbags, mcap, cyclonedds, scipy),
+# 2. builds every crate and test once (one shared target dir; debug, except what needs speed),
+# 3. runs all tests inside a network namespace that holds only loopback, so no DDS packet
+#    can leave this machine, even by mistake (needs root, as CI has),
+# 4. runs a short evolve of each task as a smoke test of the main tool.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+echo "== python environment"
+scripts/python-env.sh
+
+echo "== build"
+cargo build --workspace --all-targets --locked
+cargo build --workspace --bins --release --locked
+
+echo "== tests (loopback-only network namespace)"
+scripts/in-netns.sh cargo test --workspace --offline --locked
+
+echo "== short evolve of each task"
+out="$(mktemp -d)"
+for task in phototaxis tmaze; do
+  target/release/evolver_node evolve --task "$task" --synapse unipolar \
+    --population 10 --generations 5 --seed 1 --out "$out/$task"
+  test -s "$out/$task/generations.csv"
+done
+rm -rf "$out"
+echo "== all tests passed"
