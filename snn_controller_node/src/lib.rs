@@ -1,1 +1,7 @@
-//! placeholder
+//! Spiking neural network controller of the memristive-SNN reproduction
+//! (MODEL.md §1–§4): the genome and its JSON format, the network's processing
+//! steps with memristive plasticity, and the mapping from output spikes to an action.
+//!
+//! This library is a pure core: no DDS, no async runtime, no clock, no files.
+
+pub mod genome;
