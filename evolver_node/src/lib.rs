@@ -1,1 +1,18 @@
-//! placeholder
+//! `evolver_node`: the steady-state genetic algorithm, the trial runner and its recorders
+//! (MODEL.md §6–§10).
+//!
+//! - [`seeds`]: per-trial seeds and the experiment generator (§10);
+//! - [`mutation`]: random genomes and mutation (§8, §8a);
+//! - [`recorder`]: the [`recorder::Recorder`] trait the runner reports every robot step to;
+//! - [`runner`]: one controller's evaluation in process, T-maze retests included (§6, §7);
+//! - [`ga`]: the steady-state GA and its generation statistics (§9).
+//!
+//! The library is pure: no DDS, no clock, no files (recorders write to any `std::io::Write`).
+
+pub mod error;
+
+pub mod mutation;
+
+pub mod seeds;
+
+pub use error::EvolverError;

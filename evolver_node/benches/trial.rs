@@ -1,0 +1,2 @@
+//! Trial benchmarks (land with the runner).
+fn main() {}

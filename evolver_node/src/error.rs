@@ -1,0 +1,66 @@
+//! The library's error type.
+
+use std::path::PathBuf;
+
+/// Everything that can go wrong in `evolver_node`'s library.
+#[derive(Debug, thiserror::Error)]
+pub enum EvolverError {
+    /// A text value (task, synapse type, node rule, …) was not one of the accepted spellings.
+    #[error("`{text}` is not a valid {what}: expected {expected}")]
+    Parse {
+        /// What was being parsed.
+        what: &'static str,
+        /// The text given.
+        text: String,
+        /// The accepted values.
+        expected: &'static str,
+    },
+    /// A genome handed to the runner or the GA failed validation.
+    #[error("invalid genome for individual {individual}: {source}")]
+    Genome {
+        /// The individual the genome belongs to.
+        individual: u64,
+        /// What was wrong with it.
+        #[source]
+        source: snn_controller_node::genome::GenomeError,
+    },
+    /// A GA setting is outside its range.
+    #[error("invalid GA setting {field} = {value}: {expected}")]
+    Config {
+        /// The setting.
+        field: &'static str,
+        /// Its value, as text.
+        value: String,
+        /// What is accepted.
+        expected: &'static str,
+    },
+    /// A recorder could not write.
+    #[error("recorder {recorder} failed to write{}: {source}", path.as_ref().map(|p| format!(" {}", p.display())).unwrap_or_default())]
+    Record {
+        /// Which recorder.
+        recorder: &'static str,
+        /// The file, if known.
+        path: Option<PathBuf>,
+        /// The I/O error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// An evaluator backend failed (reserved for backends other than in-process).
+    #[error("evaluator {backend} failed on individual {individual}: {message}")]
+    Backend {
+        /// Which backend.
+        backend: &'static str,
+        /// The individual being evaluated.
+        individual: u64,
+        /// What happened.
+        message: String,
+    },
+    /// The evaluator returned a different number of results than it was given jobs.
+    #[error("evaluator returned {got} evaluations for {expected} jobs")]
+    BatchSize {
+        /// Jobs handed over.
+        expected: usize,
+        /// Evaluations returned.
+        got: usize,
+    },
+}

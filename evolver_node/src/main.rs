@@ -1,0 +1,2 @@
+//! The `evolver_node` command-line tool (subcommands land next).
+fn main() {}
