@@ -1,0 +1,249 @@
+//! The topic table of the graph (INTERFACES.md), declared once: names, types and QoS as typed
+//! constants, and the service names. QoS is plain data here; the `dds` feature converts it.
+
+use std::marker::PhantomData;
+
+use crate::message::{RosMessage, RosService};
+use crate::project::{
+    Bumper, NetworkActivity, SensorFrame, SetGenome, StartTrial, TrialStatus, WheelCommand,
+};
+use crate::standard::{Clock, Illuminance, Odometry, Range, Trigger, Twist};
+
+/// Delivery guarantee.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Reliability {
+    /// Lost samples are resent.
+    Reliable,
+    /// Samples may be lost.
+    BestEffort,
+}
+
+/// Whether late joiners get old samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Durability {
+    /// Only samples published after the match.
+    Volatile,
+    /// The last `depth` samples are kept for late joiners.
+    TransientLocal,
+}
+
+/// How many samples are queued.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum History {
+    /// Keep the last `n`.
+    KeepLast(u32),
+    /// Keep all.
+    KeepAll,
+}
+
+/// A QoS profile as plain data (deadline, lifespan and liveliness are ROS defaults).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Qos {
+    /// Reliability.
+    pub reliability: Reliability,
+    /// Durability.
+    pub durability: Durability,
+    /// History.
+    pub history: History,
+}
+
+impl Qos {
+    /// Sensor, command and status topics: reliable, volatile, keep-last 10 (both sides).
+    pub const RELIABLE_10: Qos = Qos {
+        reliability: Reliability::Reliable,
+        durability: Durability::Volatile,
+        history: History::KeepLast(10),
+    };
+    /// `clock`: best-effort, volatile, keep-last 1 (rclcpp's `ClockQoS`).
+    pub const CLOCK: Qos = Qos {
+        reliability: Reliability::BestEffort,
+        durability: Durability::Volatile,
+        history: History::KeepLast(1),
+    };
+    /// Services: reliable, volatile, keep-last 10 (`rmw_qos_profile_services_default`).
+    pub const SERVICES: Qos = Qos::RELIABLE_10;
+}
+
+/// A topic of message type `T`: its name relative to the node's namespace and its QoS.
+///
+/// ```
+/// use snn_msgs::topics::{self, Qos};
+/// assert_eq!(topics::CMD_VEL.name(), "cmd_vel");
+/// assert_eq!(topics::CMD_VEL.ros_type(), "geometry_msgs/msg/Twist");
+/// assert_eq!(topics::CMD_VEL.resolve("/w0"), "/w0/cmd_vel");
+/// assert_eq!(topics::CLOCK.qos(), Qos::CLOCK);
+/// ```
+#[derive(Debug)]
+pub struct Topic<T> {
+    name: &'static str,
+    qos: Qos,
+    _type: PhantomData<fn() -> T>,
+}
+
+impl<T> Clone for Topic<T> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<T> Copy for Topic<T> {}
+
+impl<T: RosMessage> Topic<T> {
+    /// A topic named `name` (relative, no leading `/`) with `qos`.
+    pub const fn new(name: &'static str, qos: Qos) -> Topic<T> {
+        Topic {
+            name,
+            qos,
+            _type: PhantomData,
+        }
+    }
+    /// Relative name, e.g. `"cmd_vel"`.
+    pub const fn name(&self) -> &'static str {
+        self.name
+    }
+    /// QoS both sides use.
+    pub const fn qos(&self) -> Qos {
+        self.qos
+    }
+    /// ROS type name of `T`.
+    pub const fn ros_type(&self) -> &'static str {
+        T::ROS_TYPE
+    }
+    /// Absolute name inside `namespace` (e.g. `"/"` or `"/w0"`).
+    pub fn resolve(&self, namespace: &str) -> String {
+        resolve_name(namespace, self.name)
+    }
+    /// Untyped row of the topic table.
+    pub const fn entry(&self) -> TopicEntry {
+        TopicEntry {
+            name: self.name,
+            ros_type: T::ROS_TYPE,
+            qos: self.qos,
+        }
+    }
+}
+
+/// One row of [`TOPIC_TABLE`]: a topic without its Rust type.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct TopicEntry {
+    /// Relative name.
+    pub name: &'static str,
+    /// ROS type name.
+    pub ros_type: &'static str,
+    /// QoS.
+    pub qos: Qos,
+}
+
+/// A service of type `S`, its name relative to the namespace.
+#[derive(Debug)]
+pub struct ServiceName<S> {
+    name: &'static str,
+    _type: PhantomData<fn() -> S>,
+}
+
+impl<S> Clone for ServiceName<S> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+impl<S> Copy for ServiceName<S> {}
+
+impl<S: RosService> ServiceName<S> {
+    /// A service named `name` (relative).
+    pub const fn new(name: &'static str) -> ServiceName<S> {
+        ServiceName {
+            name,
+            _type: PhantomData,
+        }
+    }
+    /// Relative name, e.g. `"snn_controller/set_genome"`.
+    pub const fn name(&self) -> &'static str {
+        self.name
+    }
+    /// ROS type name of `S`.
+    pub const fn ros_type(&self) -> &'static str {
+        S::ROS_TYPE
+    }
+    /// QoS of request and response.
+    pub const fn qos(&self) -> Qos {
+        Qos::SERVICES
+    }
+    /// Absolute name inside `namespace`.
+    pub fn resolve(&self, namespace: &str) -> String {
+        resolve_name(namespace, self.name)
+    }
+}
+
+/// Absolute name of `name` inside `namespace`: `("/w0", "ps0")` → `"/w0/ps0"`,
+/// `("/", "ps0")` → `"/ps0"`; an absolute `name` is returned as it is.
+pub fn resolve_name(namespace: &str, name: &str) -> String {
+    if name.starts_with('/') {
+        return name.to_string();
+    }
+    let ns = namespace.trim_end_matches('/');
+    if ns.is_empty() {
+        format!("/{name}")
+    } else if ns.starts_with('/') {
+        format!("{ns}/{name}")
+    } else {
+        format!("/{ns}/{name}")
+    }
+}
+
+/// IR sensor at e-puck position 0 (`range` in metres).
+pub const PS0: Topic<Range> = Topic::new("ps0", Qos::RELIABLE_10);
+/// IR sensor at e-puck position 2.
+pub const PS2: Topic<Range> = Topic::new("ps2", Qos::RELIABLE_10);
+/// IR sensor at e-puck position 5.
+pub const PS5: Topic<Range> = Topic::new("ps5", Qos::RELIABLE_10);
+/// Light sensor at e-puck position 0 (lux).
+pub const LS0: Topic<Illuminance> = Topic::new("ls0", Qos::RELIABLE_10);
+/// Light sensor at e-puck position 2.
+pub const LS2: Topic<Illuminance> = Topic::new("ls2", Qos::RELIABLE_10);
+/// Light sensor at e-puck position 5.
+pub const LS5: Topic<Illuminance> = Topic::new("ls5", Qos::RELIABLE_10);
+/// IR topics in network input order (positions 0, 2, 5).
+pub const IR_TOPICS: [Topic<Range>; 3] = [PS0, PS2, PS5];
+/// Light topics in network input order (positions 0, 2, 5).
+pub const LIGHT_TOPICS: [Topic<Illuminance>; 3] = [LS0, LS2, LS5];
+/// Bump events.
+pub const BUMPER: Topic<Bumper> = Topic::new("bumper", Qos::RELIABLE_10);
+/// All six network inputs of one robot step.
+pub const SENSOR_FRAME: Topic<SensorFrame> = Topic::new("sensor_frame", Qos::RELIABLE_10);
+/// Velocity command (linear.x, angular.z).
+pub const CMD_VEL: Topic<Twist> = Topic::new("cmd_vel", Qos::RELIABLE_10);
+/// Wheel speeds answering a robot step.
+pub const WHEEL_CMD: Topic<WheelCommand> = Topic::new("wheel_cmd", Qos::RELIABLE_10);
+/// Ground-truth pose and twist.
+pub const ODOM: Topic<Odometry> = Topic::new("odom", Qos::RELIABLE_10);
+/// Simulation time.
+pub const CLOCK: Topic<Clock> = Topic::new("clock", Qos::CLOCK);
+/// Trial progress.
+pub const TRIAL_STATUS: Topic<TrialStatus> = Topic::new("trial_status", Qos::RELIABLE_10);
+/// Network activity per robot step.
+pub const NETWORK_ACTIVITY: Topic<NetworkActivity> =
+    Topic::new("network_activity", Qos::RELIABLE_10);
+
+/// Every topic of the graph.
+pub const TOPIC_TABLE: [TopicEntry; 14] = [
+    PS0.entry(),
+    PS2.entry(),
+    PS5.entry(),
+    LS0.entry(),
+    LS2.entry(),
+    LS5.entry(),
+    BUMPER.entry(),
+    SENSOR_FRAME.entry(),
+    CMD_VEL.entry(),
+    WHEEL_CMD.entry(),
+    ODOM.entry(),
+    CLOCK.entry(),
+    TRIAL_STATUS.entry(),
+    NETWORK_ACTIVITY.entry(),
+];
+
+/// Swap the controller's genome.
+pub const SET_GENOME: ServiceName<SetGenome> = ServiceName::new("snn_controller/set_genome");
+/// Reset the controller's network state.
+pub const RESET: ServiceName<Trigger> = ServiceName::new("snn_controller/reset");
+/// Reset the arena and begin a trial.
+pub const START_TRIAL: ServiceName<StartTrial> = ServiceName::new("arena_sim/start_trial");

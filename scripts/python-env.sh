@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Creates or updates the project's Python virtualenv at <repo>/.venv with the pinned packages
+# the cross-check tests use (rosbags, mcap, mcap-ros2-support; cyclonedds for DDS interop).
+# Idempotent: when the venv already holds exactly these pins it returns at once.
+# Usage: scripts/python-env.sh        (prints the venv's python on success)
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+venv="${SNN_VENV:-$root/.venv}"
+python="${PYTHON:-python3}"
+
+pins=(
+  "rosbags==0.11.*"
+  "mcap==1.6.*"
+  "mcap-ros2-support==0.6.*"
+  "cyclonedds==11.0.*"
+  "numpy<3"
+  "scipy<2"
+)
+stamp="$venv/.snn-pins"
+wanted="$(printf '%s\n' "${pins[@]}")"
+
+if [[ -x "$venv/bin/python" && -f "$stamp" && "$(cat "$stamp")" == "$wanted" ]]; then
+  echo "python env ready: $venv/bin/python"
+  exit 0
+fi
+
+if [[ ! -x "$venv/bin/python" ]]; then
+  "$python" -m venv "$venv"
+fi
+"$venv/bin/python" -m pip install --quiet --disable-pip-version-check "${pins[@]}"
+# Fail here, not later in a test, if an import is broken.
+"$venv/bin/python" -c 'import rosbags, mcap, mcap_ros2, cyclonedds, numpy, scipy'
+printf '%s\n' "$wanted" > "$stamp"
+echo "python env ready: $venv/bin/python"
