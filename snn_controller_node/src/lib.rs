@@ -4,4 +4,7 @@
 //!
 //! This library is a pure core: no DDS, no async runtime, no clock, no files.
 
+pub mod action;
 pub mod genome;
+pub mod network;
+pub mod simulate;

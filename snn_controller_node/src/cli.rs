@@ -1,0 +1,73 @@
+//! Command line of the `snn_controller_node` binary (clap derive). Each subcommand is
+//! one variant of [`Command`]; the ROS node will be another (`run`).
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+/// The spiking-network controller of the memristive SNN reproduction (MODEL.md §1–§4).
+#[derive(Debug, Parser)]
+#[command(name = "snn_controller_node", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run a genome's network offline over a table of scaled sensor inputs.
+    ///
+    /// Reads INPUTS as CSV with the header `s0,s1,s2,s3,s4,s5` and one robot step per
+    /// row (scaled inputs in [0, 1], MODEL.md §1 order: light 0, 2, 5, IR 0, 2, 5).
+    /// Each row runs 21 processing steps (MODEL.md §3–§4) on one network that starts in
+    /// its trial-start state. Prints CSV to stdout:
+    /// `step,out0_spikes,out1_spikes,action,mean_weight,weight_changes`
+    /// (mean weight after the step, 12 decimals).
+    Simulate(SimulateArgs),
+}
+
+/// Arguments of `simulate`.
+#[derive(Debug, clap::Args)]
+pub struct SimulateArgs {
+    /// Genome JSON file (format version 1, see the genome module).
+    #[arg(long, value_name = "G.json")]
+    pub genome: PathBuf,
+    /// Inputs CSV file: header s0..s5, one robot step per row.
+    #[arg(long, value_name = "IN.csv")]
+    pub inputs: PathBuf,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn simulate_parses_both_paths() {
+        let cli = Cli::try_parse_from([
+            "snn_controller_node",
+            "simulate",
+            "--genome",
+            "g.json",
+            "--inputs",
+            "in.csv",
+        ])
+        .unwrap();
+        let Command::Simulate(args) = cli.command;
+        assert_eq!(args.genome, PathBuf::from("g.json"));
+        assert_eq!(args.inputs, PathBuf::from("in.csv"));
+    }
+
+    #[test]
+    fn simulate_requires_inputs() {
+        let err = Cli::try_parse_from(["snn_controller_node", "simulate", "--genome", "g.json"])
+            .unwrap_err();
+        assert!(err.to_string().contains("--inputs"), "{err}");
+    }
+
+    #[test]
+    fn a_subcommand_is_required() {
+        assert!(Cli::try_parse_from(["snn_controller_node"]).is_err());
+    }
+}

@@ -1,0 +1,46 @@
+//! The `snn_controller_node` binary: parses the command line and runs a subcommand.
+//! The only place that turns an outcome into an exit code.
+
+mod cli;
+
+use std::io::Write as _;
+use std::process::ExitCode;
+
+use anyhow::Context as _;
+use clap::Parser as _;
+use snn_controller_node::genome::Genome;
+use snn_controller_node::simulate::{format_reports, parse_inputs, simulate};
+
+use cli::{Cli, Command, SimulateArgs};
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let outcome = match cli.command {
+        Command::Simulate(args) => run_simulate(&args),
+    };
+    match outcome {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("snn_controller_node: {err:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run_simulate(args: &SimulateArgs) -> anyhow::Result<()> {
+    let genome_text = std::fs::read_to_string(&args.genome)
+        .with_context(|| format!("reading genome {}", args.genome.display()))?;
+    let genome = Genome::from_json(&genome_text)
+        .with_context(|| format!("genome {}", args.genome.display()))?;
+    let inputs_text = std::fs::read_to_string(&args.inputs)
+        .with_context(|| format!("reading inputs {}", args.inputs.display()))?;
+    let inputs =
+        parse_inputs(&inputs_text).with_context(|| format!("inputs {}", args.inputs.display()))?;
+    let reports = simulate(&genome, &inputs)?;
+    let mut stdout = std::io::stdout().lock();
+    stdout
+        .write_all(format_reports(&reports).as_bytes())
+        .and_then(|()| stdout.flush())
+        .context("writing to stdout")?;
+    Ok(())
+}

@@ -1,0 +1,201 @@
+//! The spiking network of MODEL.md §3 and its robot step (§4).
+//!
+//! [`Network::robot_step`] runs 21 processing steps with the same inputs and reports
+//! the output spike counts, the action and weight statistics. Everything follows §3
+//! to the bit: update order, summation order (ascending presynaptic index), delays,
+//! LS traces, coincidences and the three synapse types of §2.
+//!
+//! # How it is fast
+//! State is kept as flat arrays and as bitsets over synapses (storage order:
+//! postsynaptic-major, presynaptic ascending; see `topology`). A ring holds, for each
+//! of the last few steps, the bitset of synapses whose presynaptic neuron spiked; the
+//! spikes arriving now are the OR over delays d of (synapses of delay d) ∧ ring[t − d].
+//! Coincidences (LS_i + LS_j > θ_LS, i.e. both spiked at t or t − 1 and one at t) are
+//! whole-word bit operations, and the unipolar counter S_c ∈ 0..3 is two bit planes.
+//! `tests/reference/` holds a plain implementation; a property test checks both agree
+//! bit for bit.
+
+mod step;
+mod topology;
+
+use crate::action::Action;
+use crate::genome::{Genome, GenomeError, NodeRef, SynapseType, INPUTS};
+use topology::Topology;
+
+/// Membrane constant a (§3).
+pub const A: f64 = 0.3;
+/// Membrane leak b (§3).
+pub const B: f64 = 0.05;
+/// Reset potential c (§3).
+pub const C: f64 = 0.0;
+/// Firing threshold m_θ (§3).
+pub const M_THETA: f64 = 0.6;
+/// LS value set on a spike (§3).
+pub const LS_ON_SPIKE: u8 = 3;
+/// Coincidence threshold θ_LS (§3.5): LS_i + LS_j > θ_LS.
+pub const THETA_LS: u8 = 4;
+/// Unipolar coincidence count that toggles the weight, S_n (§3.5).
+pub const S_N: u8 = 4;
+/// Bipolar weight step Δw (§3.5).
+pub const DELTA_W: f64 = 0.001;
+/// Unipolar weight in the low-resistance state (§2).
+pub const UNIPOLAR_LRS: f64 = 0.9;
+/// Unipolar weight in the high-resistance state (§2).
+pub const UNIPOLAR_HRS: f64 = 0.1;
+/// Bipolar weight at trial start (§2).
+pub const BIPOLAR_START: f64 = 0.5;
+/// Processing steps per robot step (§4).
+pub const STEPS_PER_ROBOT_STEP: u32 = 21;
+/// An output is high if it spiked at least this often in a robot step (§4: more than half of 21).
+pub const HIGH_SPIKES: u32 = 11;
+
+/// What one robot step produced (MODEL.md §4).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepReport {
+    /// The action chosen from the output spike counts.
+    pub action: Action,
+    /// Spikes of outputs o0 and o1 during the 21 processing steps.
+    pub output_spikes: [u32; 2],
+    /// Mean weight over all synapses after the step (summed in storage order, see
+    /// [`Network::weights`]); 0.0 if there are none.
+    pub mean_weight: f64,
+    /// Unipolar toggles plus bipolar steps that changed w, during this robot step.
+    pub weight_changes: u32,
+    /// Synapses with w > 0.5 (the low-resistance state) after the step.
+    pub lrs_synapses: u32,
+}
+
+/// A running network: the genome's structure plus §3 state.
+///
+/// ```
+/// use snn_controller_node::genome::Genome;
+/// use snn_controller_node::network::Network;
+/// use snn_controller_node::action::Action;
+/// let g = Genome::from_json(r#"{"version":1,"synapse":"unipolar",
+///   "hidden":[{"excitatory":true}],
+///   "connections":[{"from":"i0","to":"h0","weight":0.5},{"from":"h0","to":"o0","weight":0.5}],
+///   "rates":{"mu":0,"tau":0,"omega":0,"psi":0}}"#).unwrap();
+/// let mut net = Network::new(&g);
+/// let report = net.robot_step(&[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+/// // o1 has no input, so it spikes only every third step (a = 0.3): low. o0 is high.
+/// assert_eq!(report.action, Action::Left);
+/// assert_eq!(net.synapse_count(), 2);
+/// ```
+#[derive(Debug, Clone)]
+pub struct Network {
+    topo: Topology,
+    state: step::State,
+}
+
+impl Network {
+    /// Builds a network in its trial-start state. The genome should be valid
+    /// ([`Genome::validate`]); connections at illegal or repeated sites are ignored.
+    pub fn new(genome: &Genome) -> Network {
+        let topo = Topology::new(genome);
+        let state = step::State::new(&topo);
+        Network { topo, state }
+    }
+
+    /// Like [`Network::new`], but refuses an invalid genome.
+    pub fn try_new(genome: &Genome) -> Result<Network, GenomeError> {
+        genome.validate()?;
+        Ok(Network::new(genome))
+    }
+
+    /// Back to the trial-start state: membranes, LS, S_c 0, no spikes in flight,
+    /// weights per §2.
+    pub fn reset(&mut self) {
+        self.state = step::State::new(&self.topo);
+    }
+
+    /// One robot step: 21 processing steps with the same scaled inputs (§3, §4).
+    pub fn robot_step(&mut self, inputs: &[f64; 6]) -> StepReport {
+        self.state.set_inputs(inputs);
+        let mut output_spikes = [0u32; 2];
+        let mut weight_changes = 0;
+        for _ in 0..STEPS_PER_ROBOT_STEP {
+            let (spikes, changes) = self.state.step(&self.topo);
+            output_spikes[0] += u32::from(spikes[0]);
+            output_spikes[1] += u32::from(spikes[1]);
+            weight_changes += changes;
+        }
+        let (mean_weight, lrs_synapses) = self.state.weight_stats(&self.topo);
+        StepReport {
+            action: Action::from_outputs(
+                output_spikes[0] >= HIGH_SPIKES,
+                output_spikes[1] >= HIGH_SPIKES,
+            ),
+            output_spikes,
+            mean_weight,
+            weight_changes,
+            lrs_synapses,
+        }
+    }
+
+    /// One processing step (§3) with the given inputs; returns whether o0 and o1
+    /// spiked and the number of weight changes. For inspection and tests;
+    /// [`Network::robot_step`] is 21 of these.
+    pub fn processing_step(&mut self, inputs: &[f64; 6]) -> ([bool; 2], u32) {
+        self.state.set_inputs(inputs);
+        self.state.step(&self.topo)
+    }
+
+    /// Number of synapses (occupied sites).
+    pub fn synapse_count(&self) -> usize {
+        self.topo.synapses()
+    }
+
+    /// The synapse type of the whole network.
+    pub fn synapse_type(&self) -> SynapseType {
+        self.topo.synapse
+    }
+
+    /// Processing steps run since the trial start.
+    pub fn steps(&self) -> u64 {
+        self.state.t
+    }
+
+    /// Membrane potential of a neuron, `None` if it does not exist.
+    pub fn membrane(&self, node: NodeRef) -> Option<f64> {
+        self.topo.neuron(node).map(|k| self.state.membrane[k])
+    }
+
+    /// LS of a neuron after the last step's decay (§3.6), `None` if it does not exist.
+    pub fn ls(&self, node: NodeRef) -> Option<u8> {
+        self.topo.neuron(node).map(|k| self.state.ls(k))
+    }
+
+    /// Current weight of the synapse `from → to`, `None` if there is none.
+    pub fn weight(&self, from: NodeRef, to: NodeRef) -> Option<f64> {
+        self.topo.find(from, to).map(|s| self.state.weight[s])
+    }
+
+    /// Unipolar coincidence counter S_c of `from → to` (0 for the other types).
+    pub fn coincidence_count(&self, from: NodeRef, to: NodeRef) -> Option<u8> {
+        self.topo.find(from, to).map(|s| self.state.counter(s))
+    }
+
+    /// All synapses as (from, to, weight), in storage order: by postsynaptic neuron
+    /// (inputs, hidden by position, outputs), then presynaptic neuron. `mean_weight`
+    /// sums in this order.
+    pub fn weights(&self) -> impl Iterator<Item = (NodeRef, NodeRef, f64)> + '_ {
+        let h = self.topo.hidden;
+        let node = move |k: u32| {
+            let k = k as usize;
+            if k < INPUTS {
+                NodeRef::Input(k as u8)
+            } else if k < INPUTS + h {
+                NodeRef::Hidden((k - INPUTS) as u16)
+            } else {
+                NodeRef::Output((k - INPUTS - h) as u8)
+            }
+        };
+        (0..self.topo.synapses()).map(move |s| {
+            (
+                node(self.topo.pre[s]),
+                node(self.topo.post[s]),
+                self.state.weight[s],
+            )
+        })
+    }
+}
