@@ -1,0 +1,173 @@
+//! Light and IR sensors at e-puck positions 0, 2 and 5 (MODEL.md §5): geometry, the IR
+//! response curve, the light irradiance and its map to [0, 1], and the sensor noise.
+
+use std::f64::consts::PI;
+
+use parry2d_f64::na::Vector2;
+use rand::Rng;
+
+use crate::geometry::Arena;
+use crate::robot::{Pose, BODY_RADIUS};
+
+/// IR range along the sensor axis, measured from the body shell, m (§5).
+pub const IR_RANGE: f64 = 0.07;
+/// Uniform IR noise half-width on the scaled value (§5).
+pub const IR_NOISE: f64 = 0.02;
+/// Uniform light noise half-width on the scaled value (§5).
+pub const LIGHT_NOISE: f64 = 0.10;
+/// Bulb power, W (§6, §7).
+pub const BULB_WATTS: f64 = 15.0;
+/// Distance whose irradiance maps to light 0 (just beyond the arena diagonal), m.
+pub const LIGHT_FAR: f64 = 2.9;
+/// Distance whose irradiance maps to light 1 (about the closest a sensor gets), m.
+pub const LIGHT_NEAR: f64 = 0.05;
+
+/// The Webots-e-puck-shaped IR table: (distance from the shell in m, raw reading).
+pub const IR_TABLE: [(f64, f64); 10] = [
+    (0.0, 4095.0),
+    (0.005, 2133.33),
+    (0.01, 1465.73),
+    (0.015, 601.46),
+    (0.02, 383.84),
+    (0.03, 234.93),
+    (0.04, 158.03),
+    (0.05, 120.0),
+    (0.06, 104.09),
+    (0.07, 67.19),
+];
+
+/// Where a sensor sits: robot frame (x forward, y left) and its axis from the heading.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SensorMount {
+    /// Forward offset, m.
+    pub x: f64,
+    /// Leftward offset, m.
+    pub y: f64,
+    /// Axis angle from the heading, rad, counter-clockwise positive.
+    pub axis: f64,
+}
+
+/// The three mounts in network order: e-puck positions 0, 2, 5 (§5's table).
+pub const MOUNTS: [SensorMount; 3] = [
+    SensorMount { x: 0.030, y: -0.010, axis: -17.2 * PI / 180.0 },
+    SensorMount { x: 0.000, y: -0.031, axis: -PI / 2.0 },
+    SensorMount { x: 0.000, y: 0.031, axis: PI / 2.0 },
+];
+
+impl SensorMount {
+    /// Distance along the axis from the sensor to the body shell (radius
+    /// [`BODY_RADIUS`]); the IR ray starts there, so IR 1 means touching.
+    pub fn shell_offset(&self) -> f64 {
+        let (ux, uy) = (self.axis.cos(), self.axis.sin());
+        let pu = self.x * ux + self.y * uy;
+        let pp = self.x * self.x + self.y * self.y;
+        -pu + (pu * pu - pp + BODY_RADIUS * BODY_RADIUS).sqrt()
+    }
+}
+
+/// Sensor values scaled to [0, 1] as fed to the network, plus the bump flags.
+///
+/// ```
+/// use arena_sim_node::SensorReadings;
+/// let r = SensorReadings { light: [0.1, 0.2, 0.3], ir: [0.4, 0.5, 0.6], bump_left: false, bump_right: false };
+/// assert_eq!(r.network_inputs(), [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SensorReadings {
+    /// Light at positions 0, 2, 5.
+    pub light: [f64; 3],
+    /// IR at positions 0, 2, 5.
+    pub ir: [f64; 3],
+    /// Front-left bump sensor fired this step.
+    pub bump_left: bool,
+    /// Front-right bump sensor fired this step.
+    pub bump_right: bool,
+}
+
+impl SensorReadings {
+    /// The six network inputs in §1 order: light 0, 2, 5, then IR 0, 2, 5.
+    pub fn network_inputs(&self) -> [f64; 6] {
+        let (l, i) = (self.light, self.ir);
+        [l[0], l[1], l[2], i[0], i[1], i[2]]
+    }
+}
+
+/// Raw IR reading for an obstacle `distance` m from the shell (linear interpolation of
+/// [`IR_TABLE`]); `None` or beyond range reads like the range end.
+pub fn ir_raw(distance: Option<f64>) -> f64 {
+    let last = IR_TABLE[IR_TABLE.len() - 1];
+    let Some(d) = distance else { return last.1 };
+    if d <= 0.0 {
+        return IR_TABLE[0].1;
+    }
+    for pair in IR_TABLE.windows(2) {
+        let ((d0, r0), (d1, r1)) = (pair[0], pair[1]);
+        if d <= d1 {
+            return r0 + (r1 - r0) * (d - d0) / (d1 - d0);
+        }
+    }
+    last.1
+}
+
+/// IR scaled to [0, 1] before noise: 0 = nothing within [`IR_RANGE`], 1 = touching.
+pub fn ir_scaled(distance: Option<f64>) -> f64 {
+    let (floor, top) = (IR_TABLE[IR_TABLE.len() - 1].1, IR_TABLE[0].1);
+    (ir_raw(distance) - floor) / (top - floor)
+}
+
+/// Irradiance of the bulb, W/m²: E = P·max(0, cos φ)/(4π d²).
+pub fn irradiance(distance: f64, cos_phi: f64) -> f64 {
+    BULB_WATTS * cos_phi.max(0.0) / (4.0 * PI * distance * distance)
+}
+
+/// Light scaled to [0, 1] before noise: logarithmic between the irradiance at
+/// [`LIGHT_FAR`] (→ 0) and at [`LIGHT_NEAR`] (→ 1), clamped; no light reads 0.
+pub fn light_scaled(e: f64) -> f64 {
+    if e <= 0.0 {
+        return 0.0;
+    }
+    let lo = irradiance(LIGHT_FAR, 1.0);
+    let hi = irradiance(LIGHT_NEAR, 1.0);
+    ((e / lo).ln() / (hi / lo).ln()).clamp(0.0, 1.0)
+}
+
+/// Uniform noise in [−amp, amp), one draw.
+fn noise<R: Rng>(rng: &mut R, amp: f64) -> f64 {
+    amp * (2.0 * rng.random::<f64>() - 1.0)
+}
+
+/// Noise-free light and IR values at `pose`: `(light, ir)` in network order.
+pub fn sense_clean(arena: &Arena, pose: &Pose) -> ([f64; 3], [f64; 3]) {
+    let (s, c) = pose.heading.sin_cos();
+    let bulb = arena.bulb();
+    let mut light = [0.0; 3];
+    let mut ir = [0.0; 3];
+    for (k, m) in MOUNTS.iter().enumerate() {
+        let p = pose.position() + Vector2::new(c * m.x - s * m.y, s * m.x + c * m.y);
+        let a = pose.heading + m.axis;
+        let u = Vector2::new(a.cos(), a.sin());
+        let to_bulb = bulb - p;
+        let d = to_bulb.norm();
+        let cos_phi = if d > 0.0 { u.dot(&to_bulb) / d } else { 1.0 };
+        if cos_phi > 0.0 && !arena.line_blocked(p, bulb) {
+            light[k] = light_scaled(irradiance(d, cos_phi));
+        }
+        let shell = m.shell_offset();
+        let hit = arena.ray_distance(p + u * shell, u, IR_RANGE);
+        ir[k] = ir_scaled(hit);
+    }
+    (light, ir)
+}
+
+/// Full sensing at `pose` with noise: six draws from `rng` in the fixed order light 0, 2,
+/// 5, IR 0, 2, 5; each noisy value is clamped to [0, 1]. Bump flags are left false.
+pub fn sense<R: Rng>(arena: &Arena, pose: &Pose, rng: &mut R) -> SensorReadings {
+    let (mut light, mut ir) = sense_clean(arena, pose);
+    for v in &mut light {
+        *v = (*v + noise(rng, LIGHT_NOISE)).clamp(0.0, 1.0);
+    }
+    for v in &mut ir {
+        *v = (*v + noise(rng, IR_NOISE)).clamp(0.0, 1.0);
+    }
+    SensorReadings { light, ir, bump_left: false, bump_right: false }
+}

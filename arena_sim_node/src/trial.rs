@@ -1,0 +1,199 @@
+//! One run of a task (one `start_trial`): the phototaxis trial of §6 or the two-phase
+//! T-maze run of §7. Seeded; owns its RNG; draws in a fixed order so a rerun with the
+//! same seed is identical bit for bit.
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::geometry::Arena;
+use crate::robot::{Pose, WheelSpeeds};
+use crate::sensors::SensorReadings;
+use crate::task::{
+    in_phototaxis_goal, in_r1, in_r2, phototaxis_step_fitness, sample_start, tmaze_fitness, Task,
+    PHOTOTAXIS_MAX_STEPS, TMAZE_PHASE_STEPS,
+};
+use crate::world::World;
+
+/// What the controller (and a recorder) sees after a step.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Observation {
+    /// Robot steps taken in this run (both phases together).
+    pub step: u64,
+    /// 1, or 2 in the T-maze after R1 (phototaxis is always 1).
+    pub phase: u8,
+    /// Pose after the step.
+    pub pose: Pose,
+    /// (linear m/s, angular rad/s) of the motion made in the last step (0 when refused).
+    pub velocity: (f64, f64),
+    /// Sensors at `pose` (already sensed, with noise) and the bump flags of the last step.
+    pub sensors: SensorReadings,
+    /// The last step was a reversing step after a bump.
+    pub reversing: bool,
+}
+
+/// A summary of the run so far.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrialStatus {
+    /// The task.
+    pub task: Task,
+    /// Robot steps taken (both phases).
+    pub step: u64,
+    /// Current phase (1 or 2).
+    pub phase: u8,
+    /// [`Trial::fitness`] now.
+    pub fitness: f64,
+    /// T-maze: R1 was reached.
+    pub reached_r1: bool,
+    /// Phototaxis goal or T-maze R2 reached.
+    pub reached_goal: bool,
+    /// The run is over.
+    pub done: bool,
+    /// Steps in phase 1 (phototaxis: all steps).
+    pub steps_phase1: u64,
+    /// Steps in phase 2.
+    pub steps_phase2: u64,
+}
+
+/// One run: phototaxis, or the two-phase T-maze.
+///
+/// RNG draw order: start pose (rejection sampling), then six sensor-noise draws per
+/// sensing (light 0, 2, 5, IR 0, 2, 5) at the start and after every step; a T-maze phase
+/// switch draws the new start before sensing.
+///
+/// ```
+/// use arena_sim_node::{Task, Trial, WheelSpeeds};
+/// let mut t = Trial::new(Task::Phototaxis, 42);
+/// assert_eq!(t.observation().step, 0);
+/// let obs = t.step(WheelSpeeds::new(2.8, 2.8));
+/// assert_eq!(obs.step, 1);
+/// assert!(t.fitness() > 0.0 && !t.is_done());
+/// ```
+#[derive(Debug, Clone)]
+pub struct Trial {
+    task: Task,
+    world: World,
+    obs: Observation,
+    best: f64,
+    steps_phase1: u64,
+    steps_phase2: u64,
+    reached_r1: bool,
+    reached_goal: bool,
+    done: bool,
+}
+
+impl Trial {
+    /// A new run of `task` from a start drawn with the RNG seeded by `seed`.
+    pub fn new(task: Task, seed: u64) -> Trial {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let arena = Arena::for_task(task);
+        let pose = sample_start(task, &arena, &mut rng);
+        let mut world = World::new(arena, pose, rng);
+        let sensors = world.sense();
+        let obs = Observation { step: 0, phase: 1, pose, velocity: (0.0, 0.0), sensors, reversing: false };
+        Trial {
+            task,
+            world,
+            obs,
+            best: 0.0,
+            steps_phase1: 0,
+            steps_phase2: 0,
+            reached_r1: false,
+            reached_goal: false,
+            done: false,
+        }
+    }
+
+    /// The task.
+    pub fn task(&self) -> Task {
+        self.task
+    }
+
+    /// The world (arena, pose, reversal state).
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    /// The current observation: sensors for the coming step, already sensed.
+    pub fn observation(&self) -> &Observation {
+        &self.obs
+    }
+
+    /// Moves 64 ms with `wheels` (rad/s), applies the task rules, senses the next step.
+    /// Once the run is done this changes nothing and returns the last observation.
+    pub fn step(&mut self, wheels: WheelSpeeds) -> &Observation {
+        if self.done {
+            return &self.obs;
+        }
+        let report = self.world.step(wheels);
+        let step = self.obs.step + 1;
+        let pose = self.world.pose();
+        match (self.task, self.obs.phase) {
+            (Task::Phototaxis, _) => {
+                self.steps_phase1 += 1;
+                let reached = in_phototaxis_goal(&pose);
+                self.best = self.best.max(phototaxis_step_fitness(pose.x + pose.y, step, reached));
+                self.reached_goal = reached;
+                self.done = reached || step >= PHOTOTAXIS_MAX_STEPS;
+            }
+            (Task::TMaze, 1) => {
+                self.steps_phase1 += 1;
+                if in_r1(&pose) {
+                    self.reached_r1 = true;
+                    self.obs.phase = 2;
+                    self.world.place_random_start(Task::TMaze);
+                } else {
+                    self.done = self.steps_phase1 >= TMAZE_PHASE_STEPS;
+                }
+            }
+            (Task::TMaze, _) => {
+                self.steps_phase2 += 1;
+                self.reached_goal = in_r2(&pose);
+                self.done = self.reached_goal || self.steps_phase2 >= TMAZE_PHASE_STEPS;
+            }
+        }
+        let mut sensors = self.world.sense();
+        sensors.bump_left = report.bump_left;
+        sensors.bump_right = report.bump_right;
+        self.obs = Observation {
+            step,
+            phase: self.obs.phase,
+            pose: self.world.pose(),
+            velocity: report.velocity,
+            sensors,
+            reversing: report.reversing,
+        };
+        &self.obs
+    }
+
+    /// Whether the run is over.
+    pub fn is_done(&self) -> bool {
+        self.done
+    }
+
+    /// The run fitness: §6 (the largest step fitness so far, 0 before the first step;
+    /// higher is better) or §7 (8000 / 4000 + st₁ / st₁ + st₂; lower is better).
+    pub fn fitness(&self) -> f64 {
+        match self.task {
+            Task::Phototaxis => self.best,
+            Task::TMaze => tmaze_fitness(
+                self.reached_r1.then_some(self.steps_phase1),
+                self.reached_goal.then_some(self.steps_phase2),
+            ),
+        }
+    }
+
+    /// A summary of the run so far.
+    pub fn status(&self) -> TrialStatus {
+        TrialStatus {
+            task: self.task,
+            step: self.obs.step,
+            phase: self.obs.phase,
+            fitness: self.fitness(),
+            reached_r1: self.reached_r1,
+            reached_goal: self.reached_goal,
+            done: self.done,
+            steps_phase1: self.steps_phase1,
+            steps_phase2: self.steps_phase2,
+        }
+    }
+}

@@ -1,0 +1,164 @@
+//! The physical world of one trial: an arena, the robot's pose, the bump-reversal state
+//! and the trial's RNG (MODEL.md §5). Moves the robot one robot step at a time.
+
+use parry2d_f64::na::Point2;
+use rand_chacha::ChaCha8Rng;
+
+use crate::geometry::Arena;
+use crate::robot::{
+    integrate, wrap_angle, Pose, WheelSpeeds, BODY_RADIUS, REVERSE_PER_STEP, REVERSE_STEPS,
+    ROBOT_STEP_SECONDS, SUB_STEPS,
+};
+use crate::sensors::{sense, SensorReadings};
+use crate::task::{sample_start, Task};
+
+/// Contacts within this angle of dead ahead fire both bump sensors, rad.
+pub const HEAD_ON_TOLERANCE: f64 = 1e-9;
+
+/// What one robot step of motion did.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct MoveReport {
+    /// Linear (m/s, along the heading) and angular (rad/s) velocity of the motion made.
+    pub velocity: (f64, f64),
+    /// The front-left bump sensor fired (the commanded move was refused).
+    pub bump_left: bool,
+    /// The front-right bump sensor fired (the commanded move was refused).
+    pub bump_right: bool,
+    /// This step was one of the 10 reversing steps after a bump (commands ignored).
+    pub reversing: bool,
+}
+
+/// One robot in one arena, with the trial's RNG.
+///
+/// ```
+/// use arena_sim_node::world::World;
+/// use arena_sim_node::geometry::Arena;
+/// use arena_sim_node::{Pose, WheelSpeeds};
+/// use rand::SeedableRng;
+///
+/// let rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+/// let mut w = World::new(Arena::phototaxis(), Pose::new(-0.8, -0.8, 0.0), rng);
+/// let r = w.step(WheelSpeeds::new(2.0, 2.0)); // straight East
+/// assert!((w.pose().x - (-0.8 + 2.0 * 0.0205 * 0.064)).abs() < 1e-12);
+/// assert!(!r.bump_left && !r.bump_right);
+/// ```
+#[derive(Debug, Clone)]
+pub struct World {
+    arena: Arena,
+    pose: Pose,
+    reverse_left: u8,
+    reverse_blocked: bool,
+    rng: ChaCha8Rng,
+}
+
+impl World {
+    /// A world with the robot at `pose` (the caller makes sure the body is clear).
+    pub fn new(arena: Arena, pose: Pose, rng: ChaCha8Rng) -> World {
+        World { arena, pose, reverse_left: 0, reverse_blocked: false, rng }
+    }
+
+    /// The arena.
+    pub fn arena(&self) -> &Arena {
+        &self.arena
+    }
+
+    /// The robot's pose.
+    pub fn pose(&self) -> Pose {
+        self.pose
+    }
+
+    /// The trial's RNG (start positions and noise draw from it).
+    pub fn rng_mut(&mut self) -> &mut ChaCha8Rng {
+        &mut self.rng
+    }
+
+    /// Robot steps of reversing still to come.
+    pub fn reverse_steps_left(&self) -> u8 {
+        self.reverse_left
+    }
+
+    /// Puts the robot at `pose` and cancels any reversal.
+    pub fn place(&mut self, pose: Pose) {
+        self.pose = pose;
+        self.reverse_left = 0;
+        self.reverse_blocked = false;
+    }
+
+    /// Draws a new start pose of `task` from the RNG and puts the robot there (§7's phase
+    /// switch); returns the pose.
+    pub fn place_random_start(&mut self, task: Task) -> Pose {
+        let pose = sample_start(task, &self.arena, &mut self.rng);
+        self.place(pose);
+        pose
+    }
+
+    /// Whether the body at `p` would overlap a wall.
+    #[inline]
+    fn overlaps(&self, p: &Pose) -> bool {
+        self.arena.nearest_wall(Point2::new(p.x, p.y)).0 < BODY_RADIUS
+    }
+
+    /// Senses at the current pose (six noise draws, §5).
+    pub fn sense(&mut self) -> SensorReadings {
+        sense(&self.arena, &self.pose, &mut self.rng)
+    }
+
+    /// Moves one robot step (64 ms in [`SUB_STEPS`] sub-steps), applying the bump rule.
+    pub fn step(&mut self, wheels: WheelSpeeds) -> MoveReport {
+        if self.reverse_left > 0 {
+            return self.reverse_step();
+        }
+        let (v, w) = wheels.sanitised().body_velocity();
+        let dt = ROBOT_STEP_SECONDS / f64::from(SUB_STEPS);
+        let mut p = self.pose;
+        for _ in 0..SUB_STEPS {
+            let next = integrate(p, v, w, dt);
+            if self.overlaps(&next) {
+                return self.bump(&next);
+            }
+            p = next;
+        }
+        self.pose = p;
+        MoveReport { velocity: (v, w), ..MoveReport::default() }
+    }
+
+    /// The commanded move would overlap a wall at `at`: refuse it and decide the side
+    /// from the contact point's bearing. Front contacts start the reversal; rear
+    /// contacts (only possible with negative wheel speeds) just refuse the move.
+    fn bump(&mut self, at: &Pose) -> MoveReport {
+        let (_, c) = self.arena.nearest_wall(at.position());
+        let bearing = wrap_angle((c.y - at.y).atan2(c.x - at.x) - at.heading);
+        let mut report = MoveReport::default();
+        if bearing.abs() > std::f64::consts::FRAC_PI_2 {
+            return report;
+        }
+        report.bump_left = bearing >= -HEAD_ON_TOLERANCE;
+        report.bump_right = bearing <= HEAD_ON_TOLERANCE;
+        self.reverse_left = REVERSE_STEPS;
+        self.reverse_blocked = false;
+        report
+    }
+
+    /// One reversing step: straight back 0.01 m, stopping at the last clear sub-step if
+    /// the body would overlap; once stopped the robot stays put for the remaining steps.
+    fn reverse_step(&mut self) -> MoveReport {
+        self.reverse_left -= 1;
+        let mut moved = 0.0;
+        if !self.reverse_blocked {
+            let back = -self.pose.forward() * (REVERSE_PER_STEP / f64::from(SUB_STEPS));
+            for _ in 0..SUB_STEPS {
+                let next = Pose { x: self.pose.x + back.x, y: self.pose.y + back.y, ..self.pose };
+                if self.overlaps(&next) {
+                    self.reverse_blocked = true;
+                    break;
+                }
+                self.pose = next;
+                moved += REVERSE_PER_STEP / f64::from(SUB_STEPS);
+            }
+        }
+        if self.reverse_left == 0 {
+            self.reverse_blocked = false;
+        }
+        MoveReport { velocity: (-moved / ROBOT_STEP_SECONDS, 0.0), reversing: true, ..MoveReport::default() }
+    }
+}
