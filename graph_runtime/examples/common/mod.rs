@@ -1,0 +1,113 @@
+//! What the spike examples share: ROS-2-shaped message structs (field order and types exactly as
+//! geometry_msgs/Twist, sensor_msgs/Range (Jazzy), std_srvs/Trigger; `snn_msgs` will own the real
+//! ones), and the command-line handling every node binary will repeat: program options from
+//! clap, `--ros-args` from `graph_runtime`, merged into one `GraphOptions`.
+
+#![allow(dead_code)] // each example uses part of this module
+
+use graph_runtime::{split_ros_args, DiscoveryRange, GraphOptions, ServiceMappingKind};
+use serde::{Deserialize, Serialize};
+
+/// geometry_msgs/msg/Vector3.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Vector3 {
+    pub x: f64,
+    pub y: f64,
+    pub z: f64,
+}
+
+/// geometry_msgs/msg/Twist.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Twist {
+    pub linear: Vector3,
+    pub angular: Vector3,
+}
+impl ros2_client::Message for Twist {}
+
+/// builtin_interfaces/msg/Time.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Time {
+    pub sec: i32,
+    pub nanosec: u32,
+}
+
+/// std_msgs/msg/Header.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Header {
+    pub stamp: Time,
+    pub frame_id: String,
+}
+
+/// sensor_msgs/msg/Range as in Iron/Jazzy (with `variance`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Range {
+    pub header: Header,
+    pub radiation_type: u8,
+    pub field_of_view: f32,
+    pub min_range: f32,
+    pub max_range: f32,
+    pub range: f32,
+    pub variance: f32,
+}
+impl ros2_client::Message for Range {}
+
+/// std_srvs/srv/Trigger request (an empty ROS message carries one placeholder byte).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct TriggerRequest {
+    pub structure_needs_at_least_one_member: u8,
+}
+impl ros2_client::Message for TriggerRequest {}
+
+/// std_srvs/srv/Trigger response.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct TriggerResponse {
+    pub success: bool,
+    pub message: String,
+}
+impl ros2_client::Message for TriggerResponse {}
+
+/// The graph options every node accepts besides `--ros-args`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct GraphArgs {
+    /// ROS domain id (overrides ROS_DOMAIN_ID).
+    #[arg(long)]
+    pub domain_id: Option<u16>,
+    /// Discovery range OFF | LOCALHOST | SUBNET (overrides ROS_AUTOMATIC_DISCOVERY_RANGE).
+    #[arg(long)]
+    pub discovery: Option<DiscoveryRange>,
+    /// Service mapping: enhanced (default) | cyclone.
+    #[arg(long)]
+    pub service_mapping: Option<ServiceMappingKind>,
+}
+
+/// Parses the process' arguments: `--ros-args` sections by graph_runtime, the rest by clap.
+pub fn parse_cli<C: clap::Parser>(default_node_name: &str, graph: impl Fn(&C) -> &GraphArgs) -> anyhow::Result<(C, GraphOptions)> {
+    let mut argv = std::env::args();
+    let program = argv.next().unwrap_or_else(|| default_node_name.to_owned());
+    let (app_args, ros) = split_ros_args(argv)?;
+    let cli = C::try_parse_from(std::iter::once(program).chain(app_args)).unwrap_or_else(|e| e.exit());
+    let g = graph(&cli);
+    if let Some(id) = g.domain_id {
+        graph_runtime::parse_domain_id(&id.to_string(), "--domain-id")?;
+    }
+    let opts = GraphOptions::from_process(default_node_name, &ros)?
+        .with_domain_id(g.domain_id)
+        .with_discovery(g.discovery)
+        .with_service_mapping(g.service_mapping);
+    Ok((cli, opts))
+}
+
+/// Logs to stderr (stdout carries the examples' JSON lines), filtered by RUST_LOG (default `graph_runtime::DEFAULT_LOG_FILTER`).
+pub fn init_logging() {
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| graph_runtime::DEFAULT_LOG_FILTER.into());
+    tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).init();
+}
+
+/// Nearest-rank percentile of sorted samples.
+pub fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let rank = ((p / 100.0) * sorted.len() as f64).ceil() as usize;
+    sorted[rank.clamp(1, sorted.len()) - 1]
+}

@@ -1,0 +1,38 @@
+//! Shared ROS 2 plumbing for the project's three nodes (`arena_sim`, `snn_controller`,
+//! `evolver`), so that none of them repeats the DDS set-up:
+//!
+//! - [`GraphOptions`]: domain id, discovery range, service mapping, namespace and node name,
+//!   resolved from defaults, the standard ROS 2 environment ([`EnvSettings`]), `--ros-args`
+//!   ([`split_ros_args`]) and explicit options;
+//! - [`GraphNode`]: a node on its own DDS participant bound to 127.0.0.1 by default, with its
+//!   spinner running, and helpers that create publishers, subscriptions, servers and clients
+//!   with names relative to the node's namespace;
+//! - [`qos`]: the profiles of INTERFACES.md;
+//! - [`Shutdown`]: a flag and future raised by SIGINT or SIGTERM.
+//!
+//! This crate is an adapter layer: it knows DDS and threads, and nothing of the model.
+
+mod discovery;
+mod error;
+mod node;
+mod options;
+pub mod qos;
+mod ros_args;
+mod shutdown;
+
+pub use discovery::{parse_domain_id, DiscoveryRange, EnvSettings, ServiceMappingKind, MAX_DOMAIN_ID};
+pub use error::GraphError;
+pub use node::{context, participant, resolve_name, GraphNode};
+pub use options::GraphOptions;
+pub use ros_args::{parse_parameter_value, split_ros_args, RosArgs};
+pub use shutdown::Shutdown;
+
+/// A `tracing` filter for node binaries when `RUST_LOG` is unset: warnings of our own code, and
+/// only errors from ros2-client. rustdds is silenced: inside a loopback-only namespace it logs
+/// harmless multicast and locator complaints (and errors while tearing down) on every run.
+pub const DEFAULT_LOG_FILTER: &str = "warn,rustdds=off,ros2_client=error";
+
+// Re-exported so the node binaries name one version of each.
+pub use ros2_client;
+pub use rustdds;
+pub use smol;

@@ -1,0 +1,221 @@
+//! Starting a node: the DDS participant (bound to 127.0.0.1 unless told otherwise), the
+//! ros2-client `Context` and `Node`, and the node's spinner on its own thread.
+//!
+//! Every node gets its own participant: without multicast, a publisher and a subscription in
+//! the same `Context` never deliver to each other (shared/notes/dds.md).
+
+use std::net::{IpAddr, Ipv4Addr};
+use std::thread::JoinHandle;
+
+use ros2_client::{
+    Client, Context, Message, MessageTypeName, Name, Node, NodeOptions, Publisher, QosProfile, Server,
+    ServiceMapping, ServiceTypeName, Subscription,
+};
+use rustdds::{DomainParticipant, DomainParticipantBuilder};
+use serde::{de::DeserializeOwned, Serialize};
+
+use crate::{DiscoveryRange, GraphError, GraphOptions};
+
+/// Creates the DDS participant for `opts`' domain and discovery range.
+///
+/// LOCALHOST announces and uses only 127.0.0.1 (peers on this machine find each other by
+/// unicast, no multicast); SUBNET uses every interface (rustdds' default); OFF announces no
+/// locator and no same-host loopback, so no peer discovers this participant.
+pub fn participant(opts: &GraphOptions) -> Result<DomainParticipant, GraphError> {
+    let builder = DomainParticipantBuilder::new(opts.domain_id);
+    let builder = match opts.discovery {
+        DiscoveryRange::Localhost => builder.with_only_networks([IpAddr::V4(Ipv4Addr::LOCALHOST)]),
+        DiscoveryRange::Subnet => builder,
+        DiscoveryRange::Off => builder.with_only_networks(Vec::<IpAddr>::new()).same_host_loopback(false),
+    };
+    builder.build().map_err(|e| GraphError::Participant { domain_id: opts.domain_id, reason: e.to_string() })
+}
+
+/// Creates the ros2-client context on a fresh participant (see [`participant`]).
+pub fn context(opts: &GraphOptions) -> Result<Context, GraphError> {
+    Context::from_domain_participant(participant(opts)?).map_err(create_err("context"))
+}
+
+fn create_err<E: std::fmt::Debug>(what: impl Into<String>) -> impl FnOnce(E) -> GraphError {
+    let what = what.into();
+    move |e| GraphError::Create { what, reason: format!("{e:?}") }
+}
+
+/// A running ROS 2 node: its context, the ros2-client `Node`, and the spinner thread that
+/// serves discovery, graph events, parameters and `wait_for_service`.
+///
+/// Names given to the `create_*` helpers are relative to the node's namespace
+/// (`cmd_vel` in `/w0` is the DDS topic `rt/w0/cmd_vel`); see [`resolve_name`].
+///
+/// ```no_run
+/// use graph_runtime::{GraphNode, GraphOptions};
+/// # #[derive(Debug, serde::Serialize, serde::Deserialize)] struct Twist { x: f64 }
+/// # impl ros2_client::Message for Twist {}
+/// let opts = GraphOptions::new("talker").with_domain_id(Some(7));
+/// let mut node = GraphNode::start(&opts).unwrap();
+/// let publisher = node
+///     .publisher::<Twist>("cmd_vel", "geometry_msgs", "Twist", &graph_runtime::qos::reliable(10))
+///     .unwrap();
+/// publisher.publish(Twist { x: 1.0 }).unwrap();
+/// ```
+pub struct GraphNode {
+    // Always `Some` until `drop`, which drops the node first: that stops the spinner.
+    node: Option<Node>,
+    context: Context,
+    service_mapping: ServiceMapping,
+    spinner: Option<JoinHandle<()>>,
+}
+
+impl GraphNode {
+    /// Creates participant, context and node, declares `opts.parameters`, and starts the spinner.
+    pub fn start(opts: &GraphOptions) -> Result<GraphNode, GraphError> {
+        let name = opts.node_name()?;
+        let context = context(opts)?;
+        let mut node_options = NodeOptions::new().enable_rosout(true);
+        for (param, value) in &opts.parameters {
+            node_options = node_options.declare_parameter(param, value.clone());
+        }
+        let mut node = context.new_node(name.clone(), node_options).map_err(create_err(format!("node {}", name.fully_qualified_name())))?;
+        let spinner = node.spinner().map_err(create_err("spinner"))?;
+        let thread_name = format!("spin {}", name.fully_qualified_name());
+        let handle = std::thread::Builder::new()
+            .name(thread_name)
+            .spawn(move || {
+                if let Err(e) = smol::block_on(spinner.spin()) {
+                    tracing::error!(error = ?e, "node spinner stopped with an error");
+                }
+            })
+            .map_err(create_err("spinner thread"))?;
+        Ok(GraphNode { node: Some(node), context, service_mapping: opts.service_mapping.to_ros(), spinner: Some(handle) })
+    }
+
+    /// The ros2-client node (for what the helpers below do not cover).
+    pub fn node(&self) -> &Node {
+        self.node.as_ref().expect("node is present until drop")
+    }
+
+    /// The ros2-client node, mutably.
+    pub fn node_mut(&mut self) -> &mut Node {
+        self.node.as_mut().expect("node is present until drop")
+    }
+
+    /// The context (its participant is this node's own).
+    pub fn context(&self) -> &Context {
+        &self.context
+    }
+
+    /// The absolute name of `relative` in this node's namespace.
+    pub fn name(&self, relative: &str) -> Result<Name, GraphError> {
+        resolve_name(self.node().namespace(), relative)
+    }
+
+    /// A publisher on topic `relative` of ROS type `package/msg/type_name`.
+    pub fn publisher<M: Serialize>(
+        &mut self,
+        relative: &str,
+        package: &str,
+        type_name: &str,
+        qos: &QosProfile,
+    ) -> Result<Publisher<M>, GraphError> {
+        let topic = self.topic(relative, package, type_name, qos)?;
+        self.node_mut().create_publisher(&topic, Some(qos.clone())).map_err(create_err(format!("publisher {relative}")))
+    }
+
+    /// A subscription to topic `relative` of ROS type `package/msg/type_name`.
+    pub fn subscription<M: DeserializeOwned + 'static>(
+        &mut self,
+        relative: &str,
+        package: &str,
+        type_name: &str,
+        qos: &QosProfile,
+    ) -> Result<Subscription<M>, GraphError> {
+        let topic = self.topic(relative, package, type_name, qos)?;
+        self.node_mut().create_subscription(&topic, Some(qos.clone())).map_err(create_err(format!("subscription {relative}")))
+    }
+
+    fn topic(&mut self, relative: &str, package: &str, type_name: &str, qos: &QosProfile) -> Result<rustdds::Topic, GraphError> {
+        let name = self.name(relative)?;
+        self.node_mut()
+            .create_topic(&name, MessageTypeName::new(package, type_name), qos)
+            .map_err(create_err(format!("topic {relative}")))
+    }
+
+    /// A service server for `relative` of type `package/srv/type_name`, with this node's mapping.
+    pub fn server<Req, Resp>(&mut self, relative: &str, package: &str, type_name: &str) -> Result<Server<Req, Resp>, GraphError>
+    where
+        Req: Message + Clone + 'static,
+        Resp: Message + 'static,
+    {
+        let name = self.name(relative)?;
+        let (qos, mapping) = (crate::qos::service(), self.service_mapping);
+        self.node_mut()
+            .create_server(mapping, &name, &ServiceTypeName::new(package, type_name), qos.clone(), qos)
+            .map_err(create_err(format!("service server {relative}")))
+    }
+
+    /// A service client for `relative` of type `package/srv/type_name`, with this node's mapping.
+    pub fn client<Req, Resp>(&mut self, relative: &str, package: &str, type_name: &str) -> Result<Client<Req, Resp>, GraphError>
+    where
+        Req: Message + Clone + 'static,
+        Resp: Message + 'static,
+    {
+        let name = self.name(relative)?;
+        let (qos, mapping) = (crate::qos::service(), self.service_mapping);
+        self.node_mut()
+            .create_client(mapping, &name, &ServiceTypeName::new(package, type_name), qos.clone(), qos)
+            .map_err(create_err(format!("service client {relative}")))
+    }
+}
+
+impl Drop for GraphNode {
+    fn drop(&mut self) {
+        // Dropping the node signals its spinner to stop (ros2-client's `Drop for Node`).
+        drop(self.node.take());
+        if let Some(handle) = self.spinner.take() {
+            if handle.join().is_err() {
+                tracing::error!("node spinner thread panicked");
+            }
+        }
+    }
+}
+
+/// Resolves `relative` (`cmd_vel`, `snn_controller/set_genome`) against `namespace` (`/`, `/w0`)
+/// into an absolute [`Name`].
+///
+/// Always absolute, because ros2-client 0.12.1 turns a *relative* name in the root namespace
+/// into `rt//cmd_vel` (it joins the namespace `/` and the name with another slash).
+///
+/// ```
+/// let node = ros2_client::NodeName::new("/w0", "sim").unwrap();
+/// let name = graph_runtime::resolve_name("/w0", "arena_sim/start_trial").unwrap();
+/// assert_eq!(name.to_dds_name("rq", &node, "Request"), "rq/w0/arena_sim/start_trialRequest");
+/// ```
+pub fn resolve_name(namespace: &str, relative: &str) -> Result<Name, GraphError> {
+    let full = if namespace == "/" { format!("/{relative}") } else { format!("{namespace}/{relative}") };
+    let bad = |e: ros2_client::names::NameError| GraphError::BadNodeName {
+        namespace: namespace.to_owned(),
+        node_name: relative.to_owned(),
+        reason: format!("{e:?}"),
+    };
+    let (ns, base) = full.rsplit_once('/').unwrap_or(("", full.as_str()));
+    Name::new(if ns.is_empty() { "/" } else { ns }, base).map_err(bad)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use ros2_client::NodeName;
+
+    #[test]
+    fn names_resolve_to_ros_2_dds_topic_names() {
+        let root = NodeName::new("/", "sim").unwrap();
+        assert_eq!(resolve_name("/", "cmd_vel").unwrap().to_dds_name("rt", &root, ""), "rt/cmd_vel");
+        let w0 = NodeName::new("/w0", "sim").unwrap();
+        assert_eq!(resolve_name("/w0", "ps0").unwrap().to_dds_name("rt", &w0, ""), "rt/w0/ps0");
+        assert_eq!(
+            resolve_name("/", "snn_controller/set_genome").unwrap().to_dds_name("rr", &root, "Reply"),
+            "rr/snn_controller/set_genomeReply"
+        );
+        assert!(resolve_name("/w0", "bad name").is_err());
+    }
+}

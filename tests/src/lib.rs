@@ -1,0 +1,35 @@
+//! Helpers for the workspace tests that start the graph's processes: the loopback-only network
+//! namespace check every DDS test begins with ([`require_loopback_netns`]), and a child process
+//! guard that kills on drop and reads JSON lines with timeouts ([`Proc`]).
+//!
+//! The binaries under test are found in the cargo target directory (`target/<profile>/` and
+//! `target/<profile>/examples/`), so build them first:
+//! `cargo build -p graph_runtime --examples` (CI builds everything before it runs the tests).
+
+mod netns;
+mod process;
+
+pub use netns::{require_loopback_netns, NetnsError};
+pub use process::{built_binary, Proc, ProcError};
+
+/// ROS domain ids used by this crate's tests, one per test so they never cross-talk even when
+/// cargo runs them in parallel (ports are 7400 + 250·id, ids ≤ 232). Ids 40–59 belong to the
+/// graph spike; later test files take their own ranges (60–99 phase B graph tests).
+pub mod domains {
+    /// ping/pong Twist echo + Trigger service.
+    pub const PING_PONG: u16 = 41;
+    /// Clean shutdown on SIGINT.
+    pub const SIGINT: u16 = 42;
+    /// Namespaces keep two robots apart on one domain.
+    pub const NAMESPACES: u16 = 43;
+    /// Discovery range OFF finds no peer.
+    pub const DISCOVERY_OFF: u16 = 44;
+    /// Cyclone service mapping between our own processes.
+    pub const CYCLONE_MAPPING: u16 = 45;
+    /// Python Cyclone DDS peer.
+    pub const PYTHON_PEER: u16 = 46;
+    /// ROS_DOMAIN_ID from the environment (PING_PONG + 10 = 51).
+    pub const ENV_DOMAIN: u16 = 51;
+    /// Different domains do not see each other (pong side; ping uses the next id).
+    pub const DOMAINS_APART: u16 = 47;
+}
