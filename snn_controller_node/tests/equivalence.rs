@@ -1,0 +1,149 @@
+//! The fast `Network` against the plain reference implementation of MODEL.md §3–§4
+//! (`tests/reference/`): random genomes of all three synapse types and random inputs
+//! must give identical StepReports, membranes and weights, bit for bit.
+
+mod reference;
+
+use proptest::prelude::*;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use reference::Reference;
+use snn_controller_node::genome::{
+    sites, Connection, Genome, HiddenNeuron, NodeRef, Rates, SynapseType,
+};
+use snn_controller_node::network::Network;
+
+/// A random valid genome: H hidden neurons, each site occupied with P = `density`.
+fn random_genome(seed: u64, synapse: SynapseType, hidden: usize, density: f64) -> Genome {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let hidden_neurons = (0..hidden)
+        .map(|_| HiddenNeuron {
+            excitatory: rng.random_bool(0.5),
+        })
+        .collect();
+    let mut connections = Vec::new();
+    for (from, to) in sites(hidden) {
+        if rng.random_bool(density) {
+            connections.push(Connection {
+                from,
+                to,
+                weight: rng.random::<f64>(),
+            });
+        }
+    }
+    let rates = Rates {
+        mu: 0.1,
+        tau: 0.1,
+        omega: 0.1,
+        psi: 0.1,
+    };
+    let g = Genome {
+        synapse,
+        hidden: hidden_neurons,
+        connections,
+        rates,
+    };
+    g.validate().expect("random genome is valid");
+    g
+}
+
+fn nodes(hidden: usize) -> impl Iterator<Item = NodeRef> {
+    (0..6u8)
+        .map(NodeRef::Input)
+        .chain((0..hidden as u16).map(NodeRef::Hidden))
+        .chain((0..2u8).map(NodeRef::Output))
+}
+
+fn input_row() -> impl Strategy<Value = [f64; 6]> {
+    // Exact 0 and 1 as well as values in between.
+    let value = prop_oneof![Just(0.0), Just(1.0), 0.0..=1.0f64];
+    [
+        value.clone(),
+        value.clone(),
+        value.clone(),
+        value.clone(),
+        value.clone(),
+        value,
+    ]
+}
+
+fn synapse_type() -> impl Strategy<Value = SynapseType> {
+    prop_oneof![
+        Just(SynapseType::Unipolar),
+        Just(SynapseType::Bipolar),
+        Just(SynapseType::Constant)
+    ]
+}
+
+fn check_same(genome: &Genome, rows: &[[f64; 6]]) -> Result<(), TestCaseError> {
+    let mut fast = Network::new(genome);
+    let mut slow = Reference::new(genome);
+    for (step, row) in rows.iter().enumerate() {
+        let (f, s) = (fast.robot_step(row), slow.robot_step(row));
+        prop_assert_eq!(
+            f.mean_weight.to_bits(),
+            s.mean_weight.to_bits(),
+            "robot step {}",
+            step
+        );
+        prop_assert_eq!(f, s, "robot step {}", step);
+        let fast_m: Vec<u64> = nodes(genome.hidden.len())
+            .map(|n| fast.membrane(n).unwrap().to_bits())
+            .collect();
+        let slow_m: Vec<u64> = slow.membranes().iter().map(|m| m.to_bits()).collect();
+        prop_assert_eq!(fast_m, slow_m, "membranes after robot step {}", step);
+        let fast_w: Vec<u64> = fast.weights().map(|(_, _, w)| w.to_bits()).collect();
+        let slow_w: Vec<u64> = slow.weights().iter().map(|w| w.to_bits()).collect();
+        prop_assert_eq!(fast_w, slow_w, "weights after robot step {}", step);
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 160, ..ProptestConfig::default() })]
+
+    /// Small and medium networks (one or a few bitset words), every density.
+    #[test]
+    fn fast_equals_reference(
+        seed in any::<u64>(),
+        synapse in synapse_type(),
+        hidden in 1usize..=12,
+        density in 0.0..=1.0f64,
+        rows in proptest::collection::vec(input_row(), 1..12),
+    ) {
+        check_same(&random_genome(seed, synapse, hidden, density), &rows)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+
+    /// Larger networks: many bitset words and delays up to H − 1 (a ring longer than 16).
+    #[test]
+    fn fast_equals_reference_large(
+        seed in any::<u64>(),
+        synapse in synapse_type(),
+        hidden in 13usize..=40,
+        density in 0.05..=0.9f64,
+        rows in proptest::collection::vec(input_row(), 1..5),
+    ) {
+        check_same(&random_genome(seed, synapse, hidden, density), &rows)?;
+    }
+}
+
+/// §3 "reset only at the start of a trial": after reset a network behaves like a new one.
+#[test]
+fn section3_reset_restores_trial_start() {
+    for synapse in SynapseType::ALL {
+        let g = random_genome(7, synapse, 9, 0.5);
+        let rows = [
+            [0.2, 0.9, 0.0, 1.0, 0.5, 0.31],
+            [0.7, 0.1, 0.4, 0.0, 0.0, 1.0],
+        ];
+        let mut net = Network::new(&g);
+        let first: Vec<_> = rows.iter().map(|r| net.robot_step(r)).collect();
+        net.reset();
+        let again: Vec<_> = rows.iter().map(|r| net.robot_step(r)).collect();
+        assert_eq!(first, again, "{synapse}");
+    }
+}

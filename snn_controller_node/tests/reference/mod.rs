@@ -1,0 +1,184 @@
+//! A slow, plain implementation of MODEL.md §3–§4, written straight from the text, to
+//! check the fast `Network` against bit for bit. Spikes in flight are a list of
+//! (arrival step, synapse) events; LS and S_c are plain integers.
+
+use snn_controller_node::action::Action;
+use snn_controller_node::genome::{Genome, NodeRef, SynapseType};
+use snn_controller_node::network::{
+    StepReport, A, B, BIPOLAR_START, C, DELTA_W, HIGH_SPIKES, LS_ON_SPIKE, M_THETA,
+    STEPS_PER_ROBOT_STEP, S_N, THETA_LS, UNIPOLAR_HRS, UNIPOLAR_LRS,
+};
+
+struct Synapse {
+    pre: usize,
+    post: usize,
+    delay: u64,
+    w: f64,
+    sc: u8,
+}
+
+/// The reference network.
+pub struct Reference {
+    synapse: SynapseType,
+    inhibitory: Vec<bool>,
+    m: Vec<f64>,
+    ls: Vec<u8>,
+    /// Sorted by (post, pre): for each post, presynaptic neurons ascending.
+    synapses: Vec<Synapse>,
+    in_flight: Vec<(u64, usize)>,
+    t: u64,
+}
+
+impl Reference {
+    pub fn new(g: &Genome) -> Reference {
+        let h = g.hidden.len();
+        let index = |r: NodeRef| match r {
+            NodeRef::Input(k) => k as usize,
+            NodeRef::Hidden(p) => 6 + p as usize,
+            NodeRef::Output(o) => 6 + h + o as usize,
+        };
+        let mut synapses: Vec<Synapse> = g
+            .connections
+            .iter()
+            .map(|c| Synapse {
+                pre: index(c.from),
+                post: index(c.to),
+                delay: match (c.from, c.to) {
+                    (NodeRef::Hidden(a), NodeRef::Hidden(b)) => u64::from(a.abs_diff(b)),
+                    _ => 1,
+                },
+                w: match g.synapse {
+                    SynapseType::Unipolar => UNIPOLAR_LRS,
+                    SynapseType::Bipolar => BIPOLAR_START,
+                    SynapseType::Constant => c.weight,
+                },
+                sc: 0,
+            })
+            .collect();
+        synapses.sort_by_key(|s| (s.post, s.pre));
+        let n = 6 + h + 2;
+        let mut inhibitory = vec![false; n];
+        for (p, hn) in g.hidden.iter().enumerate() {
+            inhibitory[6 + p] = !hn.excitatory;
+        }
+        Reference {
+            synapse: g.synapse,
+            inhibitory,
+            m: vec![0.0; n],
+            ls: vec![0; n],
+            synapses,
+            in_flight: Vec::new(),
+            t: 0,
+        }
+    }
+
+    /// One processing step; returns (output spikes, weight changes).
+    pub fn step(&mut self, inputs: &[f64; 6]) -> ([bool; 2], u32) {
+        let n = self.m.len();
+        let t = self.t;
+        // 1. Input.
+        let mut current = vec![0.0; n];
+        current[..6].copy_from_slice(inputs);
+        for (s, syn) in self.synapses.iter().enumerate() {
+            if self.in_flight.contains(&(t, s)) {
+                let sign = if self.inhibitory[syn.pre] { -1.0 } else { 1.0 };
+                current[syn.post] += syn.w * sign;
+            }
+        }
+        self.in_flight.retain(|&(arrival, _)| arrival != t);
+        // 2. Membrane, 3. Spike.
+        let mut spiked = vec![false; n];
+        for k in 0..n {
+            self.m[k] = self.m[k] + ((current[k] + A) - B * self.m[k]);
+            self.m[k] = self.m[k].max(0.0);
+            if self.m[k] > M_THETA {
+                spiked[k] = true;
+                self.m[k] = C;
+                self.ls[k] = LS_ON_SPIKE;
+            }
+        }
+        // 4. Send.
+        for (s, syn) in self.synapses.iter().enumerate() {
+            if spiked[syn.pre] {
+                self.in_flight.push((t + syn.delay, s));
+            }
+        }
+        // 5. Plasticity.
+        let mut changes = 0;
+        for syn in &mut self.synapses {
+            let (li, lj) = (self.ls[syn.pre], self.ls[syn.post]);
+            let coincidence = li + lj > THETA_LS;
+            match self.synapse {
+                SynapseType::Constant => {}
+                SynapseType::Unipolar => {
+                    syn.sc = if coincidence {
+                        syn.sc + 1
+                    } else {
+                        syn.sc.saturating_sub(1)
+                    };
+                    if syn.sc == S_N {
+                        syn.w = if syn.w == UNIPOLAR_LRS {
+                            UNIPOLAR_HRS
+                        } else {
+                            UNIPOLAR_LRS
+                        };
+                        syn.sc = 0;
+                        changes += 1;
+                    }
+                }
+                SynapseType::Bipolar => {
+                    if coincidence && li != lj {
+                        let delta = if lj > li { DELTA_W } else { -DELTA_W };
+                        let new = (syn.w + delta).clamp(0.0, 1.0);
+                        if new != syn.w {
+                            changes += 1;
+                        }
+                        syn.w = new;
+                    }
+                }
+            }
+        }
+        // 6. Decay.
+        for ls in &mut self.ls {
+            *ls = ls.saturating_sub(1);
+        }
+        self.t += 1;
+        ([spiked[n - 2], spiked[n - 1]], changes)
+    }
+
+    pub fn robot_step(&mut self, inputs: &[f64; 6]) -> StepReport {
+        let mut output_spikes = [0u32; 2];
+        let mut weight_changes = 0;
+        for _ in 0..STEPS_PER_ROBOT_STEP {
+            let (spikes, changes) = self.step(inputs);
+            output_spikes[0] += u32::from(spikes[0]);
+            output_spikes[1] += u32::from(spikes[1]);
+            weight_changes += changes;
+        }
+        let count = self.synapses.len();
+        let mut sum = 0.0;
+        for syn in &self.synapses {
+            sum += syn.w;
+        }
+        StepReport {
+            action: Action::from_outputs(
+                output_spikes[0] >= HIGH_SPIKES,
+                output_spikes[1] >= HIGH_SPIKES,
+            ),
+            output_spikes,
+            mean_weight: if count == 0 { 0.0 } else { sum / count as f64 },
+            weight_changes,
+            lrs_synapses: self.synapses.iter().filter(|s| s.w > 0.5).count() as u32,
+        }
+    }
+
+    /// Membrane potentials, neuron order inputs, hidden, outputs.
+    pub fn membranes(&self) -> &[f64] {
+        &self.m
+    }
+
+    /// Weights in (post, pre) order.
+    pub fn weights(&self) -> Vec<f64> {
+        self.synapses.iter().map(|s| s.w).collect()
+    }
+}
