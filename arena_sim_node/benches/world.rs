@@ -1,6 +1,7 @@
 //! Robot steps per second of `Trial::step` with sensing (MODEL.md §5), and the cost of one
 //! IR ray cast through the flat wall list versus parry's general query.
 
+#![allow(missing_docs)] // criterion_group! generates an undocumented function
 use arena_sim_node::geometry::Arena;
 use arena_sim_node::{Task, Trial, WheelSpeeds};
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};

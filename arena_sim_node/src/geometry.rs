@@ -82,7 +82,7 @@ pub struct Arena {
 }
 
 /// A closed polyline through `pts` (last point joined back to the first).
-fn closed_polyline(pts: &[(f64, f64)]) -> Polyline {
+pub fn closed_polyline(pts: &[(f64, f64)]) -> Polyline {
     let vertices: Vec<Point2<f64>> = pts.iter().map(|&(x, y)| Point2::new(x, y)).collect();
     let n = vertices.len() as u32;
     let indices = (0..n).map(|i| [i, (i + 1) % n]).collect();
@@ -126,6 +126,12 @@ impl Arena {
             (-0.4, 0.2),
         ]);
         Arena::build(outer, Vec::new(), Point2::new(0.5, 1.0))
+    }
+
+    /// Any arena: a closed outer boundary, solid box obstacles placed by isometries, and
+    /// the bulb (used by the two task arenas and by tests that need a narrow corridor).
+    pub fn new(outer: Polyline, obstacles: Vec<(Isometry2<f64>, Cuboid)>, bulb: Point2<f64>) -> Arena {
+        Arena::build(outer, obstacles, bulb)
     }
 
     fn build(outer: Polyline, obstacles: Vec<(Isometry2<f64>, Cuboid)>, bulb: Point2<f64>) -> Arena {

@@ -1,0 +1,163 @@
+//! MODEL.md §6, §7: start zones, fitness functions, T-maze phases, determinism, and the
+//! reference controller that calibrates v_max (§5).
+
+use std::f64::consts::FRAC_PI_2;
+
+use arena_sim_node::geometry::Arena;
+use arena_sim_node::reference::ReferenceController;
+use arena_sim_node::robot::BODY_RADIUS;
+use arena_sim_node::task::{phototaxis_step_fitness, tmaze_fitness};
+use arena_sim_node::{ArenaError, Task, Trial, WheelSpeeds};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// The calibrated v_max (docs/model-notes/arena.md).
+const V_MAX: f64 = 2.85;
+
+/// §6/§7 start zones: heading North, body clear, inside the zone.
+#[test]
+fn starts_lie_in_their_zones() {
+    for seed in 0..300 {
+        let p = Trial::new(Task::Phototaxis, seed).observation().pose;
+        assert!(p.x + p.y < -1.5 && p.heading == FRAC_PI_2);
+        assert!(Arena::phototaxis().disc_clear(p.position(), BODY_RADIUS));
+        let q = Trial::new(Task::TMaze, seed).observation().pose;
+        assert!(q.x > -0.4 + BODY_RADIUS && q.x < 0.4 - BODY_RADIUS && q.y < -0.4 && q.heading == FRAC_PI_2);
+        assert!(q.y >= -1.0 + BODY_RADIUS);
+    }
+}
+
+/// §6 step fitness: min(1000/(1.6 − (x+y)), 10000) − st, +2500 at the goal.
+#[test]
+fn phototaxis_step_fitness_hand_values() {
+    assert_eq!(phototaxis_step_fitness(-1.6, 1, false), 1000.0 / 3.2 - 1.0); // 311.5
+    assert!((phototaxis_step_fitness(1.0, 100, false) - (1000.0 / 0.6 - 100.0)).abs() < 1e-9); // 1566.67
+    assert!((phototaxis_step_fitness(1.5, 690, false) - 9310.0).abs() < 1e-9); // gap 0.1: 1000/0.1
+    assert_eq!(phototaxis_step_fitness(1.55, 690, false), 9310.0); // gap 0.05: the cap
+    assert_eq!(phototaxis_step_fitness(1.6, 5, false), 9995.0); // gap 0: no division by 0
+    assert_eq!(phototaxis_step_fitness(1.7, 700, true), 11800.0); // the paper's optimum
+}
+
+/// §7 run fitness: 8000 / 4000 + st₁ / st₁ + st₂.
+#[test]
+fn tmaze_fitness_hand_values() {
+    assert_eq!(tmaze_fitness(None, None), 8000.0);
+    assert_eq!(tmaze_fitness(Some(300), None), 4300.0);
+    assert_eq!(tmaze_fitness(Some(300), Some(450)), 750.0);
+}
+
+#[test]
+fn task_names_round_trip() {
+    for t in [Task::Phototaxis, Task::TMaze] {
+        assert_eq!(t.to_string().parse::<Task>(), Ok(t));
+    }
+    assert_eq!("T-maze".parse::<Task>(), Err(ArenaError::UnknownTask { given: "T-maze".into() }));
+}
+
+/// §6: a robot that never moves runs 8000 steps; its best step is the first.
+#[test]
+fn phototaxis_times_out_after_8000_steps() {
+    let mut t = Trial::new(Task::Phototaxis, 5);
+    let p = t.observation().pose;
+    assert_eq!(t.fitness(), 0.0);
+    while !t.is_done() {
+        t.step(WheelSpeeds::new(0.0, 0.0));
+    }
+    let s = t.status();
+    assert_eq!((s.step, s.reached_goal), (8000, false));
+    assert_eq!(s.fitness, 1000.0 / (1.6 - (p.x + p.y)) - 1.0);
+    let before = *t.observation();
+    assert_eq!(*t.step(WheelSpeeds::new(3.0, 3.0)), before); // done: nothing changes
+}
+
+/// §5/§6 calibration check: the reference pilot at v_max reaches the goal from 20 seeded
+/// starts without a bump, and its fitness is 12500 − steps (the final step is the best).
+#[test]
+fn reference_pilot_reaches_the_goal_from_20_starts() {
+    for seed in 100..120 {
+        let mut t = Trial::new(Task::Phototaxis, seed);
+        let mut pilot = ReferenceController::new(Task::Phototaxis, V_MAX);
+        while !t.is_done() {
+            let o = *t.observation();
+            let o = t.step(pilot.wheels(&o.pose, o.phase));
+            assert!(!o.sensors.bump_left && !o.sensors.bump_right, "seed {seed} bumped");
+        }
+        let s = t.status();
+        assert!(s.reached_goal, "seed {seed}");
+        assert!(s.step > 500 && s.step < 900, "seed {seed}: {} steps", s.step);
+        assert_eq!(s.fitness, 12500.0 - s.step as f64);
+    }
+}
+
+/// §7 phases: R1 → repositioned at a new start heading North, phase 2, fitness 4000 + st₁
+/// while in phase 2, st₁ + st₂ once R2 is reached.
+#[test]
+fn tmaze_phase_switch_repositions_and_scores() {
+    let mut t = Trial::new(Task::TMaze, 11);
+    let mut pilot = ReferenceController::new(Task::TMaze, V_MAX);
+    assert_eq!(t.fitness(), 8000.0);
+    while t.observation().phase == 1 {
+        let o = *t.observation();
+        t.step(pilot.wheels(&o.pose, o.phase));
+    }
+    let s = t.status();
+    let p = t.observation().pose;
+    assert!(s.reached_r1 && !s.done && s.steps_phase2 == 0);
+    assert!(p.x.abs() < 0.4 && p.y < -0.4 && p.heading == FRAC_PI_2);
+    assert_eq!(t.fitness(), 4000.0 + s.steps_phase1 as f64);
+    while !t.is_done() {
+        let o = *t.observation();
+        t.step(pilot.wheels(&o.pose, o.phase));
+    }
+    let e = t.status();
+    assert!(e.reached_goal && e.steps_phase1 == s.steps_phase1);
+    assert_eq!(e.fitness, (e.steps_phase1 + e.steps_phase2) as f64);
+    assert_eq!(e.step, e.steps_phase1 + e.steps_phase2);
+}
+
+/// §7 timeouts: never reaching R1 ends after 4000 steps at 8000; reaching R1 then
+/// stopping ends 4000 steps later at 4000 + st₁.
+#[test]
+fn tmaze_phase_timeouts() {
+    let mut t = Trial::new(Task::TMaze, 2);
+    while !t.is_done() {
+        t.step(WheelSpeeds::new(0.0, 0.0));
+    }
+    assert_eq!((t.status().step, t.fitness()), (4000, 8000.0));
+    let mut t = Trial::new(Task::TMaze, 3);
+    let mut pilot = ReferenceController::new(Task::TMaze, V_MAX);
+    while t.observation().phase == 1 {
+        let o = *t.observation();
+        t.step(pilot.wheels(&o.pose, o.phase));
+    }
+    let st1 = t.status().steps_phase1;
+    while !t.is_done() {
+        t.step(WheelSpeeds::new(0.0, 0.0));
+    }
+    assert_eq!((t.status().steps_phase2, t.fitness()), (4000, 4000.0 + st1 as f64));
+}
+
+/// Runs a trial with commands from their own seeded RNG and records every f64 as bits.
+fn trajectory(task: Task, seed: u64) -> Vec<u64> {
+    let mut cmd = ChaCha8Rng::seed_from_u64(99);
+    let mut t = Trial::new(task, seed);
+    let mut bits = Vec::new();
+    for _ in 0..1500 {
+        let w = WheelSpeeds::new(cmd.random_range(0.0..3.0), cmd.random_range(0.0..3.0));
+        let o = t.step(w);
+        bits.extend([o.pose.x, o.pose.y, o.pose.heading, o.velocity.0, o.velocity.1].map(f64::to_bits));
+        bits.extend(o.sensors.network_inputs().map(f64::to_bits));
+        bits.push(u64::from(o.sensors.bump_left) << 1 | u64::from(o.sensors.bump_right));
+    }
+    bits.push(t.fitness().to_bits());
+    bits
+}
+
+/// §10 determinism: the same seed gives the same trajectory bit for bit; another differs.
+#[test]
+fn same_seed_same_trajectory_bit_for_bit() {
+    for task in [Task::Phototaxis, Task::TMaze] {
+        assert_eq!(trajectory(task, 77), trajectory(task, 77));
+        assert_ne!(trajectory(task, 77), trajectory(task, 78));
+    }
+}
