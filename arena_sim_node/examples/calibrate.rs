@@ -28,7 +28,7 @@ fn run(speed: f64, n: u64) -> (f64, f64, u64, u64) {
 
 fn main() {
     let n: u64 = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(500);
-    for speed in [2.0, 2.5, 2.75, 3.0, 3.5] {
+    for speed in [2.0, 2.5, 2.75, 2.85, 3.0, 3.5] {
         let (s, f, g, b) = run(speed, n);
         println!("v = {speed:.3} rad/s: mean steps {s:.1}, mean fitness {f:.1}, goals {g}/{n}, bumps {b}");
     }
