@@ -193,6 +193,7 @@ async fn bench(cli: &Cli, link: &Link, topics_ms: f64, service_ms: f64, first_ms
             "pipelined_window": window, "pipelined_messages_per_s": pipelined_per_s,
             "service_calls": calls,
             "service_rtt_us": {"p50": percentile(&srv, 50.0), "p99": percentile(&srv, 99.0), "max": srv[srv.len() - 1]},
+            "ping_rss_kib": common::rss_kib(),
         })
     );
     Ok(())

@@ -86,7 +86,7 @@ fn echo(node: &mut GraphNode, shutdown: &Shutdown) -> anyhow::Result<serde_json:
         }
         anyhow::Ok(())
     })?;
-    Ok(serde_json::json!({"echoed": echoed, "calls": calls}))
+    Ok(serde_json::json!({"echoed": echoed, "calls": calls, "rss_kib": common::rss_kib()}))
 }
 
 fn relay(node: &mut GraphNode, shutdown: &Shutdown) -> anyhow::Result<serde_json::Value> {

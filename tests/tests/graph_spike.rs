@@ -57,7 +57,7 @@ fn twists_echo_unchanged_and_trigger_answers_in_order_across_processes() {
     server.signal("TERM").unwrap();
     let summary = server.json_line(STARTUP, "pong's summary").unwrap();
     // 20 checked echoes plus the first, discovery-confirming round trip.
-    assert_eq!(summary, json!({"echoed": 21, "calls": 3}));
+    assert_eq!((&summary["echoed"], &summary["calls"]), (&json!(21), &json!(3)), "{summary}");
     assert!(server.wait(STARTUP).unwrap().success(), "pong must exit 0 after SIGTERM");
 }
 
@@ -66,7 +66,8 @@ fn sigint_ends_a_node_cleanly() {
     isolated();
     let mut server = pong(domains::SIGINT, &[]);
     server.signal("INT").unwrap();
-    assert_eq!(server.json_line(STARTUP, "pong's summary").unwrap(), json!({"echoed": 0, "calls": 0}));
+    let summary = server.json_line(STARTUP, "pong's summary").unwrap();
+    assert_eq!((&summary["echoed"], &summary["calls"]), (&json!(0), &json!(0)), "{summary}");
     assert!(server.wait(STARTUP).unwrap().success());
 }
 

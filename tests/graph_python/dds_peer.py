@@ -1,0 +1,153 @@
+#!/usr/bin/env python3
+"""A non-Rust DDS peer (Eclipse Cyclone DDS, the stack under rmw_cyclonedds) acting as a robot
+towards a Rust node in standard mode: it publishes sensor_msgs/Range on rt/ps0 and expects a
+geometry_msgs/Twist on rt/cmd_vel for each one (graph_runtime's `pong --relay` answers
+linear.x = range, angular.z = header.stamp.sec).
+
+Types match by DDS type name (pkg::msg::dds_::Type_), fields in ROS 2 order, XCDR1. QoS:
+reliable, volatile, keep-last 10 on both topics, as INTERFACES.md sets for the Rust side.
+Discovery: loopback only, no multicast, unicast peer 127.0.0.1. Cyclone still sends a multicast
+probe at start-up, so run this only inside a loopback-only namespace (scripts/in-netns.sh).
+
+Prints one JSON line with what it saw and how long it took; exit 0 only if every answer matched.
+Usage: dds_peer.py --domain 46 [--count 20] [--timeout 20]
+"""
+
+import argparse
+import json
+import os
+import struct
+import sys
+import time
+from dataclasses import dataclass
+
+CYCLONE_CONFIG = """<CycloneDDS><Domain id="any">
+  <General><Interfaces><NetworkInterface name="lo"/></Interfaces><AllowMulticast>false</AllowMulticast></General>
+  <Discovery><ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>30</MaxAutoParticipantIndex>
+    <Peers><Peer address="127.0.0.1"/></Peers></Discovery>
+</Domain></CycloneDDS>"""
+os.environ["CYCLONEDDS_URI"] = CYCLONE_CONFIG
+
+# Imported after CYCLONEDDS_URI is set: the library reads it when the first entity is created.
+from cyclonedds.core import Qos, Policy  # noqa: E402
+from cyclonedds.domain import DomainParticipant  # noqa: E402
+from cyclonedds.idl import IdlStruct  # noqa: E402
+import cyclonedds.idl.types as t  # noqa: E402
+from cyclonedds.pub import DataWriter  # noqa: E402
+from cyclonedds.sub import DataReader  # noqa: E402
+from cyclonedds.topic import Topic  # noqa: E402
+from cyclonedds.util import duration  # noqa: E402
+
+
+@dataclass
+class Time(IdlStruct, typename="builtin_interfaces::msg::dds_::Time_"):
+    sec: t.int32
+    nanosec: t.uint32
+
+
+@dataclass
+class Header(IdlStruct, typename="std_msgs::msg::dds_::Header_"):
+    stamp: Time
+    frame_id: str
+
+
+@dataclass
+class Range(IdlStruct, typename="sensor_msgs::msg::dds_::Range_"):
+    """sensor_msgs/msg/Range of Iron/Jazzy (with variance)."""
+    header: Header
+    radiation_type: t.uint8
+    field_of_view: t.float32
+    min_range: t.float32
+    max_range: t.float32
+    range: t.float32
+    variance: t.float32
+
+
+@dataclass
+class Vector3(IdlStruct, typename="geometry_msgs::msg::dds_::Vector3_"):
+    x: t.float64
+    y: t.float64
+    z: t.float64
+
+
+@dataclass
+class Twist(IdlStruct, typename="geometry_msgs::msg::dds_::Twist_"):
+    linear: Vector3
+    angular: Vector3
+
+
+RESEND_S = 0.2
+
+
+def as_float32(x):
+    return struct.unpack("<f", struct.pack("<f", x))[0]
+
+
+def wait_until(predicate, deadline):
+    while time.monotonic() < deadline:
+        if predicate():
+            return True
+        time.sleep(0.005)
+    return False
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--domain", type=int, required=True)
+    ap.add_argument("--count", type=int, default=20)
+    ap.add_argument("--timeout", type=float, default=20.0)
+    args = ap.parse_args()
+
+    qos = Qos(Policy.Reliability.Reliable(duration(milliseconds=100)), Policy.Durability.Volatile,
+              Policy.History.KeepLast(10))
+    start = time.monotonic()
+    deadline = start + args.timeout
+    dp = DomainParticipant(args.domain)
+    writer = DataWriter(dp, Topic(dp, "rt/ps0", Range), qos=qos)
+    reader = DataReader(dp, Topic(dp, "rt/cmd_vel", Twist), qos=qos)
+    matched = wait_until(lambda: writer.get_publication_matched_status().current_count > 0
+                         and reader.get_subscription_matched_status().current_count > 0, deadline)
+    matched_ms = (time.monotonic() - start) * 1e3
+    if not matched:
+        print(json.dumps({"error": "no Rust peer matched rt/ps0 and rt/cmd_vel", "after_ms": matched_ms}))
+        return 2
+
+    # Matching is per direction: our reader may see the Rust writer before that writer has
+    # matched our reader, and a volatile writer drops what it publishes before the match. So a
+    # reading without its answer is sent again after RESEND_S; answers carry stamp.sec (= i),
+    # so late duplicates are recognised and skipped.
+    answers, mismatches, rtts, resends = 0, [], [], 0
+    for i in range(1, args.count + 1):
+        value = 0.01 * i
+        sample = Range(Header(Time(i, 0), "ps0"), 1, 0.26, 0.005, 0.07, value, 0.0)
+        first_sent = time.monotonic()
+        sent = first_sent - RESEND_S
+        got = None
+        while got is None and time.monotonic() < deadline:
+            if time.monotonic() - sent >= RESEND_S:
+                if sent > first_sent - RESEND_S:
+                    resends += 1
+                writer.write(sample)
+                sent = time.monotonic()
+            for twist in reader.take(N=10):
+                if twist.angular.z == float(i):
+                    got = twist
+            if got is None:
+                time.sleep(0.0002)
+        if got is None:
+            break
+        rtts.append((time.monotonic() - sent) * 1e3)
+        answers += 1
+        # range travels as float32; the Rust side widens it to float64 exactly
+        if got.linear.x != as_float32(value):
+            mismatches.append({"sent": i, "got_x": got.linear.x})
+    rtts.sort()
+    report = {"matched_ms": round(matched_ms, 1), "sent": args.count, "answers": answers, "resends": resends,
+              "mismatches": mismatches,
+              "rtt_ms_p50": round(rtts[len(rtts) // 2], 3) if rtts else None}
+    print(json.dumps(report))
+    return 0 if answers == args.count and not mismatches else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
