@@ -9,7 +9,11 @@ use parry2d_f64::na::{Point2, Vector2};
 
 /// Steps a trial with a fixed cycle of forward/left/right commands, restarting when done.
 fn steps(c: &mut Criterion) {
-    let actions = [WheelSpeeds::new(2.85, 2.85), WheelSpeeds::new(1.425, 2.85), WheelSpeeds::new(2.85, 1.425)];
+    let actions = [
+        WheelSpeeds::new(2.85, 2.85),
+        WheelSpeeds::new(1.425, 2.85),
+        WheelSpeeds::new(2.85, 1.425),
+    ];
     let mut group = c.benchmark_group("trial_step");
     group.throughput(Throughput::Elements(1));
     for task in [Task::Phototaxis, Task::TMaze] {
@@ -34,8 +38,12 @@ fn rays(c: &mut Criterion) {
     let arena = Arena::phototaxis();
     let o = Point2::new(-0.6, -0.2);
     let d = Vector2::new(0.8, 0.6);
-    c.bench_function("ray_flat", |b| b.iter(|| arena.ray_distance(black_box(o), black_box(d), 0.07)));
-    c.bench_function("ray_parry", |b| b.iter(|| arena.ray_distance_parry(black_box(o), black_box(d), 0.07)));
+    c.bench_function("ray_flat", |b| {
+        b.iter(|| arena.ray_distance(black_box(o), black_box(d), 0.07))
+    });
+    c.bench_function("ray_parry", |b| {
+        b.iter(|| arena.ray_distance_parry(black_box(o), black_box(d), 0.07))
+    });
 }
 
 criterion_group!(benches, steps, rays);

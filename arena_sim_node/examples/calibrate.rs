@@ -27,7 +27,10 @@ fn run(speed: f64, n: u64) -> (f64, f64, u64, u64) {
 }
 
 fn main() {
-    let n: u64 = std::env::args().nth(1).and_then(|a| a.parse().ok()).unwrap_or(500);
+    let n: u64 = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(500);
     for speed in [2.0, 2.5, 2.75, 2.85, 3.0, 3.5] {
         let (s, f, g, b) = run(speed, n);
         println!("v = {speed:.3} rad/s: mean steps {s:.1}, mean fitness {f:.1}, goals {g}/{n}, bumps {b}");
@@ -35,7 +38,11 @@ fn main() {
     let (mut lo, mut hi) = (1.0, 6.0);
     for _ in 0..30 {
         let mid = 0.5 * (lo + hi);
-        if run(mid, n).0 > 700.0 { lo = mid } else { hi = mid }
+        if run(mid, n).0 > 700.0 {
+            lo = mid
+        } else {
+            hi = mid
+        }
     }
     let v = 0.5 * (lo + hi);
     let (s, f, g, b) = run(v, n);

@@ -35,7 +35,11 @@ impl Wall {
     pub fn closest_point(&self, p: Point2<f64>) -> Point2<f64> {
         let e = self.b - self.a;
         let len2 = e.norm_squared();
-        let s = if len2 > 0.0 { ((p - self.a).dot(&e) / len2).clamp(0.0, 1.0) } else { 0.0 };
+        let s = if len2 > 0.0 {
+            ((p - self.a).dot(&e) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         self.a + e * s
     }
 
@@ -92,8 +96,12 @@ pub fn closed_polyline(pts: &[(f64, f64)]) -> Polyline {
 /// The four edges of a cuboid placed at `iso`, counter-clockwise.
 fn cuboid_walls(iso: &Isometry2<f64>, cuboid: &Cuboid) -> [Wall; 4] {
     let h = cuboid.half_extents;
-    let c = [(-h.x, -h.y), (h.x, -h.y), (h.x, h.y), (-h.x, h.y)].map(|(x, y)| iso * Point2::new(x, y));
-    [0, 1, 2, 3].map(|i| Wall { a: c[i], b: c[(i + 1) % 4] })
+    let c =
+        [(-h.x, -h.y), (h.x, -h.y), (h.x, h.y), (-h.x, h.y)].map(|(x, y)| iso * Point2::new(x, y));
+    [0, 1, 2, 3].map(|i| Wall {
+        a: c[i],
+        b: c[(i + 1) % 4],
+    })
 }
 
 impl Arena {
@@ -130,16 +138,29 @@ impl Arena {
 
     /// Any arena: a closed outer boundary, solid box obstacles placed by isometries, and
     /// the bulb (used by the two task arenas and by tests that need a narrow corridor).
-    pub fn new(outer: Polyline, obstacles: Vec<(Isometry2<f64>, Cuboid)>, bulb: Point2<f64>) -> Arena {
+    pub fn new(
+        outer: Polyline,
+        obstacles: Vec<(Isometry2<f64>, Cuboid)>,
+        bulb: Point2<f64>,
+    ) -> Arena {
         Arena::build(outer, obstacles, bulb)
     }
 
-    fn build(outer: Polyline, obstacles: Vec<(Isometry2<f64>, Cuboid)>, bulb: Point2<f64>) -> Arena {
+    fn build(
+        outer: Polyline,
+        obstacles: Vec<(Isometry2<f64>, Cuboid)>,
+        bulb: Point2<f64>,
+    ) -> Arena {
         let mut walls: Vec<Wall> = outer.segments().map(|s| Wall { a: s.a, b: s.b }).collect();
         for (iso, cuboid) in &obstacles {
             walls.extend(cuboid_walls(iso, cuboid));
         }
-        Arena { outer, obstacles, walls, bulb }
+        Arena {
+            outer,
+            obstacles,
+            walls,
+            bulb,
+        }
     }
 
     /// Every wall edge (outer boundary first, then obstacle faces).
@@ -209,9 +230,16 @@ impl Arena {
     }
 
     /// The same query as [`Arena::ray_distance`], answered by parry's ray casts on the shapes.
-    pub fn ray_distance_parry(&self, origin: Point2<f64>, dir: Vector2<f64>, max: f64) -> Option<f64> {
+    pub fn ray_distance_parry(
+        &self,
+        origin: Point2<f64>,
+        dir: Vector2<f64>,
+        max: f64,
+    ) -> Option<f64> {
         let ray = Ray::new(origin, dir);
-        let mut best = self.outer.cast_ray(&Isometry2::identity(), &ray, max, false);
+        let mut best = self
+            .outer
+            .cast_ray(&Isometry2::identity(), &ray, max, false);
         for (iso, cuboid) in &self.obstacles {
             if let Some(t) = cuboid.cast_ray(iso, &ray, max, true) {
                 best = Some(best.map_or(t, |b: f64| b.min(t)));
@@ -225,8 +253,9 @@ impl Arena {
     #[inline]
     pub fn line_blocked(&self, from: Point2<f64>, to: Point2<f64>) -> bool {
         let d = to - from;
-        self.walls
-            .iter()
-            .any(|w| w.intersect(from, d).is_some_and(|t| (0.0..1.0 - 1e-9).contains(&t)))
+        self.walls.iter().any(|w| {
+            w.intersect(from, d)
+                .is_some_and(|t| (0.0..1.0 - 1e-9).contains(&t))
+        })
     }
 }

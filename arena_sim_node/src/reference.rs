@@ -38,7 +38,13 @@ pub struct ReferenceController {
 impl ReferenceController {
     /// A controller for `task` driving at top wheel speed `wheel_speed` (rad/s).
     pub fn new(task: Task, wheel_speed: f64) -> ReferenceController {
-        ReferenceController { task, wheel_speed, waypoints: Vec::new(), next: 0, phase: 0 }
+        ReferenceController {
+            task,
+            wheel_speed,
+            waypoints: Vec::new(),
+            next: 0,
+            phase: 0,
+        }
     }
 
     /// The route for `phase` from `pose`: phototaxis goes round the nearer box corner
@@ -68,7 +74,9 @@ impl ReferenceController {
             self.next += 1;
         }
         let v = self.wheel_speed;
-        let Some(target) = self.waypoints.get(self.next) else { return WheelSpeeds::new(v, v) };
+        let Some(target) = self.waypoints.get(self.next) else {
+            return WheelSpeeds::new(v, v);
+        };
         let d = target - here;
         let error = wrap_angle(d.y.atan2(d.x) - pose.heading);
         if error > DEADBAND {

@@ -56,7 +56,11 @@ pub fn wrap_angle(a: f64) -> f64 {
 impl Pose {
     /// A pose; the heading is wrapped into (−π, π].
     pub fn new(x: f64, y: f64, heading: f64) -> Pose {
-        Pose { x, y, heading: wrap_angle(heading) }
+        Pose {
+            x,
+            y,
+            heading: wrap_angle(heading),
+        }
     }
 
     /// The position as a point.
@@ -98,8 +102,17 @@ impl WheelSpeeds {
     /// The speeds the motors can actually run: NaN becomes 0, the rest is clamped to
     /// ±[`WHEEL_SPEED_LIMIT`].
     pub fn sanitised(self) -> WheelSpeeds {
-        let f = |w: f64| if w.is_nan() { 0.0 } else { w.clamp(-WHEEL_SPEED_LIMIT, WHEEL_SPEED_LIMIT) };
-        WheelSpeeds { left: f(self.left), right: f(self.right) }
+        let f = |w: f64| {
+            if w.is_nan() {
+                0.0
+            } else {
+                w.clamp(-WHEEL_SPEED_LIMIT, WHEEL_SPEED_LIMIT)
+            }
+        };
+        WheelSpeeds {
+            left: f(self.left),
+            right: f(self.right),
+        }
     }
 
     /// Body velocity `(linear m/s, angular rad/s)` of a differential drive:
@@ -118,9 +131,17 @@ pub fn integrate(pose: Pose, v: f64, w: f64, dt: f64) -> Pose {
     let th = pose.heading;
     let dth = w * dt;
     if dth.abs() < 1e-12 {
-        return Pose { x: pose.x + v * dt * th.cos(), y: pose.y + v * dt * th.sin(), heading: th };
+        return Pose {
+            x: pose.x + v * dt * th.cos(),
+            y: pose.y + v * dt * th.sin(),
+            heading: th,
+        };
     }
     let r = v / w;
     let th2 = th + dth;
-    Pose::new(pose.x + r * (th2.sin() - th.sin()), pose.y - r * (th2.cos() - th.cos()), th2)
+    Pose::new(
+        pose.x + r * (th2.sin() - th.sin()),
+        pose.y - r * (th2.cos() - th.cos()),
+        th2,
+    )
 }

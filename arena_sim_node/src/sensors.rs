@@ -49,9 +49,21 @@ pub struct SensorMount {
 
 /// The three mounts in network order: e-puck positions 0, 2, 5 (§5's table).
 pub const MOUNTS: [SensorMount; 3] = [
-    SensorMount { x: 0.030, y: -0.010, axis: -17.2 * PI / 180.0 },
-    SensorMount { x: 0.000, y: -0.031, axis: -PI / 2.0 },
-    SensorMount { x: 0.000, y: 0.031, axis: PI / 2.0 },
+    SensorMount {
+        x: 0.030,
+        y: -0.010,
+        axis: -17.2 * PI / 180.0,
+    },
+    SensorMount {
+        x: 0.000,
+        y: -0.031,
+        axis: -PI / 2.0,
+    },
+    SensorMount {
+        x: 0.000,
+        y: 0.031,
+        axis: PI / 2.0,
+    },
 ];
 
 impl SensorMount {
@@ -169,5 +181,10 @@ pub fn sense<R: Rng>(arena: &Arena, pose: &Pose, rng: &mut R) -> SensorReadings 
     for v in &mut ir {
         *v = (*v + noise(rng, IR_NOISE)).clamp(0.0, 1.0);
     }
-    SensorReadings { light, ir, bump_left: false, bump_right: false }
+    SensorReadings {
+        light,
+        ir,
+        bump_left: false,
+        bump_right: false,
+    }
 }

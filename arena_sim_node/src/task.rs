@@ -49,7 +49,9 @@ impl FromStr for Task {
         match s {
             "phototaxis" => Ok(Task::Phototaxis),
             "tmaze" => Ok(Task::TMaze),
-            _ => Err(ArenaError::UnknownTask { given: s.to_owned() }),
+            _ => Err(ArenaError::UnknownTask {
+                given: s.to_owned(),
+            }),
         }
     }
 }
@@ -74,7 +76,11 @@ pub const MAX_START_TRIES: u32 = 10_000;
 /// is reached. A gap 1.6 − (x+y) ≤ 0.1 takes the cap, so it never divides by ≤ 0.
 pub fn phototaxis_step_fitness(x_plus_y: f64, steps: u64, reached_goal: bool) -> f64 {
     let gap = PHOTOTAXIS_GOAL - x_plus_y;
-    let term = if gap <= 1000.0 / DISTANCE_TERM_CAP { DISTANCE_TERM_CAP } else { 1000.0 / gap };
+    let term = if gap <= 1000.0 / DISTANCE_TERM_CAP {
+        DISTANCE_TERM_CAP
+    } else {
+        1000.0 / gap
+    };
     let bonus = if reached_goal { GOAL_BONUS } else { 0.0 };
     term - steps as f64 + bonus
 }
@@ -111,8 +117,16 @@ pub fn sample_start<R: Rng>(task: Task, arena: &Arena, rng: &mut R) -> Pose {
     let lo = -1.0 + BODY_RADIUS;
     let (xs, ys, fallback) = match task {
         // x + y < −1.5 with y ≥ −1 + r forces x < −0.5 − r (and the same for y).
-        Task::Phototaxis => ((lo, -0.5 - BODY_RADIUS), (lo, -0.5 - BODY_RADIUS), (-0.85, -0.85)),
-        Task::TMaze => ((-0.4 + BODY_RADIUS, 0.4 - BODY_RADIUS), (lo, -0.4), (0.0, -0.7)),
+        Task::Phototaxis => (
+            (lo, -0.5 - BODY_RADIUS),
+            (lo, -0.5 - BODY_RADIUS),
+            (-0.85, -0.85),
+        ),
+        Task::TMaze => (
+            (-0.4 + BODY_RADIUS, 0.4 - BODY_RADIUS),
+            (lo, -0.4),
+            (0.0, -0.7),
+        ),
     };
     let in_zone = |x: f64, y: f64| match task {
         Task::Phototaxis => x + y < PHOTOTAXIS_START,

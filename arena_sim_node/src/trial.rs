@@ -89,7 +89,14 @@ impl Trial {
         let pose = sample_start(task, &arena, &mut rng);
         let mut world = World::new(arena, pose, rng);
         let sensors = world.sense();
-        let obs = Observation { step: 0, phase: 1, pose, velocity: (0.0, 0.0), sensors, reversing: false };
+        let obs = Observation {
+            step: 0,
+            phase: 1,
+            pose,
+            velocity: (0.0, 0.0),
+            sensors,
+            reversing: false,
+        };
         Trial {
             task,
             world,
@@ -131,7 +138,9 @@ impl Trial {
             (Task::Phototaxis, _) => {
                 self.steps_phase1 += 1;
                 let reached = in_phototaxis_goal(&pose);
-                self.best = self.best.max(phototaxis_step_fitness(pose.x + pose.y, step, reached));
+                self.best = self
+                    .best
+                    .max(phototaxis_step_fitness(pose.x + pose.y, step, reached));
                 self.reached_goal = reached;
                 self.done = reached || step >= PHOTOTAXIS_MAX_STEPS;
             }

@@ -54,7 +54,13 @@ pub struct World {
 impl World {
     /// A world with the robot at `pose` (the caller makes sure the body is clear).
     pub fn new(arena: Arena, pose: Pose, rng: ChaCha8Rng) -> World {
-        World { arena, pose, reverse_left: 0, reverse_blocked: false, rng }
+        World {
+            arena,
+            pose,
+            reverse_left: 0,
+            reverse_blocked: false,
+            rng,
+        }
     }
 
     /// The arena.
@@ -119,7 +125,10 @@ impl World {
             p = next;
         }
         self.pose = p;
-        MoveReport { velocity: (v, w), ..MoveReport::default() }
+        MoveReport {
+            velocity: (v, w),
+            ..MoveReport::default()
+        }
     }
 
     /// The commanded move would overlap a wall at `at`: refuse it and decide the side
@@ -147,7 +156,11 @@ impl World {
         if !self.reverse_blocked {
             let back = -self.pose.forward() * (REVERSE_PER_STEP / f64::from(SUB_STEPS));
             for _ in 0..SUB_STEPS {
-                let next = Pose { x: self.pose.x + back.x, y: self.pose.y + back.y, ..self.pose };
+                let next = Pose {
+                    x: self.pose.x + back.x,
+                    y: self.pose.y + back.y,
+                    ..self.pose
+                };
                 if self.overlaps(&next) {
                     self.reverse_blocked = true;
                     break;
@@ -159,6 +172,10 @@ impl World {
         if self.reverse_left == 0 {
             self.reverse_blocked = false;
         }
-        MoveReport { velocity: (-moved / ROBOT_STEP_SECONDS, 0.0), reversing: true, ..MoveReport::default() }
+        MoveReport {
+            velocity: (-moved / ROBOT_STEP_SECONDS, 0.0),
+            reversing: true,
+            ..MoveReport::default()
+        }
     }
 }

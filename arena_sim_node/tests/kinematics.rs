@@ -83,10 +83,17 @@ fn bump_refuses_the_move_then_reverses_ten_centimetres() {
 /// sensor), facing South-West at −45° (right sensor).
 #[test]
 fn bump_side_follows_the_contact_bearing() {
-    for (heading, left, right) in [(3.0 * FRAC_PI_4, true, false), (-3.0 * FRAC_PI_4, false, true)] {
+    for (heading, left, right) in [
+        (3.0 * FRAC_PI_4, true, false),
+        (-3.0 * FRAC_PI_4, false, true),
+    ] {
         let mut w = world(Arena::phototaxis(), Pose::new(-0.962, 0.0, heading));
         let r = w.step(WheelSpeeds::new(3.0, 3.0));
-        assert_eq!((r.bump_left, r.bump_right), (left, right), "heading {heading}");
+        assert_eq!(
+            (r.bump_left, r.bump_right),
+            (left, right),
+            "heading {heading}"
+        );
         assert_eq!(w.reverse_steps_left(), REVERSE_STEPS);
     }
 }
@@ -98,14 +105,23 @@ fn bump_side_follows_the_contact_bearing() {
 #[test]
 fn reverse_stops_at_the_wall_behind() {
     let outer = closed_polyline(&[(0.0, -0.5), (0.1, -0.5), (0.1, 0.5), (0.0, 0.5)]);
-    let mut w = world(Arena::new(outer, Vec::new(), Point2::new(0.05, 0.5)), Pose::new(0.06, 0.0, 0.0));
+    let mut w = world(
+        Arena::new(outer, Vec::new(), Point2::new(0.05, 0.5)),
+        Pose::new(0.06, 0.0, 0.0),
+    );
     let fwd = WheelSpeeds::new(2.0, 2.0);
     w.step(fwd);
     assert!(w.step(fwd).bump_left);
-    let expected_v = [-0.15625, -0.15625, -0.078125, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+    let expected_v = [
+        -0.15625, -0.15625, -0.078125, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0,
+    ];
     for v in expected_v {
         let r = w.step(fwd);
-        assert!(r.reversing && (r.velocity.0 - v).abs() < 1e-12, "{:?} vs {v}", r.velocity);
+        assert!(
+            r.reversing && (r.velocity.0 - v).abs() < 1e-12,
+            "{:?} vs {v}",
+            r.velocity
+        );
     }
     assert!((w.pose().x - 0.037624).abs() < 1e-12);
     assert!(!w.step(WheelSpeeds::new(-2.0, 2.0)).reversing);

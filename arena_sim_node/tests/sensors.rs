@@ -5,8 +5,8 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use arena_sim_node::geometry::Arena;
 use arena_sim_node::sensors::{
-    ir_raw, ir_scaled, irradiance, light_scaled, sense, sense_clean, IR_NOISE, LIGHT_FAR, LIGHT_NEAR,
-    LIGHT_NOISE, MOUNTS,
+    ir_raw, ir_scaled, irradiance, light_scaled, sense, sense_clean, IR_NOISE, LIGHT_FAR,
+    LIGHT_NEAR, LIGHT_NOISE, MOUNTS,
 };
 use arena_sim_node::Pose;
 use parry2d_f64::na::{Point2, Vector2};
@@ -98,11 +98,19 @@ fn tmaze_walls_hide_the_bulb() {
     let (seen, _) = sense_clean(&arena, &Pose::new(0.0, -0.5, FRAC_PI_2));
     let phi = 1.47f64.atan2(0.49) - (FRAC_PI_2 - 17.2f64.to_radians());
     let expected = light_scaled(15.0 * phi.cos() / (4.0 * PI * 2.401));
-    assert!((seen[0] - expected).abs() < 1e-12, "{} vs {expected}", seen[0]);
+    assert!(
+        (seen[0] - expected).abs() < 1e-12,
+        "{} vs {expected}",
+        seen[0]
+    );
     // The right sensor at (0.031, −0.5) faces East: cos φ = 0.469/d, d² = 0.469² + 1.5².
     let d2: f64 = 0.469 * 0.469 + 1.5 * 1.5;
     let expected = light_scaled(15.0 * (0.469 / d2.sqrt()) / (4.0 * PI * d2));
-    assert!((seen[1] - expected).abs() < 1e-12, "{} vs {expected}", seen[1]);
+    assert!(
+        (seen[1] - expected).abs() < 1e-12,
+        "{} vs {expected}",
+        seen[1]
+    );
     assert_eq!(seen[2], 0.0); // the left sensor faces West, away from the bulb
 }
 
@@ -117,7 +125,10 @@ fn noise_stays_within_its_bounds() {
     for _ in 0..2000 {
         let r = sense(&arena, &pose, &mut rng);
         for k in 0..3 {
-            for (v, c, amp, m) in [(r.light[k], light[k], LIGHT_NOISE, &mut max_l), (r.ir[k], ir[k], IR_NOISE, &mut max_i)] {
+            for (v, c, amp, m) in [
+                (r.light[k], light[k], LIGHT_NOISE, &mut max_l),
+                (r.ir[k], ir[k], IR_NOISE, &mut max_i),
+            ] {
                 assert!((0.0..=1.0).contains(&v));
                 if c > amp && c < 1.0 - amp {
                     assert!((v - c).abs() <= amp);
@@ -126,7 +137,10 @@ fn noise_stays_within_its_bounds() {
             }
         }
     }
-    assert!(max_l > 0.09 && max_i > 0.018, "noise spans its range: {max_l} {max_i}");
+    assert!(
+        max_l > 0.09 && max_i > 0.018,
+        "noise spans its range: {max_l} {max_i}"
+    );
 }
 
 proptest! {

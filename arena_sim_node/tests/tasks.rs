@@ -22,7 +22,12 @@ fn starts_lie_in_their_zones() {
         assert!(p.x + p.y < -1.5 && p.heading == FRAC_PI_2);
         assert!(Arena::phototaxis().disc_clear(p.position(), BODY_RADIUS));
         let q = Trial::new(Task::TMaze, seed).observation().pose;
-        assert!(q.x > -0.4 + BODY_RADIUS && q.x < 0.4 - BODY_RADIUS && q.y < -0.4 && q.heading == FRAC_PI_2);
+        assert!(
+            q.x > -0.4 + BODY_RADIUS
+                && q.x < 0.4 - BODY_RADIUS
+                && q.y < -0.4
+                && q.heading == FRAC_PI_2
+        );
         assert!(q.y >= -1.0 + BODY_RADIUS);
     }
 }
@@ -51,7 +56,12 @@ fn task_names_round_trip() {
     for t in [Task::Phototaxis, Task::TMaze] {
         assert_eq!(t.to_string().parse::<Task>(), Ok(t));
     }
-    assert_eq!("T-maze".parse::<Task>(), Err(ArenaError::UnknownTask { given: "T-maze".into() }));
+    assert_eq!(
+        "T-maze".parse::<Task>(),
+        Err(ArenaError::UnknownTask {
+            given: "T-maze".into()
+        })
+    );
 }
 
 /// §6: a robot that never moves runs 8000 steps; its best step is the first.
@@ -80,11 +90,18 @@ fn reference_pilot_reaches_the_goal_from_20_starts() {
         while !t.is_done() {
             let o = *t.observation();
             let o = t.step(pilot.wheels(&o.pose, o.phase));
-            assert!(!o.sensors.bump_left && !o.sensors.bump_right, "seed {seed} bumped");
+            assert!(
+                !o.sensors.bump_left && !o.sensors.bump_right,
+                "seed {seed} bumped"
+            );
         }
         let s = t.status();
         assert!(s.reached_goal, "seed {seed}");
-        assert!(s.step > 500 && s.step < 900, "seed {seed}: {} steps", s.step);
+        assert!(
+            s.step > 500 && s.step < 900,
+            "seed {seed}: {} steps",
+            s.step
+        );
         assert_eq!(s.fitness, 12500.0 - s.step as f64);
     }
 }
@@ -134,7 +151,10 @@ fn tmaze_phase_timeouts() {
     while !t.is_done() {
         t.step(WheelSpeeds::new(0.0, 0.0));
     }
-    assert_eq!((t.status().steps_phase2, t.fitness()), (4000, 4000.0 + st1 as f64));
+    assert_eq!(
+        (t.status().steps_phase2, t.fitness()),
+        (4000, 4000.0 + st1 as f64)
+    );
 }
 
 /// Runs a trial with commands from their own seeded RNG and records every f64 as bits.
@@ -145,7 +165,16 @@ fn trajectory(task: Task, seed: u64) -> Vec<u64> {
     for _ in 0..1500 {
         let w = WheelSpeeds::new(cmd.random_range(0.0..3.0), cmd.random_range(0.0..3.0));
         let o = t.step(w);
-        bits.extend([o.pose.x, o.pose.y, o.pose.heading, o.velocity.0, o.velocity.1].map(f64::to_bits));
+        bits.extend(
+            [
+                o.pose.x,
+                o.pose.y,
+                o.pose.heading,
+                o.velocity.0,
+                o.velocity.1,
+            ]
+            .map(f64::to_bits),
+        );
         bits.extend(o.sensors.network_inputs().map(f64::to_bits));
         bits.push(u64::from(o.sensors.bump_left) << 1 | u64::from(o.sensors.bump_right));
     }
