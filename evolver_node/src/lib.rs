@@ -5,14 +5,18 @@
 //! - [`mutation`]: random genomes and mutation (§8, §8a);
 //! - [`recorder`]: the [`recorder::Recorder`] trait the runner reports every robot step to;
 //! - [`runner`]: one controller's evaluation in process, T-maze retests included (§6, §7);
-//! - [`ga`]: the steady-state GA and its generation statistics (§9).
+//! - [`evaluator`]: the [`evaluator::Evaluator`] backends the GA evaluates through;
+//! - [`ga`]: the steady-state GA (§9); [`stats`]: its generation statistics.
 //!
 //! The library is pure: no DDS, no clock, no files (recorders write to any `std::io::Write`).
 
 pub mod error;
-
+pub mod evaluator;
+pub mod ga;
 pub mod mutation;
-
+pub mod recorder;
+pub mod runner;
 pub mod seeds;
+pub mod stats;
 
 pub use error::EvolverError;

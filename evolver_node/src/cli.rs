@@ -1,0 +1,34 @@
+//! Command-line parsing (clap derive) and dispatch. Each subcommand lives in its own file
+//! under `src/cli/`: its arguments, their validation into a typed config, and its run.
+
+mod evolve;
+mod files;
+mod trial;
+
+use clap::{Parser, Subcommand};
+
+/// Evolve spiking controllers for the e-puck tasks, or run one trial.
+#[derive(Debug, Parser)]
+#[command(name = "evolver_node", version, about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Evaluate one genome (one run, or a T-maze run with its retests) and print JSON.
+    Trial(trial::TrialArgs),
+    /// Run a steady-state GA experiment and write its results to a directory.
+    Evolve(evolve::EvolveArgs),
+}
+
+/// Validates the arguments of the chosen subcommand and runs it.
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Trial(args) => trial::run(args.validate()?),
+        Command::Evolve(args) => evolve::run(args.validate()?),
+    }
+}

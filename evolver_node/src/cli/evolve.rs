@@ -1,0 +1,189 @@
+//! `evolver_node evolve`: one steady-state GA experiment (§9) with a progress bar on stderr;
+//! writes `generations.csv`, `best_genome.json`, `population.json` and `summary.json`.
+
+use std::path::{Path, PathBuf};
+
+use arena_sim_node::Task;
+use clap::Args;
+use evolver_node::evaluator::{Evaluator, InProcess};
+use evolver_node::ga::{default_generations, Ga, GaConfig};
+use evolver_node::mutation::NodeRule;
+use evolver_node::stats::{GenerationStats, GENERATIONS_CSV_HEADER};
+use indicatif::{ProgressBar, ProgressStyle};
+use snn_controller_node::genome::SynapseType;
+
+use super::files::{prepare_out_dir, write_atomic};
+
+/// `generations.csv` is also rewritten (atomically) every this many generations, so a long
+/// run that is stopped keeps its curve.
+const CHECKPOINT_EVERY: u64 = 50;
+
+/// Arguments of `evolve`.
+#[derive(Debug, Args)]
+pub struct EvolveArgs {
+    /// The task: phototaxis or tmaze.
+    #[arg(long)]
+    pub task: Task,
+    /// The synapse type: unipolar, bipolar or constant.
+    #[arg(long)]
+    pub synapse: SynapseType,
+    /// Generations after generation 0 (default §9: 1000 phototaxis, 500 tmaze).
+    #[arg(long)]
+    pub generations: Option<u64>,
+    /// Population size.
+    #[arg(long, default_value_t = 100)]
+    pub population: usize,
+    /// Experiment seed (§10).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Node event rule (§8a): text (equiprobable add/remove) or tables (ω = P(add)).
+    #[arg(long, default_value_t = NodeRule::Text)]
+    pub node_rule: NodeRule,
+    /// Output directory (must be empty or new).
+    #[arg(long)]
+    pub out: PathBuf,
+    /// Write into a non-empty --out, replacing its files.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// A validated `evolve`.
+#[derive(Debug)]
+pub struct EvolveConfig {
+    ga: GaConfig,
+    out: PathBuf,
+}
+
+impl EvolveArgs {
+    /// Checks the GA settings and the output directory (created if missing).
+    pub fn validate(self) -> anyhow::Result<EvolveConfig> {
+        let ga = GaConfig {
+            task: self.task,
+            synapse: self.synapse,
+            population: self.population,
+            generations: self.generations.unwrap_or_else(|| default_generations(self.task)),
+            seed: self.seed,
+            node_rule: self.node_rule,
+        };
+        ga.validate()?;
+        prepare_out_dir(&self.out, self.force)?;
+        Ok(EvolveConfig { ga, out: self.out })
+    }
+}
+
+fn progress(total: u64) -> ProgressBar {
+    let bar = ProgressBar::new(total);
+    let style = ProgressStyle::with_template("{elapsed_precise} [{bar:30}] gen {pos}/{len} {msg}")
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> ");
+    bar.set_style(style);
+    bar
+}
+
+fn message(s: &GenerationStats) -> String {
+    let first = s.first_solved.map(|g| g.to_string()).unwrap_or_else(|| "-".into());
+    format!("best {:.1} mean {:.1} first solved {first}", s.best, s.mean)
+}
+
+fn csv(rows: &[String]) -> String {
+    let mut text = String::with_capacity(rows.len() * 120);
+    text.push_str(GENERATIONS_CSV_HEADER);
+    text.push('\n');
+    for row in rows {
+        text.push_str(row);
+        text.push('\n');
+    }
+    text
+}
+
+/// Runs the experiment with the in-process evaluator.
+pub fn run(config: EvolveConfig) -> anyhow::Result<()> {
+    run_with(config, InProcess)
+}
+
+fn run_with<E: Evaluator>(config: EvolveConfig, evaluator: E) -> anyhow::Result<()> {
+    let out = &config.out;
+    let bar = progress(config.ga.generations);
+    bar.set_message("evaluating generation 0");
+    let mut ga = Ga::new(config.ga.clone(), evaluator)?;
+    let mut rows = vec![ga.stats().csv_row()];
+    bar.set_message(message(&ga.stats()));
+    while ga.generation() < config.ga.generations {
+        let stats = ga.step()?;
+        rows.push(stats.csv_row());
+        bar.set_position(stats.generation);
+        bar.set_message(message(&stats));
+        if stats.generation % CHECKPOINT_EVERY == 0 {
+            write_atomic(&out.join("generations.csv"), csv(&rows).as_bytes())?;
+        }
+    }
+    bar.finish();
+    write_results(out, &ga, &rows)
+}
+
+fn write_results<E: Evaluator>(out: &Path, ga: &Ga<E>, rows: &[String]) -> anyhow::Result<()> {
+    let best = ga.best();
+    let stats = ga.stats();
+    let summary = serde_json::json!({
+        "config": ga.config(),
+        "backend": ga.backend(),
+        "generations_run": ga.generation(),
+        "evaluations": ga.evaluations(),
+        "first_solved": ga.first_solved(),
+        "best": { "id": best.id, "born": best.born, "fitness": best.evaluation.fitness, "solved": best.evaluation.solved },
+        "final": stats,
+    });
+    write_atomic(&out.join("generations.csv"), csv(rows).as_bytes())?;
+    write_atomic(&out.join("best_genome.json"), (best.genome.to_json() + "\n").as_bytes())?;
+    write_atomic(&out.join("population.json"), (serde_json::to_string_pretty(ga.population())? + "\n").as_bytes())?;
+    write_atomic(&out.join("summary.json"), (serde_json::to_string_pretty(&summary)? + "\n").as_bytes())?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Cli, Command};
+    use super::*;
+    use clap::Parser;
+
+    fn parse(args: &[&str]) -> Result<EvolveArgs, clap::Error> {
+        let mut all = vec!["evolver_node", "evolve"];
+        all.extend_from_slice(args);
+        Cli::try_parse_from(all).map(|cli| match cli.command {
+            Command::Evolve(a) => a,
+            other => panic!("not evolve: {other:?}"),
+        })
+    }
+
+    /// §9 defaults: population 100, seed 0, node rule text, 1000 / 500 generations.
+    #[test]
+    fn evolve_defaults_follow_section_9() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("o").to_string_lossy().into_owned();
+        let a = parse(&["--task", "phototaxis", "--synapse", "unipolar", "--out", &out]).unwrap();
+        assert_eq!((a.population, a.seed, a.node_rule, a.force), (100, 0, NodeRule::Text, false));
+        let c = a.validate().unwrap();
+        assert_eq!(c.ga.generations, 1000);
+        let c = parse(&["--task", "tmaze", "--synapse", "constant", "--out", &out, "--node-rule", "tables"])
+            .unwrap()
+            .validate()
+            .unwrap();
+        assert_eq!((c.ga.generations, c.ga.node_rule, c.ga.synapse), (500, NodeRule::Tables, SynapseType::Constant));
+    }
+
+    #[test]
+    fn evolve_rejects_bad_settings() {
+        assert!(parse(&["--task", "phototaxis", "--synapse", "memristor", "--out", "x"]).is_err());
+        assert!(parse(&["--task", "phototaxis", "--synapse", "bipolar", "--out", "x", "--node-rule", "both"]).is_err());
+        assert!(parse(&["--task", "phototaxis", "--synapse", "bipolar"]).is_err());
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().to_string_lossy().into_owned();
+        let small = parse(&["--task", "tmaze", "--synapse", "bipolar", "--out", &out, "--population", "1"]).unwrap();
+        assert!(small.validate().unwrap_err().to_string().contains("population"));
+        std::fs::write(dir.path().join("keep.txt"), "x").unwrap();
+        let full = parse(&["--task", "tmaze", "--synapse", "bipolar", "--out", &out]).unwrap();
+        assert!(full.validate().unwrap_err().to_string().contains("--force"));
+        let forced = parse(&["--task", "tmaze", "--synapse", "bipolar", "--out", &out, "--force"]).unwrap();
+        assert!(forced.validate().is_ok());
+    }
+}

@@ -1,0 +1,81 @@
+//! File helpers of the commands: genome loading, output directories, atomic writes.
+
+use std::fs;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context};
+use snn_controller_node::genome::{Genome, MAX_GENOME_JSON_BYTES};
+
+/// Reads and validates a genome JSON file, refusing files over the genome size limit
+/// before reading them.
+pub fn load_genome(path: &Path) -> anyhow::Result<Genome> {
+    let size = fs::metadata(path).with_context(|| format!("cannot read genome file {}", path.display()))?.len();
+    if size > MAX_GENOME_JSON_BYTES as u64 {
+        bail!("genome file {} is {size} bytes; at most {MAX_GENOME_JSON_BYTES} are accepted", path.display());
+    }
+    let text = fs::read_to_string(path).with_context(|| format!("cannot read genome file {}", path.display()))?;
+    Genome::from_json(&text).with_context(|| format!("invalid genome in {}", path.display()))
+}
+
+/// Makes sure `dir` exists and is empty, unless `force` allows writing into a non-empty one.
+pub fn prepare_out_dir(dir: &Path, force: bool) -> anyhow::Result<()> {
+    if dir.exists() {
+        if !dir.is_dir() {
+            bail!("--out {} exists and is not a directory", dir.display());
+        }
+        let non_empty = fs::read_dir(dir)
+            .with_context(|| format!("cannot list --out {}", dir.display()))?
+            .next()
+            .is_some();
+        if non_empty && !force {
+            bail!("--out {} is not empty; pass --force to overwrite its files", dir.display());
+        }
+    } else {
+        fs::create_dir_all(dir).with_context(|| format!("cannot create --out {}", dir.display()))?;
+    }
+    Ok(())
+}
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same directory, synced,
+/// then renamed over `path`.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let tmp: PathBuf = path.with_file_name(format!(".{name}.tmp"));
+    let mut file = fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
+    file.write_all(bytes).and_then(|()| file.sync_all()).with_context(|| format!("cannot write {}", tmp.display()))?;
+    drop(file);
+    fs::rename(&tmp, path).with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn out_dir_must_be_empty_unless_forced() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("run");
+        prepare_out_dir(&out, false).unwrap();
+        assert!(out.is_dir());
+        write_atomic(&out.join("a.txt"), b"one").unwrap();
+        assert_eq!(fs::read(out.join("a.txt")).unwrap(), b"one");
+        assert!(!out.join(".a.txt.tmp").exists());
+        let err = prepare_out_dir(&out, false).unwrap_err().to_string();
+        assert!(err.contains("not empty"), "{err}");
+        prepare_out_dir(&out, true).unwrap();
+        write_atomic(&out.join("a.txt"), b"two").unwrap();
+        assert_eq!(fs::read(out.join("a.txt")).unwrap(), b"two");
+    }
+
+    #[test]
+    fn bad_genome_files_are_reported() {
+        let dir = tempfile::tempdir().unwrap();
+        let missing = load_genome(&dir.path().join("none.json")).unwrap_err().to_string();
+        assert!(missing.contains("cannot read genome file"), "{missing}");
+        let bad = dir.path().join("bad.json");
+        fs::write(&bad, "{\"version\": 1}").unwrap();
+        let err = format!("{:#}", load_genome(&bad).unwrap_err());
+        assert!(err.contains("invalid genome"), "{err}");
+    }
+}

@@ -1,0 +1,113 @@
+//! `evolver_node trial`: evaluate one genome as the GA would (§6, §7 retests) and print JSON.
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::PathBuf;
+
+use anyhow::Context;
+use arena_sim_node::Task;
+use clap::Args;
+use evolver_node::recorder::{CsvPathRecorder, NullRecorder};
+use evolver_node::runner::{evaluate, Evaluation};
+use snn_controller_node::genome::Genome;
+
+use super::files::load_genome;
+
+/// Arguments of `trial`.
+#[derive(Debug, Args)]
+pub struct TrialArgs {
+    /// The task: phototaxis or tmaze.
+    #[arg(long)]
+    pub task: Task,
+    /// Genome JSON file.
+    #[arg(long)]
+    pub genome: PathBuf,
+    /// Experiment seed (with the individual id it sets every trial seed, §10).
+    #[arg(long)]
+    pub seed: u64,
+    /// Individual id (as in the GA; feeds the trial seeds).
+    #[arg(long, default_value_t = 0)]
+    pub individual: u64,
+    /// Write the path as CSV (step,run,phase,x,y,heading,action) to this file.
+    #[arg(long)]
+    pub path: Option<PathBuf>,
+}
+
+/// A validated `trial`: the genome is loaded and valid.
+#[derive(Debug)]
+pub struct TrialConfig {
+    task: Task,
+    genome: Genome,
+    seed: u64,
+    individual: u64,
+    path: Option<PathBuf>,
+}
+
+impl TrialArgs {
+    /// Loads and validates the genome.
+    pub fn validate(self) -> anyhow::Result<TrialConfig> {
+        let genome = load_genome(&self.genome)?;
+        Ok(TrialConfig { task: self.task, genome, seed: self.seed, individual: self.individual, path: self.path })
+    }
+}
+
+/// The JSON printed by `trial`.
+pub fn report(config: &TrialConfig, eval: &Evaluation) -> serde_json::Value {
+    serde_json::json!({
+        "task": config.task.as_str(),
+        "synapse": config.genome.synapse.as_str(),
+        "seed": config.seed,
+        "individual": config.individual,
+        "fitness": eval.fitness,
+        "solved": eval.solved,
+        "steps": eval.steps(),
+        "runs": eval.runs,
+    })
+}
+
+/// Runs the trial and prints its JSON on stdout.
+pub fn run(config: TrialConfig) -> anyhow::Result<()> {
+    let eval = match &config.path {
+        None => evaluate(&config.genome, config.task, config.seed, config.individual, &mut NullRecorder)?,
+        Some(path) => {
+            let file = File::create(path).with_context(|| format!("cannot create --path {}", path.display()))?;
+            let mut recorder = CsvPathRecorder::new(BufWriter::new(file))?;
+            let eval = evaluate(&config.genome, config.task, config.seed, config.individual, &mut recorder)
+                .with_context(|| format!("while writing --path {}", path.display()))?;
+            recorder.finish().with_context(|| format!("cannot finish --path {}", path.display()))?;
+            eval
+        }
+    };
+    println!("{}", serde_json::to_string_pretty(&report(&config, &eval))?);
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Cli, Command};
+    use super::*;
+    use clap::Parser;
+
+    #[test]
+    fn parses_trial_arguments() {
+        let cli = Cli::try_parse_from([
+            "evolver_node", "trial", "--task", "tmaze", "--genome", "g.json", "--seed", "7", "--path", "p.csv",
+        ])
+        .unwrap();
+        let Command::Trial(args) = cli.command else { panic!("not trial") };
+        assert_eq!(args.task, Task::TMaze);
+        assert_eq!(args.seed, 7);
+        assert_eq!(args.individual, 0);
+        assert_eq!(args.path, Some(PathBuf::from("p.csv")));
+    }
+
+    #[test]
+    fn rejects_bad_trial_arguments() {
+        let bad_task = Cli::try_parse_from(["evolver_node", "trial", "--task", "maze", "--genome", "g", "--seed", "1"]);
+        assert!(bad_task.unwrap_err().to_string().contains("maze"));
+        let no_seed = Cli::try_parse_from(["evolver_node", "trial", "--task", "tmaze", "--genome", "g"]);
+        assert!(no_seed.is_err());
+        let bad_seed = Cli::try_parse_from(["evolver_node", "trial", "--task", "tmaze", "--genome", "g", "--seed", "-1"]);
+        assert!(bad_seed.is_err());
+    }
+}

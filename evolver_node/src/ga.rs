@@ -1,0 +1,280 @@
+//! The steady-state genetic algorithm (MODEL.md §9).
+//!
+//! Generation 0: `population` random genomes (ids 0..population), evaluated as one batch.
+//! Each later generation: two roulette picks over the population (a parent may be picked
+//! twice), each copied to a child and mutated (§8), both children evaluated (one batch, ids
+//! continuing the sequence), added, and then the two worst of the enlarged population
+//! deleted, ties broken oldest first (the lowest id: ids grow with birth).
+//!
+//! All GA draws (random genomes, roulette picks, mutations) come from one ChaCha8 stream
+//! seeded with the experiment seed, in that fixed order; evaluations use derived trial
+//! seeds only (§10). So the run depends on the seed alone, not on evaluation order or
+//! thread count.
+//!
+//! ```no_run
+//! use evolver_node::{evaluator::InProcess, ga::{Ga, GaConfig}};
+//! use arena_sim_node::Task;
+//! use snn_controller_node::genome::SynapseType;
+//! let config = GaConfig { generations: 10, ..GaConfig::new(Task::Phototaxis, SynapseType::Unipolar) };
+//! let mut ga = Ga::new(config, InProcess).unwrap();
+//! while ga.generation() < 10 {
+//!     let stats = ga.step().unwrap();
+//!     println!("{} best {}", stats.generation, stats.best);
+//! }
+//! ```
+
+use arena_sim_node::Task;
+use rand::Rng;
+use serde::Serialize;
+use snn_controller_node::genome::{Genome, SynapseType};
+
+use crate::evaluator::{Evaluator, Job};
+use crate::mutation::{mutate, random_genome, NodeRule};
+use crate::runner::Evaluation;
+use crate::seeds::{experiment_rng, ExperimentRng};
+use crate::stats::GenerationStats;
+use crate::EvolverError;
+
+/// Roulette weight given to a phototaxis controller whose fitness is not positive (§9 says
+/// the weight is the fitness, "> 0"; a run that never moves toward the light could in
+/// principle end at or below 0, and a zero or negative weight would break the wheel).
+pub const MIN_ROULETTE_WEIGHT: f64 = 1e-9;
+
+/// T-maze roulette weights are `TMAZE_WEIGHT_BASE − fitness` (§9): 1 for the worst (8000).
+pub const TMAZE_WEIGHT_BASE: f64 = 8001.0;
+
+/// Settings of one GA run (one repeat).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GaConfig {
+    /// The task.
+    #[serde(serialize_with = "crate::ga::serialize_display")]
+    pub task: Task,
+    /// The synapse type of every genome.
+    pub synapse: SynapseType,
+    /// Population size (§9: 100); at least 2.
+    pub population: usize,
+    /// Generations after generation 0 (§9: 1000 phototaxis, 500 T-maze).
+    pub generations: u64,
+    /// The experiment seed (§10).
+    pub seed: u64,
+    /// Node event rule (§8a).
+    pub node_rule: NodeRule,
+}
+
+pub(crate) fn serialize_display<S: serde::Serializer>(t: &Task, s: S) -> Result<S::Ok, S::Error> {
+    s.collect_str(t)
+}
+
+/// §9's default generation count for `task`.
+pub fn default_generations(task: Task) -> u64 {
+    match task {
+        Task::Phototaxis => 1000,
+        Task::TMaze => 500,
+    }
+}
+
+impl GaConfig {
+    /// §9 defaults: population 100, the task's generations, seed 0, node rule "text".
+    pub fn new(task: Task, synapse: SynapseType) -> GaConfig {
+        GaConfig { task, synapse, population: 100, generations: default_generations(task), seed: 0, node_rule: NodeRule::Text }
+    }
+
+    /// Checks the ranges.
+    pub fn validate(&self) -> Result<(), EvolverError> {
+        if self.population < 2 {
+            return Err(EvolverError::Config {
+                field: "population",
+                value: self.population.to_string(),
+                expected: "at least 2 (two are replaced every generation)",
+            });
+        }
+        Ok(())
+    }
+}
+
+/// One member of the population.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Individual {
+    /// Unique id in creation order (also feeds its trial seeds).
+    pub id: u64,
+    /// Generation it was created in.
+    pub born: u64,
+    /// The genome.
+    pub genome: Genome,
+    /// Its evaluation.
+    pub evaluation: Evaluation,
+}
+
+/// Whether fitness `a` is strictly better than `b` on `task` (phototaxis higher, T-maze lower).
+pub fn better(task: Task, a: f64, b: f64) -> bool {
+    match task {
+        Task::Phototaxis => a > b,
+        Task::TMaze => a < b,
+    }
+}
+
+/// The roulette weight of a controller with this fitness (§9): phototaxis the fitness
+/// itself, T-maze 8001 − fitness; never below [`MIN_ROULETTE_WEIGHT`].
+pub fn roulette_weight(task: Task, fitness: f64) -> f64 {
+    let w = match task {
+        Task::Phototaxis => fitness,
+        Task::TMaze => TMAZE_WEIGHT_BASE - fitness,
+    };
+    if w.is_finite() && w > MIN_ROULETTE_WEIGHT {
+        w
+    } else {
+        MIN_ROULETTE_WEIGHT
+    }
+}
+
+/// The roulette wheel: for `u` in [0, 1), the first index whose cumulative weight exceeds
+/// `u · Σ weights` (summed in order). `None` for an empty slice.
+pub fn roulette_pick(weights: &[f64], u: f64) -> Option<usize> {
+    let total: f64 = weights.iter().sum();
+    let target = u * total;
+    let mut cumulative = 0.0;
+    for (k, w) in weights.iter().enumerate() {
+        cumulative += w;
+        if cumulative > target {
+            return Some(k);
+        }
+    }
+    weights.len().checked_sub(1)
+}
+
+/// Indices (ascending) of the `count` individuals to delete (§9): the worst fitness first,
+/// ties broken by the lowest id (the oldest).
+pub fn worst(task: Task, population: &[Individual], count: usize) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..population.len()).collect();
+    order.sort_by(|&a, &b| {
+        let (fa, fb) = (population[a].evaluation.fitness, population[b].evaluation.fitness);
+        let worse_first = match task {
+            Task::Phototaxis => fa.total_cmp(&fb),
+            Task::TMaze => fb.total_cmp(&fa),
+        };
+        worse_first.then(population[a].id.cmp(&population[b].id))
+    });
+    let mut chosen: Vec<usize> = order.into_iter().take(count).collect();
+    chosen.sort_unstable();
+    chosen
+}
+
+/// A running GA.
+#[derive(Debug)]
+pub struct Ga<E> {
+    config: GaConfig,
+    evaluator: E,
+    rng: ExperimentRng,
+    population: Vec<Individual>,
+    generation: u64,
+    next_id: u64,
+    first_solved: Option<u64>,
+    evaluations: u64,
+}
+
+impl<E: Evaluator> Ga<E> {
+    /// Creates and evaluates generation 0.
+    pub fn new(config: GaConfig, mut evaluator: E) -> Result<Self, EvolverError> {
+        config.validate()?;
+        let mut rng = experiment_rng(config.seed);
+        let genomes: Vec<Genome> = (0..config.population).map(|_| random_genome(config.synapse, &mut rng)).collect();
+        let jobs: Vec<Job<'_>> =
+            genomes.iter().enumerate().map(|(k, genome)| Job { genome, individual: k as u64 }).collect();
+        let evaluations = checked_batch(&mut evaluator, &jobs, config.task, config.seed)?;
+        let population: Vec<Individual> = genomes
+            .into_iter()
+            .zip(evaluations)
+            .enumerate()
+            .map(|(k, (genome, evaluation))| Individual { id: k as u64, born: 0, genome, evaluation })
+            .collect();
+        let first_solved = population.iter().any(|i| i.evaluation.solved).then_some(0);
+        let next_id = population.len() as u64;
+        Ok(Ga { evaluations: next_id, config, evaluator, rng, population, generation: 0, next_id, first_solved })
+    }
+
+    /// Runs one generation and returns its statistics.
+    pub fn step(&mut self) -> Result<GenerationStats, EvolverError> {
+        let task = self.config.task;
+        let weights: Vec<f64> = self.population.iter().map(|i| roulette_weight(task, i.evaluation.fitness)).collect();
+        let parent = |rng: &mut ExperimentRng| roulette_pick(&weights, rng.random::<f64>()).unwrap_or(0);
+        let (a, b) = (parent(&mut self.rng), parent(&mut self.rng));
+        let mut children = [self.population[a].genome.clone(), self.population[b].genome.clone()];
+        for child in &mut children {
+            mutate(child, self.config.node_rule, &mut self.rng);
+        }
+        let ids = [self.next_id, self.next_id + 1];
+        let jobs = [Job { genome: &children[0], individual: ids[0] }, Job { genome: &children[1], individual: ids[1] }];
+        let evaluations = checked_batch(&mut self.evaluator, &jobs, task, self.config.seed)?;
+        self.generation += 1;
+        self.next_id += 2;
+        self.evaluations += 2;
+        for ((genome, evaluation), id) in children.into_iter().zip(evaluations).zip(ids) {
+            self.population.push(Individual { id, born: self.generation, genome, evaluation });
+        }
+        for k in worst(task, &self.population, 2).into_iter().rev() {
+            self.population.remove(k);
+        }
+        if self.first_solved.is_none() && self.population.iter().any(|i| i.evaluation.solved) {
+            self.first_solved = Some(self.generation);
+        }
+        Ok(self.stats())
+    }
+
+    /// Statistics of the current population.
+    pub fn stats(&self) -> GenerationStats {
+        GenerationStats::of(self.config.task, self.generation, &self.population, self.first_solved)
+    }
+
+    /// The settings.
+    pub fn config(&self) -> &GaConfig {
+        &self.config
+    }
+    /// Generations run after generation 0.
+    pub fn generation(&self) -> u64 {
+        self.generation
+    }
+    /// The current population, oldest first.
+    pub fn population(&self) -> &[Individual] {
+        &self.population
+    }
+    /// The first generation with a solved controller, if any.
+    pub fn first_solved(&self) -> Option<u64> {
+        self.first_solved
+    }
+    /// Evaluations made so far.
+    pub fn evaluations(&self) -> u64 {
+        self.evaluations
+    }
+    /// The evaluator's name.
+    pub fn backend(&self) -> &'static str {
+        self.evaluator.name()
+    }
+    /// The best individual (ties: the oldest).
+    pub fn best(&self) -> &Individual {
+        let task = self.config.task;
+        let mut best = &self.population[0];
+        for i in &self.population[1..] {
+            if better(task, i.evaluation.fitness, best.evaluation.fitness) {
+                best = i;
+            }
+        }
+        best
+    }
+}
+
+fn checked_batch<E: Evaluator>(
+    evaluator: &mut E,
+    jobs: &[Job<'_>],
+    task: Task,
+    seed: u64,
+) -> Result<Vec<Evaluation>, EvolverError> {
+    let evaluations = evaluator.evaluate_batch(jobs, task, seed)?;
+    if evaluations.len() != jobs.len() {
+        return Err(EvolverError::BatchSize { expected: jobs.len(), got: evaluations.len() });
+    }
+    Ok(evaluations)
+}
+
+#[cfg(test)]
+#[path = "ga_tests.rs"]
+mod tests;

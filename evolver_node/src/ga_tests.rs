@@ -1,0 +1,1 @@
+//! Tests of the GA (MODEL.md §9).

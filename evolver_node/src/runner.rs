@@ -1,0 +1,175 @@
+//! One controller's evaluation, closed in process (MODEL.md §6, §7 retests, §10).
+//!
+//! The loop is the same one the ROS graph runs, with the two step functions called
+//! directly: `Network::robot_step(inputs) → StepReport`, then
+//! `Trial::step(Action::wheel_speeds(WHEEL_SPEED_MAX)) → Observation`, until the trial is done.
+//!
+//! - Phototaxis: one run (run index 0).
+//! - T-maze: run 0; if it reached R1, five retests (run indices 1..=5), each a fresh `Trial`
+//!   with its own derived seed and a reset network. The network is *not* reset between the
+//!   two phases of one run (the `Trial` moves the robot back; the network never notices).
+//!   Fitness = mean of the run fitnesses (1 or 6 runs); solved = all 6 runs reached R2.
+//!
+//! ```no_run
+//! use evolver_node::{recorder::NullRecorder, runner::evaluate};
+//! use arena_sim_node::Task;
+//! # let genome: snn_controller_node::genome::Genome = unimplemented!();
+//! let eval = evaluate(&genome, Task::Phototaxis, 42, 0, &mut NullRecorder).unwrap();
+//! println!("fitness {} solved {}", eval.fitness, eval.solved);
+//! ```
+
+use arena_sim_node::{Task, Trial, WheelSpeeds, ROBOT_STEP_SECONDS};
+use serde::{Deserialize, Serialize};
+use snn_controller_node::action::WHEEL_SPEED_MAX;
+use snn_controller_node::genome::Genome;
+use snn_controller_node::network::Network;
+
+use crate::recorder::{Recorder, RunStart, StepRecord};
+use crate::seeds::trial_seed;
+use crate::EvolverError;
+
+/// Retest runs after a T-maze first run that reached R1 (§7).
+pub const TMAZE_RETESTS: u32 = 5;
+
+/// Nanoseconds of simulated time per robot step (64 ms, §5).
+pub const ROBOT_STEP_NS: u64 = (ROBOT_STEP_SECONDS * 1e9 + 0.5) as u64;
+
+/// The result of one run (one trial).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunResult {
+    /// Run index: 0 = first run, 1..=5 = T-maze retests.
+    pub run: u32,
+    /// The trial seed (§10).
+    pub seed: u64,
+    /// The run fitness (§6: higher is better; §7: steps used, lower is better).
+    pub fitness: f64,
+    /// Robot steps taken in the run (both phases).
+    pub steps: u64,
+    /// T-maze: R1 reached (phototaxis: false).
+    pub reached_r1: bool,
+    /// Phototaxis goal or T-maze R2 reached.
+    pub reached_goal: bool,
+    /// Steps in phase 1.
+    pub steps_phase1: u64,
+    /// Steps in phase 2 (T-maze only).
+    pub steps_phase2: u64,
+}
+
+/// A controller's evaluation: its fitness and every run it took.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Evaluation {
+    /// Controller fitness: phototaxis the run fitness, T-maze the mean over its runs.
+    pub fitness: f64,
+    /// Phototaxis: reached the goal; T-maze: all 6 runs reached R2.
+    pub solved: bool,
+    /// The runs in order (1, or 6 for a T-maze controller that reached R1 in run 0).
+    pub runs: Vec<RunResult>,
+}
+
+impl Evaluation {
+    /// Total robot steps over all runs.
+    pub fn steps(&self) -> u64 {
+        self.runs.iter().map(|r| r.steps).sum()
+    }
+}
+
+/// The controller fitness and "solved" from its runs (§6, §7): the mean of the run
+/// fitnesses (summed in run order); phototaxis is solved if its run reached the goal,
+/// the T-maze if 1 + 5 runs were made and every one reached R2. No runs → (0, false).
+pub fn combine_runs(task: Task, runs: &[RunResult]) -> (f64, bool) {
+    if runs.is_empty() {
+        return (0.0, false);
+    }
+    let fitness = runs.iter().map(|r| r.fitness).sum::<f64>() / runs.len() as f64;
+    let solved = match task {
+        Task::Phototaxis => runs[0].reached_goal,
+        Task::TMaze => runs.len() == 1 + TMAZE_RETESTS as usize && runs.iter().all(|r| r.reached_goal),
+    };
+    (fitness, solved)
+}
+
+/// Runs one trial to its end with `network` in whatever state it is (callers reset it),
+/// reporting to `recorder`.
+pub fn run_trial(
+    network: &mut Network,
+    start: &RunStart,
+    recorder: &mut dyn Recorder,
+) -> Result<RunResult, EvolverError> {
+    recorder.run_start(start)?;
+    let mut trial = Trial::new(start.task, start.seed);
+    let wants_steps = recorder.wants_steps();
+    let mut step = 0u64;
+    while !trial.is_done() {
+        let before = *trial.observation();
+        let (phase, sensors) = (before.phase, before.sensors);
+        let inputs = sensors.network_inputs();
+        let report = network.robot_step(&inputs);
+        let (left, right) = report.action.wheel_speeds(WHEEL_SPEED_MAX);
+        let wheels = WheelSpeeds { left, right };
+        let after = trial.step(wheels);
+        if wants_steps {
+            let record = StepRecord {
+                run: start.run,
+                phase,
+                step,
+                sim_time_ns: (step + 1) * ROBOT_STEP_NS,
+                inputs,
+                sensors,
+                report,
+                wheels,
+                pose: after.pose,
+                velocity: after.velocity,
+                bump_left: after.sensors.bump_left,
+                bump_right: after.sensors.bump_right,
+                reversing: after.reversing,
+                status: trial.status(),
+            };
+            recorder.step(&record)?;
+        }
+        step += 1;
+    }
+    let status = trial.status();
+    let result = RunResult {
+        run: start.run,
+        seed: start.seed,
+        fitness: trial.fitness(),
+        steps: status.step,
+        reached_r1: status.reached_r1,
+        reached_goal: status.reached_goal,
+        steps_phase1: status.steps_phase1,
+        steps_phase2: status.steps_phase2,
+    };
+    recorder.run_end(&result)?;
+    Ok(result)
+}
+
+/// Evaluates `genome` on `task` (§6, §7): trial seeds from
+/// `trial_seed(experiment_seed, individual, run)`; a fresh network state for every run.
+pub fn evaluate(
+    genome: &Genome,
+    task: Task,
+    experiment_seed: u64,
+    individual: u64,
+    recorder: &mut dyn Recorder,
+) -> Result<Evaluation, EvolverError> {
+    genome.validate().map_err(|source| EvolverError::Genome { individual, source })?;
+    let mut network = Network::new(genome);
+    let mut runs = Vec::new();
+    let mut run = 0u32;
+    loop {
+        network.reset();
+        let start = RunStart { task, experiment_seed, individual, run, seed: trial_seed(experiment_seed, individual, run) };
+        runs.push(run_trial(&mut network, &start, recorder)?);
+        let retest = matches!(task, Task::TMaze) && runs[0].reached_r1 && run < TMAZE_RETESTS;
+        if !retest {
+            break;
+        }
+        run += 1;
+    }
+    let (fitness, solved) = combine_runs(task, &runs);
+    Ok(Evaluation { fitness, solved, runs })
+}
+
+#[cfg(test)]
+#[path = "runner_tests.rs"]
+mod tests;

@@ -1,0 +1,126 @@
+//! Tests of the trial runner (MODEL.md §6, §7, §10).
+
+use super::*;
+use crate::mutation::random_genome;
+use crate::recorder::VecRecorder;
+use crate::seeds::experiment_rng;
+use snn_controller_node::genome::SynapseType;
+
+fn run(run: u32, fitness: f64, reached_r1: bool, reached_goal: bool) -> RunResult {
+    RunResult { run, seed: 0, fitness, steps: 0, reached_r1, reached_goal, steps_phase1: 0, steps_phase2: 0 }
+}
+
+/// §7: the controller fitness is the mean of its 6 run fitnesses, and it is solved only if
+/// all 6 reach R2. (1500 + 1200 + 8000 + 4600 + 1000 + 1300) / 6 = 17600 / 6 = 2933.33…
+#[test]
+fn tmaze_fitness_is_the_mean_of_the_six_runs() {
+    let runs = [
+        run(0, 1500.0, true, true),
+        run(1, 1200.0, true, true),
+        run(2, 8000.0, false, false),
+        run(3, 4600.0, true, false),
+        run(4, 1000.0, true, true),
+        run(5, 1300.0, true, true),
+    ];
+    let (fitness, solved) = combine_runs(Task::TMaze, &runs);
+    assert_eq!(fitness, 17600.0 / 6.0);
+    assert!((fitness - 2_933.333_333_333_333).abs() < 1e-9);
+    assert!(!solved);
+    // All six reach R2: (1500 + 1200 + 900 + 1100 + 1000 + 1300) / 6 = 7000 / 6.
+    let all: Vec<RunResult> = [1500.0, 1200.0, 900.0, 1100.0, 1000.0, 1300.0]
+        .iter()
+        .enumerate()
+        .map(|(k, &f)| run(k as u32, f, true, true))
+        .collect();
+    assert_eq!(combine_runs(Task::TMaze, &all), (7000.0 / 6.0, true));
+    // R1 never reached: one run of 8000, not solved.
+    assert_eq!(combine_runs(Task::TMaze, &[run(0, 8000.0, false, false)]), (8000.0, false));
+    // Fewer than 6 runs is never solved.
+    assert!(!combine_runs(Task::TMaze, &all[..5]).1);
+}
+
+/// §6: phototaxis has one run; its fitness is the run fitness, solved = goal reached.
+#[test]
+fn phototaxis_fitness_is_the_run_fitness() {
+    assert_eq!(combine_runs(Task::Phototaxis, &[run(0, 11800.0, false, true)]), (11800.0, true));
+    assert_eq!(combine_runs(Task::Phototaxis, &[run(0, 322.5, false, false)]), (322.5, false));
+    assert_eq!(combine_runs(Task::Phototaxis, &[]), (0.0, false));
+}
+
+/// §10: an evaluation reruns bit for bit: same step records, same fitness bits.
+#[test]
+fn evaluation_reruns_bit_identically() {
+    let genome = random_genome(SynapseType::Unipolar, &mut experiment_rng(21));
+    let mut a = VecRecorder::default();
+    let mut b = VecRecorder::default();
+    let ea = evaluate(&genome, Task::Phototaxis, 9, 3, &mut a).unwrap();
+    let eb = evaluate(&genome, Task::Phototaxis, 9, 3, &mut b).unwrap();
+    assert_eq!(ea.fitness.to_bits(), eb.fitness.to_bits());
+    assert_eq!(format!("{:?}", a.steps), format!("{:?}", b.steps));
+    assert_eq!(a.ends, b.ends);
+    // Another individual id means other trial seeds, so another start and run.
+    let mut c = VecRecorder::default();
+    evaluate(&genome, Task::Phototaxis, 9, 4, &mut c).unwrap();
+    assert_ne!(a.steps[0].pose, c.steps[0].pose);
+}
+
+/// The recorder sees one start and one end per run, and one record per robot step with
+/// consecutive indices, 64 ms per step, and the seeds of §10.
+#[test]
+fn recorder_sees_every_step_of_every_run() {
+    let genome = random_genome(SynapseType::Bipolar, &mut experiment_rng(22));
+    let mut rec = VecRecorder::default();
+    let eval = evaluate(&genome, Task::TMaze, 5, 17, &mut rec).unwrap();
+    assert_eq!(rec.starts.len(), eval.runs.len());
+    assert_eq!(rec.ends, eval.runs);
+    assert_eq!(rec.steps.len() as u64, eval.steps());
+    for (k, start) in rec.starts.iter().enumerate() {
+        assert_eq!(start.run, k as u32);
+        assert_eq!(start.seed, trial_seed(5, 17, k as u32));
+        let steps: Vec<&StepRecord> = rec.steps.iter().filter(|s| s.run == start.run).collect();
+        assert_eq!(steps.len() as u64, eval.runs[k].steps);
+        for (i, s) in steps.iter().enumerate() {
+            assert_eq!(s.step, i as u64);
+            assert_eq!(s.sim_time_ns, (i as u64 + 1) * 64_000_000);
+            assert_eq!(s.inputs, s.sensors.network_inputs());
+            assert_eq!(s.status.step, i as u64 + 1);
+        }
+    }
+    let last = rec.steps.last().unwrap();
+    assert!(last.status.done);
+}
+
+/// §7: a T-maze first run that reaches R1 is followed by 5 retests, each with its own
+/// derived seed and a fresh network (so each equals a run made with a brand-new network);
+/// the fitness is their mean. A first run that misses R1 is the only run.
+#[test]
+fn tmaze_retests_follow_a_run_that_reached_r1() {
+    let mut rng = experiment_rng(1);
+    let (mut with_retests, mut without) = (0, 0);
+    for individual in 0..40u64 {
+        let genome = random_genome(SynapseType::Unipolar, &mut rng);
+        let eval = evaluate(&genome, Task::TMaze, 1, individual, &mut crate::recorder::NullRecorder).unwrap();
+        if !eval.runs[0].reached_r1 {
+            assert_eq!(eval.runs.len(), 1);
+            assert_eq!(eval.fitness, 8000.0);
+            without += 1;
+            continue;
+        }
+        with_retests += 1;
+        assert_eq!(eval.runs.len(), 6);
+        let sum: f64 = eval.runs.iter().map(|r| r.fitness).sum();
+        assert_eq!(eval.fitness, sum / 6.0);
+        assert_eq!(eval.solved, eval.runs.iter().all(|r| r.reached_goal));
+        for (k, r) in eval.runs.iter().enumerate() {
+            assert_eq!(r.run, k as u32);
+            assert_eq!(r.seed, trial_seed(1, individual, k as u32));
+            let start = RunStart { task: Task::TMaze, experiment_seed: 1, individual, run: k as u32, seed: r.seed };
+            let fresh = run_trial(&mut Network::new(&genome), &start, &mut crate::recorder::NullRecorder).unwrap();
+            assert_eq!(&fresh, r);
+        }
+        if with_retests == 2 {
+            break;
+        }
+    }
+    assert!(with_retests >= 1 && without >= 1, "retests {with_retests}, single runs {without}");
+}

@@ -1,0 +1,83 @@
+//! Generation statistics (MODEL.md §9): what `generations.csv` holds, one row per generation.
+
+use arena_sim_node::Task;
+use serde::{Deserialize, Serialize};
+
+use crate::ga::{better, Individual};
+
+/// The population's figures after one generation.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GenerationStats {
+    /// Generation (0 = the evaluated random population).
+    pub generation: u64,
+    /// Best fitness in the population (phototaxis: highest; T-maze: lowest).
+    pub best: f64,
+    /// Mean fitness.
+    pub mean: f64,
+    /// Mean node count, 6 + H + 2 (§1).
+    pub nodes_mean: f64,
+    /// Mean connectivity, percent (§1).
+    pub connectivity_mean: f64,
+    /// Mean μ.
+    pub mu_mean: f64,
+    /// Mean τ.
+    pub tau_mean: f64,
+    /// Mean ω.
+    pub omega_mean: f64,
+    /// Mean ψ.
+    pub psi_mean: f64,
+    /// Solved controllers in the population now.
+    pub solved: usize,
+    /// The first generation whose population held a solved controller, if any yet (§9).
+    pub first_solved: Option<u64>,
+}
+
+/// The header of `generations.csv`, matching [`GenerationStats::csv_row`].
+pub const GENERATIONS_CSV_HEADER: &str =
+    "generation,best,mean,nodes_mean,connectivity_mean,mu_mean,tau_mean,omega_mean,psi_mean,solved,first_solved";
+
+impl GenerationStats {
+    /// Computes the figures of `population` (non-empty; an empty one gives zeros).
+    /// Means are summed in population order, so they are reproducible bit for bit.
+    pub fn of(task: Task, generation: u64, population: &[Individual], first_solved: Option<u64>) -> Self {
+        let n = population.len().max(1) as f64;
+        let mean = |f: &dyn Fn(&Individual) -> f64| population.iter().map(f).sum::<f64>() / n;
+        let best = population
+            .iter()
+            .map(|i| i.evaluation.fitness)
+            .reduce(|a, b| if better(task, b, a) { b } else { a })
+            .unwrap_or(0.0);
+        GenerationStats {
+            generation,
+            best,
+            mean: mean(&|i| i.evaluation.fitness),
+            nodes_mean: mean(&|i| i.genome.node_count() as f64),
+            connectivity_mean: mean(&|i| i.genome.connectivity_percent()),
+            mu_mean: mean(&|i| i.genome.rates.mu),
+            tau_mean: mean(&|i| i.genome.rates.tau),
+            omega_mean: mean(&|i| i.genome.rates.omega),
+            psi_mean: mean(&|i| i.genome.rates.psi),
+            solved: population.iter().filter(|i| i.evaluation.solved).count(),
+            first_solved,
+        }
+    }
+
+    /// One CSV row (no newline); floats in Rust's shortest round-trip form, `first_solved`
+    /// empty while nothing has been solved.
+    pub fn csv_row(&self) -> String {
+        format!(
+            "{},{},{},{},{},{},{},{},{},{},{}",
+            self.generation,
+            self.best,
+            self.mean,
+            self.nodes_mean,
+            self.connectivity_mean,
+            self.mu_mean,
+            self.tau_mean,
+            self.omega_mean,
+            self.psi_mean,
+            self.solved,
+            self.first_solved.map(|g| g.to_string()).unwrap_or_default()
+        )
+    }
+}
