@@ -1,0 +1,13 @@
+//! rosbag2 bags in MCAP storage for the SNN robot graph, without DDS: [`BagWriter`] records
+//! typed `snn_msgs` messages (log time = sim time) plus MCAP metadata and attachments into a
+//! bag folder that `ros2 bag play`, rosbags and the mcap tools read; [`BagReader`] reads it
+//! back for the project's replay tool. The layout follows `shared/notes/bags.md`.
+
+pub mod error;
+pub mod reader;
+pub mod writer;
+pub mod yaml;
+
+pub use error::BagError;
+pub use reader::{BagAttachment, BagMessage, BagReader, TopicInfo};
+pub use writer::{BagSummary, BagWriter, Channel, ROSBAG2_METADATA_RECORD};
