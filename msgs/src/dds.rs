@@ -106,3 +106,37 @@ fn split_name(
         None => ros2_client::Name::new("/", &full),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::topics;
+
+    /// INTERFACES.md QoS: reliable, volatile, keep-last 10; clock best-effort.
+    #[test]
+    fn qos_data_converts_to_ros2_client_profiles() {
+        use ros2_client::qos;
+        let p = ros2_client::QosProfile::from(topics::CMD_VEL.qos());
+        assert!(matches!(p.reliability, qos::Reliability::Reliable { .. }));
+        assert_eq!(p.durability, qos::Durability::Volatile);
+        assert_eq!(p.history, qos::History::KeepLast { depth: 10 });
+        let c = ros2_client::QosProfile::from(topics::CLOCK.qos());
+        assert_eq!(c.reliability, qos::Reliability::BestEffort);
+        assert_eq!(c.history, qos::History::KeepLast { depth: 1 });
+    }
+
+    #[test]
+    fn names_map_to_dds() {
+        assert_eq!(
+            message_type_name::<crate::Twist>().dds_msg_type(),
+            "geometry_msgs::msg::dds_::Twist_"
+        );
+        let name = service_name("/w0", &topics::SET_GENOME).unwrap();
+        assert_eq!(name.to_string(), "/w0/snn_controller/set_genome");
+        assert_eq!(
+            topic_name("/", &topics::CMD_VEL).unwrap().to_string(),
+            "/cmd_vel"
+        );
+        let _ = service_type_name::<crate::SetGenome>();
+    }
+}
