@@ -14,8 +14,9 @@ use std::time::{Duration, Instant};
 
 use anyhow::{anyhow, bail, Context as _};
 use clap::Parser;
-use common::{percentile, GraphArgs, TriggerRequest, TriggerResponse, Twist, Vector3};
+use common::{percentile, GraphArgs, TriggerRequest, TriggerResponse, Twist, Vector3, CMD_VEL_ECHO, PONG_TRIGGER};
 use futures::FutureExt;
+use graph_runtime::snn_msgs::topics;
 use graph_runtime::{qos, GraphNode};
 use ros2_client::{Client, Publisher, Subscription};
 
@@ -86,10 +87,9 @@ fn main() -> anyhow::Result<()> {
     let (cli, opts) = common::parse_cli::<Cli>("ping", |c| &c.graph)?;
     let started = Instant::now();
     let mut node = GraphNode::start(&opts)?;
-    let reliable = qos::reliable(qos::DEFAULT_DEPTH);
-    let out = node.publisher::<Twist>("cmd_vel", "geometry_msgs", "Twist", &reliable)?;
-    let back = node.subscription::<Twist>("cmd_vel_echo", "geometry_msgs", "Twist", &reliable)?;
-    let trigger = node.client::<TriggerRequest, TriggerResponse>("pong/trigger", "std_srvs", "Trigger")?;
+    let out = node.publish_to(&topics::CMD_VEL)?;
+    let back = node.subscribe_to(&CMD_VEL_ECHO)?;
+    let trigger = node.client_of(&PONG_TRIGGER)?;
     let link = Link { node, out, back, trigger, timeout: Duration::from_secs_f64(cli.timeout_s) };
     let result = smol::block_on(run(&cli, &link, started));
     match result {

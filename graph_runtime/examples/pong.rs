@@ -14,9 +14,10 @@ mod common;
 
 use anyhow::anyhow;
 use clap::Parser;
-use common::{GraphArgs, Range, TriggerRequest, TriggerResponse, Twist, Vector3};
+use common::{GraphArgs, TriggerResponse, Twist, Vector3, CMD_VEL_ECHO, PONG_TRIGGER};
 use futures::{FutureExt, StreamExt};
-use graph_runtime::{qos, GraphNode, Shutdown};
+use graph_runtime::snn_msgs::topics;
+use graph_runtime::{GraphNode, Shutdown};
 
 #[derive(Debug, Parser)]
 struct Cli {
@@ -49,10 +50,9 @@ fn ready(node: &GraphNode) {
 }
 
 fn echo(node: &mut GraphNode, shutdown: &Shutdown) -> anyhow::Result<serde_json::Value> {
-    let reliable = qos::reliable(qos::DEFAULT_DEPTH);
-    let twist_in = node.subscription::<Twist>("cmd_vel", "geometry_msgs", "Twist", &reliable)?;
-    let twist_out = node.publisher::<Twist>("cmd_vel_echo", "geometry_msgs", "Twist", &reliable)?;
-    let server = node.server::<TriggerRequest, TriggerResponse>("pong/trigger", "std_srvs", "Trigger")?;
+    let twist_in = node.subscribe_to(&topics::CMD_VEL)?;
+    let twist_out = node.publish_to(&CMD_VEL_ECHO)?;
+    let server = node.serve(&PONG_TRIGGER)?;
     ready(node);
     let (mut echoed, mut calls) = (0u64, 0u64);
     smol::block_on(async {
@@ -90,9 +90,8 @@ fn echo(node: &mut GraphNode, shutdown: &Shutdown) -> anyhow::Result<serde_json:
 }
 
 fn relay(node: &mut GraphNode, shutdown: &Shutdown) -> anyhow::Result<serde_json::Value> {
-    let reliable = qos::reliable(qos::DEFAULT_DEPTH);
-    let range_in = node.subscription::<Range>("ps0", "sensor_msgs", "Range", &reliable)?;
-    let twist_out = node.publisher::<Twist>("cmd_vel", "geometry_msgs", "Twist", &reliable)?;
+    let range_in = node.subscribe_to(&topics::PS0)?;
+    let twist_out = node.publish_to(&topics::CMD_VEL)?;
     ready(node);
     let mut relayed = 0u64;
     smol::block_on(async {

@@ -19,6 +19,7 @@ mod options;
 pub mod qos;
 mod ros_args;
 mod shutdown;
+mod typed;
 
 pub use discovery::{parse_domain_id, DiscoveryRange, EnvSettings, ServiceMappingKind, MAX_DOMAIN_ID};
 pub use error::GraphError;
@@ -36,3 +37,4 @@ pub const DEFAULT_LOG_FILTER: &str = "warn,rustdds=off,ros2_client=error";
 pub use ros2_client;
 pub use rustdds;
 pub use smol;
+pub use snn_msgs;

@@ -1,70 +1,18 @@
-//! What the spike examples share: ROS-2-shaped message structs (field order and types exactly as
-//! geometry_msgs/Twist, sensor_msgs/Range (Jazzy), std_srvs/Trigger; `snn_msgs` will own the real
-//! ones), and the command-line handling every node binary will repeat: program options from
-//! clap, `--ros-args` from `graph_runtime`, merged into one `GraphOptions`.
+//! What the spike examples share: the messages (from `snn_msgs`) and two spike-only endpoints,
+//! and the command-line handling every node binary will repeat: program options from clap,
+//! `--ros-args` from `graph_runtime`, merged into one `GraphOptions`.
 
-#![allow(dead_code)] // each example uses part of this module
+#![allow(dead_code, unused_imports)] // each example uses part of this module
 
 use graph_runtime::{split_ros_args, DiscoveryRange, GraphOptions, ServiceMappingKind};
-use serde::{Deserialize, Serialize};
 
-/// geometry_msgs/msg/Vector3.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct Vector3 {
-    pub x: f64,
-    pub y: f64,
-    pub z: f64,
-}
+pub use graph_runtime::snn_msgs::{Trigger, TriggerRequest, TriggerResponse, Twist, Vector3};
+use graph_runtime::snn_msgs::{Qos, ServiceName, Topic};
 
-/// geometry_msgs/msg/Twist.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct Twist {
-    pub linear: Vector3,
-    pub angular: Vector3,
-}
-impl ros2_client::Message for Twist {}
-
-/// builtin_interfaces/msg/Time.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-pub struct Time {
-    pub sec: i32,
-    pub nanosec: u32,
-}
-
-/// std_msgs/msg/Header.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-pub struct Header {
-    pub stamp: Time,
-    pub frame_id: String,
-}
-
-/// sensor_msgs/msg/Range as in Iron/Jazzy (with `variance`).
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-pub struct Range {
-    pub header: Header,
-    pub radiation_type: u8,
-    pub field_of_view: f32,
-    pub min_range: f32,
-    pub max_range: f32,
-    pub range: f32,
-    pub variance: f32,
-}
-impl ros2_client::Message for Range {}
-
-/// std_srvs/srv/Trigger request (an empty ROS message carries one placeholder byte).
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-pub struct TriggerRequest {
-    pub structure_needs_at_least_one_member: u8,
-}
-impl ros2_client::Message for TriggerRequest {}
-
-/// std_srvs/srv/Trigger response.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-pub struct TriggerResponse {
-    pub success: bool,
-    pub message: String,
-}
-impl ros2_client::Message for TriggerResponse {}
+/// Spike-only topic: pong sends every `cmd_vel` Twist back here.
+pub const CMD_VEL_ECHO: Topic<Twist> = Topic::new("cmd_vel_echo", Qos::RELIABLE_10);
+/// Spike-only service: pong answers "pong <n>".
+pub const PONG_TRIGGER: ServiceName<Trigger> = ServiceName::new("pong/trigger");
 
 /// The graph options every node accepts besides `--ros-args`.
 #[derive(Debug, Clone, clap::Args)]
