@@ -1,0 +1,90 @@
+//! End-to-end tests of the `evolver_node` binary (MODEL.md §9, §10): determinism of
+//! `evolve` across runs and thread counts, and of `trial` with `--path`.
+
+use std::path::Path;
+use std::process::{Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+const BIN: &str = env!("CARGO_BIN_EXE_evolver_node");
+const TIMEOUT: Duration = Duration::from_secs(600);
+
+/// Runs the binary with a timeout (a hung child is killed and the test fails).
+fn run(args: &[&str], threads: &str) -> Output {
+    let mut child = Command::new(BIN)
+        .args(args)
+        .env("RAYON_NUM_THREADS", threads)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start evolver_node");
+    let start = Instant::now();
+    loop {
+        if child.try_wait().expect("wait").is_some() {
+            return child.wait_with_output().expect("output");
+        }
+        if start.elapsed() > TIMEOUT {
+            child.kill().ok();
+            panic!("evolver_node {args:?} did not finish within {TIMEOUT:?}");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+}
+
+fn evolve(out: &Path, threads: &str) -> Output {
+    let out = out.to_str().unwrap();
+    let args = ["evolve", "--task", "tmaze", "--synapse", "unipolar", "--population", "10", "--generations", "5", "--seed", "11", "--out", out];
+    run(&args, threads)
+}
+
+/// §10: the same seed gives byte-identical results, with 1 or 2 evaluation threads.
+#[test]
+fn evolve_is_byte_identical_across_runs_and_thread_counts() {
+    let dir = tempfile::tempdir().unwrap();
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    let ra = evolve(&a, "1");
+    assert!(ra.status.success(), "{}", String::from_utf8_lossy(&ra.stderr));
+    let rb = evolve(&b, "2");
+    assert!(rb.status.success(), "{}", String::from_utf8_lossy(&rb.stderr));
+    for file in ["generations.csv", "best_genome.json", "population.json", "summary.json"] {
+        let (fa, fb) = (std::fs::read(a.join(file)).unwrap(), std::fs::read(b.join(file)).unwrap());
+        assert_eq!(fa, fb, "{file} differs");
+    }
+    let csv = std::fs::read_to_string(a.join("generations.csv")).unwrap();
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 1 + 6, "header + generations 0..=5");
+    assert!(lines[0].starts_with("generation,best,mean,nodes_mean,connectivity_mean,mu_mean"));
+    assert!(lines[6].starts_with("5,"));
+    // A second run into the same, now non-empty, directory is refused without --force.
+    let again = evolve(&a, "2");
+    assert!(!again.status.success());
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
+}
+
+/// §10: `trial` reruns bit-identically; `--path` writes one CSV row per robot step.
+#[test]
+fn trial_reruns_identically_and_writes_its_path() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("evo");
+    let r = evolve(&out, "2");
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let genome = out.join("best_genome.json");
+    let path = dir.path().join("path.csv");
+    let args = ["trial", "--task", "tmaze", "--genome", genome.to_str().unwrap(), "--seed", "4", "--individual", "2", "--path", path.to_str().unwrap()];
+    let first = run(&args, "1");
+    assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
+    let second = run(&args, "2");
+    assert_eq!(first.stdout, second.stdout);
+    let report: serde_json::Value = serde_json::from_slice(&first.stdout).unwrap();
+    let steps = report["steps"].as_u64().unwrap();
+    let runs = report["runs"].as_array().unwrap();
+    assert!(runs.len() == 1 || runs.len() == 6);
+    assert_eq!(runs.iter().map(|r| r["steps"].as_u64().unwrap()).sum::<u64>(), steps);
+    let csv = std::fs::read_to_string(&path).unwrap();
+    let mut lines = csv.lines();
+    assert_eq!(lines.next(), Some("step,run,phase,x,y,heading,action"));
+    assert_eq!(lines.count() as u64, steps);
+    // A missing genome file is a clean error, not a panic.
+    let bad = run(&["trial", "--task", "tmaze", "--genome", "/nonexistent.json", "--seed", "1"], "1");
+    assert_eq!(bad.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("cannot read genome file"));
+}
