@@ -8,10 +8,14 @@
 //!   spinner running, and helpers that create publishers, subscriptions, servers and clients
 //!   with names relative to the node's namespace;
 //! - [`qos`]: the profiles of INTERFACES.md;
-//! - [`Shutdown`]: a flag and future raised by SIGINT or SIGTERM.
+//! - [`Shutdown`]: a flag and future raised by SIGINT or SIGTERM;
+//! - `cli` (feature `cli`, default): the clap options every node accepts, and one call that
+//!   turns argv + environment into `GraphOptions`.
 //!
 //! This crate is an adapter layer: it knows DDS and threads, and nothing of the model.
 
+#[cfg(feature = "cli")]
+pub mod cli;
 mod discovery;
 mod error;
 mod node;

@@ -1,0 +1,129 @@
+//! The graph options every node binary accepts (feature `cli`): `--domain-id`, `--discovery`,
+//! `--service-mapping` as a clap [`GraphArgs`] to flatten into the binary's own parser, and
+//! [`parse_node_cli`], which splits off `--ros-args`, runs clap on the rest and resolves one
+//! [`GraphOptions`] (defaults < environment < `--ros-args` < these options).
+
+use crate::{parse_domain_id, DiscoveryRange, EnvSettings, GraphError, GraphOptions, RosArgs, ServiceMappingKind};
+
+/// Graph options on the command line; `#[command(flatten)]` it into a binary's parser.
+///
+/// ```
+/// use clap::Parser;
+/// #[derive(Parser)]
+/// struct Cli {
+///     #[command(flatten)]
+///     graph: graph_runtime::cli::GraphArgs,
+///     #[arg(long, default_value = "frame")]
+///     input: String,
+/// }
+/// let cli = Cli::try_parse_from(["ctl", "--domain-id", "9", "--discovery", "subnet"]).unwrap();
+/// assert_eq!(cli.graph.domain_id, Some(9));
+/// assert!(Cli::try_parse_from(["ctl", "--domain-id", "300"]).is_err());
+/// ```
+#[derive(Debug, Clone, Default, PartialEq, clap::Args)]
+pub struct GraphArgs {
+    /// ROS domain id 0..=232 (overrides ROS_DOMAIN_ID).
+    #[arg(long, value_parser = domain_id_arg)]
+    pub domain_id: Option<u16>,
+    /// Discovery range OFF | LOCALHOST | SUBNET (overrides ROS_AUTOMATIC_DISCOVERY_RANGE; default LOCALHOST).
+    #[arg(long)]
+    pub discovery: Option<DiscoveryRange>,
+    /// Service mapping: enhanced (default) | cyclone (for rmw_cyclonedds peers).
+    #[arg(long)]
+    pub service_mapping: Option<ServiceMappingKind>,
+}
+
+fn domain_id_arg(text: &str) -> Result<u16, GraphError> {
+    parse_domain_id(text, "--domain-id")
+}
+
+impl GraphArgs {
+    /// Applies these explicit options over `opts`.
+    pub fn apply(&self, opts: GraphOptions) -> GraphOptions {
+        opts.with_domain_id(self.domain_id).with_discovery(self.discovery).with_service_mapping(self.service_mapping)
+    }
+}
+
+/// Why a node's command line was not accepted.
+#[derive(Debug, thiserror::Error)]
+pub enum NodeCliError {
+    /// A `--ros-args` problem or a bad environment variable.
+    #[error(transparent)]
+    Graph(#[from] GraphError),
+    /// clap's own error (also `--help` and `--version`: call `.exit()` on it in `main`).
+    #[error(transparent)]
+    Clap(#[from] clap::Error),
+}
+
+/// Parses `argv` (program name first): `--ros-args` sections by [`crate::split_ros_args`], the
+/// rest by `C`; then resolves the graph options from defaults, `env`, the ROS arguments and the
+/// flattened [`GraphArgs`] that `graph` picks out of `C`. Returns the ROS arguments too (for
+/// `--log-level`).
+pub fn parse_node_cli<C, I, S>(
+    argv: I,
+    default_node_name: &str,
+    env: &EnvSettings,
+    graph: impl Fn(&C) -> &GraphArgs,
+) -> Result<(C, GraphOptions, RosArgs), NodeCliError>
+where
+    C: clap::Parser,
+    I: IntoIterator<Item = S>,
+    S: Into<String>,
+{
+    let mut argv = argv.into_iter().map(Into::into);
+    let program = argv.next().unwrap_or_else(|| default_node_name.to_owned());
+    let (app_args, ros) = crate::split_ros_args(argv)?;
+    let cli = C::try_parse_from(std::iter::once(program).chain(app_args))?;
+    let opts = graph(&cli).apply(GraphOptions::new(default_node_name).with_env(env).with_ros_args(&ros));
+    Ok((cli, opts, ros))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Debug, Parser)]
+    struct Sim {
+        #[command(flatten)]
+        graph: GraphArgs,
+        #[arg(long, default_value = "lockstep")]
+        mode: String,
+    }
+
+    fn parse(argv: &[&str], env: EnvSettings) -> Result<(Sim, GraphOptions, RosArgs), NodeCliError> {
+        parse_node_cli::<Sim, _, _>(argv.iter().copied(), "arena_sim", &env, |c| &c.graph)
+    }
+
+    #[test]
+    fn launch_file_command_line_resolves_to_one_options_value() {
+        let env = EnvSettings { domain_id: Some(5), discovery: None };
+        let (cli, opts, ros) = parse(
+            &["arena_sim_node", "--mode", "realtime", "--ros-args", "-r", "__ns:=/w1", "-p", "seed:=3", "--log-level", "debug"],
+            env,
+        )
+        .unwrap();
+        assert_eq!(cli.mode, "realtime");
+        assert_eq!(opts.domain_id, 5);
+        assert_eq!(opts.node_name().unwrap().fully_qualified_name(), "/w1/arena_sim");
+        assert_eq!(opts.parameter("seed"), Some(&ros2_client::ParameterValue::Integer(3)));
+        assert_eq!(ros.log_level.as_deref(), Some("debug"));
+    }
+
+    #[test]
+    fn explicit_options_win_over_the_environment() {
+        let env = EnvSettings { domain_id: Some(5), discovery: Some(DiscoveryRange::Subnet) };
+        let (_, opts, _) = parse(&["sim", "--domain-id", "77", "--discovery", "localhost", "--service-mapping", "cyclone"], env).unwrap();
+        assert_eq!((opts.domain_id, opts.discovery, opts.service_mapping), (77, DiscoveryRange::Localhost, ServiceMappingKind::Cyclone));
+    }
+
+    #[test]
+    fn errors_say_which_layer_refused() {
+        assert!(matches!(parse(&["sim", "--domain-id", "233"], EnvSettings::default()), Err(NodeCliError::Clap(_))));
+        assert!(matches!(parse(&["sim", "--bogus"], EnvSettings::default()), Err(NodeCliError::Clap(_))));
+        assert!(matches!(
+            parse(&["sim", "--ros-args", "--params-file", "x.yaml"], EnvSettings::default()),
+            Err(NodeCliError::Graph(GraphError::UnsupportedRosArg { .. }))
+        ));
+    }
+}
