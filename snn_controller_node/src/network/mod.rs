@@ -157,7 +157,7 @@ impl Network {
 
     /// Membrane potential of a neuron, `None` if it does not exist.
     pub fn membrane(&self, node: NodeRef) -> Option<f64> {
-        self.topo.neuron(node).map(|k| self.state.membrane[k])
+        self.topo.neuron(node).map(|k| self.state.membrane(k))
     }
 
     /// LS of a neuron after the last step's decay (§3.6), `None` if it does not exist.

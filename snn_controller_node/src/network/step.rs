@@ -1,38 +1,112 @@
 //! The mutable state of a network and one processing step (MODEL.md §3.1–§3.6).
 
-use super::topology::Topology;
+use super::topology::{NodeSpan, Topology};
 use super::{A, B, BIPOLAR_START, C, DELTA_W, M_THETA, UNIPOLAR_HRS, UNIPOLAR_LRS};
 use crate::genome::{SynapseType, INPUTS, OUTPUTS};
+
+/// Per-neuron state, kept together (one cache line holds several neurons).
+#[derive(Debug, Clone, Copy)]
+struct Neuron {
+    /// Membrane potential m_k.
+    m: f64,
+    /// The ordered sum of all incoming signed weights (valid unless `dirty`).
+    full_sum: f64,
+    /// Step of the last spike (u64::MAX: never), for [`State::ls`] and the outputs.
+    last_spike: u64,
+    /// An incoming weight changed since `full_sum` was computed.
+    dirty: bool,
+}
 
 /// §3 state. Bitsets are over synapses in storage order, `words` words each.
 #[derive(Debug, Clone)]
 pub(super) struct State {
     /// Processing steps done since the trial start.
     pub t: u64,
-    /// I_k of the current step; inputs at 0..6 hold s_k.
-    current: Vec<f64>,
-    pub membrane: Vec<f64>,
-    /// Step of each neuron's last spike (u64::MAX: never), for [`State::ls`].
-    last_spike: Vec<u64>,
+    /// s_k of the current robot step (§3.1: I_k = s_k for input neurons).
+    inputs: [f64; INPUTS],
+    neurons: Vec<Neuron>,
     /// Weight per synapse, and weight × (−1 if the presynaptic neuron is inhibitory).
     pub weight: Vec<f64>,
     signed: Vec<f64>,
     /// `ring[slot·words..]`: synapses whose presynaptic neuron spiked at step
     /// slot (mod ring length). Holds the spikes in flight.
     ring: Vec<u64>,
-    /// Synapses whose postsynaptic neuron spiked at this step / the previous step.
+    /// Synapses whose postsynaptic neuron spiked at this step / the previous step
+    /// (kept for plastic networks only).
     post_now: Vec<u64>,
     post_prev: Vec<u64>,
+    /// Synapses with a spike arriving at this step.
     arrivals: Vec<u64>,
     /// Unipolar S_c as two bit planes (S_c = c0 + 2·c1, never 4: that toggles) and
     /// the LRS plane (w = 0.9 where set).
     c0: Vec<u64>,
     c1: Vec<u64>,
     lrs: Vec<u64>,
-    /// Neurons that spiked at this step (scratch).
-    spiked: Vec<u32>,
     /// Constant networks: (mean weight, LRS count) never change.
     constant_stats: (f64, u32),
+}
+
+/// Sets bits lo..hi of a bitset.
+fn set_range(bits: &mut [u64], lo: usize, hi: usize) {
+    let mut s = lo;
+    while s < hi {
+        let end = hi.min((s / 64 + 1) * 64);
+        let width = end - s;
+        let run = if width == 64 {
+            u64::MAX
+        } else {
+            ((1u64 << width) - 1) << (s % 64)
+        };
+        bits[s / 64] |= run;
+        s = end;
+    }
+}
+
+/// §3.1 I_k of a hidden or output neuron: the sum over the synapses into k that have
+/// a spike arriving now (storage range `span.in_lo..in_hi`, presynaptic ascending),
+/// in order, from 0.0. Adding +0.0 for a synapse without an arrival leaves a sum that
+/// started from +0.0 unchanged (such a sum is never −0.0), so the masked loop, the
+/// all-arrived sum and 0.0 for none arrived are all that same sum, bit for bit.
+#[inline(always)]
+fn current(arrivals: &[u64], signed: &[f64], span: &NodeSpan, n: &mut Neuron) -> f64 {
+    let (lo, hi) = (span.in_lo as usize, span.in_hi as usize);
+    let weights = &signed[lo..hi];
+    let len = weights.len();
+    if len == 0 {
+        return 0.0;
+    }
+    if len > 64 {
+        // More than 64 synapses into one neuron (only with H > 56): bit by bit.
+        let mut current = 0.0;
+        for (s, w) in (lo..hi).zip(weights) {
+            let arrived = (arrivals[s / 64] >> (s % 64)) & 1;
+            current += f64::from_bits(w.to_bits() & arrived.wrapping_neg());
+        }
+        return current;
+    }
+    let all = u64::MAX >> (64 - len);
+    let (word, offset) = (lo / 64, lo % 64);
+    let low = u128::from(arrivals[word]);
+    let high = u128::from(arrivals.get(word + 1).copied().unwrap_or(0));
+    let mut bits = (((high << 64) | low) >> offset) as u64 & all;
+    if bits == 0 {
+        0.0
+    } else if bits == all {
+        // Every synapse into k delivers: the plain ordered sum, cached until one of
+        // these weights changes.
+        if n.dirty {
+            n.full_sum = weights.iter().fold(0.0, |acc, w| acc + w);
+            n.dirty = false;
+        }
+        n.full_sum
+    } else {
+        let mut current = 0.0;
+        for w in weights {
+            current += f64::from_bits(w.to_bits() & (bits & 1).wrapping_neg());
+            bits >>= 1;
+        }
+        current
+    }
 }
 
 fn bit(bits: &[u64], s: usize) -> bool {
@@ -57,9 +131,16 @@ impl State {
         }
         let mut state = State {
             t: 0,
-            current: vec![0.0; topo.neurons],
-            membrane: vec![0.0; topo.neurons],
-            last_spike: vec![u64::MAX; topo.neurons],
+            inputs: [0.0; INPUTS],
+            neurons: vec![
+                Neuron {
+                    m: 0.0,
+                    full_sum: 0.0,
+                    last_spike: u64::MAX,
+                    dirty: true
+                };
+                topo.neurons
+            ],
             signed: weight.iter().zip(&topo.sign).map(|(w, s)| s * w).collect(),
             weight,
             ring: vec![0; topo.ring * words],
@@ -69,7 +150,6 @@ impl State {
             c0: vec![0; words],
             c1: vec![0; words],
             lrs,
-            spiked: Vec::with_capacity(topo.neurons),
             constant_stats: (0.0, 0),
         };
         state.constant_stats = state.sum_stats(topo);
@@ -78,7 +158,7 @@ impl State {
 
     /// §3.1 for input neurons: I_k = s_k.
     pub fn set_inputs(&mut self, inputs: &[f64; 6]) {
-        self.current[..INPUTS].copy_from_slice(inputs);
+        self.inputs = *inputs;
     }
 
     /// One processing step, §3.1–§3.6 in order. Returns whether o0, o1 spiked and
@@ -88,56 +168,46 @@ impl State {
         let ring_mask = topo.ring - 1;
         let t = self.t;
 
-        // §3.1 Input: spikes sent at t − d arrive now; sum in storage order, which is
-        // ascending presynaptic index per postsynaptic neuron, from 0.0.
+        // §3.1 Input: spikes sent at t − d arrive now.
         self.arrivals.fill(0);
         for d in &topo.delays {
             let slot = (t.wrapping_sub(u64::from(d.delay)) as usize) & ring_mask;
             self.arrivals[d.word as usize] |= d.mask & self.ring[slot * words + d.word as usize];
         }
-        self.current[INPUTS..].fill(0.0);
-        for (w, &word) in self.arrivals.iter().enumerate() {
-            let mut bits = word;
-            while bits != 0 {
-                let s = w * 64 + bits.trailing_zeros() as usize;
-                self.current[topo.post[s] as usize] += self.signed[s];
-                bits &= bits - 1;
-            }
-        }
-
-        // §3.2 Membrane, §3.3 Spike.
-        self.spiked.clear();
-        for (k, (m, &i)) in self.membrane.iter_mut().zip(&self.current).enumerate() {
-            let mut v = *m + ((i + A) - B * *m);
-            v = v.max(0.0);
-            if v > M_THETA {
-                v = C;
-                self.spiked.push(k as u32);
-                self.last_spike[k] = t;
-            }
-            *m = v;
-        }
-
-        // §3.4 Send: mark the synapses whose presynaptic neuron spiked now (the ring slot
-        // of step t) and, for plasticity, those whose postsynaptic neuron did.
         let now = (t as usize & ring_mask) * words;
         let prev = (t.wrapping_sub(1) as usize & ring_mask) * words;
         self.ring[now..now + words].fill(0);
         self.post_now.fill(0);
-        let first_output = topo.neurons - OUTPUTS;
-        let mut output_spiked = [false; 2];
-        for &k in &self.spiked {
-            let k = k as usize;
-            for e in &topo.out[topo.out_start[k] as usize..topo.out_start[k + 1] as usize] {
-                self.ring[now + e.word as usize] |= e.mask;
-            }
-            for e in &topo.inc[topo.in_start[k] as usize..topo.in_start[k + 1] as usize] {
-                self.post_now[e.word as usize] |= e.mask;
-            }
-            if k >= first_output {
-                output_spiked[k - first_output] = true;
+
+        // §3.1–§3.4 per neuron: input, membrane, spike, send.
+        let plastic = topo.synapse != SynapseType::Constant;
+        let (arrivals, signed) = (&self.arrivals, &self.signed);
+        let slot = &mut self.ring[now..now + words];
+        for (k, (span, n)) in topo.nodes.iter().zip(self.neurons.iter_mut()).enumerate() {
+            let current = match self.inputs.get(k) {
+                Some(&s_k) => s_k,
+                None => current(arrivals, signed, span, n),
+            };
+            let v = (n.m + ((current + A) - B * n.m)).max(0.0);
+            if v > M_THETA {
+                n.m = C;
+                n.last_spike = t;
+                for e in &topo.out[span.out_lo as usize..span.out_hi as usize] {
+                    slot[e.word as usize] |= e.mask;
+                }
+                // The post-spiked bitset is needed by plasticity only.
+                if plastic {
+                    set_range(&mut self.post_now, span.in_lo as usize, span.in_hi as usize);
+                }
+            } else {
+                n.m = v;
             }
         }
+        let first_output = topo.neurons - OUTPUTS;
+        let output_spiked = [
+            self.neurons[first_output].last_spike == t,
+            self.neurons[first_output + 1].last_spike == t,
+        ];
 
         // §3.5 Plasticity.
         let changes = match topo.synapse {
@@ -187,6 +257,7 @@ impl State {
                     };
                     self.weight[s] = weight;
                     self.signed[s] = topo.sign[s] * weight;
+                    self.neurons[topo.post[s] as usize].dirty = true;
                     changes += 1;
                     bits &= bits - 1;
                 }
@@ -209,6 +280,7 @@ impl State {
                     if new != old {
                         self.weight[s] = new;
                         self.signed[s] = topo.sign[s] * new;
+                        self.neurons[topo.post[s] as usize].dirty = true;
                         changes += 1;
                     }
                     bits &= bits - 1;
@@ -239,10 +311,15 @@ impl State {
     /// LS of neuron `k` after the last step's decay: 2 if it spiked at the last step,
     /// 1 the step before, else 0.
     pub fn ls(&self, k: usize) -> u8 {
-        match self.last_spike[k] {
+        match self.neurons[k].last_spike {
             u64::MAX => 0,
             last => 2u64.saturating_sub(self.t - 1 - last) as u8,
         }
+    }
+
+    /// Membrane potential of neuron `k`.
+    pub fn membrane(&self, k: usize) -> f64 {
+        self.neurons[k].m
     }
 
     /// Unipolar S_c of synapse `s` (0 for the other types).

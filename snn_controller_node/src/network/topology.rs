@@ -4,8 +4,8 @@
 //! Synapses are stored sorted by (postsynaptic index, presynaptic index), so walking
 //! the set bits of a bitset over synapses in ascending order visits, for each
 //! postsynaptic neuron, its presynaptic neurons in ascending order: the summation order
-//! of MODEL.md §3.1. Per neuron there are sparse lists of the bitset words its outgoing
-//! and incoming synapses occupy; per delay, the words of the synapses with that delay.
+//! of MODEL.md §3.1. Per neuron there is a sparse list of the bitset words its outgoing
+//! synapses occupy, and the storage range of its incoming synapses; per delay, the words of the synapses with that delay.
 
 use crate::genome::{is_legal_site, Genome, NodeRef, SynapseType, INPUTS, OUTPUTS};
 
@@ -24,6 +24,16 @@ pub(super) struct DelayMask {
     pub mask: u64,
 }
 
+/// Where neuron k's synapses are: incoming `in_lo..in_hi` in storage order (storage is
+/// sorted by postsynaptic neuron), outgoing words `out[out_lo..out_hi]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct NodeSpan {
+    pub in_lo: u32,
+    pub in_hi: u32,
+    pub out_lo: u32,
+    pub out_hi: u32,
+}
+
 /// Immutable structure of a network.
 #[derive(Debug, Clone)]
 pub(super) struct Topology {
@@ -37,12 +47,10 @@ pub(super) struct Topology {
     pub post: Vec<u32>,
     pub sign: Vec<f64>,
     pub genome_weight: Vec<f64>,
-    /// `out[out_start[i]..out_start[i+1]]`: words of neuron i's outgoing synapses.
-    pub out_start: Vec<u32>,
+    /// Per neuron, where its synapses are.
+    pub nodes: Vec<NodeSpan>,
+    /// Words of each neuron's outgoing synapses (see [`NodeSpan`]).
     pub out: Vec<WordMask>,
-    /// `inc[in_start[j]..in_start[j+1]]`: words of neuron j's incoming synapses.
-    pub in_start: Vec<u32>,
-    pub inc: Vec<WordMask>,
     /// All (delay, word) groups with at least one synapse, delay ascending.
     pub delays: Vec<DelayMask>,
     /// Ring length (a power of two greater than the largest delay).
@@ -120,7 +128,20 @@ impl Topology {
             by_delay[d as usize][s / 64] |= 1 << (s % 64);
         }
         let (out_start, out) = sparse_lists(&outgoing);
-        let (in_start, inc) = sparse_lists(&incoming);
+        let mut in_lo = 0u32;
+        let nodes = (0..neurons)
+            .map(|k| {
+                let in_hi = in_lo + incoming[k].len() as u32;
+                let span = NodeSpan {
+                    in_lo,
+                    in_hi,
+                    out_lo: out_start[k],
+                    out_hi: out_start[k + 1],
+                };
+                in_lo = in_hi;
+                span
+            })
+            .collect();
         let delays = by_delay
             .iter()
             .enumerate()
@@ -147,10 +168,8 @@ impl Topology {
                 .map(|s| if excitatory(s.1) { 1.0 } else { -1.0 })
                 .collect(),
             genome_weight: syn.iter().map(|s| s.3).collect(),
-            out_start,
+            nodes,
             out,
-            in_start,
-            inc,
             delays,
             ring: (max_delay as usize + 1).next_power_of_two(),
         }
