@@ -46,22 +46,6 @@ pub(super) struct State {
     constant_stats: (f64, u32),
 }
 
-/// Sets bits lo..hi of a bitset.
-fn set_range(bits: &mut [u64], lo: usize, hi: usize) {
-    let mut s = lo;
-    while s < hi {
-        let end = hi.min((s / 64 + 1) * 64);
-        let width = end - s;
-        let run = if width == 64 {
-            u64::MAX
-        } else {
-            ((1u64 << width) - 1) << (s % 64)
-        };
-        bits[s / 64] |= run;
-        s = end;
-    }
-}
-
 /// §3.1 I_k of a hidden or output neuron: the sum over the synapses into k that have
 /// a spike arriving now (storage range `span.in_lo..in_hi`, presynaptic ascending),
 /// in order, from 0.0. Adding +0.0 for a synapse without an arrival leaves a sum that
@@ -197,7 +181,9 @@ impl State {
                 }
                 // The post-spiked bitset is needed by plasticity only.
                 if plastic {
-                    set_range(&mut self.post_now, span.in_lo as usize, span.in_hi as usize);
+                    for e in &topo.inc[span.inc_lo as usize..span.inc_hi as usize] {
+                        self.post_now[e.word as usize] |= e.mask;
+                    }
                 }
             } else {
                 n.m = v;

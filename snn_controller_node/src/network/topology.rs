@@ -32,6 +32,9 @@ pub(super) struct NodeSpan {
     pub in_hi: u32,
     pub out_lo: u32,
     pub out_hi: u32,
+    /// Words of k's incoming synapses: `inc[inc_lo..inc_hi]`.
+    pub inc_lo: u32,
+    pub inc_hi: u32,
 }
 
 /// Immutable structure of a network.
@@ -51,6 +54,8 @@ pub(super) struct Topology {
     pub nodes: Vec<NodeSpan>,
     /// Words of each neuron's outgoing synapses (see [`NodeSpan`]).
     pub out: Vec<WordMask>,
+    /// Words of each neuron's incoming synapses (see [`NodeSpan`]).
+    pub inc: Vec<WordMask>,
     /// All (delay, word) groups with at least one synapse, delay ascending.
     pub delays: Vec<DelayMask>,
     /// Ring length (a power of two greater than the largest delay).
@@ -128,6 +133,7 @@ impl Topology {
             by_delay[d as usize][s / 64] |= 1 << (s % 64);
         }
         let (out_start, out) = sparse_lists(&outgoing);
+        let (inc_start, inc) = sparse_lists(&incoming);
         let mut in_lo = 0u32;
         let nodes = (0..neurons)
             .map(|k| {
@@ -137,6 +143,8 @@ impl Topology {
                     in_hi,
                     out_lo: out_start[k],
                     out_hi: out_start[k + 1],
+                    inc_lo: inc_start[k],
+                    inc_hi: inc_start[k + 1],
                 };
                 in_lo = in_hi;
                 span
@@ -170,6 +178,7 @@ impl Topology {
             genome_weight: syn.iter().map(|s| s.3).collect(),
             nodes,
             out,
+            inc,
             delays,
             ring: (max_delay as usize + 1).next_power_of_two(),
         }
