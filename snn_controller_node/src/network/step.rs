@@ -9,11 +9,14 @@ use crate::genome::{SynapseType, INPUTS, OUTPUTS};
 struct Neuron {
     /// Membrane potential m_k.
     m: f64,
-    /// The ordered sum of all incoming signed weights (valid unless `dirty`).
-    full_sum: f64,
+    /// Two recent arrival patterns (bits over k's incoming synapses; 0 = empty) and
+    /// their sums, valid unless `dirty`; `cache_next` is the slot to replace.
+    cache_bits: [u64; 2],
+    cache_sum: [f64; 2],
+    cache_next: u8,
     /// Step of the last spike (u64::MAX: never), for [`State::ls`] and the outputs.
     last_spike: u64,
-    /// An incoming weight changed since `full_sum` was computed.
+    /// An incoming weight changed since the cached sums were computed.
     dirty: bool,
 }
 
@@ -50,7 +53,8 @@ pub(super) struct State {
 /// a spike arriving now (storage range `span.in_lo..in_hi`, presynaptic ascending),
 /// in order, from 0.0. Adding +0.0 for a synapse without an arrival leaves a sum that
 /// started from +0.0 unchanged (such a sum is never −0.0), so the masked loop, the
-/// all-arrived sum and 0.0 for none arrived are all that same sum, bit for bit.
+/// all-arrived sum and 0.0 for none arrived are all that same sum, bit for bit; and
+/// for fixed weights the sum depends on the arrival pattern only, so it can be cached.
 #[inline(always)]
 fn current(arrivals: &[u64], signed: &[f64], span: &NodeSpan, n: &mut Neuron) -> f64 {
     let (lo, hi) = (span.in_lo as usize, span.in_hi as usize);
@@ -74,15 +78,23 @@ fn current(arrivals: &[u64], signed: &[f64], span: &NodeSpan, n: &mut Neuron) ->
     let high = u128::from(arrivals.get(word + 1).copied().unwrap_or(0));
     let mut bits = (((high << 64) | low) >> offset) as u64 & all;
     if bits == 0 {
-        0.0
-    } else if bits == all {
-        // Every synapse into k delivers: the plain ordered sum, cached until one of
-        // these weights changes.
-        if n.dirty {
-            n.full_sum = weights.iter().fold(0.0, |acc, w| acc + w);
-            n.dirty = false;
-        }
-        n.full_sum
+        return 0.0;
+    }
+    // Arrival patterns recur (spiking is often periodic): remember the sums of the last
+    // two patterns seen, until one of k's incoming weights changes.
+    if n.dirty {
+        n.cache_bits = [0, 0]; // pattern 0 never reaches the cache, so 0 means empty
+        n.dirty = false;
+    }
+    if bits == n.cache_bits[0] {
+        return n.cache_sum[0];
+    }
+    if bits == n.cache_bits[1] {
+        return n.cache_sum[1];
+    }
+    let pattern = bits;
+    let current = if bits == all {
+        weights.iter().fold(0.0, |acc, w| acc + w)
     } else {
         let mut current = 0.0;
         for w in weights {
@@ -90,7 +102,12 @@ fn current(arrivals: &[u64], signed: &[f64], span: &NodeSpan, n: &mut Neuron) ->
             bits >>= 1;
         }
         current
-    }
+    };
+    let slot = usize::from(n.cache_next);
+    n.cache_bits[slot] = pattern;
+    n.cache_sum[slot] = current;
+    n.cache_next ^= 1;
+    current
 }
 
 fn bit(bits: &[u64], s: usize) -> bool {
@@ -119,7 +136,9 @@ impl State {
             neurons: vec![
                 Neuron {
                     m: 0.0,
-                    full_sum: 0.0,
+                    cache_bits: [0, 0],
+                    cache_sum: [0.0, 0.0],
+                    cache_next: 0,
                     last_spike: u64::MAX,
                     dirty: true
                 };
