@@ -26,6 +26,7 @@ pub mod message;
 pub mod project;
 pub mod standard;
 pub mod topics;
+pub mod units;
 
 pub use any::{AnyMessage, KNOWN_TYPES};
 pub use error::MsgError;
