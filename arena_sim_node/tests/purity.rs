@@ -16,6 +16,9 @@ fn core_sources_name_no_io_clock_or_controller() {
     let mut checked = 0;
     for entry in std::fs::read_dir(dir).expect("src dir") {
         let path = entry.expect("entry").path();
+        if path.is_dir() {
+            continue; // src/node/: the binary's ROS adapter, not the core
+        }
         let text = std::fs::read_to_string(&path).expect("source");
         for word in forbidden {
             assert!(!text.contains(word), "{} names {word}", path.display());

@@ -1,5 +1,5 @@
 //! Command line of the `snn_controller_node` binary (clap derive). Each subcommand is
-//! one variant of [`Command`]; the ROS node will be another (`run`).
+//! one variant of [`Command`]; the ROS node is `run`.
 
 use std::path::PathBuf;
 
@@ -26,6 +26,9 @@ pub enum Command {
     /// `step,out0_spikes,out1_spikes,action,mean_weight,weight_changes`
     /// (mean weight after the step, 12 decimals).
     Simulate(SimulateArgs),
+    /// Run the `snn_controller` ROS 2 node (frame or standard input mode) until
+    /// SIGINT/SIGTERM; accepts `--ros-args` (namespace, node name, parameters).
+    Run(crate::node::app::RunArgs),
 }
 
 /// Arguments of `simulate`.
@@ -54,7 +57,7 @@ mod tests {
             "in.csv",
         ])
         .unwrap();
-        let Command::Simulate(args) = cli.command;
+        let Command::Simulate(args) = cli.command else { panic!("not simulate") };
         assert_eq!(args.genome, PathBuf::from("g.json"));
         assert_eq!(args.inputs, PathBuf::from("in.csv"));
     }

@@ -2,6 +2,7 @@
 //! The only place that turns an outcome into an exit code.
 
 mod cli;
+mod node;
 
 use std::io::Write as _;
 use std::process::ExitCode;
@@ -14,10 +15,10 @@ use snn_controller_node::simulate::{format_reports, parse_inputs, simulate};
 use cli::{Cli, Command, SimulateArgs};
 
 fn main() -> ExitCode {
-    let cli = Cli::parse();
-    let outcome = match cli.command {
+    let outcome = node::app::split_args().and_then(|(argv, ros)| match Cli::parse_from(argv).command {
         Command::Simulate(args) => run_simulate(&args),
-    };
+        Command::Run(args) => node::app::run(&args, &ros),
+    });
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {

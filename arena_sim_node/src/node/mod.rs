@@ -1,0 +1,303 @@
+//! The `arena_sim` ROS 2 node (INTERFACES.md): serves `arena_sim/start_trial`, publishes each
+//! robot step of the running [`Trial`] on every sim topic, and moves the robot with the
+//! controller's commands, in one of two stepping modes:
+//!
+//! - `lockstep`: step k's sensors go out, the node waits for the `wheel_cmd` answering step k
+//!   (matched by step index, others ignored), then `Trial::step`. If no answer comes within
+//!   `--resend-ms` the sensor frame is sent again (a volatile writer may drop what it sends
+//!   before it has matched the reader, graph.md problem 6; the controller answers a repeated
+//!   frame from its cache without stepping its network again). Deterministic: same genome +
+//!   seed ⇒ the same trajectory as in process, bit for bit.
+//! - `realtime`: a 64 ms wall-clock timer steps the trial with the latest `wheel_cmd` or
+//!   `cmd_vel` received; answer latency (wheel_cmd for the latest step) and tick jitter are
+//!   measured and printed in the summary line.
+//!
+//! The loop takes one [`Event`] at a time (STYLE.md: no logic in stream closures). Stdout
+//! carries JSON lines: `{"ready":…}` once the endpoints exist, `{"trial_end":…}` per finished
+//! trial (fitness, steps, final pose, f64 printed round-trip exact), `{"summary":…}` at exit.
+
+pub mod app;
+mod publish;
+mod stats;
+
+use std::str::FromStr;
+use std::time::{Duration, Instant};
+
+use anyhow::anyhow;
+use arena_sim_node::units::wheels_from_twist;
+use arena_sim_node::{Task, Trial, WheelSpeeds};
+use futures::{FutureExt, StreamExt};
+use graph_runtime::{GraphNode, GraphOptions, Shutdown};
+use ros2_client::service::RmwRequestId;
+use ros2_client::Server;
+use snn_msgs::{topics, StartTrialRequest, StartTrialResponse, Twist, WheelCommand};
+
+pub use publish::TopicSet;
+use publish::Outputs;
+use stats::Samples;
+
+/// How the simulator advances a trial.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Mode {
+    /// Wait for the command answering each step.
+    Lockstep,
+    /// One step every 64 ms of wall time with the latest command.
+    Realtime,
+}
+
+impl FromStr for Mode {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Mode, String> {
+        match s {
+            "lockstep" => Ok(Mode::Lockstep),
+            "realtime" => Ok(Mode::Realtime),
+            other => Err(format!("unknown mode {other:?}: expected \"lockstep\" or \"realtime\" (or empty for the node's default)")),
+        }
+    }
+}
+
+/// Settings of a running sim node.
+#[derive(Debug, Clone)]
+pub struct SimSettings {
+    /// Mode of a trial whose start request leaves `mode` empty.
+    pub default_mode: Mode,
+    /// Lock-step: re-send a frame whose answer is this overdue.
+    pub resend: Duration,
+    /// Realtime: the step period (64 ms).
+    pub period: Duration,
+    /// Which topics each step is published on.
+    pub topics: TopicSet,
+}
+
+/// What the loop reacts to.
+enum Event {
+    StartTrial(RmwRequestId, StartTrialRequest),
+    Wheels(WheelCommand),
+    CmdVel(Twist),
+    Period(Instant),
+    ResendCheck,
+    Shutdown,
+}
+
+/// The running trial.
+struct Running {
+    trial: Trial,
+    id: u32,
+    seed: u64,
+    mode: Mode,
+    sent_at: Instant,
+    resends: u64,
+}
+
+// Field order is drop order: endpoints before the node that owns their participant.
+struct Sim {
+    out: Outputs,
+    settings: SimSettings,
+    running: Option<Running>,
+    latest: WheelSpeeds,
+    latency_us: Samples,
+    period_us: Samples,
+    last_tick: Option<Instant>,
+    trials: u64,
+    steps: u64,
+    resends: u64,
+}
+
+/// Starts the node and runs it until SIGINT/SIGTERM.
+pub fn run(opts: &GraphOptions, settings: SimSettings, shutdown: &Shutdown) -> anyhow::Result<()> {
+    let mut node = GraphNode::start(opts)?;
+    let out = Outputs::new(&mut node, settings.topics)?;
+    let wheel_in = node.subscribe_to(&topics::WHEEL_CMD)?;
+    let twist_in = node.subscribe_to(&topics::CMD_VEL)?;
+    let server: Server<StartTrialRequest, StartTrialResponse> = node.serve(&topics::START_TRIAL)?;
+    let mut sim = Sim {
+        out,
+        settings,
+        running: None,
+        latest: WheelSpeeds::default(),
+        latency_us: Samples::default(),
+        period_us: Samples::default(),
+        last_tick: None,
+        trials: 0,
+        steps: 0,
+        resends: 0,
+    };
+    println!("{}", serde_json::json!({"ready": node.node().fully_qualified_name(), "domain_id": node.context().domain_id()}));
+    smol::block_on(async {
+        let mut wheels = Box::pin(wheel_in.async_stream());
+        let mut twists = Box::pin(twist_in.async_stream());
+        let mut requests = Box::pin(server.receive_request_stream());
+        let mut period = smol::Timer::interval(sim.settings.period);
+        let mut resend = smol::Timer::interval(sim.settings.resend / 2);
+        let mut stop = Box::pin(shutdown.wait().fuse());
+        loop {
+            let event = futures::select! {
+                w = wheels.select_next_some() => match w {
+                    Ok((cmd, _)) => Event::Wheels(cmd),
+                    Err(e) => { tracing::warn!(error = ?e, "undecodable wheel_cmd"); continue }
+                },
+                t = twists.select_next_some() => match t {
+                    Ok((twist, _)) => Event::CmdVel(twist),
+                    Err(e) => { tracing::warn!(error = ?e, "undecodable cmd_vel"); continue }
+                },
+                r = requests.select_next_some() => match r {
+                    Ok((id, req)) => Event::StartTrial(id, req),
+                    Err(e) => { tracing::warn!(error = ?e, "undecodable start_trial request"); continue }
+                },
+                at = period.next().fuse() => Event::Period(at.unwrap_or_else(Instant::now)),
+                _ = resend.next().fuse() => Event::ResendCheck,
+                () = stop => Event::Shutdown,
+            };
+            match event {
+                Event::Shutdown => break,
+                Event::StartTrial(id, req) => {
+                    let response = sim.start(&req);
+                    server.async_send_response(id, response).await.map_err(|e| anyhow!("start_trial reply: {e:?}"))?;
+                    sim.publish_first_step()?;
+                }
+                other => sim.handle(other)?,
+            }
+        }
+        anyhow::Ok(())
+    })?;
+    println!("{}", sim.summary());
+    drop(sim);
+    drop(server);
+    drop(node);
+    Ok(())
+}
+
+impl Sim {
+    fn handle(&mut self, event: Event) -> anyhow::Result<()> {
+        match event {
+            Event::Wheels(cmd) => self.on_wheels(cmd)?,
+            Event::CmdVel(t) => self.latest = wheels_from_twist(t.linear.x, t.angular.z),
+            Event::Period(at) => self.on_period(at)?,
+            Event::ResendCheck => self.on_resend_check()?,
+            Event::StartTrial(..) | Event::Shutdown => {}
+        }
+        Ok(())
+    }
+
+    /// After a start reply: step 0 goes out.
+    fn publish_first_step(&mut self) -> anyhow::Result<()> {
+        if let Some(r) = &mut self.running {
+            self.out.step(r.id, &r.trial)?;
+            r.sent_at = Instant::now();
+        }
+        Ok(())
+    }
+
+    /// Decodes a start request into a fresh trial (or says why not).
+    fn start(&mut self, req: &StartTrialRequest) -> StartTrialResponse {
+        let refuse = |message: String| {
+            tracing::warn!(%message, "start_trial refused");
+            StartTrialResponse { accepted: false, message, ..StartTrialResponse::default() }
+        };
+        let task = match Task::from_str(&req.task) {
+            Ok(t) => t,
+            Err(e) => return refuse(e.to_string()),
+        };
+        let mode = if req.mode.is_empty() { Ok(self.settings.default_mode) } else { Mode::from_str(&req.mode) };
+        let mode = match mode {
+            Ok(m) => m,
+            Err(e) => return refuse(e),
+        };
+        if let Some(old) = self.running.take() {
+            tracing::warn!(trial_id = old.id, step = old.trial.observation().step, "trial replaced before it ended");
+        }
+        let trial = Trial::new(task, req.seed);
+        let pose = trial.observation().pose;
+        self.latest = WheelSpeeds::default();
+        self.last_tick = None;
+        self.running = Some(Running { trial, id: req.trial_id, seed: req.seed, mode, sent_at: Instant::now(), resends: 0 });
+        self.trials += 1;
+        StartTrialResponse {
+            accepted: true,
+            message: format!("trial {} started: {} seed {} {:?}", req.trial_id, task.as_str(), req.seed, mode).to_lowercase(),
+            start_x: pose.x,
+            start_y: pose.y,
+            start_theta: pose.heading,
+        }
+    }
+
+    fn on_wheels(&mut self, cmd: WheelCommand) -> anyhow::Result<()> {
+        let Some(r) = &mut self.running else { return Ok(()) };
+        let answers_current = cmd.step == r.trial.observation().step;
+        let wheels = WheelSpeeds::new(cmd.left, cmd.right);
+        match r.mode {
+            Mode::Lockstep if answers_current => self.advance(wheels),
+            Mode::Lockstep => {
+                tracing::debug!(got = cmd.step, want = r.trial.observation().step, "wheel_cmd for another step ignored");
+                Ok(())
+            }
+            Mode::Realtime => {
+                if answers_current {
+                    self.latency_us.push(r.sent_at.elapsed().as_secs_f64() * 1e6);
+                }
+                self.latest = wheels;
+                Ok(())
+            }
+        }
+    }
+
+    fn on_period(&mut self, at: Instant) -> anyhow::Result<()> {
+        if !matches!(&self.running, Some(r) if r.mode == Mode::Realtime) {
+            return Ok(());
+        }
+        if let Some(last) = self.last_tick {
+            self.period_us.push(at.duration_since(last).as_secs_f64() * 1e6);
+        }
+        self.last_tick = Some(at);
+        self.advance(self.latest)
+    }
+
+    fn on_resend_check(&mut self) -> anyhow::Result<()> {
+        let Some(r) = &mut self.running else { return Ok(()) };
+        if r.mode == Mode::Lockstep && r.sent_at.elapsed() >= self.settings.resend {
+            tracing::info!(trial_id = r.id, step = r.trial.observation().step, "no wheel_cmd yet: sending the frame again");
+            self.out.resend_frame(r.id, &r.trial)?;
+            r.sent_at = Instant::now();
+            r.resends += 1;
+            self.resends += 1;
+        }
+        Ok(())
+    }
+
+    /// One robot step with `wheels`, then publish the next step (or the end).
+    fn advance(&mut self, wheels: WheelSpeeds) -> anyhow::Result<()> {
+        let Some(r) = &mut self.running else { return Ok(()) };
+        r.trial.step(wheels);
+        self.steps += 1;
+        self.out.step(r.id, &r.trial)?;
+        r.sent_at = Instant::now();
+        if r.trial.is_done() {
+            let line = trial_end(r);
+            println!("{line}");
+            self.running = None;
+        }
+        Ok(())
+    }
+
+    fn summary(&self) -> serde_json::Value {
+        serde_json::json!({"summary": {
+            "trials": self.trials, "steps": self.steps, "resends": self.resends,
+            "realtime": {
+                "answer_latency_us": self.latency_us.figures(),
+                "step_period_us": self.period_us.figures(),
+            },
+            "rss_kib": stats::rss_kib(),
+        }})
+    }
+}
+
+fn trial_end(r: &Running) -> serde_json::Value {
+    let s = r.trial.status();
+    let pose = r.trial.observation().pose;
+    serde_json::json!({"trial_end": {
+        "trial_id": r.id, "task": s.task.as_str(), "seed": r.seed, "fitness": s.fitness, "steps": s.step,
+        "reached_r1": s.reached_r1, "reached_goal": s.reached_goal,
+        "steps_phase1": s.steps_phase1, "steps_phase2": s.steps_phase2,
+        "x": pose.x, "y": pose.y, "heading": pose.heading, "resends": r.resends,
+    }})
+}

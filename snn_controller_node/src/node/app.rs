@@ -1,0 +1,68 @@
+//! `snn_controller_node run`: its options, the `--ros-args` split, logging, signals, the
+//! optional start genome, then the node.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use anyhow::Context as _;
+use graph_runtime::cli::GraphArgs;
+use graph_runtime::{EnvSettings, GraphOptions, RosArgs, Shutdown, DEFAULT_LOG_FILTER};
+use snn_controller_node::genome::Genome;
+use snn_msgs::SetGenomeRequest;
+
+use super::state::Controller;
+use super::InputMode;
+
+/// Options of `run`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct RunArgs {
+    /// Graph options.
+    #[command(flatten)]
+    pub graph: GraphArgs,
+    /// Input mode: frame (sensor_frame from the simulator) or standard (ps*/ls* of a robot).
+    #[arg(long, value_enum, default_value_t = InputMode::Frame)]
+    pub input: InputMode,
+    /// A genome to load at start (else the node waits for set_genome).
+    #[arg(long, value_name = "G.json")]
+    pub genome: Option<PathBuf>,
+    /// Standard mode: robot step period in ms (64 on the e-puck).
+    #[arg(long, default_value_t = 64)]
+    pub period_ms: u64,
+}
+
+/// Splits `--ros-args …` off the process arguments (clap parses the rest).
+pub fn split_args() -> anyhow::Result<(Vec<String>, RosArgs)> {
+    let mut argv = std::env::args();
+    let program = argv.next().unwrap_or_else(|| "snn_controller_node".into());
+    let (mut rest, ros) = graph_runtime::split_ros_args(argv)?;
+    rest.insert(0, program);
+    Ok((rest, ros))
+}
+
+/// Runs the node until SIGINT/SIGTERM.
+pub fn run(args: &RunArgs, ros: &RosArgs) -> anyhow::Result<()> {
+    init_logging(ros.log_level.as_deref());
+    let env = EnvSettings::from_process()?;
+    let opts = args.graph.apply(GraphOptions::new("snn_controller").with_env(&env).with_ros_args(ros));
+    let shutdown = Shutdown::on_signals()?;
+    let mut controller = Controller::default();
+    if let Some(path) = &args.genome {
+        let text = std::fs::read_to_string(path).with_context(|| format!("reading genome {}", path.display()))?;
+        let genome = Genome::from_json(&text).with_context(|| format!("genome {}", path.display()))?;
+        let req = SetGenomeRequest { genome_json: text, synapse_type: genome.synapse.as_str().to_owned() };
+        let resp = controller.set_genome(&req);
+        anyhow::ensure!(resp.accepted, "genome {}: {}", path.display(), resp.message);
+    }
+    super::run(&opts, args.input, Duration::from_millis(args.period_ms.max(1)), controller, &shutdown)
+}
+
+fn init_logging(ros_level: Option<&str>) {
+    let filter = std::env::var("RUST_LOG").ok().unwrap_or_else(|| match ros_level {
+        Some(level) => format!("{level},rustdds=off,ros2_client=error"),
+        None => DEFAULT_LOG_FILTER.to_owned(),
+    });
+    let _ = tracing_subscriber::fmt()
+        .with_env_filter(tracing_subscriber::EnvFilter::new(filter))
+        .with_writer(std::io::stderr)
+        .try_init();
+}

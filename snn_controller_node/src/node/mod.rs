@@ -1,0 +1,201 @@
+//! The `snn_controller` ROS 2 node (INTERFACES.md): runs the memristive spiking network
+//! (MODEL.md §1–§4) on sensor input and publishes wheel commands.
+//!
+//! - `frame` input mode: one `sensor_frame` per robot step → `wheel_cmd` answering that step,
+//!   `cmd_vel` (§5 kinematics) and `network_activity`.
+//! - `standard` input mode (a real robot): the latest `ps0/2/5` Range (m) and `ls0/2/5`
+//!   Illuminance (lux), mapped back to scaled inputs by `arena_sim_node::units` (the exact
+//!   inverse of what the simulator publishes); a 64 ms timer runs a robot step and publishes
+//!   `cmd_vel` and `network_activity`. NaN or out-of-range readings are clamped, with one
+//!   warning per input.
+//! - services `snn_controller/set_genome` (snn_msgs/SetGenome) and `snn_controller/reset`
+//!   (std_srvs/Trigger).
+//!
+//! The loop takes one [`Event`] at a time; the reactions live in [`state::Controller`].
+
+pub mod app;
+pub mod state;
+
+use std::time::Duration;
+
+use anyhow::anyhow;
+use futures::stream::{self, StreamExt};
+use futures::FutureExt;
+use graph_runtime::{GraphNode, GraphOptions, Shutdown};
+use ros2_client::service::RmwRequestId;
+use ros2_client::{Publisher, Server};
+use snn_msgs::{
+    topics, Header, NetworkActivity, SensorFrame, SetGenomeRequest, SetGenomeResponse, Time, TriggerRequest, TriggerResponse,
+    Twist, WheelCommand,
+};
+
+use state::{Answer, Controller, INPUT_TOPICS};
+
+/// Where the network's inputs come from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum InputMode {
+    /// One `sensor_frame` per robot step (the simulator, lock-step or realtime).
+    Frame,
+    /// The six standard sensor topics and a 64 ms timer (a real robot).
+    Standard,
+}
+
+/// What the loop reacts to.
+enum Event {
+    Frame(SensorFrame),
+    Reading(usize, f64),
+    Tick,
+    SetGenome(RmwRequestId, SetGenomeRequest),
+    Reset(RmwRequestId),
+    Shutdown,
+}
+
+// Field order is drop order: endpoints before the node that owns their participant.
+struct Outputs {
+    wheel_cmd: Publisher<WheelCommand>,
+    cmd_vel: Publisher<Twist>,
+    activity: Publisher<NetworkActivity>,
+}
+
+impl Outputs {
+    fn send(&self, a: Answer, with_wheel_cmd: bool) -> anyhow::Result<()> {
+        if with_wheel_cmd {
+            self.wheel_cmd.publish(a.wheel_cmd).map_err(|e| anyhow!("publishing wheel_cmd: {e:?}"))?;
+        }
+        self.cmd_vel.publish(a.cmd_vel).map_err(|e| anyhow!("publishing cmd_vel: {e:?}"))?;
+        self.activity.publish(a.activity).map_err(|e| anyhow!("publishing network_activity: {e:?}"))
+    }
+}
+
+/// Warns once per input about clamped readings.
+#[derive(Default)]
+struct Warned([bool; 6]);
+
+impl Warned {
+    fn clamped(&mut self, name: &str) {
+        if let Some(k) = INPUT_TOPICS.iter().position(|n| *n == name) {
+            if !self.0[k] {
+                self.0[k] = true;
+                tracing::warn!(input = name, "NaN or out-of-range reading clamped into range (warned once per input)");
+            }
+        }
+    }
+}
+
+/// Starts the node with `controller` (maybe already holding a genome) and runs it until
+/// SIGINT/SIGTERM.
+pub fn run(opts: &GraphOptions, input: InputMode, period: Duration, mut controller: Controller, shutdown: &Shutdown) -> anyhow::Result<()> {
+    let mut node = GraphNode::start(opts)?;
+    let out = Outputs {
+        wheel_cmd: node.publish_to(&topics::WHEEL_CMD)?,
+        cmd_vel: node.publish_to(&topics::CMD_VEL)?,
+        activity: node.publish_to(&topics::NETWORK_ACTIVITY)?,
+    };
+    let set_genome: Server<SetGenomeRequest, SetGenomeResponse> = node.serve(&topics::SET_GENOME)?;
+    let reset: Server<TriggerRequest, TriggerResponse> = node.serve(&topics::RESET)?;
+    let frames = node.subscribe_to(&topics::SENSOR_FRAME)?;
+    let lights = [node.subscribe_to(&topics::LS0)?, node.subscribe_to(&topics::LS2)?, node.subscribe_to(&topics::LS5)?];
+    let ranges = [node.subscribe_to(&topics::PS0)?, node.subscribe_to(&topics::PS2)?, node.subscribe_to(&topics::PS5)?];
+    println!(
+        "{}",
+        serde_json::json!({"ready": node.node().fully_qualified_name(), "domain_id": node.context().domain_id(),
+            "input": format!("{input:?}").to_lowercase(), "genome_id": controller.genome_id()})
+    );
+    let mut warned = Warned::default();
+    let (mut answered, mut ticks) = (0u64, 0u64);
+    smol::block_on(async {
+        // Each standard reading becomes (input index in §1 order, physical value).
+        let light_streams = lights.iter().enumerate().map(|(k, s)| {
+            s.async_stream().map(move |r| r.map(|(m, _)| (k, m.illuminance))).boxed()
+        });
+        let range_streams = ranges.iter().enumerate().map(|(k, s)| {
+            s.async_stream().map(move |r| r.map(|(m, _)| (3 + k, f64::from(m.range)))).boxed()
+        });
+        let mut readings = stream::select_all(light_streams.chain(range_streams));
+        let mut frames = Box::pin(frames.async_stream());
+        let mut genomes = Box::pin(set_genome.receive_request_stream());
+        let mut resets = Box::pin(reset.receive_request_stream());
+        let mut timer = smol::Timer::interval(period);
+        let mut stop = Box::pin(shutdown.wait().fuse());
+        let standard = input == InputMode::Standard;
+        loop {
+            let event = futures::select! {
+                f = frames.select_next_some() => match f {
+                    Ok((frame, _)) => Event::Frame(frame),
+                    Err(e) => { tracing::warn!(error = ?e, "undecodable sensor_frame"); continue }
+                },
+                r = readings.select_next_some() => match r {
+                    Ok((k, v)) => Event::Reading(k, v),
+                    Err(e) => { tracing::warn!(error = ?e, "undecodable sensor reading"); continue }
+                },
+                _ = timer.next().fuse() => Event::Tick,
+                q = genomes.select_next_some() => match q {
+                    Ok((id, req)) => Event::SetGenome(id, req),
+                    Err(e) => { tracing::warn!(error = ?e, "undecodable set_genome request"); continue }
+                },
+                q = resets.select_next_some() => match q {
+                    Ok((id, _)) => Event::Reset(id),
+                    Err(e) => { tracing::warn!(error = ?e, "undecodable reset request"); continue }
+                },
+                () = stop => Event::Shutdown,
+            };
+            match event {
+                Event::Shutdown => break,
+                Event::Frame(frame) if !standard => match controller.on_frame(&frame) {
+                    Some((answer, clamped)) => {
+                        clamped.iter().for_each(|name| warned.clamped(name));
+                        out.send(answer, true)?;
+                        answered += 1;
+                    }
+                    None => tracing::warn!(step = frame.step, "sensor_frame before any genome: not answered"),
+                },
+                Event::Frame(_) => {}
+                Event::Reading(k, v) if standard => {
+                    if controller.on_reading(k, v) {
+                        warned.clamped(INPUT_TOPICS[k]);
+                    }
+                }
+                Event::Reading(..) => {}
+                Event::Tick if standard => {
+                    ticks += 1;
+                    let header = Header { stamp: now(), frame_id: "base_link".into() };
+                    if let Some(answer) = controller.on_tick(header) {
+                        out.send(answer, false)?;
+                    }
+                }
+                Event::Tick => {}
+                Event::SetGenome(id, req) => {
+                    let response = controller.set_genome(&req);
+                    if !response.accepted {
+                        tracing::warn!(message = %response.message, "set_genome refused");
+                    }
+                    set_genome.async_send_response(id, response).await.map_err(|e| anyhow!("set_genome reply: {e:?}"))?;
+                }
+                Event::Reset(id) => {
+                    let response = match controller.reset() {
+                        Ok(message) => TriggerResponse { success: true, message },
+                        Err(message) => TriggerResponse { success: false, message },
+                    };
+                    reset.async_send_response(id, response).await.map_err(|e| anyhow!("reset reply: {e:?}"))?;
+                }
+            }
+        }
+        anyhow::Ok(())
+    })?;
+    println!("{}", serde_json::json!({"summary": {"frames_answered": answered, "ticks": ticks, "genome_id": controller.genome_id(), "rss_kib": rss_kib()}}));
+    drop((frames, lights, ranges, set_genome, reset, out));
+    drop(node);
+    Ok(())
+}
+
+/// Wall-clock time for standard-mode headers (a real robot's stamps are wall time).
+fn now() -> Time {
+    let since = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap_or_default();
+    Time::from_nanos(u64::try_from(since.as_nanos()).unwrap_or(u64::MAX))
+}
+
+/// VmRSS of this process in KiB (Linux).
+fn rss_kib() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/self/status").ok()?;
+    text.lines().find(|l| l.starts_with("VmRSS:"))?.split_whitespace().nth(1)?.parse().ok()
+}

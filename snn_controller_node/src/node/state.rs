@@ -1,0 +1,279 @@
+//! What the `snn_controller` node knows between events, and its reactions, free of DDS so
+//! they are unit-tested here: decode a request or message, call the core (`Genome::from_json`,
+//! `Network::robot_step`), encode the answer. The node loop (`super`) only moves messages.
+
+use arena_sim_node::units::{ir_from_range, light_from_lux, twist_from_wheels, Clamped};
+use arena_sim_node::WheelSpeeds;
+use snn_controller_node::action::WHEEL_SPEED_MAX;
+use snn_controller_node::genome::{Genome, SynapseType};
+use snn_controller_node::network::{Network, StepReport};
+use snn_msgs::{Header, NetworkActivity, SensorFrame, SetGenomeRequest, SetGenomeResponse, Twist, Vector3, WheelCommand};
+
+/// The loaded controller: its genome, running network and id.
+#[derive(Debug)]
+struct Loaded {
+    network: Network,
+    id: String,
+}
+
+/// Everything one robot step sends out.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Answer {
+    /// Wheel speeds answering the step.
+    pub wheel_cmd: WheelCommand,
+    /// The same as a body velocity (§5 kinematics).
+    pub cmd_vel: Twist,
+    /// The network's activity in the step.
+    pub activity: NetworkActivity,
+}
+
+/// The names of the six standard inputs, in MODEL.md §1 order.
+pub const INPUT_TOPICS: [&str; 6] = ["ls0", "ls2", "ls5", "ps0", "ps2", "ps5"];
+
+/// Controller state.
+#[derive(Debug, Default)]
+pub struct Controller {
+    loaded: Option<Loaded>,
+    /// (trial id, step) of the last frame answered, and the answer: a repeated frame
+    /// (the sim re-sends when an answer is late) gets the same answer, the network is not
+    /// stepped twice.
+    last: Option<((u32, u64), Answer)>,
+    /// Standard mode: the latest scaled reading of each input (§1 order).
+    latest: [Option<f64>; 6],
+    /// Standard mode: robot steps run since the last reset.
+    standard_steps: u64,
+}
+
+/// A genome id: FNV-1a (64 bit) of the genome's canonical JSON, in hex.
+pub fn genome_id(genome: &Genome) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in genome.to_json().bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!("fnv1a64-{h:016x}")
+}
+
+/// A scaled input from the wire: NaN → 0, clamped to [0, 1]; says whether it had to.
+pub fn clamp_scaled(v: f64) -> Clamped {
+    if v.is_nan() {
+        return Clamped { value: 0.0, clamped: true };
+    }
+    Clamped { value: v.clamp(0.0, 1.0), clamped: !(0.0..=1.0).contains(&v) }
+}
+
+fn answer(report: &StepReport, step: u64, header: Header) -> Answer {
+    let (left, right) = report.action.wheel_speeds(WHEEL_SPEED_MAX);
+    let (v, w) = twist_from_wheels(WheelSpeeds::new(left, right));
+    Answer {
+        wheel_cmd: WheelCommand { header: header.clone(), step, left, right, action: report.action.as_str().to_owned() },
+        cmd_vel: Twist { linear: Vector3 { x: v, ..Vector3::default() }, angular: Vector3 { z: w, ..Vector3::default() } },
+        activity: NetworkActivity {
+            header,
+            step,
+            output_spikes: report.output_spikes,
+            mean_weight: report.mean_weight,
+            weight_changes: report.weight_changes,
+            lrs_synapses: report.lrs_synapses,
+        },
+    }
+}
+
+impl Controller {
+    /// The id of the loaded genome, if any.
+    pub fn genome_id(&self) -> Option<&str> {
+        self.loaded.as_ref().map(|l| l.id.as_str())
+    }
+
+    /// `set_genome`: parse and check the genome (size, JSON, every §2 rule, non-finite
+    /// weights) and that its synapse type is the one requested. Accepted → the network is
+    /// replaced in its trial-start state; refused → the old genome stays, the message says why.
+    pub fn set_genome(&mut self, req: &SetGenomeRequest) -> SetGenomeResponse {
+        let refuse = |message: String| SetGenomeResponse { accepted: false, message, genome_id: String::new() };
+        let wanted: SynapseType = match req.synapse_type.parse() {
+            Ok(t) => t,
+            Err(e) => return refuse(format!("synapse_type: {e}")),
+        };
+        let genome = match Genome::from_json(&req.genome_json) {
+            Ok(g) => g,
+            Err(e) => return refuse(format!("genome refused: {e}")),
+        };
+        if genome.synapse != wanted {
+            return refuse(format!(
+                "genome refused: its synapse type is {} but synapse_type {} was requested",
+                genome.synapse.as_str(),
+                wanted.as_str()
+            ));
+        }
+        let id = genome_id(&genome);
+        let network = Network::new(&genome);
+        let message = format!("accepted: {} hidden, {} synapses, {}", genome.hidden_count(), network.synapse_count(), wanted.as_str());
+        self.loaded = Some(Loaded { network, id: id.clone() });
+        self.after_reset();
+        SetGenomeResponse { accepted: true, message, genome_id: id }
+    }
+
+    /// `reset`: the network back to its trial-start state. Err when no genome is loaded.
+    pub fn reset(&mut self) -> Result<String, String> {
+        let loaded = self.loaded.as_mut().ok_or_else(|| "no genome loaded: call set_genome first".to_owned())?;
+        loaded.network.reset();
+        let id = loaded.id.clone();
+        self.after_reset();
+        Ok(format!("network {id} reset"))
+    }
+
+    fn after_reset(&mut self) {
+        self.last = None;
+        self.standard_steps = 0;
+    }
+
+    /// Frame mode: the answer to `frame`, and which inputs had to be clamped. `None` when no
+    /// genome is loaded. A frame equal in (trial id, step) to the last one gets the same answer.
+    pub fn on_frame(&mut self, frame: &SensorFrame) -> Option<(Answer, Vec<&'static str>)> {
+        let key = (frame.trial_id, frame.step);
+        if let Some((k, a)) = &self.last {
+            if *k == key {
+                return Some((a.clone(), Vec::new()));
+            }
+        }
+        let loaded = self.loaded.as_mut()?;
+        let mut inputs = frame.network_inputs();
+        let mut clamped = Vec::new();
+        for (k, v) in inputs.iter_mut().enumerate() {
+            let c = clamp_scaled(*v);
+            if c.clamped {
+                clamped.push(INPUT_TOPICS[k]);
+            }
+            *v = c.value;
+        }
+        let report = loaded.network.robot_step(&inputs);
+        let a = answer(&report, frame.step, frame.header.clone());
+        self.last = Some((key, a.clone()));
+        Some((a, clamped))
+    }
+
+    /// Standard mode: a reading of input `index` (§1 order: ls0, ls2, ls5, ps0, ps2, ps5),
+    /// in lux for 0..3 and metres for 3..6. Returns whether it had to be clamped.
+    pub fn on_reading(&mut self, index: usize, physical: f64) -> bool {
+        let c = if index < 3 { light_from_lux(physical) } else { ir_from_range(physical) };
+        if let Some(slot) = self.latest.get_mut(index) {
+            *slot = Some(c.value);
+        }
+        c.clamped
+    }
+
+    /// Standard mode, one timer tick: a robot step on the latest readings. `None` until a
+    /// genome is loaded and every input has been read once.
+    pub fn on_tick(&mut self, header: Header) -> Option<Answer> {
+        let loaded = self.loaded.as_mut()?;
+        let mut inputs = [0.0; 6];
+        for (slot, v) in self.latest.iter().zip(inputs.iter_mut()) {
+            *v = (*slot)?;
+        }
+        let report = loaded.network.robot_step(&inputs);
+        let a = answer(&report, self.standard_steps, header);
+        self.standard_steps += 1;
+        Some(a)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn genome_json(synapse: &str) -> String {
+        format!(
+            r#"{{"version":1,"synapse":"{synapse}","hidden":[{{"excitatory":true}}],
+            "connections":[{{"from":"i0","to":"h0","weight":0.5}},{{"from":"h0","to":"o0","weight":0.5}}],
+            "rates":{{"mu":0,"tau":0,"omega":0,"psi":0}}}}"#
+        )
+    }
+
+    fn req(json: &str, synapse: &str) -> SetGenomeRequest {
+        SetGenomeRequest { genome_json: json.to_owned(), synapse_type: synapse.to_owned() }
+    }
+
+    fn frame(step: u64, light0: f64) -> SensorFrame {
+        SensorFrame { step, trial_id: 1, light: [light0, 0.0, 0.0], ..SensorFrame::default() }
+    }
+
+    /// The network doc example of MODEL.md §3–§4: light0 = 1 drives o0 high, o1 has no
+    /// input → Left: wheels (v_max/2, v_max), v_max = 2.93.
+    #[test]
+    fn a_frame_is_answered_with_wheels_twist_and_activity_of_that_step() {
+        let mut c = Controller::default();
+        assert!(c.on_frame(&frame(0, 1.0)).is_none(), "no genome yet");
+        assert!(c.set_genome(&req(&genome_json("unipolar"), "unipolar")).accepted);
+        let (a, clamped) = c.on_frame(&frame(0, 1.0)).unwrap();
+        assert!(clamped.is_empty());
+        assert_eq!((a.wheel_cmd.step, a.wheel_cmd.left, a.wheel_cmd.right), (0, 1.465, 2.93));
+        assert_eq!(a.wheel_cmd.action, "left");
+        // v = 0.0205 (1.465 + 2.93)/2, ω = 0.0205 (2.93 − 1.465)/0.052
+        assert_eq!(a.cmd_vel.linear.x, 0.0205 * (1.465 + 2.93) / 2.0);
+        assert_eq!(a.cmd_vel.angular.z, 0.0205 * (2.93 - 1.465) / 0.052);
+        assert!(a.activity.output_spikes[0] >= 11);
+    }
+
+    #[test]
+    fn a_repeated_frame_gets_the_cached_answer_without_stepping_again() {
+        let mut c = Controller::default();
+        c.set_genome(&req(&genome_json("bipolar"), "bipolar"));
+        let first = c.on_frame(&frame(0, 1.0)).unwrap().0;
+        let again = c.on_frame(&frame(0, 1.0)).unwrap().0;
+        assert_eq!(first, again);
+        let mut fresh = Controller::default();
+        fresh.set_genome(&req(&genome_json("bipolar"), "bipolar"));
+        fresh.on_frame(&frame(0, 1.0));
+        // step 1 after a duplicate equals step 1 of a controller that never saw the duplicate
+        assert_eq!(c.on_frame(&frame(1, 0.5)).unwrap().0, fresh.on_frame(&frame(1, 0.5)).unwrap().0);
+    }
+
+    #[test]
+    fn bad_genomes_are_refused_and_the_old_one_stays() {
+        let mut c = Controller::default();
+        let ok = c.set_genome(&req(&genome_json("unipolar"), "unipolar"));
+        let id = ok.genome_id.clone();
+        let cases = [
+            req("{not json", "unipolar"),
+            req(&genome_json("unipolar"), "bipolar"),
+            req(&genome_json("unipolar"), "memristor"),
+            req(&genome_json("unipolar").replace("0.5}", "1e999}"), "unipolar"),
+            req(&" ".repeat(10 << 20), "unipolar"),
+        ];
+        for r in &cases {
+            let resp = c.set_genome(r);
+            assert!(!resp.accepted && !resp.message.is_empty(), "{resp:?}");
+            assert_eq!(c.genome_id(), Some(id.as_str()));
+        }
+        assert!(c.set_genome(&cases[1]).message.contains("synapse type is unipolar"));
+        assert!(c.set_genome(&cases[4]).message.contains("bytes"));
+    }
+
+    #[test]
+    fn nan_and_out_of_range_inputs_are_clamped_and_reported() {
+        let mut c = Controller::default();
+        c.set_genome(&req(&genome_json("constant"), "constant"));
+        let mut f = frame(0, f64::NAN);
+        f.ir = [2.0, -1.0, 0.5];
+        let (_, clamped) = c.on_frame(&f).unwrap();
+        assert_eq!(clamped, ["ls0", "ps0", "ps2"]);
+        assert!(c.on_reading(0, f64::NAN));
+        assert!(!c.on_reading(3, 0.01));
+    }
+
+    #[test]
+    fn standard_mode_steps_only_when_every_input_was_read() {
+        let mut c = Controller::default();
+        c.set_genome(&req(&genome_json("unipolar"), "unipolar"));
+        for k in 0..5 {
+            c.on_reading(k, 0.0);
+        }
+        assert!(c.on_tick(Header::default()).is_none());
+        c.on_reading(5, 0.07);
+        let a = c.on_tick(Header::default()).unwrap();
+        assert_eq!(a.activity.step, 0);
+        assert_eq!(c.on_tick(Header::default()).unwrap().activity.step, 1);
+        c.reset().unwrap();
+        assert_eq!(c.on_tick(Header::default()).unwrap().activity.step, 0);
+    }
+}
