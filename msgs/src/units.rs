@@ -4,7 +4,7 @@
 //! (`snn_controller_node::messages`), and both turn wheel speeds into `cmd_vel` with the
 //! differential-drive kinematics of MODEL.md §5. `snn_controller_node` must not depend on
 //! `arena_sim_node`, so the robot constants these maps need are restated here; a test in
-//! `arena_sim_node/tests/messages.rs` checks them against the simulator's, bit for bit.
+//! `arena_sim_node::messages` checks them against the simulator's, bit for bit.
 //!
 //! - **IR** (`ps0/2/5`, `sensor_msgs/Range.range`, metres from the body shell): what a real
 //!   e-puck driver publishes — the distance its IR lookup table gives for the raw reading.

@@ -6,5 +6,6 @@
 
 pub mod action;
 pub mod genome;
+pub mod messages;
 pub mod network;
 pub mod simulate;
