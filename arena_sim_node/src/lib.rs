@@ -26,9 +26,6 @@ pub mod robot;
 pub mod sensors;
 pub mod task;
 pub mod trial;
-// The standard topics' units; kept beside the binary's node adapter (src/node/), pure like the rest.
-#[path = "node/units.rs"]
-pub mod units;
 pub mod world;
 
 pub use error::ArenaError;

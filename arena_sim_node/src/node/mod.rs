@@ -24,7 +24,7 @@ use std::str::FromStr;
 use std::time::{Duration, Instant};
 
 use anyhow::anyhow;
-use arena_sim_node::units::wheels_from_twist;
+use snn_msgs::units::wheels_from_twist;
 use arena_sim_node::{Task, Trial, WheelSpeeds};
 use futures::{FutureExt, StreamExt};
 use graph_runtime::{GraphNode, GraphOptions, Shutdown};
@@ -171,7 +171,10 @@ impl Sim {
     fn handle(&mut self, event: Event) -> anyhow::Result<()> {
         match event {
             Event::Wheels(cmd) => self.on_wheels(cmd)?,
-            Event::CmdVel(t) => self.latest = wheels_from_twist(t.linear.x, t.angular.z),
+            Event::CmdVel(t) => {
+                let (left, right) = wheels_from_twist(t.linear.x, t.angular.z);
+                self.latest = WheelSpeeds::new(left, right);
+            }
             Event::Period(at) => self.on_period(at)?,
             Event::ResendCheck => self.on_resend_check()?,
             Event::StartTrial(..) | Event::Shutdown => {}

@@ -4,7 +4,7 @@
 //! - `frame` input mode: one `sensor_frame` per robot step → `wheel_cmd` answering that step,
 //!   `cmd_vel` (§5 kinematics) and `network_activity`.
 //! - `standard` input mode (a real robot): the latest `ps0/2/5` Range (m) and `ls0/2/5`
-//!   Illuminance (lux), mapped back to scaled inputs by `arena_sim_node::units` (the exact
+//!   Illuminance (lux), mapped back to scaled inputs by `snn_msgs::units` (the exact
 //!   inverse of what the simulator publishes); a 64 ms timer runs a robot step and publishes
 //!   `cmd_vel` and `network_activity`. NaN or out-of-range readings are clamped, with one
 //!   warning per input.
@@ -25,10 +25,10 @@ use graph_runtime::{GraphNode, GraphOptions, Shutdown};
 use ros2_client::service::RmwRequestId;
 use ros2_client::{Publisher, Server};
 use snn_msgs::{
-    topics, Header, NetworkActivity, SensorFrame, SetGenomeRequest, SetGenomeResponse, Time, TriggerRequest, TriggerResponse,
-    Twist, WheelCommand,
+    topics, NetworkActivity, SensorFrame, SetGenomeRequest, SetGenomeResponse, TriggerRequest, TriggerResponse, Twist, WheelCommand,
 };
 
+use snn_controller_node::messages::StandardInput;
 use state::{Answer, Controller, INPUT_TOPICS};
 
 /// Where the network's inputs come from.
@@ -63,7 +63,7 @@ impl Outputs {
             self.wheel_cmd.publish(a.wheel_cmd).map_err(|e| anyhow!("publishing wheel_cmd: {e:?}"))?;
         }
         self.cmd_vel.publish(a.cmd_vel).map_err(|e| anyhow!("publishing cmd_vel: {e:?}"))?;
-        self.activity.publish(a.activity).map_err(|e| anyhow!("publishing network_activity: {e:?}"))
+        self.activity.publish(a.network_activity).map_err(|e| anyhow!("publishing network_activity: {e:?}"))
     }
 }
 
@@ -72,11 +72,11 @@ impl Outputs {
 struct Warned([bool; 6]);
 
 impl Warned {
-    fn clamped(&mut self, name: &str) {
+    fn clamped(&mut self, name: &str, what: &dyn std::fmt::Display) {
         if let Some(k) = INPUT_TOPICS.iter().position(|n| *n == name) {
             if !self.0[k] {
                 self.0[k] = true;
-                tracing::warn!(input = name, "NaN or out-of-range reading clamped into range (warned once per input)");
+                tracing::warn!(input = name, "{what} (warned once per input)");
             }
         }
     }
@@ -143,23 +143,21 @@ pub fn run(opts: &GraphOptions, input: InputMode, period: Duration, mut controll
                 Event::Shutdown => break,
                 Event::Frame(frame) if !standard => match controller.on_frame(&frame) {
                     Some((answer, clamped)) => {
-                        clamped.iter().for_each(|name| warned.clamped(name));
+                        clamped.iter().for_each(|name| warned.clamped(name, &"reading NaN or outside [0, 1]: clamped"));
                         out.send(answer, true)?;
                         answered += 1;
                     }
                     None => tracing::warn!(step = frame.step, "sensor_frame before any genome: not answered"),
                 },
                 Event::Frame(_) => {}
-                Event::Reading(k, v) if standard => {
-                    if controller.on_reading(k, v) {
-                        warned.clamped(INPUT_TOPICS[k]);
-                    }
-                }
+                Event::Reading(k, v) if standard => controller.on_reading(k, v),
                 Event::Reading(..) => {}
                 Event::Tick if standard => {
                     ticks += 1;
-                    let header = Header { stamp: now(), frame_id: "base_link".into() };
-                    if let Some(answer) = controller.on_tick(header) {
+                    if let Some((answer, warnings)) = controller.on_tick(now_ns()) {
+                        for w in &warnings {
+                            warned.clamped(input_name(w.input), w);
+                        }
                         out.send(answer, false)?;
                     }
                 }
@@ -188,10 +186,17 @@ pub fn run(opts: &GraphOptions, input: InputMode, period: Duration, mut controll
     Ok(())
 }
 
-/// Wall-clock time for standard-mode headers (a real robot's stamps are wall time).
-fn now() -> Time {
+fn input_name(input: StandardInput) -> &'static str {
+    match input {
+        StandardInput::Light(k) => INPUT_TOPICS[usize::from(k.min(2))],
+        StandardInput::Ir(k) => INPUT_TOPICS[3 + usize::from(k.min(2))],
+    }
+}
+
+/// Wall-clock time for standard-mode headers (a real robot's stamps are wall time), ns.
+fn now_ns() -> u64 {
     let since = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap_or_default();
-    Time::from_nanos(u64::try_from(since.as_nanos()).unwrap_or(u64::MAX))
+    u64::try_from(since.as_nanos()).unwrap_or(u64::MAX)
 }
 
 /// VmRSS of this process in KiB (Linux).

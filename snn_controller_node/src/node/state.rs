@@ -2,12 +2,12 @@
 //! they are unit-tested here: decode a request or message, call the core (`Genome::from_json`,
 //! `Network::robot_step`), encode the answer. The node loop (`super`) only moves messages.
 
-use arena_sim_node::units::{ir_from_range, light_from_lux, twist_from_wheels, Clamped};
-use arena_sim_node::WheelSpeeds;
 use snn_controller_node::action::WHEEL_SPEED_MAX;
 use snn_controller_node::genome::{Genome, SynapseType};
+use snn_controller_node::messages::{controller_messages, inputs_from_standard, ControllerMessages, InputWarning};
 use snn_controller_node::network::{Network, StepReport};
-use snn_msgs::{Header, NetworkActivity, SensorFrame, SetGenomeRequest, SetGenomeResponse, Twist, Vector3, WheelCommand};
+use snn_msgs::units::Clamped;
+use snn_msgs::{SensorFrame, SetGenomeRequest, SetGenomeResponse};
 
 /// The loaded controller: its genome, running network and id.
 #[derive(Debug)]
@@ -16,16 +16,8 @@ struct Loaded {
     id: String,
 }
 
-/// Everything one robot step sends out.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Answer {
-    /// Wheel speeds answering the step.
-    pub wheel_cmd: WheelCommand,
-    /// The same as a body velocity (§5 kinematics).
-    pub cmd_vel: Twist,
-    /// The network's activity in the step.
-    pub activity: NetworkActivity,
-}
+/// Everything one robot step sends out (wheel_cmd, cmd_vel, network_activity).
+pub type Answer = ControllerMessages;
 
 /// The names of the six standard inputs, in MODEL.md §1 order.
 pub const INPUT_TOPICS: [&str; 6] = ["ls0", "ls2", "ls5", "ps0", "ps2", "ps5"];
@@ -38,7 +30,7 @@ pub struct Controller {
     /// (the sim re-sends when an answer is late) gets the same answer, the network is not
     /// stepped twice.
     last: Option<((u32, u64), Answer)>,
-    /// Standard mode: the latest scaled reading of each input (§1 order).
+    /// Standard mode: the latest reading of each input (§1 order; lux, then metres).
     latest: [Option<f64>; 6],
     /// Standard mode: robot steps run since the last reset.
     standard_steps: u64,
@@ -62,21 +54,8 @@ pub fn clamp_scaled(v: f64) -> Clamped {
     Clamped { value: v.clamp(0.0, 1.0), clamped: !(0.0..=1.0).contains(&v) }
 }
 
-fn answer(report: &StepReport, step: u64, header: Header) -> Answer {
-    let (left, right) = report.action.wheel_speeds(WHEEL_SPEED_MAX);
-    let (v, w) = twist_from_wheels(WheelSpeeds::new(left, right));
-    Answer {
-        wheel_cmd: WheelCommand { header: header.clone(), step, left, right, action: report.action.as_str().to_owned() },
-        cmd_vel: Twist { linear: Vector3 { x: v, ..Vector3::default() }, angular: Vector3 { z: w, ..Vector3::default() } },
-        activity: NetworkActivity {
-            header,
-            step,
-            output_spikes: report.output_spikes,
-            mean_weight: report.mean_weight,
-            weight_changes: report.weight_changes,
-            lrs_synapses: report.lrs_synapses,
-        },
-    }
+fn answer(report: &StepReport, step: u64, stamp_ns: u64) -> Answer {
+    controller_messages(report, step, report.action.wheel_speeds(WHEEL_SPEED_MAX), stamp_ns)
 }
 
 impl Controller {
@@ -147,33 +126,35 @@ impl Controller {
             *v = c.value;
         }
         let report = loaded.network.robot_step(&inputs);
-        let a = answer(&report, frame.step, frame.header.clone());
+        let a = answer(&report, frame.step, frame.header.stamp.to_nanos());
         self.last = Some((key, a.clone()));
         Some((a, clamped))
     }
 
-    /// Standard mode: a reading of input `index` (§1 order: ls0, ls2, ls5, ps0, ps2, ps5),
-    /// in lux for 0..3 and metres for 3..6. Returns whether it had to be clamped.
-    pub fn on_reading(&mut self, index: usize, physical: f64) -> bool {
-        let c = if index < 3 { light_from_lux(physical) } else { ir_from_range(physical) };
+    /// Standard mode: the latest reading of input `index` (§1 order: ls0, ls2, ls5 in lux,
+    /// ps0, ps2, ps5 in metres); mapped and checked when a step uses it.
+    pub fn on_reading(&mut self, index: usize, physical: f64) {
         if let Some(slot) = self.latest.get_mut(index) {
-            *slot = Some(c.value);
+            *slot = Some(physical);
         }
-        c.clamped
     }
 
-    /// Standard mode, one timer tick: a robot step on the latest readings. `None` until a
-    /// genome is loaded and every input has been read once.
-    pub fn on_tick(&mut self, header: Header) -> Option<Answer> {
+    /// Standard mode, one timer tick: a robot step on the latest readings (stamped
+    /// `stamp_ns`), and the readings that had to be clamped. `None` until a genome is loaded
+    /// and every input has been read once.
+    pub fn on_tick(&mut self, stamp_ns: u64) -> Option<(Answer, Vec<InputWarning>)> {
         let loaded = self.loaded.as_mut()?;
-        let mut inputs = [0.0; 6];
-        for (slot, v) in self.latest.iter().zip(inputs.iter_mut()) {
+        let mut physical = [0.0; 6];
+        for (slot, v) in self.latest.iter().zip(physical.iter_mut()) {
             *v = (*slot)?;
         }
+        let lux = [physical[0], physical[1], physical[2]];
+        let ranges = [physical[3], physical[4], physical[5]];
+        let (inputs, warnings) = inputs_from_standard(ranges, lux);
         let report = loaded.network.robot_step(&inputs);
-        let a = answer(&report, self.standard_steps, header);
+        let a = answer(&report, self.standard_steps, stamp_ns);
         self.standard_steps += 1;
-        Some(a)
+        Some((a, warnings))
     }
 }
 
@@ -210,8 +191,9 @@ mod tests {
         assert_eq!(a.wheel_cmd.action, "left");
         // v = 0.0205 (1.465 + 2.93)/2, ω = 0.0205 (2.93 − 1.465)/0.052
         assert_eq!(a.cmd_vel.linear.x, 0.0205 * (1.465 + 2.93) / 2.0);
+        assert_eq!(a.wheel_cmd.header.stamp, frame(0, 1.0).header.stamp);
         assert_eq!(a.cmd_vel.angular.z, 0.0205 * (2.93 - 1.465) / 0.052);
-        assert!(a.activity.output_spikes[0] >= 11);
+        assert!(a.network_activity.output_spikes[0] >= 11);
     }
 
     #[test]
@@ -257,8 +239,12 @@ mod tests {
         f.ir = [2.0, -1.0, 0.5];
         let (_, clamped) = c.on_frame(&f).unwrap();
         assert_eq!(clamped, ["ls0", "ps0", "ps2"]);
-        assert!(c.on_reading(0, f64::NAN));
-        assert!(!c.on_reading(3, 0.01));
+        for k in 0..6 {
+            c.on_reading(k, if k == 0 { f64::NAN } else { 0.01 });
+        }
+        let (_, warnings) = c.on_tick(0).unwrap();
+        assert_eq!(warnings.len(), 1);
+        assert_eq!(warnings[0].to_string(), "ls0 reading NaN lux is out of range; using scaled 0");
     }
 
     #[test]
@@ -268,12 +254,12 @@ mod tests {
         for k in 0..5 {
             c.on_reading(k, 0.0);
         }
-        assert!(c.on_tick(Header::default()).is_none());
+        assert!(c.on_tick(0).is_none());
         c.on_reading(5, 0.07);
-        let a = c.on_tick(Header::default()).unwrap();
-        assert_eq!(a.activity.step, 0);
-        assert_eq!(c.on_tick(Header::default()).unwrap().activity.step, 1);
+        let (a, warnings) = c.on_tick(0).unwrap();
+        assert_eq!((a.network_activity.step, warnings.len()), (0, 0));
+        assert_eq!(c.on_tick(64).unwrap().0.network_activity.step, 1);
         c.reset().unwrap();
-        assert_eq!(c.on_tick(Header::default()).unwrap().activity.step, 0);
+        assert_eq!(c.on_tick(128).unwrap().0.network_activity.step, 0);
     }
 }
