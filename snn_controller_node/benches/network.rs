@@ -43,18 +43,24 @@ fn robot_step(c: &mut Criterion) {
     for synapse in SynapseType::ALL {
         let mut rng = ChaCha8Rng::seed_from_u64(20240601);
         let g = genome(synapse, &mut rng);
-        // 64 input rows cycled, so the network sees changing inputs as in a trial.
-        let rows: Vec<[f64; 6]> = (0..64)
-            .map(|_| std::array::from_fn(|_| rng.random()))
-            .collect();
-        let mut net = Network::new(&g);
-        let mut k = 0;
-        group.bench_function(format!("{synapse}/{}_synapses", net.synapse_count()), |b| {
-            b.iter(|| {
-                k = (k + 1) & 63;
-                black_box(net.robot_step(black_box(&rows[k])))
-            })
-        });
+        // 64 input rows cycled, so the network sees changing inputs as in a trial:
+        // "dense" draws s_k from U[0, 1] (most neurons spike at almost every step),
+        // "sparse" from U[0, 0.1] (dark, nothing near: neurons near their baseline of
+        // one spike every third step).
+        for (name, scale) in [("dense", 1.0), ("sparse", 0.1)] {
+            let rows: Vec<[f64; 6]> = (0..64)
+                .map(|_| std::array::from_fn(|_| scale * rng.random::<f64>()))
+                .collect();
+            let mut net = Network::new(&g);
+            let mut k = 0;
+            let id = format!("{synapse}/{name}/{}_synapses", net.synapse_count());
+            group.bench_function(id, |b| {
+                b.iter(|| {
+                    k = (k + 1) & 63;
+                    black_box(net.robot_step(black_box(&rows[k])))
+                })
+            });
+        }
     }
     group.finish();
 }
