@@ -10,6 +10,7 @@
 //!
 //! The library is pure: no DDS, no clock, no files (recorders write to any `std::io::Write`).
 
+pub mod bag_recorder;
 pub mod error;
 pub mod evaluator;
 pub mod ga;
