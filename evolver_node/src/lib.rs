@@ -16,6 +16,7 @@ pub mod evaluator;
 pub mod ga;
 pub mod mutation;
 pub mod recorder;
+pub mod replay;
 pub mod runner;
 pub mod seeds;
 pub mod stats;

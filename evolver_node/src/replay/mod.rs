@@ -1,0 +1,215 @@
+//! Replaying a recorded trial bag without ROS (`evolver_node replay BAG`):
+//! - [`check`]: re-run the recorded genome with the recorded task and seeds in process and
+//!   compare every message with the bag, keyed by (topic, log time); the first difference
+//!   is reported by run, step, topic and field.
+//! - [`drive`]: feed the bag's recorded sensor frames to a fresh network and compare its
+//!   commands (wheel_cmd, network_activity) with the recorded ones.
+//!
+//! The bag must be self-contained (metadata `trial`, `runs`; attachment `genome.json`), as
+//! [`crate::bag_recorder::BagRecorder`] writes it.
+//!
+//! ```no_run
+//! use evolver_node::replay::{check, RecordedTrial};
+//! let bag = RecordedTrial::load("bags/tmaze_unipolar".as_ref()).unwrap();
+//! println!("{}", check(&bag).unwrap());
+//! ```
+
+mod compare;
+
+use std::collections::BTreeMap;
+use std::fmt;
+use std::path::Path;
+
+use arena_sim_node::Task;
+use snn_bag::{BagError, BagReader};
+use snn_controller_node::action::WHEEL_SPEED_MAX;
+use snn_controller_node::genome::{Genome, GenomeError};
+use snn_controller_node::messages::controller_messages;
+use snn_controller_node::network::Network;
+use snn_msgs::AnyMessage;
+
+use crate::bag_recorder::{TrialInfo, TrialMessages, VecSink, GENOME_ATTACHMENT};
+use crate::runner::{evaluate, ROBOT_STEP_NS};
+use crate::EvolverError;
+pub use compare::{first_difference, Difference};
+
+/// What can go wrong replaying a bag.
+#[derive(Debug, thiserror::Error)]
+pub enum ReplayError {
+    /// The bag could not be read.
+    #[error("cannot read the bag: {0}")]
+    Bag(#[from] BagError),
+    /// A metadata value the replay needs is missing or malformed.
+    #[error("bag metadata {record}.{key} is missing or invalid: {reason}")]
+    Metadata {
+        /// Metadata record name.
+        record: &'static str,
+        /// Key in it.
+        key: String,
+        /// What is wrong.
+        reason: String,
+    },
+    /// The attached genome is invalid.
+    #[error("the bag's genome.json is invalid: {0}")]
+    Genome(#[from] GenomeError),
+    /// The re-run failed.
+    #[error("re-running the trial failed: {0}")]
+    Run(#[from] EvolverError),
+}
+
+/// A recorded trial: what it was (from the metadata) and every message, in file order.
+#[derive(Debug, Clone)]
+pub struct RecordedTrial {
+    /// Task, genome, seeds.
+    pub info: TrialInfo,
+    /// Start of each run, ns, by run index.
+    pub run_starts: Vec<u64>,
+    /// Fitness recorded in the metadata.
+    pub fitness: f64,
+    /// `(relative topic, log time, message)`; messages of unknown types are skipped.
+    pub messages: Vec<(String, u64, AnyMessage)>,
+}
+
+fn meta<'a>(m: &'a BTreeMap<String, BTreeMap<String, String>>, record: &'static str, key: &str) -> Result<&'a str, ReplayError> {
+    m.get(record).and_then(|r| r.get(key)).map(String::as_str).ok_or_else(|| ReplayError::Metadata {
+        record,
+        key: key.to_string(),
+        reason: "missing".into(),
+    })
+}
+
+fn parse<T: std::str::FromStr>(record: &'static str, key: &str, text: &str) -> Result<T, ReplayError>
+where
+    T::Err: fmt::Display,
+{
+    text.parse().map_err(|e: T::Err| ReplayError::Metadata { record, key: key.to_string(), reason: e.to_string() })
+}
+
+impl RecordedTrial {
+    /// Reads a bag folder or `.mcap` file.
+    pub fn load(path: &Path) -> Result<RecordedTrial, ReplayError> {
+        let reader = BagReader::open(path)?;
+        let m = reader.metadata()?;
+        let task: Task = parse("trial", "task", meta(&m, "trial", "task")?)?;
+        let experiment_seed = parse("trial", "experiment_seed", meta(&m, "trial", "experiment_seed")?)?;
+        let individual = parse("trial", "individual", meta(&m, "trial", "individual")?)?;
+        let fitness = parse("trial", "fitness", meta(&m, "trial", "fitness")?)?;
+        let runs: usize = parse("trial", "runs", meta(&m, "trial", "runs")?)?;
+        let source = meta(&m, "trial", "source").unwrap_or("").to_string();
+        let mut run_starts = Vec::with_capacity(runs);
+        for r in 0..runs {
+            let key = format!("{r}.start_ns");
+            run_starts.push(parse("runs", &key, meta(&m, "runs", &key)?)?);
+        }
+        let attachments = reader.attachments()?;
+        let genome_text = attachments.iter().find(|a| a.name == GENOME_ATTACHMENT).ok_or_else(|| ReplayError::Metadata {
+            record: "attachments",
+            key: GENOME_ATTACHMENT.into(),
+            reason: "missing".into(),
+        })?;
+        let genome = Genome::from_json(&String::from_utf8_lossy(&genome_text.data))?;
+        let mut messages = Vec::new();
+        for msg in reader.messages()? {
+            let msg = msg?;
+            if let Some(any) = msg.decode_any()? {
+                let topic = msg.topic.rsplit('/').next().unwrap_or("").to_string();
+                messages.push((topic, msg.log_time, any));
+            }
+        }
+        let info = TrialInfo { task, genome, experiment_seed, individual, source };
+        Ok(RecordedTrial { info, run_starts, fitness, messages })
+    }
+
+    /// (run, step) of a log time, from the run starts.
+    pub fn run_step(&self, log_time: u64) -> (u32, u64) {
+        let run = self.run_starts.iter().rposition(|&s| s <= log_time).unwrap_or(0);
+        let start = self.run_starts.get(run).copied().unwrap_or(0);
+        (run as u32, (log_time - start.min(log_time)) / ROBOT_STEP_NS)
+    }
+}
+
+/// The outcome of a comparison.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// Every message compared equal.
+    Identical {
+        /// Messages compared.
+        compared: usize,
+    },
+    /// The first (in log time, then topic) message that differs.
+    Differs {
+        /// Run index.
+        run: u32,
+        /// Robot step within the run.
+        step: u64,
+        /// Where and how.
+        difference: Difference,
+    },
+}
+
+impl fmt::Display for Outcome {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Outcome::Identical { compared } => write!(f, "identical ({compared} messages compared)"),
+            Outcome::Differs { run, step, difference } => write!(f, "differs at run {run} step {step}: {difference}"),
+        }
+    }
+}
+
+fn locate(bag: &RecordedTrial, found: Option<(u64, Difference)>, compared: usize) -> Outcome {
+    match found {
+        None => Outcome::Identical { compared },
+        Some((t, difference)) => {
+            let (run, step) = bag.run_step(t);
+            Outcome::Differs { run, step, difference }
+        }
+    }
+}
+
+/// Re-runs the recorded genome, task and seeds in process and compares every message.
+pub fn check(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
+    let i = &bag.info;
+    let mut msgs = TrialMessages::new(VecSink::default());
+    evaluate(&i.genome, i.task, i.experiment_seed, i.individual, &mut msgs)?;
+    let (sink, _) = msgs.into_parts();
+    let rerun: Vec<(String, u64, AnyMessage)> = sink.messages.into_iter().map(|(t, l, m)| (t.to_string(), l, m)).collect();
+    let compared = bag.messages.len();
+    Ok(locate(bag, first_difference(&bag.messages, &rerun), compared))
+}
+
+/// Feeds the recorded sensor frames to a fresh network (reset when the trial id changes)
+/// and compares its wheel_cmd, cmd_vel and network_activity with the recorded ones. Only
+/// frames the bag holds an answer to are stepped.
+pub fn drive(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
+    let mut network = Network::try_new(&bag.info.genome)?;
+    let answered: std::collections::HashSet<u64> =
+        bag.messages.iter().filter(|(t, _, _)| t == "wheel_cmd").map(|(_, l, _)| *l).collect();
+    let recorded: Vec<(String, u64, AnyMessage)> = bag
+        .messages
+        .iter()
+        .filter(|(t, _, _)| matches!(t.as_str(), "wheel_cmd" | "cmd_vel" | "network_activity"))
+        .cloned()
+        .collect();
+    let mut driven = Vec::with_capacity(recorded.len());
+    let mut trial_id = None;
+    for (topic, t, m) in &bag.messages {
+        let AnyMessage::SensorFrame(frame) = m else { continue };
+        if topic != "sensor_frame" || !answered.contains(t) {
+            continue;
+        }
+        if trial_id != Some(frame.trial_id) {
+            network.reset();
+            trial_id = Some(frame.trial_id);
+        }
+        let report = network.robot_step(&frame.network_inputs());
+        let c = controller_messages(&report, frame.step, report.action.wheel_speeds(WHEEL_SPEED_MAX), *t);
+        driven.push(("wheel_cmd".to_string(), *t, c.wheel_cmd.into()));
+        driven.push(("cmd_vel".to_string(), *t, c.cmd_vel.into()));
+        driven.push(("network_activity".to_string(), *t, c.network_activity.into()));
+    }
+    let compared = recorded.len();
+    Ok(locate(bag, first_difference(&recorded, &driven), compared))
+}
+
+#[cfg(test)]
+mod tests;
