@@ -3,6 +3,8 @@
 
 mod evolve;
 mod files;
+mod record;
+mod replay;
 mod trial;
 
 use clap::{Parser, Subcommand};
@@ -23,6 +25,8 @@ pub enum Command {
     Trial(trial::TrialArgs),
     /// Run a steady-state GA experiment and write its results to a directory.
     Evolve(evolve::EvolveArgs),
+    /// Replay a recorded trial bag: --check (re-run and compare), --drive, --plot OUT.
+    Replay(replay::ReplayArgs),
 }
 
 /// Validates the arguments of the chosen subcommand and runs it.
@@ -30,5 +34,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Trial(args) => trial::run(args.validate()?),
         Command::Evolve(args) => evolve::run(args.validate()?),
+        Command::Replay(args) => replay::run(args),
     }
 }

@@ -15,6 +15,7 @@ pub mod error;
 pub mod evaluator;
 pub mod ga;
 pub mod mutation;
+pub mod plot;
 pub mod recorder;
 pub mod replay;
 pub mod runner;

@@ -31,6 +31,10 @@ pub struct TrialArgs {
     /// Write the path as CSV (step,run,phase,x,y,heading,action) to this file.
     #[arg(long)]
     pub path: Option<PathBuf>,
+    /// Record the evaluation as a rosbag2 bag folder DIR (every topic; genome, seeds and
+    /// fitness as metadata); in process only, not together with --path.
+    #[arg(long, value_name = "DIR")]
+    pub record: Option<PathBuf>,
 }
 
 /// A validated `trial`: the genome is loaded and valid.
@@ -41,13 +45,17 @@ pub struct TrialConfig {
     seed: u64,
     individual: u64,
     path: Option<PathBuf>,
+    record: Option<PathBuf>,
 }
 
 impl TrialArgs {
     /// Loads and validates the genome.
     pub fn validate(self) -> anyhow::Result<TrialConfig> {
         let genome = load_genome(&self.genome)?;
-        Ok(TrialConfig { task: self.task, genome, seed: self.seed, individual: self.individual, path: self.path })
+        if self.record.is_some() && self.path.is_some() {
+            anyhow::bail!("--record and --path both record the trial: choose one");
+        }
+        Ok(TrialConfig { task: self.task, genome, seed: self.seed, individual: self.individual, path: self.path, record: self.record })
     }
 }
 
@@ -67,6 +75,14 @@ pub fn report(config: &TrialConfig, eval: &Evaluation) -> serde_json::Value {
 
 /// Runs the trial and prints its JSON on stdout.
 pub fn run(config: TrialConfig) -> anyhow::Result<()> {
+    if let Some(dir) = &config.record {
+        let source = "evolver_node trial --record (in process)";
+        let (eval, messages) =
+            super::record::evaluate_recorded(&config.genome, config.task, config.seed, config.individual, dir, source)?;
+        eprintln!("recorded {messages} messages to {}", dir.display());
+        println!("{}", serde_json::to_string_pretty(&report(&config, &eval))?);
+        return Ok(());
+    }
     let eval = match &config.path {
         None => evaluate(&config.genome, config.task, config.seed, config.individual, &mut NullRecorder)?,
         Some(path) => {
