@@ -2,9 +2,12 @@
 
 use std::fmt;
 
-/// Wheel speed v_max in rad/s (MODEL.md §5 decision): 2.93 rad/s ≈ 0.06 m/s with the
-/// 0.0205 m wheel radius. Provisional until the arena's calibration settles it.
-pub const WHEEL_SPEED_MAX: f64 = 2.93;
+/// Wheel speed v_max in rad/s (MODEL.md §5 decision): 2.85 rad/s = 0.0584 m/s with the
+/// 0.0205 m wheel radius. Calibrated so that the scripted reference pilot, driving with the
+/// network's three actions, needs 700 robot steps on average from the phototaxis start zone to
+/// the goal, the paper's optimum (`cargo run --release -p arena_sim_node --example calibrate`;
+/// docs/model-notes/arena.md, "Calibration of v_max").
+pub const WHEEL_SPEED_MAX: f64 = 2.85;
 
 /// One of the three actions of MODEL.md §4.
 ///
@@ -78,10 +81,10 @@ mod tests {
         assert_eq!(Action::Right.wheel_speeds(3.0), (3.0, 1.5));
     }
 
-    /// §5: v_max ≈ 0.06 m/s at the 0.0205 m wheel radius.
+    /// §5: v_max "about 0.06 m/s" at the 0.0205 m wheel radius (calibrated: 0.0584 m/s).
     #[test]
     fn section5_wheel_speed_max_is_about_6_cm_per_s() {
         let v = WHEEL_SPEED_MAX * 0.0205;
-        assert!((0.059..0.061).contains(&v), "{v}");
+        assert!((0.058..0.059).contains(&v), "{v}");
     }
 }

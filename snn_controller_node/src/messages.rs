@@ -118,18 +118,18 @@ mod tests {
     use super::*;
     use crate::action::{Action, WHEEL_SPEED_MAX};
 
-    /// §4 + §5: action right at v_max 2.93 → wheels (2.93, 1.465); v = 0.0205 · 4.395 / 2,
-    /// ω = 0.0205 · (1.465 − 2.93) / 0.052 (turning clockwise, negative).
+    /// §4 + §5: action right at v_max 2.85 → wheels (2.85, 1.425); v = 0.0205 · 4.275 / 2,
+    /// ω = 0.0205 · (1.425 − 2.85) / 0.052 (turning clockwise, negative).
     #[test]
     fn commands_follow_the_action_and_the_kinematics() {
         let report = StepReport { action: Action::Right, output_spikes: [0, 4], mean_weight: 0.25, weight_changes: 3, lrs_synapses: 1 };
         let wheels = Action::Right.wheel_speeds(WHEEL_SPEED_MAX);
         let m = controller_messages(&report, 41, wheels, 2_624_000_000);
-        assert_eq!(wheels, (2.93, 1.465));
-        assert_eq!((m.wheel_cmd.left, m.wheel_cmd.right, m.wheel_cmd.action.as_str()), (2.93, 1.465, "right"));
+        assert_eq!(wheels, (2.85, 1.425));
+        assert_eq!((m.wheel_cmd.left, m.wheel_cmd.right, m.wheel_cmd.action.as_str()), (2.85, 1.425, "right"));
         assert_eq!(m.wheel_cmd.header.stamp, Time { sec: 2, nanosec: 624_000_000 });
-        assert_eq!(m.cmd_vel.linear.x, 0.0205 * (2.93 + 1.465) / 2.0);
-        assert_eq!(m.cmd_vel.angular.z, 0.0205 * (1.465 - 2.93) / 0.052);
+        assert_eq!(m.cmd_vel.linear.x, 0.0205 * (2.85 + 1.425) / 2.0);
+        assert_eq!(m.cmd_vel.angular.z, 0.0205 * (1.425 - 2.85) / 0.052);
         assert!(m.cmd_vel.angular.z < 0.0);
         let a = &m.network_activity;
         assert_eq!((a.step, a.output_spikes, a.mean_weight, a.weight_changes, a.lrs_synapses), (41, [0, 4], 0.25, 3, 1));

@@ -179,7 +179,7 @@ mod tests {
     }
 
     /// The network doc example of MODEL.md §3–§4: light0 = 1 drives o0 high, o1 has no
-    /// input → Left: wheels (v_max/2, v_max), v_max = 2.93.
+    /// input → Left: wheels (v_max/2, v_max), v_max = 2.85.
     #[test]
     fn a_frame_is_answered_with_wheels_twist_and_activity_of_that_step() {
         let mut c = Controller::default();
@@ -187,12 +187,12 @@ mod tests {
         assert!(c.set_genome(&req(&genome_json("unipolar"), "unipolar")).accepted);
         let (a, clamped) = c.on_frame(&frame(0, 1.0)).unwrap();
         assert!(clamped.is_empty());
-        assert_eq!((a.wheel_cmd.step, a.wheel_cmd.left, a.wheel_cmd.right), (0, 1.465, 2.93));
+        assert_eq!((a.wheel_cmd.step, a.wheel_cmd.left, a.wheel_cmd.right), (0, 1.425, 2.85));
         assert_eq!(a.wheel_cmd.action, "left");
-        // v = 0.0205 (1.465 + 2.93)/2, ω = 0.0205 (2.93 − 1.465)/0.052
-        assert_eq!(a.cmd_vel.linear.x, 0.0205 * (1.465 + 2.93) / 2.0);
+        // v = 0.0205 (1.425 + 2.85)/2, ω = 0.0205 (2.85 − 1.425)/0.052
+        assert_eq!(a.cmd_vel.linear.x, 0.0205 * (1.425 + 2.85) / 2.0);
         assert_eq!(a.wheel_cmd.header.stamp, frame(0, 1.0).header.stamp);
-        assert_eq!(a.cmd_vel.angular.z, 0.0205 * (2.93 - 1.465) / 0.052);
+        assert_eq!(a.cmd_vel.angular.z, 0.0205 * (2.85 - 1.425) / 0.052);
         assert!(a.network_activity.output_spikes[0] >= 11);
     }
 
