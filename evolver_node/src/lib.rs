@@ -14,6 +14,8 @@ pub mod bag_recorder;
 pub mod error;
 pub mod evaluator;
 pub mod ga;
+#[cfg(feature = "graph")]
+pub mod graph;
 pub mod mutation;
 pub mod plot;
 pub mod recorder;

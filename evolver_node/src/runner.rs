@@ -154,12 +154,27 @@ pub fn evaluate(
 ) -> Result<Evaluation, EvolverError> {
     genome.validate().map_err(|source| EvolverError::Genome { individual, source })?;
     let mut network = Network::new(genome);
+    evaluate_with(task, experiment_seed, individual, |start| {
+        network.reset();
+        run_trial(&mut network, start, recorder)
+    })
+}
+
+/// The §6/§7 evaluation with the runs made by `run_one` (in process by [`evaluate`], over
+/// the ROS graph by the graph backend): run 0, then the T-maze retests if run 0 reached R1,
+/// each with its trial seed, then [`combine_runs`]. `run_one` must start every run from a
+/// fresh network state.
+pub fn evaluate_with(
+    task: Task,
+    experiment_seed: u64,
+    individual: u64,
+    mut run_one: impl FnMut(&RunStart) -> Result<RunResult, EvolverError>,
+) -> Result<Evaluation, EvolverError> {
     let mut runs = Vec::new();
     let mut run = 0u32;
     loop {
-        network.reset();
         let start = RunStart { task, experiment_seed, individual, run, seed: trial_seed(experiment_seed, individual, run) };
-        runs.push(run_trial(&mut network, &start, recorder)?);
+        runs.push(run_one(&start)?);
         let retest = matches!(task, Task::TMaze) && runs[0].reached_r1 && run < TMAZE_RETESTS;
         if !retest {
             break;

@@ -14,6 +14,58 @@ use snn_controller_node::genome::SynapseType;
 
 use super::files::{prepare_out_dir, write_atomic};
 
+/// Where evaluations run: `--backend inprocess` (default) or `--backend graph` over the ROS 2
+/// graph's worker pairs (`--workers /w0,/w1`, graph options as every node takes them).
+#[derive(Debug, Clone, Args)]
+pub struct BackendArgs {
+    /// Evaluation backend: inprocess or graph.
+    #[arg(long, value_enum, default_value_t = Backend::Inprocess)]
+    pub backend: Backend,
+    /// Graph: namespaces of the arena_sim + snn_controller worker pairs, comma separated.
+    #[arg(long, value_delimiter = ',', default_value = "/")]
+    pub workers: Vec<String>,
+    /// Graph options (domain id, discovery, service mapping).
+    #[command(flatten)]
+    pub graph: graph_runtime::cli::GraphArgs,
+    /// Graph: seconds without progress of a run before it is made again.
+    #[arg(long, default_value_t = 3.0)]
+    pub stall_s: f64,
+    /// Graph: seconds to wait for a worker pair to be reachable (at start, after a failure).
+    #[arg(long, default_value_t = 60.0)]
+    pub reachable_s: f64,
+}
+
+/// The evaluation backends.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Backend {
+    /// In this process, batches in parallel (rayon).
+    Inprocess,
+    /// Over the ROS 2 graph (arena_sim + snn_controller pairs, lock-step).
+    Graph,
+}
+
+impl BackendArgs {
+    /// The chosen evaluator (graph: connected to every worker pair).
+    pub fn evaluator(&self) -> anyhow::Result<Box<dyn Evaluator>> {
+        match self.backend {
+            Backend::Inprocess => Ok(Box::new(InProcess)),
+            Backend::Graph => {
+                let filter = std::env::var("RUST_LOG").unwrap_or_else(|_| graph_runtime::DEFAULT_LOG_FILTER.to_owned());
+                let _ = tracing_subscriber::fmt().with_env_filter(tracing_subscriber::EnvFilter::new(filter)).with_writer(std::io::stderr).try_init();
+                let env = graph_runtime::EnvSettings::from_process()?;
+                let opts = self.graph.apply(graph_runtime::GraphOptions::new("evolver").with_env(&env));
+                let secs = |s: f64| std::time::Duration::from_secs_f64(s.max(0.01));
+                let timeouts = evolver_node::graph::Timeouts {
+                    stall: secs(self.stall_s),
+                    reachable: secs(self.reachable_s),
+                    ..evolver_node::graph::Timeouts::default()
+                };
+                Ok(Box::new(evolver_node::graph::GraphEvaluator::connect(&opts, &self.workers, timeouts)?))
+            }
+        }
+    }
+}
+
 /// `generations.csv` is also rewritten (atomically) every this many generations, so a long
 /// run that is stopped keeps its curve.
 const CHECKPOINT_EVERY: u64 = 50;
@@ -45,6 +97,9 @@ pub struct EvolveArgs {
     /// Write into a non-empty --out, replacing its files.
     #[arg(long)]
     pub force: bool,
+    /// Evaluation backend.
+    #[command(flatten)]
+    pub backend: BackendArgs,
 }
 
 /// A validated `evolve`.
@@ -52,6 +107,7 @@ pub struct EvolveArgs {
 pub struct EvolveConfig {
     ga: GaConfig,
     out: PathBuf,
+    backend: BackendArgs,
 }
 
 impl EvolveArgs {
@@ -67,7 +123,7 @@ impl EvolveArgs {
         };
         ga.validate()?;
         prepare_out_dir(&self.out, self.force)?;
-        Ok(EvolveConfig { ga, out: self.out })
+        Ok(EvolveConfig { ga, out: self.out, backend: self.backend })
     }
 }
 
@@ -96,9 +152,10 @@ fn csv(rows: &[String]) -> String {
     text
 }
 
-/// Runs the experiment with the in-process evaluator.
+/// Runs the experiment with the chosen evaluator.
 pub fn run(config: EvolveConfig) -> anyhow::Result<()> {
-    run_with(config, InProcess)
+    let evaluator = config.backend.evaluator()?;
+    run_with(config, evaluator)
 }
 
 fn run_with<E: Evaluator>(config: EvolveConfig, evaluator: E) -> anyhow::Result<()> {

@@ -11,6 +11,7 @@ use evolver_node::recorder::{CsvPathRecorder, NullRecorder};
 use evolver_node::runner::{evaluate, Evaluation};
 use snn_controller_node::genome::Genome;
 
+use super::evolve::{Backend, BackendArgs};
 use super::files::load_genome;
 
 /// Arguments of `trial`.
@@ -35,6 +36,9 @@ pub struct TrialArgs {
     /// fitness as metadata); in process only, not together with --path.
     #[arg(long, value_name = "DIR")]
     pub record: Option<PathBuf>,
+    /// Evaluation backend (graph: over the ROS 2 graph; same JSON).
+    #[command(flatten)]
+    pub backend: BackendArgs,
 }
 
 /// A validated `trial`: the genome is loaded and valid.
@@ -46,6 +50,7 @@ pub struct TrialConfig {
     individual: u64,
     path: Option<PathBuf>,
     record: Option<PathBuf>,
+    backend: BackendArgs,
 }
 
 impl TrialArgs {
@@ -55,7 +60,10 @@ impl TrialArgs {
         if self.record.is_some() && self.path.is_some() {
             anyhow::bail!("--record and --path both record the trial: choose one");
         }
-        Ok(TrialConfig { task: self.task, genome, seed: self.seed, individual: self.individual, path: self.path, record: self.record })
+        if self.backend.backend == Backend::Graph && self.path.is_some() {
+            anyhow::bail!("--path records in process only: drop it with --backend graph (record the graph with a bag instead)");
+        }
+        Ok(TrialConfig { task: self.task, genome, seed: self.seed, individual: self.individual, path: self.path, backend: self.backend, record: self.record })
     }
 }
 
@@ -84,6 +92,9 @@ pub fn run(config: TrialConfig) -> anyhow::Result<()> {
         return Ok(());
     }
     let eval = match &config.path {
+        None if config.backend.backend == Backend::Graph => {
+            config.backend.evaluator()?.evaluate(&config.genome, config.task, config.seed, config.individual)?
+        }
         None => evaluate(&config.genome, config.task, config.seed, config.individual, &mut NullRecorder)?,
         Some(path) => {
             let file = File::create(path).with_context(|| format!("cannot create --path {}", path.display()))?;

@@ -1,0 +1,115 @@
+//! The graph backend (feature `graph`): an [`Evaluator`] that makes every run over the ROS 2
+//! graph, through `arena_sim` + `snn_controller` worker pairs in their own namespaces
+//! (`/w0`, `/w1`, …, INTERFACES.md). The §6/§7 logic (which runs, which seeds, retests,
+//! combining run fitnesses) is the in-process runner's own [`evaluate_with`]; only "make one
+//! run" differs, so a graph evaluation equals the in-process one bit for bit (the simulator
+//! runs lock-step; fitness travels as float64).
+//!
+//! A batch is spread over the workers, one thread each; results come back in job order.
+//! A stalled run (a killed controller) is waited out and made again ([`worker::Worker::run`]).
+//!
+//! This module is the library's one part that is not pure: it talks DDS through
+//! `graph_runtime`.
+
+pub mod worker;
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use arena_sim_node::Task;
+use graph_runtime::GraphOptions;
+use snn_controller_node::genome::Genome;
+
+use crate::evaluator::{Evaluator, Job};
+use crate::runner::{evaluate_with, Evaluation};
+use crate::EvolverError;
+pub use worker::{Timeouts, Worker};
+
+const BACKEND: &str = "graph";
+
+/// Evaluates over the graph through one or more worker pairs.
+///
+/// ```no_run
+/// use evolver_node::evaluator::Evaluator;
+/// use evolver_node::graph::{GraphEvaluator, Timeouts};
+/// # let genome: snn_controller_node::genome::Genome = unimplemented!();
+/// let opts = graph_runtime::GraphOptions::new("evolver").with_domain_id(Some(7));
+/// let mut graph = GraphEvaluator::connect(&opts, &["/w0".into(), "/w1".into()], Timeouts::default()).unwrap();
+/// let eval = graph.evaluate(&genome, arena_sim_node::Task::TMaze, 1, 0).unwrap();
+/// ```
+pub struct GraphEvaluator {
+    workers: Vec<Worker>,
+}
+
+impl GraphEvaluator {
+    /// Connects to the pairs in `namespaces` (waits until their services are reachable).
+    pub fn connect(base: &GraphOptions, namespaces: &[String], timeouts: Timeouts) -> Result<GraphEvaluator, EvolverError> {
+        let workers = namespaces
+            .iter()
+            .map(|ns| Worker::connect(base, ns, timeouts))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|message| EvolverError::Backend { backend: BACKEND, individual: 0, message })?;
+        if workers.is_empty() {
+            return Err(EvolverError::Backend { backend: BACKEND, individual: 0, message: "no worker namespaces given".into() });
+        }
+        Ok(GraphEvaluator { workers })
+    }
+
+    /// Runs made again after a failure, over all workers.
+    pub fn reruns(&self) -> u64 {
+        self.workers.iter().map(|w| w.reruns).sum()
+    }
+}
+
+fn evaluate_on(worker: &mut Worker, genome: &Genome, task: Task, seed: u64, individual: u64) -> Result<Evaluation, EvolverError> {
+    genome.validate().map_err(|source| EvolverError::Genome { individual, source })?;
+    let json = genome.to_json();
+    evaluate_with(task, seed, individual, |start| {
+        worker.run(&json, genome, start).map_err(|e| EvolverError::Backend {
+            backend: BACKEND,
+            individual,
+            message: format!("worker {} run {}: {e}", worker.namespace(), start.run),
+        })
+    })
+}
+
+impl Evaluator for GraphEvaluator {
+    fn name(&self) -> &'static str {
+        BACKEND
+    }
+
+    fn evaluate(&mut self, genome: &Genome, task: Task, experiment_seed: u64, individual: u64) -> Result<Evaluation, EvolverError> {
+        evaluate_on(&mut self.workers[0], genome, task, experiment_seed, individual)
+    }
+
+    fn evaluate_batch(&mut self, jobs: &[Job<'_>], task: Task, experiment_seed: u64) -> Result<Vec<Evaluation>, EvolverError> {
+        let next = AtomicUsize::new(0);
+        let results: Vec<Mutex<Option<Result<Evaluation, EvolverError>>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
+        std::thread::scope(|scope| {
+            for worker in &mut self.workers {
+                let (next, results) = (&next, &results);
+                scope.spawn(move || loop {
+                    let k = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(job) = jobs.get(k) else { break };
+                    let r = evaluate_on(worker, job.genome, task, experiment_seed, job.individual);
+                    let failed = r.is_err();
+                    if let Ok(mut slot) = results[k].lock() {
+                        *slot = Some(r);
+                    }
+                    if failed {
+                        break;
+                    }
+                });
+            }
+        });
+        results
+            .into_iter()
+            .zip(jobs)
+            .map(|(slot, job)| {
+                slot.into_inner().ok().flatten().unwrap_or_else(|| {
+                    Err(EvolverError::Backend { backend: BACKEND, individual: job.individual, message: "no worker left to run it".into() })
+                })
+            })
+            .collect()
+    }
+}
