@@ -1,0 +1,93 @@
+//! MODEL.md §5–§7 over the ROS 2 graph (INTERFACES.md "lockstep"): a T-maze evaluation made by
+//! `evolver_node trial --backend graph` through an `arena_sim` + `snn_controller` pair gives the
+//! same JSON (fitness, steps, every run's result) as `evolver_node trial` in process, and the
+//! simulator's final pose of every run equals the in-process path's last row bit for bit —
+//! for each synapse type (spec vector genomes).
+//!
+//! Real processes, inside a loopback-only namespace (scripts/in-netns.sh); needs the workspace
+//! binaries built (`cargo build --workspace --bins`).
+
+use std::path::PathBuf;
+use std::process::Command;
+use std::time::Duration;
+
+use graph_tests::{built_binary, require_loopback_netns, Proc};
+
+/// Phase B graph tests take ids 60–99 (graph_tests::domains); this file uses 60.
+const DOMAIN: u16 = 60;
+const STARTUP: Duration = Duration::from_secs(30);
+
+fn bin(name: &str) -> PathBuf {
+    built_binary(name, false, name).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn strings(list: &[&str]) -> Vec<String> {
+    list.iter().map(|s| s.to_string()).collect()
+}
+
+fn pair(domain: u16, ns: &str) -> (Proc, Proc) {
+    let d = domain.to_string();
+    let remap = format!("__ns:={ns}");
+    let sim = Proc::spawn("arena_sim", &bin("arena_sim_node"), &strings(&["--domain-id", &d, "--ros-args", "-r", &remap]), &[]).unwrap();
+    sim.json_line(STARTUP, "arena_sim's ready line").unwrap();
+    let ctl = Proc::spawn("snn_controller", &bin("snn_controller_node"), &strings(&["run", "--domain-id", &d, "--ros-args", "-r", &remap]), &[])
+        .unwrap();
+    ctl.json_line(STARTUP, "snn_controller's ready line").unwrap();
+    (sim, ctl)
+}
+
+fn vector(name: &str) -> String {
+    format!("{}/../../shared/spec/vectors/{name}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn evolver(args: &[&str]) -> String {
+    let out = Command::new(bin("evolver_node")).args(args).output().expect("run evolver_node");
+    assert!(out.status.success(), "evolver_node {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    String::from_utf8(out.stdout).unwrap()
+}
+
+/// (x, y, heading) of the last path row of each run.
+fn final_poses(csv: &str) -> Vec<[f64; 3]> {
+    let mut last: Vec<(u32, [f64; 3])> = Vec::new();
+    for line in csv.lines().skip(1) {
+        let f: Vec<&str> = line.split(',').collect();
+        let run: u32 = f[1].parse().unwrap();
+        let pose = [f[3].parse().unwrap(), f[4].parse().unwrap(), f[5].parse().unwrap()];
+        match last.last_mut() {
+            Some((r, p)) if *r == run => *p = pose,
+            _ => last.push((run, pose)),
+        }
+    }
+    last.into_iter().map(|(_, p)| p).collect()
+}
+
+#[test]
+fn graph_trials_equal_in_process_trials_bit_for_bit_for_each_synapse_type() {
+    if let Err(e) = require_loopback_netns() {
+        panic!("{e}");
+    }
+    let d = DOMAIN.to_string();
+    let (sim, _ctl) = pair(DOMAIN, "/w0");
+    let dir = std::env::temp_dir().join(format!("graphB-lockstep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    for (genome, seed) in [("1-unipolar.genome.json", "3"), ("2-bipolar.genome.json", "5"), ("3-constant.genome.json", "8")] {
+        let g = vector(genome);
+        let path = dir.join("path.csv").display().to_string();
+        let local = evolver(&["trial", "--task", "tmaze", "--genome", &g, "--seed", seed, "--path", &path]);
+        let graph = evolver(&["trial", "--backend", "graph", "--workers", "/w0", "--domain-id", &d, "--task", "tmaze", "--genome", &g, "--seed", seed]);
+        assert_eq!(graph, local, "{genome}: the graph's evaluation differs from the in-process one");
+        let report: serde_json::Value = serde_json::from_str(&graph).unwrap();
+        let runs = report["runs"].as_array().unwrap().len();
+        let poses = final_poses(&std::fs::read_to_string(&path).unwrap());
+        assert_eq!(poses.len(), runs);
+        for (k, pose) in poses.iter().enumerate() {
+            let end = sim.json_line(STARTUP, "the sim's trial_end line").unwrap();
+            let end = &end["trial_end"];
+            let got = [end["x"].as_f64().unwrap(), end["y"].as_f64().unwrap(), end["heading"].as_f64().unwrap()];
+            assert_eq!(got.map(f64::to_bits), pose.map(f64::to_bits), "{genome} run {k}: final pose {got:?} vs in process {pose:?}");
+            assert_eq!(end["steps"], report["runs"][k]["steps"]);
+            assert_eq!(end["fitness"], report["runs"][k]["fitness"]);
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
