@@ -1,0 +1,59 @@
+//! MODEL.md §9 over the ROS 2 graph: `evolver_node evolve --backend graph` with two worker
+//! pairs (`/w0`, `/w1`) writes the same generations.csv, byte for byte, as the in-process run
+//! (population 10, 3 generations, T-maze): the graph only changes where runs are made.
+//!
+//! Real processes inside a loopback-only namespace; needs the workspace binaries built.
+
+use std::path::PathBuf;
+use std::process::Command;
+use std::time::Duration;
+
+use graph_tests::{built_binary, require_loopback_netns, Proc};
+
+/// Phase B graph tests take ids 60–99; this file uses 61.
+const DOMAIN: u16 = 61;
+const STARTUP: Duration = Duration::from_secs(30);
+
+fn bin(name: &str) -> PathBuf {
+    built_binary(name, false, name).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn node(name: &str, args: &[String]) -> Proc {
+    let p = Proc::spawn(name, &bin(name), args, &[]).unwrap();
+    p.json_line(STARTUP, "a node's ready line").unwrap();
+    p
+}
+
+fn evolve(out: &PathBuf, extra: &[&str]) {
+    let mut args = vec!["evolve", "--task", "tmaze", "--synapse", "unipolar", "--population", "10", "--generations", "3", "--seed", "4"];
+    let o = out.display().to_string();
+    args.extend(["--out", o.as_str()]);
+    args.extend(extra);
+    let status = Command::new(bin("evolver_node")).args(&args).status().expect("run evolver_node");
+    assert!(status.success(), "evolver_node {args:?} failed");
+}
+
+#[test]
+fn graph_evolution_writes_the_same_generations_csv_as_in_process() {
+    if let Err(e) = require_loopback_netns() {
+        panic!("{e}");
+    }
+    let d = DOMAIN.to_string();
+    let mut nodes = Vec::new();
+    for ns in ["/w0", "/w1"] {
+        let ros = ["--domain-id".to_string(), d.clone(), "--ros-args".into(), "-r".into(), format!("__ns:={ns}")];
+        nodes.push(node("arena_sim_node", &ros));
+        let mut ctl = vec!["run".to_string()];
+        ctl.extend(ros);
+        nodes.push(node("snn_controller_node", &ctl));
+    }
+    let dir = std::env::temp_dir().join(format!("graphB-evolve-{}", std::process::id()));
+    let (local, graph) = (dir.join("local"), dir.join("graph"));
+    evolve(&local, &[]);
+    evolve(&graph, &["--backend", "graph", "--workers", "/w0,/w1", "--domain-id", &d]);
+    let a = std::fs::read(local.join("generations.csv")).unwrap();
+    let b = std::fs::read(graph.join("generations.csv")).unwrap();
+    assert_eq!(String::from_utf8_lossy(&b), String::from_utf8_lossy(&a));
+    assert_eq!(a.iter().filter(|&&c| c == b'\n').count(), 5, "header + generations 0..=3");
+    let _ = std::fs::remove_dir_all(&dir);
+}
