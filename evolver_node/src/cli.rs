@@ -5,6 +5,7 @@ mod evolve;
 mod files;
 mod record;
 mod replay;
+mod replicate;
 mod trial;
 
 use clap::{Parser, Subcommand};
@@ -27,6 +28,8 @@ pub enum Command {
     Evolve(evolve::EvolveArgs),
     /// Replay a recorded trial bag: --check (re-run and compare), --drive, --plot OUT.
     Replay(replay::ReplayArgs),
+    /// Run the paper's study (tasks × synapse types × repeats) in parallel, resumably.
+    Replicate(replicate::ReplicateArgs),
 }
 
 /// Validates the arguments of the chosen subcommand and runs it.
@@ -35,5 +38,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Trial(args) => trial::run(args.validate()?),
         Command::Evolve(args) => evolve::run(args.validate()?),
         Command::Replay(args) => replay::run(args),
+        Command::Replicate(args) => replicate::run(args.validate()?),
     }
 }

@@ -6,7 +6,8 @@
 //! - [`recorder`]: the [`recorder::Recorder`] trait the runner reports every robot step to;
 //! - [`runner`]: one controller's evaluation in process, T-maze retests included (§6, §7);
 //! - [`evaluator`]: the [`evaluator::Evaluator`] backends the GA evaluates through;
-//! - [`ga`]: the steady-state GA (§9); [`stats`]: its generation statistics.
+//! - [`ga`]: the steady-state GA (§9); [`stats`]: its generation statistics;
+//! - [`replicate`]: the paper's study as a plan of runs; [`ttest`]: the report's t-tests.
 //!
 //! The library is pure: no DDS, no clock, no files (recorders write to any `std::io::Write`).
 
@@ -20,8 +21,10 @@ pub mod mutation;
 pub mod plot;
 pub mod recorder;
 pub mod replay;
+pub mod replicate;
 pub mod runner;
 pub mod seeds;
 pub mod stats;
+pub mod ttest;
 
 pub use error::EvolverError;
