@@ -11,6 +11,16 @@ probe at start-up, so run this only inside a loopback-only namespace (scripts/in
 
 Prints one JSON line with what it saw and how long it took; exit 0 only if every answer matched.
 Usage: dds_peer.py --domain 46 [--count 20] [--timeout 20]
+
+Robot mode (`--robot`): a whole e-puck towards `snn_controller_node run --input standard` in
+namespace NS: publishes the six sensor topics with their ROS 2 DDS names (rt/NS/ps0, ps2, ps5 as
+sensor_msgs/Range in metres, rt/NS/ls0, ls2, ls5 as sensor_msgs/Illuminance in lux), the same
+readings (--ranges, --lux) every 20 ms, and records every geometry_msgs/Twist on rt/NS/cmd_vel
+and the step of every snn_msgs/NetworkActivity on rt/NS/network_activity. Prints
+{"matched": ms} once every endpoint matched (the test then loads a genome, so the network's
+first step comes after the match), then {"cmd_vel": [[linear.x, angular.z], ...], "steps": [...]}
+once --count commands came.
+Usage: dds_peer.py --robot --domain 64 --namespace w0 --ranges 0.02,nan,5 --lux 100,2000,0 [--count 40]
 """
 
 import argparse
@@ -76,6 +86,23 @@ class Twist(IdlStruct, typename="geometry_msgs::msg::dds_::Twist_"):
     angular: Vector3
 
 
+@dataclass
+class Illuminance(IdlStruct, typename="sensor_msgs::msg::dds_::Illuminance_"):
+    header: Header
+    illuminance: t.float64
+    variance: t.float64
+
+
+@dataclass
+class NetworkActivity(IdlStruct, typename="snn_msgs::msg::dds_::NetworkActivity_"):
+    header: Header
+    step: t.uint64
+    output_spikes: t.array[t.uint32, 2]
+    mean_weight: t.float64
+    weight_changes: t.uint32
+    lrs_synapses: t.uint32
+
+
 RESEND_S = 0.2
 
 
@@ -91,15 +118,61 @@ def wait_until(predicate, deadline):
     return False
 
 
+def floats(text):
+    return [float(v) for v in text.split(",")]
+
+
+def robot(args, qos):
+    """The robot mode (see the module doc)."""
+    ns = args.namespace.strip("/")
+    deadline = time.monotonic() + args.timeout
+    start = time.monotonic()
+    dp = DomainParticipant(args.domain)
+    ranges, lux = floats(args.ranges), floats(args.lux)
+    ps = [(DataWriter(dp, Topic(dp, f"rt/{ns}/ps{k}", Range), qos=qos), k) for k in (0, 2, 5)]
+    ls = [(DataWriter(dp, Topic(dp, f"rt/{ns}/ls{k}", Illuminance), qos=qos), k) for k in (0, 2, 5)]
+    cmd = DataReader(dp, Topic(dp, f"rt/{ns}/cmd_vel", Twist), qos=qos)
+    act = DataReader(dp, Topic(dp, f"rt/{ns}/network_activity", NetworkActivity), qos=qos)
+    writers = [w for w, _ in ps + ls]
+    matched = wait_until(lambda: all(w.get_publication_matched_status().current_count > 0 for w in writers)
+                         and cmd.get_subscription_matched_status().current_count > 0
+                         and act.get_subscription_matched_status().current_count > 0, deadline)
+    if not matched:
+        print(json.dumps({"error": "the controller's endpoints did not all match"}), flush=True)
+        return 2
+    print(json.dumps({"matched": round((time.monotonic() - start) * 1e3, 1)}), flush=True)
+    commands, steps = [], []
+    stamp = 0
+    while len(commands) < args.count and time.monotonic() < deadline:
+        stamp += 1
+        for (w, k), r in zip(ps, ranges):
+            w.write(Range(Header(Time(stamp, 0), f"ps{k}"), 1, 0.26, 0.005, 0.07, r, 0.0))
+        for (w, k), v in zip(ls, lux):
+            w.write(Illuminance(Header(Time(stamp, 0), f"ls{k}"), v, 0.0))
+        t_end = time.monotonic() + 0.02
+        while time.monotonic() < t_end:
+            commands.extend([tw.linear.x, tw.angular.z] for tw in cmd.take(N=64))
+            steps.extend(a.step for a in act.take(N=64))
+            time.sleep(0.002)
+    print(json.dumps({"cmd_vel": commands[:args.count], "steps": steps}), flush=True)
+    return 0 if len(commands) >= args.count else 1
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--domain", type=int, required=True)
     ap.add_argument("--count", type=int, default=20)
     ap.add_argument("--timeout", type=float, default=20.0)
+    ap.add_argument("--robot", action="store_true", help="robot mode against a standard-mode controller")
+    ap.add_argument("--namespace", default="/")
+    ap.add_argument("--ranges", default="0.02,0.05,0.07", help="ps0,ps2,ps5 in metres")
+    ap.add_argument("--lux", default="100,200,300", help="ls0,ls2,ls5 in lux")
     args = ap.parse_args()
 
     qos = Qos(Policy.Reliability.Reliable(duration(milliseconds=100)), Policy.Durability.Volatile,
               Policy.History.KeepLast(10))
+    if args.robot:
+        return robot(args, qos)
     start = time.monotonic()
     deadline = start + args.timeout
     dp = DomainParticipant(args.domain)

@@ -6,6 +6,7 @@
 //! `target/<profile>/examples/`), so build them first:
 //! `cargo build -p graph_runtime --examples` (CI builds everything before it runs the tests).
 
+pub mod graph;
 mod netns;
 mod process;
 
@@ -32,4 +33,14 @@ pub mod domains {
     pub const ENV_DOMAIN: u16 = 51;
     /// Different domains do not see each other (pong side; ping uses the next id).
     pub const DOMAINS_APART: u16 = 47;
+    /// Lock-step graph trials equal in-process trials.
+    pub const LOCKSTEP: u16 = 60;
+    /// `evolve --backend graph` equals in process.
+    pub const EVOLVE: u16 = 61;
+    /// Bad input over the wire.
+    pub const BAD_INPUT: u16 = 62;
+    /// A controller killed mid-trial.
+    pub const KILLED: u16 = 63;
+    /// The Python robot peer against standard mode.
+    pub const ROBOT_PEER: u16 = 64;
 }

@@ -2,7 +2,7 @@
 //! timeout, and killed when the guard is dropped, so a failing test never leaves a node running.
 
 use std::io::{BufRead, BufReader};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
 use std::time::{Duration, Instant};
@@ -57,17 +57,30 @@ pub enum ProcError {
 }
 
 /// Path of a binary built in this workspace's target directory: `examples/<name>` when
-/// `example` is true, else `<name>`. Found next to the running test executable
-/// (`target/<profile>/deps/..`).
+/// `example` is true, else `<name>`. Looked for next to the running test executable
+/// (`target/<profile>/deps/..`) and in `target/release/`: the release build is taken when it
+/// exists and is not older than the test profile's (CI builds `--release` before the tests,
+/// scripts/test.sh; graph trials in release are ~10× faster), else the test profile's.
 pub fn built_binary(name: &str, example: bool, package: &str) -> Result<PathBuf, ProcError> {
     let exe = std::env::current_exe().map_err(|e| ProcError::Io { what: "locate", name: "test executable".into(), reason: e.to_string() })?;
     let profile_dir = exe.parent().and_then(|deps| deps.parent()).map(PathBuf::from).unwrap_or_default();
-    let path = if example { profile_dir.join("examples").join(name) } else { profile_dir.join(name) };
-    if path.is_file() {
-        return Ok(path);
+    let in_dir = |dir: &Path| if example { dir.join("examples").join(name) } else { dir.join(name) };
+    let own = in_dir(&profile_dir);
+    let release = profile_dir.parent().map(|target| in_dir(&target.join("release")));
+    if let Some(release) = release.filter(|r| r.is_file() && !older(r, &own)) {
+        return Ok(release);
+    }
+    if own.is_file() {
+        return Ok(own);
     }
     let kind = if example { format!("--example {name}") } else { format!("--bin {name}") };
-    Err(ProcError::NotBuilt { path: path.display().to_string(), hint: format!("cargo build -p {package} {kind}") })
+    Err(ProcError::NotBuilt { path: own.display().to_string(), hint: format!("cargo build -p {package} {kind}") })
+}
+
+/// Whether `a` was modified before `b` (false when either time is unknown).
+fn older(a: &Path, b: &Path) -> bool {
+    let modified = |p: &Path| std::fs::metadata(p).and_then(|m| m.modified()).ok();
+    matches!((modified(a), modified(b)), (Some(x), Some(y)) if x < y)
 }
 
 /// A running child; dropping it kills it (SIGKILL) and reaps it.

@@ -4,27 +4,19 @@
 //!
 //! Real processes inside a loopback-only namespace; needs the workspace binaries built.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::time::Duration;
 
-use graph_tests::{built_binary, require_loopback_netns, Proc};
+use graph_tests::graph::{bin as built, pair};
+use graph_tests::{domains, require_loopback_netns};
 
-/// Phase B graph tests take ids 60–99; this file uses 61.
-const DOMAIN: u16 = 61;
-const STARTUP: Duration = Duration::from_secs(30);
+const DOMAIN: u16 = domains::EVOLVE;
 
 fn bin(name: &str) -> PathBuf {
-    built_binary(name, false, name).unwrap_or_else(|e| panic!("{e}"))
+    built(name).unwrap_or_else(|e| panic!("{e}"))
 }
 
-fn node(name: &str, args: &[String]) -> Proc {
-    let p = Proc::spawn(name, &bin(name), args, &[]).unwrap();
-    p.json_line(STARTUP, "a node's ready line").unwrap();
-    p
-}
-
-fn evolve(out: &PathBuf, extra: &[&str]) {
+fn evolve(out: &Path, extra: &[&str]) {
     let mut args = vec!["evolve", "--task", "tmaze", "--synapse", "unipolar", "--population", "10", "--generations", "3", "--seed", "4"];
     let o = out.display().to_string();
     args.extend(["--out", o.as_str()]);
@@ -41,13 +33,9 @@ fn graph_evolution_writes_the_same_generations_csv_as_in_process() {
     let d = DOMAIN.to_string();
     let mut nodes = Vec::new();
     for ns in ["/w0", "/w1"] {
-        let ros = ["--domain-id".to_string(), d.clone(), "--ros-args".into(), "-r".into(), format!("__ns:={ns}")];
-        nodes.push(node("arena_sim_node", &ros));
-        let mut ctl = vec!["run".to_string()];
-        ctl.extend(ros);
-        nodes.push(node("snn_controller_node", &ctl));
+        nodes.push(pair(DOMAIN, ns, &["--topics", "frame"], &["--topics", "frame"]).unwrap());
     }
-    let dir = std::env::temp_dir().join(format!("graphB-evolve-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("graph-evolve-{}", std::process::id()));
     let (local, graph) = (dir.join("local"), dir.join("graph"));
     evolve(&local, &[]);
     evolve(&graph, &["--backend", "graph", "--workers", "/w0,/w1", "--domain-id", &d]);

@@ -5,35 +5,17 @@
 //! for each synapse type (spec vector genomes).
 //!
 //! Real processes, inside a loopback-only namespace (scripts/in-netns.sh); needs the workspace
-//! binaries built (`cargo build --workspace --bins`).
+//! binaries built (`cargo build --workspace --bins`; the release ones are used when present).
 
-use std::path::PathBuf;
 use std::process::Command;
-use std::time::Duration;
 
-use graph_tests::{built_binary, require_loopback_netns, Proc};
+use graph_tests::graph::{bin as built, line_with, pair, STARTUP};
+use graph_tests::{domains, require_loopback_netns};
 
-/// Phase B graph tests take ids 60–99 (graph_tests::domains); this file uses 60.
-const DOMAIN: u16 = 60;
-const STARTUP: Duration = Duration::from_secs(30);
+const DOMAIN: u16 = domains::LOCKSTEP;
 
-fn bin(name: &str) -> PathBuf {
-    built_binary(name, false, name).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn strings(list: &[&str]) -> Vec<String> {
-    list.iter().map(|s| s.to_string()).collect()
-}
-
-fn pair(domain: u16, ns: &str) -> (Proc, Proc) {
-    let d = domain.to_string();
-    let remap = format!("__ns:={ns}");
-    let sim = Proc::spawn("arena_sim", &bin("arena_sim_node"), &strings(&["--domain-id", &d, "--ros-args", "-r", &remap]), &[]).unwrap();
-    sim.json_line(STARTUP, "arena_sim's ready line").unwrap();
-    let ctl = Proc::spawn("snn_controller", &bin("snn_controller_node"), &strings(&["run", "--domain-id", &d, "--ros-args", "-r", &remap]), &[])
-        .unwrap();
-    ctl.json_line(STARTUP, "snn_controller's ready line").unwrap();
-    (sim, ctl)
+fn bin(name: &str) -> std::path::PathBuf {
+    built(name).unwrap_or_else(|e| panic!("{e}"))
 }
 
 fn vector(name: &str) -> String {
@@ -67,8 +49,10 @@ fn graph_trials_equal_in_process_trials_bit_for_bit_for_each_synapse_type() {
         panic!("{e}");
     }
     let d = DOMAIN.to_string();
-    let (sim, _ctl) = pair(DOMAIN, "/w0");
-    let dir = std::env::temp_dir().join(format!("graphB-lockstep-{}", std::process::id()));
+    // Only the lock-step topics (sensor_frame, wheel_cmd, trial_status): the answer is the same
+    // with every topic (the bad-input and robot-peer tests run those), and 3× faster.
+    let (sim, _ctl) = pair(DOMAIN, "/w0", &["--topics", "frame"], &["--topics", "frame"]).unwrap();
+    let dir = std::env::temp_dir().join(format!("graph-lockstep-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for (genome, seed) in [("1-unipolar.genome.json", "3"), ("2-bipolar.genome.json", "5"), ("3-constant.genome.json", "8")] {
         let g = vector(genome);
@@ -81,8 +65,7 @@ fn graph_trials_equal_in_process_trials_bit_for_bit_for_each_synapse_type() {
         let poses = final_poses(&std::fs::read_to_string(&path).unwrap());
         assert_eq!(poses.len(), runs);
         for (k, pose) in poses.iter().enumerate() {
-            let end = sim.json_line(STARTUP, "the sim's trial_end line").unwrap();
-            let end = &end["trial_end"];
+            let end = line_with(&sim, "trial_end", STARTUP, "the sim's trial_end line").unwrap();
             let got = [end["x"].as_f64().unwrap(), end["y"].as_f64().unwrap(), end["heading"].as_f64().unwrap()];
             assert_eq!(got.map(f64::to_bits), pose.map(f64::to_bits), "{genome} run {k}: final pose {got:?} vs in process {pose:?}");
             assert_eq!(end["steps"], report["runs"][k]["steps"]);

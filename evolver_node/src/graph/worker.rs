@@ -95,6 +95,34 @@ async fn within<T>(limit: Duration, what: &'static str, fut: impl std::future::F
     }
 }
 
+/// How often a wait for a match is made afresh (see [`settle`]).
+const RECHECK: Duration = Duration::from_millis(250);
+
+/// Waits until `wait()` resolves, making the wait afresh every [`RECHECK`] until `deadline`.
+///
+/// ros2-client's `wait_for_service` / `wait_for_publisher` look at the match table once, then
+/// only re-check it when a graph event arrives on a channel of 8 that drops what does not fit.
+/// When a burst of discovery events (every endpoint of two new nodes) comes while the waiting
+/// thread is not scheduled, the one event that mattered can be dropped and the wait never
+/// ends, although the match exists: that was the 60 s "worker pair" flake of the lock-step
+/// test. A fresh wait reads the table again, so a missed event costs at most [`RECHECK`].
+async fn settle<F: std::future::Future<Output = ()>>(
+    deadline: Instant,
+    limit: Duration,
+    what: &'static str,
+    wait: impl Fn() -> F,
+) -> Result<(), AttemptError> {
+    loop {
+        let left = deadline.saturating_duration_since(Instant::now());
+        if left.is_zero() {
+            return Err(AttemptError::Timeout { what, seconds: limit.as_secs_f64() });
+        }
+        if within(left.min(RECHECK), what, wait()).await.is_ok() {
+            return Ok(());
+        }
+    }
+}
+
 /// The run's result from the statuses of its trial: the final one, and the step of the first
 /// phase-2 status (the T-maze phase switch, = steps in phase 1).
 pub fn run_result(start: &RunStart, last: &TrialStatus, phase2_from: Option<u64>) -> Option<RunResult> {
@@ -136,9 +164,10 @@ impl Worker {
 
     async fn reachable(&self) -> Result<(), AttemptError> {
         let (node, limit) = (self.node.node(), self.timeouts.reachable);
-        within(limit, "set_genome service", self.set_genome.wait_for_service(node)).await?;
-        within(limit, "start_trial service", self.start_trial.wait_for_service(node)).await?;
-        within(limit, "trial_status publisher", self.status.wait_for_publisher(node)).await?;
+        let deadline = Instant::now() + limit;
+        settle(deadline, limit, "set_genome service", || self.set_genome.wait_for_service(node)).await?;
+        settle(deadline, limit, "start_trial service", || self.start_trial.wait_for_service(node)).await?;
+        settle(deadline, limit, "trial_status publisher", || self.status.wait_for_publisher(node)).await?;
         Ok(())
     }
 

@@ -11,7 +11,7 @@ use snn_controller_node::genome::Genome;
 use snn_msgs::SetGenomeRequest;
 
 use super::state::Controller;
-use super::InputMode;
+use super::{InputMode, OutputSet};
 
 /// Options of `run`.
 #[derive(Debug, Clone, clap::Args)]
@@ -28,6 +28,10 @@ pub struct RunArgs {
     /// Standard mode: robot step period in ms (64 on the e-puck).
     #[arg(long, default_value_t = 64)]
     pub period_ms: u64,
+    /// Topics each answer is published on: all (INTERFACES.md) or frame (wheel_cmd only in
+    /// frame mode, cmd_vel only in standard mode).
+    #[arg(long, value_enum, default_value_t = OutputSet::All)]
+    pub topics: OutputSet,
 }
 
 /// Splits `--ros-args …` off the process arguments (clap parses the rest).
@@ -53,7 +57,7 @@ pub fn run(args: &RunArgs, ros: &RosArgs) -> anyhow::Result<()> {
         let resp = controller.set_genome(&req);
         anyhow::ensure!(resp.accepted, "genome {}: {}", path.display(), resp.message);
     }
-    super::run(&opts, args.input, Duration::from_millis(args.period_ms.max(1)), controller, &shutdown)
+    super::run(&opts, args.input, args.topics, Duration::from_millis(args.period_ms.max(1)), controller, &shutdown)
 }
 
 fn init_logging(ros_level: Option<&str>) {

@@ -40,6 +40,16 @@ pub enum InputMode {
     Standard,
 }
 
+/// Which topics an answer is published on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum OutputSet {
+    /// wheel_cmd (frame mode), cmd_vel and network_activity (INTERFACES.md).
+    All,
+    /// Only what the other side needs: wheel_cmd in frame mode, cmd_vel in standard mode
+    /// (the lock-step minimum; faster).
+    Frame,
+}
+
 /// What the loop reacts to.
 enum Event {
     Frame(SensorFrame),
@@ -55,15 +65,22 @@ struct Outputs {
     wheel_cmd: Publisher<WheelCommand>,
     cmd_vel: Publisher<Twist>,
     activity: Publisher<NetworkActivity>,
+    set: OutputSet,
 }
 
 impl Outputs {
-    fn send(&self, a: Answer, with_wheel_cmd: bool) -> anyhow::Result<()> {
-        if with_wheel_cmd {
+    fn send(&self, a: Answer, frame_mode: bool) -> anyhow::Result<()> {
+        let all = self.set == OutputSet::All;
+        if frame_mode {
             self.wheel_cmd.publish(a.wheel_cmd).map_err(|e| anyhow!("publishing wheel_cmd: {e:?}"))?;
         }
-        self.cmd_vel.publish(a.cmd_vel).map_err(|e| anyhow!("publishing cmd_vel: {e:?}"))?;
-        self.activity.publish(a.network_activity).map_err(|e| anyhow!("publishing network_activity: {e:?}"))
+        if all || !frame_mode {
+            self.cmd_vel.publish(a.cmd_vel).map_err(|e| anyhow!("publishing cmd_vel: {e:?}"))?;
+        }
+        if all {
+            self.activity.publish(a.network_activity).map_err(|e| anyhow!("publishing network_activity: {e:?}"))?;
+        }
+        Ok(())
     }
 }
 
@@ -84,12 +101,20 @@ impl Warned {
 
 /// Starts the node with `controller` (maybe already holding a genome) and runs it until
 /// SIGINT/SIGTERM.
-pub fn run(opts: &GraphOptions, input: InputMode, period: Duration, mut controller: Controller, shutdown: &Shutdown) -> anyhow::Result<()> {
+pub fn run(
+    opts: &GraphOptions,
+    input: InputMode,
+    set: OutputSet,
+    period: Duration,
+    mut controller: Controller,
+    shutdown: &Shutdown,
+) -> anyhow::Result<()> {
     let mut node = GraphNode::start(opts)?;
     let out = Outputs {
         wheel_cmd: node.publish_to(&topics::WHEEL_CMD)?,
         cmd_vel: node.publish_to(&topics::CMD_VEL)?,
         activity: node.publish_to(&topics::NETWORK_ACTIVITY)?,
+        set,
     };
     let set_genome: Server<SetGenomeRequest, SetGenomeResponse> = node.serve(&topics::SET_GENOME)?;
     let reset: Server<TriggerRequest, TriggerResponse> = node.serve(&topics::RESET)?;

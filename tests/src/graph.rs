@@ -1,0 +1,64 @@
+//! Starting the graph's node binaries for a test: the binaries (release build preferred, see
+//! [`built_binary`]), one node waiting for its `ready` line, and an `arena_sim` +
+//! `snn_controller` worker pair in a namespace.
+
+use std::path::PathBuf;
+use std::time::Duration;
+
+use crate::{built_binary, Proc, ProcError};
+
+/// How long a node may take to print its `ready` line (a loaded 2-core machine).
+pub const STARTUP: Duration = Duration::from_secs(30);
+
+/// The workspace binary `name` (package of the same name).
+pub fn bin(name: &str) -> Result<PathBuf, ProcError> {
+    built_binary(name, false, name)
+}
+
+/// Owned strings of `list`.
+pub fn strings(list: &[&str]) -> Vec<String> {
+    list.iter().map(|s| s.to_string()).collect()
+}
+
+/// Starts binary `name` with `args` and waits for its `{"ready": …}` line.
+pub fn node(name: &str, args: &[String]) -> Result<Proc, ProcError> {
+    let p = Proc::spawn(name, &bin(name)?, args, &[])?;
+    p.json_line(STARTUP, "a node's ready line")?;
+    Ok(p)
+}
+
+/// The graph options every node of a test gets: its domain and `namespace` as `--ros-args`.
+pub fn graph_args(domain: u16, namespace: &str) -> Vec<String> {
+    strings(&["--domain-id", &domain.to_string(), "--ros-args", "-r", &format!("__ns:={namespace}")])
+}
+
+/// A worker pair in `namespace`: `arena_sim_node` and `snn_controller_node run`, each with
+/// its extra options (`--topics frame`, `--input standard`, …) before the graph options.
+pub fn pair(domain: u16, namespace: &str, sim_extra: &[&str], ctl_extra: &[&str]) -> Result<(Proc, Proc), ProcError> {
+    let mut sim = strings(sim_extra);
+    sim.extend(graph_args(domain, namespace));
+    let sim = node("arena_sim_node", &sim)?;
+    let ctl = controller(domain, namespace, ctl_extra)?;
+    Ok((sim, ctl))
+}
+
+/// `snn_controller_node run` in `namespace`.
+pub fn controller(domain: u16, namespace: &str, extra: &[&str]) -> Result<Proc, ProcError> {
+    let mut ctl = vec!["run".to_string()];
+    ctl.extend(strings(extra));
+    ctl.extend(graph_args(domain, namespace));
+    node("snn_controller_node", &ctl)
+}
+
+/// The next JSON line of `proc` that has the key `key` (e.g. `trial_end`; lines with other
+/// keys, such as the sim's `trial_start`, are skipped); its value. At most `timeout` in all.
+pub fn line_with(proc: &Proc, key: &str, timeout: Duration, waiting_for: &'static str) -> Result<serde_json::Value, ProcError> {
+    let deadline = std::time::Instant::now() + timeout;
+    loop {
+        let left = deadline.saturating_duration_since(std::time::Instant::now());
+        let mut line = proc.json_line(left, waiting_for)?;
+        if let Some(v) = line.get_mut(key) {
+            return Ok(v.take());
+        }
+    }
+}
