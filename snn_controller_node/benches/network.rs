@@ -1,8 +1,14 @@
 //! One robot step (21 processing steps, MODEL.md §3–§4) of a 9-hidden, 50 %-connected
-//! network, for each synapse type. The genome and the inputs are fixed pseudo-random
-//! draws from a seeded ChaCha RNG. Throughput is reported in robot steps per second.
+//! network, for each synapse type and three input regimes. The genome and the inputs
+//! are fixed pseudo-random draws from a seeded ChaCha RNG. Throughput is reported in
+//! robot steps per second.
+//!
+//! With `SNN_BENCH_LOOP=<steps>` (and optionally `SNN_BENCH_CASE=<substring>`) the
+//! binary skips criterion and runs a plain loop of that many robot steps per case:
+//! a driver for `valgrind --tool=callgrind --toggle-collect='*robot_step*'`, whose
+//! instruction counts stay stable on a loaded machine.
 
-use criterion::{black_box, criterion_main, Criterion, Throughput};
+use criterion::{black_box, Criterion, Throughput};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use snn_controller_node::genome::{sites, Connection, Genome, HiddenNeuron, Rates, SynapseType};
@@ -37,37 +43,84 @@ fn genome(synapse: SynapseType, rng: &mut ChaCha8Rng) -> Genome {
     }
 }
 
-fn robot_step(c: &mut Criterion) {
-    let mut group = c.benchmark_group("robot_step_h9_50pct");
-    group.throughput(Throughput::Elements(1));
+/// Input regimes: (name, light range, IR range), each s_k uniform in its range.
+/// "dense": everything U[0, 1] (most neurons spike at almost every step). "sparse":
+/// U[0, 0.1] (dark, nothing near: neurons near their baseline of one spike every third
+/// step). "trial": what trials mostly see (docs/model-notes/arena.md: facing the bulb
+/// from 0.5–1.4 m gives light 0.18–0.43, ±0.10 noise; IR is 0 beyond 7 cm, ±0.02
+/// noise): light U[0.1, 0.5], IR U[0, 0.1].
+/// A uniform range (low, high).
+type Range = (f64, f64);
+
+const REGIMES: [(&str, Range, Range); 3] = [
+    ("dense", (0.0, 1.0), (0.0, 1.0)),
+    ("sparse", (0.0, 0.1), (0.0, 0.1)),
+    ("trial", (0.1, 0.5), (0.0, 0.1)),
+];
+
+/// Every case: (id, network, 64 input rows cycled so the network sees changing inputs
+/// as in a trial).
+fn cases() -> Vec<(String, Network, Vec<[f64; 6]>)> {
+    let mut cases = Vec::new();
     for synapse in SynapseType::ALL {
         let mut rng = ChaCha8Rng::seed_from_u64(20240601);
         let g = genome(synapse, &mut rng);
-        // 64 input rows cycled, so the network sees changing inputs as in a trial:
-        // "dense" draws s_k from U[0, 1] (most neurons spike at almost every step),
-        // "sparse" from U[0, 0.1] (dark, nothing near: neurons near their baseline of
-        // one spike every third step).
-        for (name, scale) in [("dense", 1.0), ("sparse", 0.1)] {
+        for (name, light, ir) in REGIMES {
             let rows: Vec<[f64; 6]> = (0..64)
-                .map(|_| std::array::from_fn(|_| scale * rng.random::<f64>()))
-                .collect();
-            let mut net = Network::new(&g);
-            let mut k = 0;
-            let id = format!("{synapse}/{name}/{}_synapses", net.synapse_count());
-            group.bench_function(id, |b| {
-                b.iter(|| {
-                    k = (k + 1) & 63;
-                    black_box(net.robot_step(black_box(&rows[k])))
+                .map(|_| {
+                    std::array::from_fn(|k| {
+                        let (lo, hi) = if k < 3 { light } else { ir };
+                        lo + (hi - lo) * rng.random::<f64>()
+                    })
                 })
-            });
+                .collect();
+            let net = Network::new(&g);
+            let id = format!("{synapse}/{name}/{}_synapses", net.synapse_count());
+            cases.push((id, net, rows));
         }
+    }
+    cases
+}
+
+fn robot_step(c: &mut Criterion) {
+    let mut group = c.benchmark_group("robot_step_h9_50pct");
+    group.throughput(Throughput::Elements(1));
+    for (id, mut net, rows) in cases() {
+        let mut k = 0;
+        group.bench_function(id, |b| {
+            b.iter(|| {
+                k = (k + 1) & 63;
+                black_box(net.robot_step(black_box(&rows[k])))
+            })
+        });
     }
     group.finish();
 }
 
-// criterion's macros generate undocumented items.
-#[allow(missing_docs)]
-mod entry {
-    criterion::criterion_group!(benches, super::robot_step);
+/// `SNN_BENCH_LOOP` mode: `steps` robot steps of every case whose id contains `filter`.
+fn plain_loop(steps: usize, filter: &str) {
+    for (id, mut net, rows) in cases() {
+        if !id.contains(filter) {
+            continue;
+        }
+        let mut spikes = 0u64;
+        for k in 0..steps {
+            let report = net.robot_step(black_box(&rows[k & 63]));
+            spikes += u64::from(report.output_spikes[0] + report.output_spikes[1]);
+        }
+        eprintln!("{id}: {steps} robot steps, {spikes} output spikes");
+    }
 }
-criterion_main!(entry::benches);
+
+fn main() {
+    if let Some(steps) = std::env::var("SNN_BENCH_LOOP")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
+        plain_loop(steps, &std::env::var("SNN_BENCH_CASE").unwrap_or_default());
+        return;
+    }
+    let mut c = Criterion::default().configure_from_args();
+    robot_step(&mut c);
+    c.final_summary();
+}

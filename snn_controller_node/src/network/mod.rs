@@ -16,6 +16,7 @@
 //! bit for bit.
 
 mod step;
+mod sum;
 mod topology;
 
 use crate::action::Action;
@@ -111,14 +112,7 @@ impl Network {
     /// One robot step: 21 processing steps with the same scaled inputs (§3, §4).
     pub fn robot_step(&mut self, inputs: &[f64; 6]) -> StepReport {
         self.state.set_inputs(inputs);
-        let mut output_spikes = [0u32; 2];
-        let mut weight_changes = 0;
-        for _ in 0..STEPS_PER_ROBOT_STEP {
-            let (spikes, changes) = self.state.step(&self.topo);
-            output_spikes[0] += u32::from(spikes[0]);
-            output_spikes[1] += u32::from(spikes[1]);
-            weight_changes += changes;
-        }
+        let (output_spikes, weight_changes) = self.state.run(&self.topo, STEPS_PER_ROBOT_STEP);
         let (mean_weight, lrs_synapses) = self.state.weight_stats(&self.topo);
         StepReport {
             action: Action::from_outputs(
@@ -137,7 +131,8 @@ impl Network {
     /// [`Network::robot_step`] is 21 of these.
     pub fn processing_step(&mut self, inputs: &[f64; 6]) -> ([bool; 2], u32) {
         self.state.set_inputs(inputs);
-        self.state.step(&self.topo)
+        let (spikes, changes) = self.state.run(&self.topo, 1);
+        ([spikes[0] == 1, spikes[1] == 1], changes)
     }
 
     /// Number of synapses (occupied sites).
@@ -167,7 +162,7 @@ impl Network {
 
     /// Current weight of the synapse `from → to`, `None` if there is none.
     pub fn weight(&self, from: NodeRef, to: NodeRef) -> Option<f64> {
-        self.topo.find(from, to).map(|s| self.state.weight[s])
+        self.topo.find(from, to).map(|s| self.state.weight(&self.topo, s))
     }
 
     /// Unipolar coincidence counter S_c of `from → to` (0 for the other types).
@@ -194,7 +189,7 @@ impl Network {
             (
                 node(self.topo.pre[s]),
                 node(self.topo.post[s]),
-                self.state.weight[s],
+                self.state.weight(&self.topo, s),
             )
         })
     }

@@ -1,40 +1,20 @@
 //! The network's fixed structure, compiled from a genome for fast stepping.
 //!
 //! Neurons get one index each: inputs 0–5, hidden 6..6+H by position, outputs after.
-//! Synapses are stored sorted by (postsynaptic index, presynaptic index), so walking
-//! the set bits of a bitset over synapses in ascending order visits, for each
-//! postsynaptic neuron, its presynaptic neurons in ascending order: the summation order
-//! of MODEL.md §3.1. Per neuron there is a sparse list of the bitset words its outgoing
-//! synapses occupy, and the storage range of its incoming synapses; per delay, the words of the synapses with that delay.
+//! Synapses are stored sorted by (postsynaptic index, presynaptic index), so the bits of
+//! a bitset over synapses that belong to one postsynaptic neuron are contiguous and in
+//! the summation order of MODEL.md §3.1. Per neuron there is a dense bitset (`words`
+//! words) of its outgoing synapses and one of its incoming synapses, and per delay one
+//! of the synapses with that delay: every bitset operation of a step is a fixed number
+//! of whole-word operations.
 
 use crate::genome::{is_legal_site, Genome, NodeRef, SynapseType, INPUTS, OUTPUTS};
 
-/// One word of a bitset over synapses: `mask` at word index `word`.
+/// Where neuron k's incoming synapses are in storage order: `lo..lo + len`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) struct WordMask {
-    pub word: u32,
-    pub mask: u64,
-}
-
-/// The synapses of delay `delay` that live in word `word`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) struct DelayMask {
-    pub delay: u32,
-    pub word: u32,
-    pub mask: u64,
-}
-
-/// Where neuron k's synapses are: incoming `in_lo..in_hi` in storage order (storage is
-/// sorted by postsynaptic neuron), outgoing words `out[out_lo..out_hi]`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(super) struct NodeSpan {
-    pub in_lo: u32,
-    pub in_hi: u32,
-    pub out_lo: u32,
-    pub out_hi: u32,
-    /// Words of k's incoming synapses: `inc[inc_lo..inc_hi]`.
-    pub inc_lo: u32,
-    pub inc_hi: u32,
+pub(super) struct InSpan {
+    pub lo: u32,
+    pub len: u32,
 }
 
 /// Immutable structure of a network.
@@ -43,21 +23,25 @@ pub(super) struct Topology {
     pub synapse: SynapseType,
     pub hidden: usize,
     pub neurons: usize,
-    /// Words of a bitset over synapses.
+    /// Words of a bitset over synapses (at least 1).
     pub words: usize,
     /// Per synapse, in storage order.
     pub pre: Vec<u32>,
     pub post: Vec<u32>,
     pub sign: Vec<f64>,
     pub genome_weight: Vec<f64>,
-    /// Per neuron, where its synapses are.
-    pub nodes: Vec<NodeSpan>,
-    /// Words of each neuron's outgoing synapses (see [`NodeSpan`]).
-    pub out: Vec<WordMask>,
-    /// Words of each neuron's incoming synapses (see [`NodeSpan`]).
-    pub inc: Vec<WordMask>,
-    /// All (delay, word) groups with at least one synapse, delay ascending.
-    pub delays: Vec<DelayMask>,
+    /// Unipolar: per synapse, sign × (0.1, 0.9), the signed weight in HRS and LRS.
+    pub signed_states: Vec<[f64; 2]>,
+    /// Per neuron, its incoming synapses.
+    pub spans: Vec<InSpan>,
+    /// `out[k·words..]`: the synapses whose presynaptic neuron is k.
+    pub out: Vec<u64>,
+    /// `inc[k·words..]`: the synapses whose postsynaptic neuron is k.
+    pub inc: Vec<u64>,
+    /// The delays that occur, ascending, and `delay_masks[i·words..]`: the synapses of
+    /// delay `delays[i]`.
+    pub delays: Vec<u32>,
+    pub delay_masks: Vec<u64>,
     /// Ring length (a power of two greater than the largest delay).
     pub ring: usize,
 }
@@ -79,23 +63,8 @@ pub(super) fn delay(from: NodeRef, to: NodeRef) -> u32 {
     }
 }
 
-fn sparse_lists(groups: &[Vec<usize>]) -> (Vec<u32>, Vec<WordMask>) {
-    let mut start = vec![0u32];
-    let mut list: Vec<WordMask> = Vec::new();
-    for synapses in groups {
-        let begin = list.len();
-        // `synapses` is ascending, so words come out ascending.
-        for &s in synapses {
-            let (word, bit) = ((s / 64) as u32, 1u64 << (s % 64));
-            let same_word = list.len() > begin && list.last().is_some_and(|l| l.word == word);
-            match list.last_mut() {
-                Some(last) if same_word => last.mask |= bit,
-                _ => list.push(WordMask { word, mask: bit }),
-            }
-        }
-        start.push(list.len() as u32);
-    }
-    (start, list)
+fn set(bits: &mut [u64], s: usize) {
+    bits[s / 64] |= 1 << (s % 64);
 }
 
 impl Topology {
@@ -121,48 +90,31 @@ impl Topology {
         syn.sort_by_key(|&(post, pre, _, _)| (post, pre));
 
         let excitatory = |pre: usize| pre < INPUTS || genome.hidden[pre - INPUTS].excitatory;
-        let count = syn.len();
-        let words = count.div_ceil(64).max(1);
-        let mut outgoing = vec![Vec::new(); neurons];
-        let mut incoming = vec![Vec::new(); neurons];
+        let words = syn.len().div_ceil(64).max(1);
         let max_delay = syn.iter().map(|s| s.2).max().unwrap_or(1);
-        let mut by_delay = vec![vec![0u64; words]; max_delay as usize + 1];
+        let mut out = vec![0u64; neurons * words];
+        let mut inc = vec![0u64; neurons * words];
+        let mut by_delay = vec![0u64; (max_delay as usize + 1) * words];
+        let mut spans = vec![InSpan { lo: 0, len: 0 }; neurons];
         for (s, &(post, pre, d, _)) in syn.iter().enumerate() {
-            outgoing[pre].push(s);
-            incoming[post].push(s);
-            by_delay[d as usize][s / 64] |= 1 << (s % 64);
+            set(&mut out[pre * words..], s);
+            set(&mut inc[post * words..], s);
+            set(&mut by_delay[d as usize * words..], s);
+            if spans[post].len == 0 {
+                spans[post].lo = s as u32;
+            }
+            spans[post].len += 1;
         }
-        let (out_start, out) = sparse_lists(&outgoing);
-        let (inc_start, inc) = sparse_lists(&incoming);
-        let mut in_lo = 0u32;
-        let nodes = (0..neurons)
-            .map(|k| {
-                let in_hi = in_lo + incoming[k].len() as u32;
-                let span = NodeSpan {
-                    in_lo,
-                    in_hi,
-                    out_lo: out_start[k],
-                    out_hi: out_start[k + 1],
-                    inc_lo: inc_start[k],
-                    inc_hi: inc_start[k + 1],
-                };
-                in_lo = in_hi;
-                span
-            })
-            .collect();
-        let delays = by_delay
+        let (mut delays, mut delay_masks) = (Vec::new(), Vec::new());
+        for (d, mask) in by_delay.chunks_exact(words).enumerate() {
+            if mask.iter().any(|&m| m != 0) {
+                delays.push(d as u32);
+                delay_masks.extend_from_slice(mask);
+            }
+        }
+        let sign: Vec<f64> = syn
             .iter()
-            .enumerate()
-            .flat_map(|(d, ws)| {
-                ws.iter()
-                    .enumerate()
-                    .filter(|(_, m)| **m != 0)
-                    .map(move |(w, &mask)| DelayMask {
-                        delay: d as u32,
-                        word: w as u32,
-                        mask,
-                    })
-            })
+            .map(|s| if excitatory(s.1) { 1.0 } else { -1.0 })
             .collect();
         Topology {
             synapse: genome.synapse,
@@ -171,15 +123,17 @@ impl Topology {
             words,
             pre: syn.iter().map(|s| s.1 as u32).collect(),
             post: syn.iter().map(|s| s.0 as u32).collect(),
-            sign: syn
+            signed_states: sign
                 .iter()
-                .map(|s| if excitatory(s.1) { 1.0 } else { -1.0 })
+                .map(|s| [s * super::UNIPOLAR_HRS, s * super::UNIPOLAR_LRS])
                 .collect(),
+            sign,
             genome_weight: syn.iter().map(|s| s.3).collect(),
-            nodes,
+            spans,
             out,
             inc,
             delays,
+            delay_masks,
             ring: (max_delay as usize + 1).next_power_of_two(),
         }
     }
