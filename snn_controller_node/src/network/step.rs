@@ -178,8 +178,7 @@ impl State {
             .zip(out.chunks_exact(words))
             .zip(topo.inc[INPUTS * words..].chunks_exact(words));
         for (n, ((span, out), inc)) in neurons.iter_mut().zip(wiring) {
-            let (lo, len) = (span.lo as usize, span.len as usize);
-            let current = inputs.current(K == UNIPOLAR, lo, len, n);
+            let current = inputs.current(K == UNIPOLAR, span, n);
             let spiked = update(n, current, t);
             for w in 0..words {
                 slot[w] |= out[w] & spiked;
@@ -316,7 +315,10 @@ impl State {
 /// reset. Returns all ones if it spiked, else 0.
 #[inline(always)]
 fn update(n: &mut Neuron, current: f64, t: u64) -> u64 {
-    let v = (n.m + ((current + A) - B * n.m)).max(0.0);
+    let v = n.m + ((current + A) - B * n.m);
+    // max(v, 0) (NaN → 0): m is never −0.0 (it starts +0.0, C = +0.0, and a sum is
+    // −0.0 only if both terms are), so this is f64::max bit for bit, in one maxsd.
+    let v = if v > 0.0 { v } else { 0.0 };
     let spiked = v > M_THETA;
     n.m = if spiked { C } else { v };
     n.last_spike = if spiked { t } else { n.last_spike };

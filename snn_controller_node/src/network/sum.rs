@@ -3,49 +3,61 @@
 //! I_j is the sum, over the synapses into j with a spike arriving now, of the signed
 //! weights, in ascending presynaptic order, from 0.0. A sum that starts from +0.0 is
 //! never −0.0 (x + (−x) = +0.0 and +0.0 + −0.0 = +0.0 under round-to-nearest), so adding
-//! +0.0 for a synapse without an arrival leaves it unchanged bit for bit: the masked
-//! loop below, and 0.0 for "nothing arrived", are that same ordered sum. With fixed
+//! +0.0 for a synapse without an arrival leaves it unchanged bit for bit: the loop below,
+//! which skips them, and 0.0 for "nothing arrived" are that same ordered sum. With fixed
 //! weights the sum depends on the arrival pattern only, so it can be cached; unipolar
 //! weights are one of two values chosen by the LRS bit, so there the key is the arrival
 //! pattern plus the LRS bits of the synapses that arrived, and a toggle needs no
 //! invalidation.
 
-/// Per-neuron state, kept together (one cache line holds a neuron).
+use super::topology::InSpan;
+
+/// Entries of a neuron's input-sum cache (a power of two).
+const CACHE: usize = 16;
+
+/// One cached input sum: key (arrival bits over a neuron's incoming synapses, and for
+/// unipolar the LRS bits of those) and its sum. Key (0, _) never enters: it means empty.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Entry {
+    key: (u64, u64),
+    sum: f64,
+}
+
+/// Per-neuron state, kept together.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Neuron {
     /// Membrane potential m_k.
     pub m: f64,
     /// Step of the last spike (u64::MAX: never), for LS and the outputs.
     pub last_spike: u64,
-    /// Two recent keys (arrival bits over k's incoming synapses, and for unipolar the
-    /// LRS bits of those) and their sums; key (0, _) never enters, so it means empty.
-    pub cache_key: [(u64, u64); 2],
-    pub cache_sum: [f64; 2],
-    /// The slot to replace next.
-    pub cache_next: u8,
     /// An incoming weight changed since the cached sums were computed (bipolar).
     pub dirty: bool,
+    /// Direct-mapped cache of recent input sums, indexed by a hash of the key.
+    cache: [Entry; CACHE],
 }
+
+const EMPTY: Entry = Entry {
+    key: (0, 0),
+    sum: 0.0,
+};
 
 impl Neuron {
     /// Trial start: m = 0, never spiked, empty cache.
     pub const START: Neuron = Neuron {
         m: 0.0,
         last_spike: u64::MAX,
-        cache_key: [(0, 0); 2],
-        cache_sum: [0.0; 2],
-        cache_next: 0,
         dirty: false,
+        cache: [EMPTY; CACHE],
     };
 }
 
-/// The `len` (1..=64) bits of a bitset starting at bit `lo`; `bits` has one zero word
-/// of padding at the end.
+/// The bits of a neuron's incoming synapses (at most 64) in a bitset padded by one
+/// zero word.
 #[inline(always)]
-pub(super) fn extract(bits: &[u64], lo: usize, len: usize) -> u64 {
-    let (word, offset) = (lo / 64, lo % 64);
+fn extract(bits: &[u64], span: &InSpan) -> u64 {
+    let word = span.word as usize;
     let pair = (u128::from(bits[word + 1]) << 64) | u128::from(bits[word]);
-    (pair >> offset) as u64 & (u64::MAX >> (64 - len))
+    (pair >> (span.offset & 63)) as u64 & span.mask
 }
 
 /// Bit `s` of a bitset.
@@ -65,51 +77,50 @@ pub(super) struct Inputs<'a> {
 }
 
 impl Inputs<'_> {
-    /// I_k for the neuron whose incoming synapses are `lo..lo + len`; `unipolar` is a
+    /// I_k for the neuron whose incoming synapses are `span`; `unipolar` is a
     /// constant at every (inlined) call.
     #[inline(always)]
-    pub fn current(&self, unipolar: bool, lo: usize, len: usize, n: &mut Neuron) -> f64 {
-        if len == 0 {
-            return 0.0;
-        }
+    pub fn current(&self, unipolar: bool, span: &InSpan, n: &mut Neuron) -> f64 {
+        let (lo, len) = (span.lo as usize, span.len as usize);
         if len > 64 {
             return self.wide(unipolar, lo, len);
         }
-        let bits = extract(self.arrivals, lo, len);
+        let bits = extract(self.arrivals, span);
         if bits == 0 {
             return 0.0;
         }
         let lrs = if unipolar {
-            extract(self.lrs, lo, len) & bits
+            extract(self.lrs, span) & bits
         } else {
             0
         };
         if !unipolar && n.dirty {
-            n.cache_key = [(0, 0); 2];
+            n.cache = [EMPTY; CACHE];
             n.dirty = false;
         }
         let key = (bits, lrs);
-        if key == n.cache_key[0] {
-            return n.cache_sum[0];
-        }
-        if key == n.cache_key[1] {
-            return n.cache_sum[1];
+        let hash = (bits ^ lrs.rotate_left(32)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let entry = &mut n.cache[(hash >> 32) as usize % CACHE];
+        if entry.key == key {
+            return entry.sum;
         }
         let mut current = 0.0;
+        let mut arrived = bits;
         if unipolar {
-            for (i, states) in self.states[lo..lo + len].iter().enumerate() {
-                let w = if lrs >> i & 1 == 1 { states[1] } else { states[0] };
-                current += f64::from_bits(w.to_bits() & (bits >> i & 1).wrapping_neg());
+            let states = &self.states[lo..lo + len];
+            while arrived != 0 {
+                let i = arrived.trailing_zeros() as usize;
+                current += states[i][(lrs >> i & 1) as usize];
+                arrived &= arrived - 1;
             }
         } else {
-            for (i, w) in self.signed[lo..lo + len].iter().enumerate() {
-                current += f64::from_bits(w.to_bits() & (bits >> i & 1).wrapping_neg());
+            let signed = &self.signed[lo..lo + len];
+            while arrived != 0 {
+                current += signed[arrived.trailing_zeros() as usize];
+                arrived &= arrived - 1;
             }
         }
-        let slot = usize::from(n.cache_next & 1);
-        n.cache_key[slot] = key;
-        n.cache_sum[slot] = current;
-        n.cache_next ^= 1;
+        *entry = Entry { key, sum: current };
         current
     }
 

@@ -10,11 +10,16 @@
 
 use crate::genome::{is_legal_site, Genome, NodeRef, SynapseType, INPUTS, OUTPUTS};
 
-/// Where neuron k's incoming synapses are in storage order: `lo..lo + len`.
+/// Where neuron k's incoming synapses are in storage order: `lo..lo + len`; for
+/// len ≤ 64 their bits in a bitset are `(word, word + 1) >> offset & mask` (mask = 0
+/// without incoming synapses).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(super) struct InSpan {
     pub lo: u32,
     pub len: u32,
+    pub word: u32,
+    pub offset: u32,
+    pub mask: u64,
 }
 
 /// Immutable structure of a network.
@@ -95,7 +100,16 @@ impl Topology {
         let mut out = vec![0u64; neurons * words];
         let mut inc = vec![0u64; neurons * words];
         let mut by_delay = vec![0u64; (max_delay as usize + 1) * words];
-        let mut spans = vec![InSpan { lo: 0, len: 0 }; neurons];
+        let mut spans = vec![
+            InSpan {
+                lo: 0,
+                len: 0,
+                word: 0,
+                offset: 0,
+                mask: 0
+            };
+            neurons
+        ];
         for (s, &(post, pre, d, _)) in syn.iter().enumerate() {
             set(&mut out[pre * words..], s);
             set(&mut inc[post * words..], s);
@@ -104,6 +118,15 @@ impl Topology {
                 spans[post].lo = s as u32;
             }
             spans[post].len += 1;
+        }
+        for span in &mut spans {
+            span.word = span.lo / 64;
+            span.offset = span.lo % 64;
+            span.mask = match span.len {
+                0 => 0,
+                len @ 1..=64 => u64::MAX >> (64 - len),
+                _ => u64::MAX,
+            };
         }
         let (mut delays, mut delay_masks) = (Vec::new(), Vec::new());
         for (d, mask) in by_delay.chunks_exact(words).enumerate() {
