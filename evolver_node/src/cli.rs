@@ -6,6 +6,7 @@ mod files;
 mod record;
 mod replay;
 mod replicate;
+mod report;
 mod trial;
 
 use clap::{Parser, Subcommand};
@@ -30,6 +31,8 @@ pub enum Command {
     Replay(replay::ReplayArgs),
     /// Run the paper's study (tasks × synapse types × repeats) in parallel, resumably.
     Replicate(replicate::ReplicateArgs),
+    /// Write REPORT.md, CSVs and Figures 5–10 of a replication directory.
+    Report(report::ReportArgs),
 }
 
 /// Validates the arguments of the chosen subcommand and runs it.
@@ -39,5 +42,6 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Evolve(args) => evolve::run(args.validate()?),
         Command::Replay(args) => replay::run(args),
         Command::Replicate(args) => replicate::run(args.validate()?),
+        Command::Report(args) => report::run(args),
     }
 }

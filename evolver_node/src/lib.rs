@@ -7,7 +7,8 @@
 //! - [`runner`]: one controller's evaluation in process, T-maze retests included (§6, §7);
 //! - [`evaluator`]: the [`evaluator::Evaluator`] backends the GA evaluates through;
 //! - [`ga`]: the steady-state GA (§9); [`stats`]: its generation statistics;
-//! - [`replicate`]: the paper's study as a plan of runs; [`ttest`]: the report's t-tests.
+//! - [`replicate`]: the paper's study as a plan of runs; [`report`]: its tables and figures;
+//!   [`ttest`]: the report's t-tests.
 //!
 //! The library is pure: no DDS, no clock, no files (recorders write to any `std::io::Write`).
 
@@ -22,6 +23,7 @@ pub mod plot;
 pub mod recorder;
 pub mod replay;
 pub mod replicate;
+pub mod report;
 pub mod runner;
 pub mod seeds;
 pub mod stats;

@@ -1,0 +1,222 @@
+//! `evolver_node report DIR [--out OUT]`: reads a replication (complete runs only), writes
+//! `REPORT.md` (Tables 1–4 beside the paper's, claim verdicts, the headline), `runs.csv`,
+//! `curves.csv`, `summary.json` and `figures/` (Figures 5–10 as PNG and SVG). Figures 9 and
+//! 10 re-run the best T-maze controllers in process with a `VecRecorder`.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context};
+use arena_sim_node::Task;
+use clap::Args;
+use evolver_node::recorder::VecRecorder;
+use evolver_node::replicate::ReplicationConfig;
+use evolver_node::report::figures::{self, DrawResult, Trace};
+use evolver_node::report::{parse_generations_csv, RunData};
+use evolver_node::runner::{evaluate, Evaluation};
+use evolver_node::stats::GenerationStats;
+use plotters::prelude::*;
+use snn_controller_node::genome::SynapseType;
+
+use super::files::{load_genome, write_atomic};
+use super::replicate::MANIFEST;
+
+#[path = "report_text.rs"]
+mod text;
+
+/// Arguments of `report`.
+#[derive(Debug, Args)]
+pub struct ReportArgs {
+    /// The replication directory (`replicate --out`).
+    pub dir: PathBuf,
+    /// Where to write the report (default: DIR).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+}
+
+/// A best T-maze controller re-run for Figures 9 and 10.
+pub struct Replayed {
+    /// Its run.
+    pub run: RunData,
+    /// The evaluation the re-run gave (equal to the GA's).
+    pub evaluation: Evaluation,
+    /// Everything recorded.
+    pub recorder: VecRecorder,
+    /// Genome file.
+    pub genome_json: String,
+}
+
+/// What a report is made from.
+pub struct Inputs {
+    /// The manifest.
+    pub config: ReplicationConfig,
+    /// Complete runs, plan order.
+    pub runs: Vec<RunData>,
+    /// Runs planned.
+    pub planned: usize,
+    /// Wall seconds over all `replicate` sessions, and robot steps of the complete runs.
+    pub wall_seconds: f64,
+    /// Robot steps of all complete runs.
+    pub robot_steps: u64,
+    /// Sum of per-run wall seconds (CPU-side time of the complete runs).
+    pub run_seconds: f64,
+}
+
+fn read_json(path: &Path) -> anyhow::Result<serde_json::Value> {
+    let text = fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    serde_json::from_str(&text).with_context(|| format!("{} is not JSON", path.display()))
+}
+
+/// Reads the manifest and every complete run of `dir`.
+pub fn load(dir: &Path) -> anyhow::Result<Inputs> {
+    let manifest = dir.join(MANIFEST);
+    let config: ReplicationConfig = serde_json::from_value(read_json(&manifest)?)
+        .with_context(|| format!("{} is not a replication manifest", manifest.display()))?;
+    let plan = config.plan();
+    let mut runs = Vec::new();
+    for spec in &plan {
+        let run_dir = dir.join("runs").join(spec.name());
+        if !run_dir.join("summary.json").exists() {
+            continue;
+        }
+        let summary = read_json(&run_dir.join("summary.json"))?;
+        let final_stats: GenerationStats = serde_json::from_value(summary["final"].clone())
+            .with_context(|| format!("{}: no final statistics", run_dir.display()))?;
+        let csv = fs::read_to_string(run_dir.join("generations.csv"))?;
+        let curve = parse_generations_csv(&csv).with_context(|| format!("{}", run_dir.display()))?;
+        let timing = read_json(&run_dir.join("timing.json")).ok();
+        runs.push(RunData {
+            task: spec.task,
+            synapse: spec.synapse,
+            repeat: spec.repeat,
+            seed: spec.ga.seed,
+            first_solved: summary["first_solved"].as_u64(),
+            final_stats,
+            curve,
+            best_id: summary["best"]["id"].as_u64().context("summary.json: best.id")?,
+            robot_steps: timing.as_ref().and_then(|t| t["robot_steps"].as_u64()),
+            wall_seconds: timing.as_ref().and_then(|t| t["wall_seconds"].as_f64()),
+        });
+    }
+    if runs.is_empty() {
+        bail!("{} holds no complete run yet", dir.display());
+    }
+    let sessions = fs::read_to_string(dir.join("sessions.jsonl")).unwrap_or_default();
+    let wall_seconds = sessions
+        .lines()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .filter_map(|v| v["wall_seconds"].as_f64())
+        .sum();
+    let robot_steps = runs.iter().filter_map(|r| r.robot_steps).sum();
+    let run_seconds = runs.iter().filter_map(|r| r.wall_seconds).sum();
+    Ok(Inputs { config, planned: plan.len(), runs, wall_seconds, robot_steps, run_seconds })
+}
+
+/// Re-runs the final best controller of the best T-maze repeat of each synapse type.
+fn replay_best(dir: &Path, inputs: &Inputs, synapses: &[SynapseType]) -> anyhow::Result<Vec<Replayed>> {
+    let mut out = Vec::new();
+    for &s in synapses {
+        let best = inputs
+            .runs
+            .iter()
+            .filter(|r| r.task == Task::TMaze && r.synapse == s)
+            .min_by(|a, b| a.final_stats.best.total_cmp(&b.final_stats.best));
+        let Some(run) = best else { continue };
+        let name = format!("tmaze-{s}-{:02}", run.repeat);
+        let path = dir.join("runs").join(&name).join("best_genome.json");
+        let genome = load_genome(&path)?;
+        let mut recorder = VecRecorder::default();
+        let evaluation = evaluate(&genome, Task::TMaze, run.seed, run.best_id, &mut recorder)?;
+        if evaluation.fitness != run.final_stats.best {
+            bail!("{name}: re-running the best controller gave fitness {} but the run recorded {}", evaluation.fitness, run.final_stats.best);
+        }
+        out.push(Replayed { run: run.clone(), evaluation, recorder, genome_json: genome.to_json() });
+    }
+    Ok(out)
+}
+
+/// A figure to draw, on whichever backend.
+enum Figure<'a> {
+    Generations { title: String, task: Task, rates: bool },
+    Paths(&'a [Trace<'a>]),
+    Weights(&'a [Trace<'a>]),
+}
+
+impl Figure<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, plotters::coord::Shift>, runs: &[RunData], synapses: &[SynapseType]) -> DrawResult
+    where
+        DB::ErrorType: 'static,
+    {
+        match self {
+            Figure::Generations { title, task, rates } => {
+                let panels = if *rates { figures::rate_panels() } else { figures::controller_panels() };
+                figures::draw_generations(root, title, runs, *task, synapses, &panels)
+            }
+            Figure::Paths(t) => figures::draw_paths(root, "Figure 9: best T-maze controller of each type, run 0", t),
+            Figure::Weights(t) => figures::draw_weights(root, "Figure 10: best T-maze memristive controllers, first 900 robot steps of run 0", t),
+        }
+    }
+}
+
+/// Draws one figure as `<stem>.png` and `<stem>.svg`.
+fn draw_both(dir: &Path, stem: &str, figure: &Figure<'_>, runs: &[RunData], synapses: &[SynapseType]) -> anyhow::Result<()> {
+    let size = match figure {
+        Figure::Generations { .. } => (1100, 900),
+        _ => (1200, 620),
+    };
+    let png = dir.join(format!("{stem}.png"));
+    {
+        let root = BitMapBackend::new(&png, size).into_drawing_area();
+        figure.draw(&root, runs, synapses).map_err(|e| anyhow::anyhow!("drawing {}: {e}", png.display()))?;
+    }
+    let svg = dir.join(format!("{stem}.svg"));
+    let root = SVGBackend::new(&svg, size).into_drawing_area();
+    figure.draw(&root, runs, synapses).map_err(|e| anyhow::anyhow!("drawing {}: {e}", svg.display()))?;
+    Ok(())
+}
+
+/// Writes the report.
+pub fn run(args: ReportArgs) -> anyhow::Result<()> {
+    let dir = &args.dir;
+    let out = args.out.clone().unwrap_or_else(|| dir.clone());
+    let inputs = load(dir)?;
+    let synapses = inputs.config.synapses.clone();
+    let tasks = inputs.config.parsed_tasks()?;
+    let figures_dir = out.join("figures");
+    fs::create_dir_all(&figures_dir).with_context(|| format!("cannot create {}", figures_dir.display()))?;
+    let runs = &inputs.runs;
+    for &task in &tasks {
+        let (a, b) = if task == Task::Phototaxis { (5, 6) } else { (7, 8) };
+        let title = format!("Figure {a}: {task}, mean over repeats (bars: standard error)");
+        draw_both(&figures_dir, &format!("fig{a}_{task}"), &Figure::Generations { title, task, rates: false }, runs, &synapses)?;
+        let title = format!("Figure {b}: {task}, mutation rates, mean over repeats (bars: standard error)");
+        draw_both(&figures_dir, &format!("fig{b}_{task}"), &Figure::Generations { title, task, rates: true }, runs, &synapses)?;
+    }
+    let replayed = if tasks.contains(&Task::TMaze) { replay_best(dir, &inputs, &synapses)? } else { Vec::new() };
+    let run0: Vec<Vec<_>> = replayed.iter().map(|r| r.recorder.steps.iter().filter(|s| s.run == 0).cloned().collect()).collect();
+    if !replayed.is_empty() {
+        let traces: Vec<Trace<'_>> = replayed.iter().zip(&run0).map(|(r, s)| Trace { synapse: r.run.synapse, steps: s }).collect();
+        draw_both(&figures_dir, "fig9_tmaze_paths", &Figure::Paths(&traces), runs, &synapses)?;
+        let memristive: Vec<Trace<'_>> =
+            traces.iter().filter(|t| t.synapse != SynapseType::Constant).map(|t| Trace { synapse: t.synapse, steps: t.steps }).collect();
+        draw_both(&figures_dir, "fig10_tmaze_weights", &Figure::Weights(&memristive), runs, &synapses)?;
+        for r in &replayed {
+            write_atomic(&figures_dir.join(format!("best_tmaze_{}.json", r.run.synapse)), (r.genome_json.clone() + "\n").as_bytes())?;
+        }
+    }
+    let report = text::report_markdown(&inputs, &tasks, &synapses, &replayed, &run0);
+    write_atomic(&out.join("REPORT.md"), report.as_bytes())?;
+    write_atomic(&out.join("runs.csv"), evolver_node::report::runs_csv(runs).as_bytes())?;
+    write_atomic(&out.join("curves.csv"), evolver_node::report::curves_csv(runs, &tasks, &synapses).as_bytes())?;
+    let summary = text::summary_json(&inputs, &synapses, &replayed);
+    write_atomic(&out.join("summary.json"), (serde_json::to_string_pretty(&summary)? + "\n").as_bytes())?;
+    if out != *dir {
+        for f in [MANIFEST, "sessions.jsonl"] {
+            if dir.join(f).exists() {
+                fs::copy(dir.join(f), out.join(f))?;
+            }
+        }
+    }
+    eprintln!("report: {} of {} runs; wrote {}", runs.len(), inputs.planned, out.join("REPORT.md").display());
+    Ok(())
+}
