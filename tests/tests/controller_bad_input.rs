@@ -71,13 +71,17 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
         // submessages, and rustdds' fragment repair can lose one under load; a refusal is
         // idempotent, so asking again is safe.
         let client = &set_genome;
-        let call = |req: SetGenomeRequest| async move {
+        let try_call = |req: SetGenomeRequest| async move {
             for _ in 0..3 {
                 if let Some(r) = within(CALL, client.async_call_service(req.clone())).await {
-                    return r.unwrap();
+                    return Some(r.unwrap());
                 }
             }
-            panic!("set_genome gave no answer to 3 requests of {} bytes", req.genome_json.len());
+            None
+        };
+        let call = |req: SetGenomeRequest| async move {
+            let n = req.genome_json.len();
+            try_call(req).await.unwrap_or_else(|| panic!("set_genome gave no answer to 3 requests of {n} bytes"))
         };
         let accepted = call(request(&old, "unipolar")).await;
         assert!(accepted.accepted, "{accepted:?}");
@@ -85,11 +89,18 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
         // 1e999 overflows f64 (a parser would make it +inf: refused as out of range); 10 MB is ten times MAX_GENOME_JSON_BYTES.
         let first_weight = format!("\"weight\": {}", genome.connections[0].weight);
         assert!(old.contains(&first_weight), "the vector's first weight is written as {first_weight}");
+        // rustdds (release build) does not always deliver a 10 MB sample at all (its fragment
+        // repair gives up): then the transport refused it, the node never saw it. 1.5 MB, over
+        // the 1 MiB limit too, does arrive and must be refused by the node.
         let huge = format!("{}{}", old, " ".repeat(10 << 20));
+        if let Some(resp) = try_call(request(&huge, "unipolar")).await {
+            assert!(!resp.accepted && resp.message.contains("bytes"), "10 MB: {resp:?}");
+        }
+        let big = format!("{}{}", old, " ".repeat(3 << 19));
         let bad = [
             (request("{\"version\": 1, \"synapse\": ", "unipolar"), "not valid JSON"),
             (request(&old, "bipolar"), "synapse type is unipolar"),
-            (request(&huge, "unipolar"), "bytes"),
+            (request(&big, "unipolar"), "bytes"),
             (request(&old.replacen(&first_weight, "\"weight\": 1e999", 1), "unipolar"), "out of range"),
         ];
         for (req, says) in bad {

@@ -13,8 +13,8 @@
 //!   measured and printed in the summary line.
 //!
 //! The loop takes one [`Event`] at a time (STYLE.md: no logic in stream closures). Stdout
-//! carries JSON lines: `{"ready":…}` once the endpoints exist, `{"trial_end":…}` per finished
-//! trial (fitness, steps, final pose, f64 printed round-trip exact), `{"summary":…}` at exit.
+//! carries JSON lines: `{"ready":…}` once the endpoints exist, `{"trial_start":…}` per accepted
+//! start_trial, `{"trial_end":…}` per finished trial (fitness, steps, final pose, f64 printed round-trip exact), `{"summary":…}` at exit.
 
 pub mod app;
 mod publish;
@@ -215,6 +215,8 @@ impl Sim {
         self.last_tick = None;
         self.running = Some(Running { trial, id: req.trial_id, seed: req.seed, mode, sent_at: Instant::now(), resends: 0 });
         self.trials += 1;
+        println!("{}", serde_json::json!({"trial_start": {"trial_id": req.trial_id, "task": task.as_str(), "seed": req.seed,
+            "mode": format!("{mode:?}").to_lowercase()}}));
         StartTrialResponse {
             accepted: true,
             message: format!("trial {} started: {} seed {} {:?}", req.trial_id, task.as_str(), req.seed, mode).to_lowercase(),

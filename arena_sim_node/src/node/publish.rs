@@ -34,8 +34,19 @@ pub struct Outputs {
     set: TopicSet,
 }
 
+/// Publishes `m`; a write that would block is dropped with a warning, not an error: a reliable
+/// writer blocks when a reader it still counts as matched stopped acknowledging (a killed
+/// controller, until its lease ends), and the node must outlive that (lock-step re-sends the
+/// frame; the evolver re-makes a stalled run).
 fn publish<M: serde::Serialize + std::fmt::Debug>(p: &Publisher<M>, m: M, topic: &str) -> anyhow::Result<()> {
-    p.publish(m).map_err(|e| anyhow!("publishing {topic}: {e:?}"))
+    match p.publish(m) {
+        Ok(()) => Ok(()),
+        Err(ros2_client::WriteError::WouldBlock { .. }) => {
+            tracing::warn!(topic, "publish would block (a matched reader stopped acknowledging): message dropped");
+            Ok(())
+        }
+        Err(e) => Err(anyhow!("publishing {topic}: {e}")),
+    }
 }
 
 impl Outputs {

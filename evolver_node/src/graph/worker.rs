@@ -171,13 +171,23 @@ impl Worker {
         Ok(())
     }
 
-    /// Makes run `start` of `genome`, again after failures, up to `attempts` times.
+    /// Makes run `start` of `genome`, again after failures: at least `attempts` times, and for
+    /// as long as `reachable` after the first failure. (A killed controller's reader stays
+    /// matched until its participant lease ends, 50 s with rustdds; until then the sim's
+    /// reliable sensor_frame writer has a full send window and its frames are dropped, so a
+    /// restarted controller gets no frame for up to that long.)
     pub fn run(&mut self, genome_json: &str, genome: &Genome, start: &RunStart) -> Result<RunResult, AttemptError> {
         let mut attempt = 1;
+        let mut first_failure: Option<Instant> = None;
         loop {
             match smol::block_on(self.attempt(genome_json, genome, start)) {
                 Ok(r) => return Ok(r),
-                Err(e) if e.retryable() && attempt < self.timeouts.attempts => {
+                Err(e)
+                    if e.retryable()
+                        && (attempt < self.timeouts.attempts
+                            || first_failure.get_or_insert_with(Instant::now).elapsed() < self.timeouts.reachable) =>
+                {
+                    first_failure.get_or_insert_with(Instant::now);
                     tracing::warn!(worker = %self.namespace, individual = start.individual, run = start.run, attempt, error = %e,
                         "run failed: waiting for the worker pair, then making the run again");
                     self.reruns += 1;

@@ -72,15 +72,29 @@ impl Outputs {
     fn send(&self, a: Answer, frame_mode: bool) -> anyhow::Result<()> {
         let all = self.set == OutputSet::All;
         if frame_mode {
-            self.wheel_cmd.publish(a.wheel_cmd).map_err(|e| anyhow!("publishing wheel_cmd: {e:?}"))?;
+            publish(&self.wheel_cmd, a.wheel_cmd, "wheel_cmd")?;
         }
         if all || !frame_mode {
-            self.cmd_vel.publish(a.cmd_vel).map_err(|e| anyhow!("publishing cmd_vel: {e:?}"))?;
+            publish(&self.cmd_vel, a.cmd_vel, "cmd_vel")?;
         }
         if all {
-            self.activity.publish(a.network_activity).map_err(|e| anyhow!("publishing network_activity: {e:?}"))?;
+            publish(&self.activity, a.network_activity, "network_activity")?;
         }
         Ok(())
+    }
+}
+
+/// Publishes `m`; a write that would block is dropped with a warning, not an error: a reliable
+/// writer blocks when a reader it still counts as matched stopped acknowledging (a killed
+/// simulator, until its lease ends), and the node must outlive that (the sim re-sends frames).
+fn publish<M: serde::Serialize>(p: &Publisher<M>, m: M, topic: &str) -> anyhow::Result<()> {
+    match p.publish(m) {
+        Ok(()) => Ok(()),
+        Err(ros2_client::WriteError::WouldBlock { .. }) => {
+            tracing::warn!(topic, "publish would block (a matched reader stopped acknowledging): message dropped");
+            Ok(())
+        }
+        Err(e) => Err(anyhow!("publishing {topic}: {e}")),
     }
 }
 
