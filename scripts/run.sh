@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# THE MAIN JOB. On a fresh machine (Rust installed, no ROS needed): builds the release
+# binaries, starts the ROS 2 graph (arena_sim + snn_controller worker pairs), evolves a
+# unipolar-memristor spiking controller for the T-maze over the graph in lock-step
+# (MODEL.md §7–§9), records the best controller's trial as a rosbag2 (MCAP) bag, and prints
+# where the results and the bag are and how to replay them.
+#
+#   scripts/run.sh                          # defaults below, a few minutes on 2 cores
+#   POPULATION=100 GENERATIONS=500 scripts/run.sh   # the paper's size (hours)
+#
+# Settings (environment): TASK (tmaze), SYNAPSE (unipolar), POPULATION (20), GENERATIONS (20),
+# SEED (1), WORKERS (worker pairs, 1), OUT (results/graph-$TASK-$SYNAPSE), ROS_DOMAIN_ID (0).
+# DDS stays on 127.0.0.1 (export ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET to widen it).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+task="${TASK:-tmaze}" synapse="${SYNAPSE:-unipolar}"
+population="${POPULATION:-20}" generations="${GENERATIONS:-20}" seed="${SEED:-1}"
+workers="${WORKERS:-1}"
+out="${OUT:-results/graph-$task-$synapse}"
+target="${CARGO_TARGET_DIR:-target}/release"
+
+echo "== build (release)"
+cargo build --release -p arena_sim_node -p snn_controller_node -p evolver_node --bins
+
+record=()
+if "$target/evolver_node" evolve --help | grep -q -- '--record'; then
+  record=(--record best)
+fi
+
+echo "== evolve over the graph: $task, $synapse, population $population, $generations generations, seed $seed"
+start=$(date +%s)
+scripts/run_graph.sh --workers "$workers" -- --task "$task" --synapse "$synapse" \
+  --population "$population" --generations "$generations" --seed "$seed" --out "$out" --force "${record[@]}"
+echo "== evolved in $(( $(date +%s) - start )) s"
+
+bag_dir="$out/bags"
+if [[ ${#record[@]} -eq 0 ]]; then
+  # This evolver has no `evolve --record`: record the best genome's evaluation with `trial`.
+  best_id="$(sed -n 's/.*"id": *\([0-9]*\).*/\1/p' "$out/summary.json" | head -1)"
+  mkdir -p "$bag_dir"
+  rm -rf "$bag_dir/best"
+  "$target/evolver_node" trial --task "$task" --genome "$out/best_genome.json" --seed "$seed" \
+    --individual "${best_id:-0}" --record "$bag_dir/best" >"$out/best_trial.json"
+fi
+
+bags=$(find "$bag_dir" -name metadata.yaml -printf '%h\n' 2>/dev/null | sort)
+echo
+echo "== results in $out/"
+echo "   generations.csv (per-generation statistics), best_genome.json, population.json, summary.json"
+echo "== bag(s) of the best controller's trial:"
+for b in $bags; do echo "   $b"; done
+first="${bags%%$'\n'*}"
+echo "== replay:"
+echo "   $target/evolver_node replay ${first:-BAG} --check            # re-run in process, compare every message"
+echo "   $target/evolver_node replay ${first:-BAG} --plot path.png    # arena and the robot's path"
+echo "   ros2 bag play ${first:-BAG}                                    # on a machine with ROS 2"
