@@ -251,7 +251,7 @@ impl State {
                     if new != old {
                         self.weight[s] = new;
                         self.signed[s] = topo.sign[s] * new;
-                        self.neurons[topo.post[s] as usize].dirty = true;
+                        self.neurons[topo.post[s] as usize].version += 1;
                         changes += 1;
                     }
                     bits &= bits - 1;

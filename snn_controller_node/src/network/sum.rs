@@ -8,15 +8,15 @@
 //! weights the sum depends on the arrival pattern only, so it can be cached; unipolar
 //! weights are one of two values chosen by the LRS bit, so there the key is the arrival
 //! pattern plus the LRS bits of the synapses that arrived, and a toggle needs no
-//! invalidation.
+//! invalidation; bipolar keys carry a per-neuron version bumped on a weight change.
 
 use super::topology::InSpan;
 
 /// Entries of a neuron's input-sum cache (a power of two).
 const CACHE: usize = 16;
 
-/// One cached input sum: key (arrival bits over a neuron's incoming synapses, and for
-/// unipolar the LRS bits of those) and its sum. Key (0, _) never enters: it means empty.
+/// One cached input sum: key (arrival bits over a neuron's incoming synapses, and the
+/// LRS bits of those (unipolar) or the neuron's weight version (bipolar)) and its sum. Key (0, _) never enters: it means empty.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Entry {
     key: (u64, u64),
@@ -30,8 +30,9 @@ pub(super) struct Neuron {
     pub m: f64,
     /// Step of the last spike (u64::MAX: never), for LS and the outputs.
     pub last_spike: u64,
-    /// An incoming weight changed since the cached sums were computed (bipolar).
-    pub dirty: bool,
+    /// Bipolar: counts changes of k's incoming weights; part of the cache key, so a
+    /// change makes every cached sum stale without touching the cache.
+    pub version: u64,
     /// Direct-mapped cache of recent input sums, indexed by a hash of the key.
     cache: [Entry; CACHE],
 }
@@ -46,7 +47,7 @@ impl Neuron {
     pub const START: Neuron = Neuron {
         m: 0.0,
         last_spike: u64::MAX,
-        dirty: false,
+        version: 0,
         cache: [EMPTY; CACHE],
     };
 }
@@ -94,12 +95,8 @@ impl Inputs<'_> {
         } else {
             0
         };
-        if !unipolar && n.dirty {
-            n.cache = [EMPTY; CACHE];
-            n.dirty = false;
-        }
-        let key = (bits, lrs);
-        let hash = (bits ^ lrs.rotate_left(32)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let key = (bits, if unipolar { lrs } else { n.version });
+        let hash = (bits ^ key.1.rotate_left(32)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
         let entry = &mut n.cache[(hash >> 32) as usize % CACHE];
         if entry.key == key {
             return entry.sum;
