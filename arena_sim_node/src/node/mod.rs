@@ -144,7 +144,8 @@ pub fn run(opts: &GraphOptions, settings: SimSettings, shutdown: &Shutdown) -> a
                     Ok((id, req)) => Event::StartTrial(id, req),
                     Err(e) => { tracing::warn!(error = ?e, "undecodable start_trial request"); continue }
                 },
-                at = period.next().fuse() => Event::Period(at.unwrap_or_else(Instant::now)),
+                // the wake-up time, not the timer's deadline: the period figures measure jitter
+                _ = period.next().fuse() => Event::Period(Instant::now()),
                 _ = resend.next().fuse() => Event::ResendCheck,
                 () = stop => Event::Shutdown,
             };

@@ -18,7 +18,8 @@ pub const STEP_NS: u64 = (ROBOT_STEP_SECONDS * 1e9 + 0.5) as u64;
 pub enum TopicSet {
     /// Every sim topic of INTERFACES.md (ps*, ls*, bumper, sensor_frame, odom, clock, trial_status).
     All,
-    /// Only sensor_frame and trial_status (the lock-step minimum; faster).
+    /// Only sensor_frame, and trial_status at step 0, a phase switch, the end and every
+    /// [`FRAME_STATUS_EVERY`] steps (the lock-step minimum; faster).
     Frame,
 }
 
@@ -32,7 +33,13 @@ pub struct Outputs {
     clock: Publisher<Clock>,
     status: Publisher<TrialStatus>,
     set: TopicSet,
+    /// Frame set: the phase of the last trial_status sent (see [`Outputs::step`]).
+    status_phase: std::cell::Cell<u8>,
 }
+
+/// Frame set: trial_status goes out at step 0, at a phase switch, at the end, and every this
+/// many steps between (so a subscriber sees progress; the evolver's stall limit is seconds).
+pub const FRAME_STATUS_EVERY: u64 = 64;
 
 /// Publishes `m`; a write that would block is dropped with a warning, not an error: a reliable
 /// writer blocks when a reader it still counts as matched stopped acknowledging (a killed
@@ -63,6 +70,7 @@ impl Outputs {
             clock: node.publish_to(&topics::CLOCK)?,
             status: node.publish_to(&topics::TRIAL_STATUS)?,
             set,
+            status_phase: std::cell::Cell::new(0),
         })
     }
 
@@ -85,7 +93,19 @@ impl Outputs {
             }
             publish(&self.frame, m.sensor_frame, "sensor_frame")?;
         }
-        publish(&self.status, m.trial_status, "trial_status")
+        // With every topic, a status per step (INTERFACES.md). With the frame set only what a
+        // client needs: the first phase-2 status (its step = steps in phase 1), the final one,
+        // and a heartbeat: one DDS write fewer per step.
+        let wanted = self.set == TopicSet::All
+            || obs.step == 0
+            || obs.phase != self.status_phase.get()
+            || trial.is_done()
+            || obs.step % FRAME_STATUS_EVERY == 0;
+        if wanted {
+            self.status_phase.set(obs.phase);
+            publish(&self.status, m.trial_status, "trial_status")?;
+        }
+        Ok(())
     }
 
     /// Re-sends the sensor frame of the current step (lock-step, answer overdue).

@@ -1,0 +1,129 @@
+//! Figures of the graph (release build, inside a loopback-only namespace):
+//!
+//! - lock-step robot steps per second through an `arena_sim` + `snn_controller` pair
+//!   (start_trial → the sim's `trial_end` line, steps ÷ wall time), with `--topics frame`
+//!   (sensor_frame / wheel_cmd / trial_status only) or `all` (every INTERFACES.md topic);
+//! - realtime mode: the controller's answer latency (sensor frame out → its wheel_cmd in, p50 /
+//!   p99) and the 64 ms step period's spread, as the sim measures them;
+//! - resident memory of each node (and of this process, a graph client like the evolver).
+//!
+//! ```text
+//! cargo build --release -p arena_sim_node -p snn_controller_node --bins
+//! cargo build --release -p graph_tests --example graph_bench
+//! scripts/in-netns.sh target/release/examples/graph_bench --topics frame --trials 6 --realtime-steps 150
+//! ```
+//! Prints one JSON object.
+
+use std::time::{Duration, Instant};
+
+use futures::FutureExt;
+use graph_runtime::{GraphNode, GraphOptions};
+use graph_tests::graph::{line_with, pair};
+use graph_tests::require_loopback_netns;
+use snn_msgs::{topics, SetGenomeRequest, StartTrialRequest};
+
+const NS: &str = "/bench";
+
+struct Args {
+    topics: String,
+    trials: u32,
+    realtime_steps: u64,
+    domain: u16,
+}
+
+fn parse_args() -> Result<Args, String> {
+    let mut a = Args { topics: "frame".into(), trials: 6, realtime_steps: 150, domain: 90 };
+    let mut it = std::env::args().skip(1);
+    while let Some(flag) = it.next() {
+        let value = it.next().ok_or_else(|| format!("{flag} needs a value"))?;
+        let bad = |e: std::num::ParseIntError| format!("{flag} {value}: {e}");
+        match flag.as_str() {
+            "--topics" => a.topics = value,
+            "--trials" => a.trials = value.parse().map_err(bad)?,
+            "--realtime-steps" => a.realtime_steps = value.parse().map_err(bad)?,
+            "--domain" => a.domain = value.parse().map_err(bad)?,
+            other => return Err(format!("unknown option {other}: --topics frame|all --trials N --realtime-steps N --domain D")),
+        }
+    }
+    Ok(a)
+}
+
+async fn within<T>(limit: Duration, fut: impl std::future::Future<Output = T>) -> Option<T> {
+    futures::select! {
+        v = fut.fuse() => Some(v),
+        _ = FutureExt::fuse(smol::Timer::after(limit)) => None,
+    }
+}
+
+fn rss_kib() -> Option<u64> {
+    let text = std::fs::read_to_string("/proc/self/status").ok()?;
+    text.lines().find(|l| l.starts_with("VmRSS:"))?.split_whitespace().nth(1)?.parse().ok()
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    require_loopback_netns()?;
+    let args = parse_args()?;
+    let t = args.topics.as_str();
+    let (sim, ctl) = pair(args.domain, NS, &["--topics", t], &["--topics", t])?;
+    let opts = GraphOptions::new("graph_bench").with_domain_id(Some(args.domain)).with_namespace(NS);
+    let mut node = GraphNode::start(&opts)?;
+    let set_genome = node.client_of(&topics::SET_GENOME)?;
+    let start_trial = node.client_of(&topics::START_TRIAL)?;
+    let genome = std::fs::read_to_string(format!("{}/../../shared/spec/vectors/1-unipolar.genome.json", env!("CARGO_MANIFEST_DIR")))?;
+    let call_limit = Duration::from_secs(5);
+
+    let ready = |what: &str| format!("{what} not reachable");
+    smol::block_on(async {
+        for _ in 0..120 {
+            if within(Duration::from_millis(250), set_genome.wait_for_service(node.node())).await.is_some()
+                && within(Duration::from_millis(250), start_trial.wait_for_service(node.node())).await.is_some()
+            {
+                return Ok(());
+            }
+        }
+        Err(ready("the pair's services"))
+    })?;
+
+    let start = |seed: u64, trial_id: u32, mode: &str| -> Result<(), String> {
+        smol::block_on(async {
+            let req = SetGenomeRequest { genome_json: genome.clone(), synapse_type: "unipolar".into() };
+            let r = within(call_limit, set_genome.async_call_service(req)).await.ok_or("set_genome timed out")?.map_err(|e| format!("{e:?}"))?;
+            if !r.accepted {
+                return Err(r.message);
+            }
+            let req = StartTrialRequest { task: "tmaze".into(), seed, trial_id, mode: mode.into() };
+            let r = within(call_limit, start_trial.async_call_service(req)).await.ok_or("start_trial timed out")?.map_err(|e| format!("{e:?}"))?;
+            if r.accepted {
+                Ok(())
+            } else {
+                Err(r.message)
+            }
+        })
+    };
+
+    // Lock-step: steps per second, each trial from its start_trial call to its trial_end line.
+    let (mut steps, mut seconds) = (0u64, 0.0f64);
+    for k in 0..args.trials {
+        let t0 = Instant::now();
+        start(u64::from(k) + 1, k + 1, "lockstep")?;
+        let end = line_with(&sim, "trial_end", Duration::from_secs(300), "trial_end")?;
+        seconds += t0.elapsed().as_secs_f64();
+        steps += end["steps"].as_u64().unwrap_or(0);
+    }
+
+    // Realtime: let one trial run for the given number of 64 ms steps.
+    start(99, 1000, "realtime")?;
+    std::thread::sleep(Duration::from_millis(64 * args.realtime_steps));
+    sim.signal("TERM")?;
+    let sim_summary = line_with(&sim, "summary", Duration::from_secs(10), "the sim's summary")?;
+    ctl.signal("TERM")?;
+    let ctl_summary = line_with(&ctl, "summary", Duration::from_secs(10), "the controller's summary")?;
+    let report = serde_json::json!({
+        "topics": t,
+        "lockstep": {"trials": args.trials, "steps": steps, "seconds": seconds, "steps_per_s": steps as f64 / seconds},
+        "realtime": sim_summary["realtime"],
+        "rss_kib": {"arena_sim": sim_summary["rss_kib"], "snn_controller": ctl_summary["rss_kib"], "client": rss_kib()},
+    });
+    println!("{report}");
+    Ok(())
+}
