@@ -9,5 +9,5 @@ pub mod writer;
 pub mod yaml;
 
 pub use error::BagError;
-pub use reader::{BagAttachment, BagMessage, BagReader, TopicInfo};
-pub use writer::{BagSummary, BagWriter, Channel, ROSBAG2_METADATA_RECORD};
+pub use reader::{BagAttachment, BagMessage, BagReader, ChunkInfo, TopicInfo};
+pub use writer::{BagOptions, BagSummary, BagWriter, Channel, ChunkCompression, ROSBAG2_METADATA_RECORD};

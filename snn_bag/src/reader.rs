@@ -74,6 +74,19 @@ pub struct BagAttachment {
     pub data: Vec<u8>,
 }
 
+/// One chunk of a bag's MCAP file ([`BagReader::chunks`]).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ChunkInfo {
+    /// `"zstd"`, `"lz4"` or `""` (none).
+    pub compression: String,
+    /// Bytes of compressed records.
+    pub compressed_size: u64,
+    /// Bytes of the records uncompressed.
+    pub uncompressed_size: u64,
+    /// Bytes of the message index records after the chunk (0 without them).
+    pub message_index_bytes: u64,
+}
+
 /// Reads a bag written by [`crate::BagWriter`] (or any rosbag2 MCAP bag of `cdr` messages).
 ///
 /// ```
@@ -124,6 +137,20 @@ impl BagReader {
             data,
             summary,
         })
+    }
+
+    /// The chunks of the MCAP file, from its chunk indexes, in file order.
+    pub fn chunks(&self) -> Vec<ChunkInfo> {
+        self.summary
+            .chunk_indexes
+            .iter()
+            .map(|c| ChunkInfo {
+                compression: c.compression.clone(),
+                compressed_size: c.compressed_size,
+                uncompressed_size: c.uncompressed_size,
+                message_index_bytes: c.message_index_length,
+            })
+            .collect()
     }
 
     /// The `.mcap` file read.
