@@ -13,6 +13,10 @@ pins=(
   "rosbags==0.11.*"
   "mcap==1.6.*"
   "mcap-ros2-support==0.6.*"
+  # chunk decompression of our zstd bags (mcap: zstandard + lz4; rosbags: backports.zstd)
+  "zstandard==0.26.*"
+  "lz4==4.4.*"
+  "backports.zstd==1.8.*"
   "cyclonedds==11.0.*"
   "numpy<3"
   "scipy<2"
@@ -30,6 +34,6 @@ if [[ ! -x "$venv/bin/python" ]]; then
 fi
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "${pins[@]}"
 # Fail here, not later in a test, if an import is broken.
-"$venv/bin/python" -c 'import rosbags, mcap, mcap_ros2, cyclonedds, numpy, scipy'
+"$venv/bin/python" -c 'import rosbags, mcap, mcap_ros2, cyclonedds, numpy, scipy, zstandard, lz4.frame'
 printf '%s\n' "$wanted" > "$stamp"
 echo "python env ready: $venv/bin/python"

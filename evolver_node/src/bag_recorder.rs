@@ -21,6 +21,8 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 use arena_sim_node::messages::{sensor_messages, SimMessages};
 use arena_sim_node::{Task, Trial};
@@ -89,6 +91,19 @@ pub struct RunSpan {
     pub start_ns: u64,
 }
 
+/// The run a recording was stopped in: what of it the messages hold.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct PartialRun {
+    /// Run index.
+    pub run: u32,
+    /// Its trial seed.
+    pub seed: u64,
+    /// Robot steps recorded (answered observations).
+    pub steps: u64,
+    /// Log time of its first observation, ns.
+    pub start_ns: u64,
+}
+
 /// A [`Recorder`] that emits the nodes' messages into a [`MessageSink`] (see module docs).
 pub struct TrialMessages<S: MessageSink> {
     sink: S,
@@ -96,12 +111,17 @@ pub struct TrialMessages<S: MessageSink> {
     next_start_ns: u64,
     start_ns: u64,
     runs: Vec<RunSpan>,
+    current: Option<PartialRun>,
 }
 
 impl<S: MessageSink> TrialMessages<S> {
     /// Emits into `sink`; the first run starts at sim time 0.
     pub fn new(sink: S) -> Self {
-        TrialMessages { sink, shadow: None, next_start_ns: 0, start_ns: 0, runs: Vec::new() }
+        TrialMessages { sink, shadow: None, next_start_ns: 0, start_ns: 0, runs: Vec::new(), current: None }
+    }
+    /// The run started and not yet ended, if any (a recording stopped inside it).
+    pub fn current_run(&self) -> Option<&PartialRun> {
+        self.current.as_ref()
     }
     /// The runs finished so far.
     pub fn runs(&self) -> &[RunSpan] {
@@ -124,6 +144,7 @@ impl<S: MessageSink> Recorder for TrialMessages<S> {
     fn run_start(&mut self, start: &RunStart) -> Result<(), EvolverError> {
         self.start_ns = self.next_start_ns;
         self.shadow = Some((Trial::new(start.task, start.seed), start.run));
+        self.current = Some(PartialRun { run: start.run, seed: start.seed, steps: 0, start_ns: self.start_ns });
         self.publish_observation()
     }
 
@@ -139,6 +160,9 @@ impl<S: MessageSink> Recorder for TrialMessages<S> {
         if trial.step(r.wheels).pose != r.pose {
             return Err(mismatch(format!("run {} step {}: the runner's pose differs from the trial's", r.run, r.step)));
         }
+        if let Some(c) = &mut self.current {
+            c.steps = r.step + 1;
+        }
         self.publish_observation()
     }
 
@@ -146,6 +170,7 @@ impl<S: MessageSink> Recorder for TrialMessages<S> {
         self.runs.push(RunSpan { result: result.clone(), start_ns: self.start_ns });
         self.next_start_ns = self.start_ns + (result.steps + 1) * ROBOT_STEP_NS;
         self.shadow = None;
+        self.current = None;
         Ok(())
     }
 }
@@ -263,26 +288,60 @@ pub struct TrialInfo {
 /// Name of the genome attachment.
 pub const GENOME_ATTACHMENT: &str = "genome.json";
 
+/// How a recording ended: the whole evaluation, or stopped (by a signal) inside a run.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Completion {
+    /// Every run of the evaluation is in the bag.
+    Complete,
+    /// Stopped: `reason` (e.g. `"SIGINT"`) and the run it was stopped in, if any.
+    Stopped {
+        /// Why (a signal name).
+        reason: String,
+        /// The run under way, recorded up to `steps`.
+        partial: Option<PartialRun>,
+    },
+}
+
 /// The MCAP metadata records of an evaluation: `trial` (task, synapse, seeds, fitness,
-/// solved, run count) and `runs` (`<r>.<field>` per run: seed, fitness, steps, phase steps,
-/// reached_r1, reached_goal, start_ns).
-pub fn metadata_records(info: &TrialInfo, runs: &[RunSpan]) -> [(&'static str, BTreeMap<String, String>); 2] {
-    let results: Vec<RunResult> = runs.iter().map(|r| r.result.clone()).collect();
-    let (fitness, solved) = crate::runner::combine_runs(info.task, &results);
-    let trial = BTreeMap::from([
+/// solved, run count, `complete`, and `stopped_by` when stopped) and `runs` (`<r>.<field>`
+/// per run: seed, fitness, steps, phase steps, reached_r1, reached_goal, start_ns). A run a
+/// recording was stopped in is counted in `runs` with its seed, steps so far, start_ns and
+/// `<r>.complete = false`; the fitness and solved then cover the finished runs only ("NaN"
+/// when there are none). `unrecorded` are runs evaluated but not recorded (a bag of the
+/// first runs only): they count in `runs` and the fitness, `recorded_runs` says how many
+/// the messages hold, and they have no `start_ns`.
+pub fn metadata_records(
+    info: &TrialInfo,
+    runs: &[RunSpan],
+    unrecorded: &[RunResult],
+    completion: &Completion,
+) -> [(&'static str, BTreeMap<String, String>); 2] {
+    let mut results: Vec<RunResult> = runs.iter().map(|r| r.result.clone()).collect();
+    results.extend(unrecorded.iter().cloned());
+    let (fitness, solved) = if results.is_empty() { (f64::NAN, false) } else { crate::runner::combine_runs(info.task, &results) };
+    let partial = match completion {
+        Completion::Stopped { partial: Some(p), .. } => Some(p),
+        _ => None,
+    };
+    let mut trial = BTreeMap::from([
         ("task".to_string(), info.task.as_str().to_string()),
         ("synapse".to_string(), info.genome.synapse.as_str().to_string()),
         ("experiment_seed".to_string(), info.experiment_seed.to_string()),
         ("individual".to_string(), info.individual.to_string()),
         ("fitness".to_string(), format!("{fitness:?}")),
         ("solved".to_string(), solved.to_string()),
-        ("runs".to_string(), runs.len().to_string()),
+        ("runs".to_string(), (results.len() + usize::from(partial.is_some())).to_string()),
+        ("recorded_runs".to_string(), (runs.len() + usize::from(partial.is_some())).to_string()),
+        ("complete".to_string(), (*completion == Completion::Complete).to_string()),
         ("source".to_string(), info.source.clone()),
         ("robot_step_ns".to_string(), ROBOT_STEP_NS.to_string()),
     ]);
+    if let Completion::Stopped { reason, .. } = completion {
+        trial.insert("stopped_by".to_string(), reason.clone());
+    }
     let mut per_run = BTreeMap::new();
-    for span in runs {
-        let r = &span.result;
+    let spans = runs.iter().map(|s| (&s.result, Some(s.start_ns))).chain(unrecorded.iter().map(|r| (r, None)));
+    for (r, start_ns) in spans {
         let fields = [
             ("seed", r.seed.to_string()),
             ("fitness", format!("{:?}", r.fitness)),
@@ -291,10 +350,18 @@ pub fn metadata_records(info: &TrialInfo, runs: &[RunSpan]) -> [(&'static str, B
             ("steps_phase2", r.steps_phase2.to_string()),
             ("reached_r1", r.reached_r1.to_string()),
             ("reached_goal", r.reached_goal.to_string()),
-            ("start_ns", span.start_ns.to_string()),
         ];
         for (k, v) in fields {
             per_run.insert(format!("{}.{k}", r.run), v);
+        }
+        if let Some(t) = start_ns {
+            per_run.insert(format!("{}.start_ns", r.run), t.to_string());
+        }
+    }
+    if let Some(p) = partial {
+        let fields = [("seed", p.seed.to_string()), ("steps", p.steps.to_string()), ("start_ns", p.start_ns.to_string()), ("complete", "false".into())];
+        for (k, v) in fields {
+            per_run.insert(format!("{}.{k}", p.run), v);
         }
     }
     [("trial", trial), ("runs", per_run)]
@@ -302,21 +369,74 @@ pub fn metadata_records(info: &TrialInfo, runs: &[RunSpan]) -> [(&'static str, B
 
 /// Records one evaluation into one bag (see module docs). Call [`BagRecorder::finish`] after
 /// the evaluation; a recorder dropped unfinished leaves only `<dir>.partial/`.
+///
+/// With [`BagRecorder::with_stop`], the recorder refuses the next step once the flag is set
+/// (the runner then stops with [`is_stop_error`]); [`BagRecorder::finish_stopped`] then
+/// completes a valid bag marked `complete = false`.
 pub struct BagRecorder {
     inner: TrialMessages<TrialBag>,
     info: TrialInfo,
+    stop: Option<Arc<AtomicBool>>,
+    dir: PathBuf,
+    keep_runs: u32,
+    skipping: bool,
+    unrecorded: Vec<RunResult>,
+}
+
+/// The message of the error a stopped [`BagRecorder`] returns.
+const STOP_MESSAGE: &str = "recording stopped on request";
+
+/// Whether `e` is the error a [`BagRecorder`] returns when its stop flag is set.
+pub fn is_stop_error(e: &EvolverError) -> bool {
+    matches!(e, EvolverError::Record { source, .. } if source.kind() == std::io::ErrorKind::Interrupted && source.to_string() == STOP_MESSAGE)
 }
 
 impl BagRecorder {
     /// Starts the bag `dir` for the evaluation described by `info`.
     pub fn create(dir: &Path, info: TrialInfo) -> Result<BagRecorder, EvolverError> {
-        Ok(BagRecorder { inner: TrialMessages::new(TrialBag::create(dir, "/")?), info })
+        let inner = TrialMessages::new(TrialBag::create(dir, "/")?);
+        Ok(BagRecorder { inner, info, stop: None, dir: dir.to_path_buf(), keep_runs: u32::MAX, skipping: false, unrecorded: Vec::new() })
+    }
+
+    /// Records the messages of runs `0..n` only (`n = 1`: run 0, without the T-maze
+    /// retests); later runs are still evaluated and listed in the metadata.
+    pub fn first_runs(mut self, n: u32) -> Self {
+        self.keep_runs = n;
+        self
+    }
+
+    /// Makes the recorder stop (error) at the next run start or step after `stop` is set.
+    pub fn with_stop(mut self, stop: Arc<AtomicBool>) -> Self {
+        self.stop = Some(stop);
+        self
+    }
+
+    fn check_stop(&self) -> Result<(), EvolverError> {
+        match &self.stop {
+            Some(flag) if flag.load(Ordering::SeqCst) => Err(EvolverError::Record {
+                recorder: "bag",
+                path: Some(self.dir.clone()),
+                source: std::io::Error::new(std::io::ErrorKind::Interrupted, STOP_MESSAGE),
+            }),
+            _ => Ok(()),
+        }
     }
 
     /// Writes the metadata and the genome, completes the bag and gives it its final name.
     pub fn finish(self) -> Result<BagSummary, EvolverError> {
+        self.finish_as(Completion::Complete)
+    }
+
+    /// Completes a bag whose evaluation was stopped (by `reason`, e.g. `"SIGTERM"`): every
+    /// message written so far, the metadata marked `complete = false`, the genome.
+    pub fn finish_stopped(self, reason: &str) -> Result<BagSummary, EvolverError> {
+        let partial = self.inner.current_run().cloned();
+        self.finish_as(Completion::Stopped { reason: reason.to_string(), partial })
+    }
+
+    fn finish_as(self, completion: Completion) -> Result<BagSummary, EvolverError> {
         let (mut bag, runs) = self.inner.into_parts();
-        for (name, map) in metadata_records(&self.info, &runs) {
+        for (name, map) in metadata_records(&self.info, &runs, &self.unrecorded, &completion) {
             bag.add_metadata(name, map)?;
         }
         bag.add_attachment(GENOME_ATTACHMENT, "application/json", self.info.genome.to_json().as_bytes())?;
@@ -326,12 +446,25 @@ impl BagRecorder {
 
 impl Recorder for BagRecorder {
     fn run_start(&mut self, start: &RunStart) -> Result<(), EvolverError> {
+        self.check_stop()?;
+        self.skipping = start.run >= self.keep_runs;
+        if self.skipping {
+            return Ok(());
+        }
         self.inner.run_start(start)
     }
     fn step(&mut self, record: &StepRecord) -> Result<(), EvolverError> {
+        self.check_stop()?;
+        if self.skipping {
+            return Ok(());
+        }
         self.inner.step(record)
     }
     fn run_end(&mut self, result: &RunResult) -> Result<(), EvolverError> {
+        if self.skipping {
+            self.unrecorded.push(result.clone());
+            return Ok(());
+        }
         self.inner.run_end(result)
     }
 }

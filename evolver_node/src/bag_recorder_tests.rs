@@ -2,6 +2,8 @@
 //! and a bag of it reads back with its metadata and genome.
 
 use super::*;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use crate::recorder::VecRecorder;
 use crate::runner::evaluate;
 use crate::seeds::experiment_rng;
@@ -100,4 +102,47 @@ fn wrong_type_for_a_topic_is_refused() {
     let mut bag = TrialBag::create(&tmp.path().join("b"), "/").unwrap();
     let err = bag.message("odom", 0, snn_msgs::Clock::default().into()).unwrap_err();
     assert!(err.to_string().contains("rosgraph_msgs/msg/Clock is not the type of topic odom"), "{err}");
+}
+
+/// Sets `flag` when step `at` comes (stands in for the signal handler).
+struct StopAt(u64, Arc<AtomicBool>);
+impl Recorder for StopAt {
+    fn run_start(&mut self, _: &RunStart) -> Result<(), EvolverError> {
+        Ok(())
+    }
+    fn step(&mut self, r: &StepRecord) -> Result<(), EvolverError> {
+        if r.step == self.0 {
+            self.1.store(true, Ordering::SeqCst);
+        }
+        Ok(())
+    }
+    fn run_end(&mut self, _: &RunResult) -> Result<(), EvolverError> {
+        Ok(())
+    }
+}
+
+/// A stop request at step 100 of run 0: the recorder refuses step 100, the runner stops with
+/// the stop error, and `finish_stopped` completes a valid bag of the 100 answered steps
+/// (observations 0..=100: 11 · 101 + 3 · 100 messages), marked `complete = false`,
+/// `stopped_by = SIGINT`, with run 0 counted as partial (100 steps, start 0); its replay
+/// check compares the prefix and says identical.
+#[test]
+fn a_stopped_recording_is_a_valid_bag_marked_incomplete() {
+    let g = genome(4);
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("stopped");
+    let info = TrialInfo { task: Task::TMaze, genome: g.clone(), experiment_seed: 9, individual: 1, source: "test".into() };
+    let flag = Arc::new(AtomicBool::new(false));
+    let mut rec = BagRecorder::create(&dir, info).unwrap().with_stop(Arc::clone(&flag));
+    let err = evaluate(&g, Task::TMaze, 9, 1, &mut Tee(&mut StopAt(100, flag), &mut rec)).unwrap_err();
+    assert!(is_stop_error(&err), "{err}");
+    let summary = rec.finish_stopped("SIGINT").unwrap();
+    assert_eq!(summary.message_count, 11 * 101 + 3 * 100);
+    let meta = snn_bag::BagReader::open(&summary.dir).unwrap().metadata().unwrap();
+    assert_eq!((meta["trial"]["complete"].as_str(), meta["trial"]["stopped_by"].as_str()), ("false", "SIGINT"));
+    assert_eq!((meta["trial"]["runs"].as_str(), meta["trial"]["fitness"].as_str()), ("1", "NaN"));
+    assert_eq!((meta["runs"]["0.steps"].as_str(), meta["runs"]["0.complete"].as_str(), meta["runs"]["0.start_ns"].as_str()), ("100", "false", "0"));
+    let bag = crate::replay::RecordedTrial::load(&summary.dir).unwrap();
+    assert!(!bag.complete);
+    assert_eq!(crate::replay::check(&bag).unwrap(), crate::replay::Outcome::Identical { compared: 11 * 101 + 3 * 100 });
 }

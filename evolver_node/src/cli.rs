@@ -29,6 +29,8 @@ pub enum Command {
     Evolve(evolve::EvolveArgs),
     /// Replay a recorded trial bag: --check (re-run and compare), --drive, --plot OUT.
     Replay(replay::ReplayArgs),
+    /// Record one evaluation as a rosbag2 bag (all runs, or --runs first).
+    Record(record::RecordArgs),
     /// Run the paper's study (tasks × synapse types × repeats) in parallel, resumably.
     Replicate(replicate::ReplicateArgs),
     /// Write REPORT.md, CSVs and Figures 5–10 of a replication directory.
@@ -41,6 +43,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Trial(args) => trial::run(args.validate()?),
         Command::Evolve(args) => evolve::run(args.validate()?),
         Command::Replay(args) => replay::run(args),
+        Command::Record(args) => record::run(args),
         Command::Replicate(args) => replicate::run(args.validate()?),
         Command::Report(args) => report::run(args),
     }

@@ -13,6 +13,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use snn_controller_node::genome::SynapseType;
 
 use super::files::{prepare_out_dir, write_atomic};
+use super::record::{EvolveRecording, RecordMode};
 
 /// Where evaluations run: `--backend inprocess` (default) or `--backend graph` over the ROS 2
 /// graph's worker pairs (`--workers /w0,/w1`, graph options as every node takes them).
@@ -100,6 +101,10 @@ pub struct EvolveArgs {
     /// Evaluation backend.
     #[command(flatten)]
     pub backend: BackendArgs,
+    /// Record evaluations as bags under OUT/bags/ (re-run in process): none, best (the final
+    /// best), improvements (each new best-so-far), all (every evaluation: big).
+    #[arg(long, value_enum, default_value_t = RecordMode::None)]
+    pub record: RecordMode,
 }
 
 /// A validated `evolve`.
@@ -108,6 +113,7 @@ pub struct EvolveConfig {
     ga: GaConfig,
     out: PathBuf,
     backend: BackendArgs,
+    record: RecordMode,
 }
 
 impl EvolveArgs {
@@ -123,7 +129,7 @@ impl EvolveArgs {
         };
         ga.validate()?;
         prepare_out_dir(&self.out, self.force)?;
-        Ok(EvolveConfig { ga, out: self.out, backend: self.backend })
+        Ok(EvolveConfig { ga, out: self.out, backend: self.backend, record: self.record })
     }
 }
 
@@ -162,7 +168,9 @@ fn run_with<E: Evaluator>(config: EvolveConfig, evaluator: E) -> anyhow::Result<
     let out = &config.out;
     let bar = progress(config.ga.generations);
     bar.set_message("evaluating generation 0");
-    let mut ga = Ga::new(config.ga.clone(), evaluator)?;
+    let mut recording = EvolveRecording::new(config.record, out, &config.ga)?;
+    let mut ga = Ga::new(config.ga.clone(), recording.evaluator(evaluator))?;
+    recording.after_generation(&ga)?;
     let mut rows = vec![ga.stats().csv_row()];
     bar.set_message(message(&ga.stats()));
     while ga.generation() < config.ga.generations {
@@ -170,12 +178,14 @@ fn run_with<E: Evaluator>(config: EvolveConfig, evaluator: E) -> anyhow::Result<
         rows.push(stats.csv_row());
         bar.set_position(stats.generation);
         bar.set_message(message(&stats));
+        recording.after_generation(&ga)?;
         if stats.generation % CHECKPOINT_EVERY == 0 {
             write_atomic(&out.join("generations.csv"), csv(&rows).as_bytes())?;
         }
     }
     bar.finish();
-    write_results(out, &ga, &rows)
+    write_results(out, &ga, &rows)?;
+    recording.finish(&ga)
 }
 
 fn write_results<E: Evaluator>(out: &Path, ga: &Ga<E>, rows: &[String]) -> anyhow::Result<()> {

@@ -1,16 +1,90 @@
-//! `--record`: recording evaluations as rosbag2 bags (trial and evolve share this).
+//! `--record`: recording evaluations as rosbag2 bags (`trial --record DIR` and
+//! `evolve --record best|improvements|all`).
+//!
+//! Recording re-runs an evaluation in process with a [`BagRecorder`]: an evaluation is a
+//! pure function of (genome, task, experiment seed, individual id) (§10), so the re-run is
+//! the trial the GA made, and the GA itself never pays for recording.
+//!
+//! Signals: while a bag is being written, SIGINT and SIGTERM only set flags (signal-hook,
+//! no logic in the handler); the recorder sees the flag at its next step, the runner stops,
+//! and the bag is finished as a valid bag marked `complete = false` (`stopped_by`). A
+//! second signal exits at once (the bag stays `.partial`). Outside a recording (`evolve`
+//! between recordings) the signals keep their default action. SIGKILL cannot be caught: the
+//! bag being written stays under `<name>.partial/`; finished bags are never touched.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::Arc;
 
-use anyhow::Context;
+use anyhow::{bail, Context};
 use arena_sim_node::Task;
-use evolver_node::bag_recorder::{BagRecorder, TrialInfo};
+use evolver_node::bag_recorder::{is_stop_error, BagRecorder, TrialInfo};
+use evolver_node::evaluator::{Evaluator, Job};
+use evolver_node::ga::{better, Ga, GaConfig};
 use evolver_node::runner::{evaluate, Evaluation};
+use evolver_node::EvolverError;
+use rayon::prelude::*;
+use signal_hook::consts::{SIGINT, SIGTERM};
 use snn_controller_node::genome::Genome;
 
-/// Evaluates `genome` as [`evaluate`] does and records every message into the bag folder
-/// `dir` (written as `<dir>.partial/` and renamed when complete). Returns the evaluation
-/// and the finished bag's message count.
+/// Flags set by SIGINT / SIGTERM while a bag is being written.
+#[derive(Debug, Clone)]
+pub struct SignalStop {
+    stop: Arc<AtomicBool>,
+    which: Arc<AtomicUsize>,
+    idle: Arc<AtomicBool>,
+}
+
+impl SignalStop {
+    /// Installs the handlers: while [`SignalStop::recording`] is on, a signal sets the flags;
+    /// otherwise it does what it did before (terminate). A second signal exits with 128 + n.
+    pub fn install() -> anyhow::Result<SignalStop> {
+        let s = SignalStop {
+            stop: Arc::new(AtomicBool::new(false)),
+            which: Arc::new(AtomicUsize::new(0)),
+            idle: Arc::new(AtomicBool::new(true)),
+        };
+        for sig in [SIGINT, SIGTERM] {
+            let fail = || format!("cannot install the handler of signal {sig}");
+            signal_hook::flag::register_conditional_default(sig, Arc::clone(&s.idle)).with_context(fail)?;
+            signal_hook::flag::register_conditional_shutdown(sig, 128 + sig, Arc::clone(&s.stop)).with_context(fail)?;
+            signal_hook::flag::register_usize(sig, Arc::clone(&s.which), sig as usize).with_context(fail)?;
+            signal_hook::flag::register(sig, Arc::clone(&s.stop)).with_context(fail)?;
+        }
+        Ok(s)
+    }
+
+    /// Until the guard is dropped, signals stop the recording instead of the process.
+    pub fn guard(&self) -> RecordingGuard<'_> {
+        self.idle.store(false, Ordering::SeqCst);
+        RecordingGuard(self)
+    }
+
+    /// The signal that stopped the recording, if one came.
+    pub fn caught(&self) -> Option<&'static str> {
+        if !self.stop.load(Ordering::SeqCst) {
+            return None;
+        }
+        Some(match self.which.load(Ordering::SeqCst) as i32 {
+            SIGINT => "SIGINT",
+            SIGTERM => "SIGTERM",
+            _ => "signal",
+        })
+    }
+}
+
+/// While alive, SIGINT / SIGTERM stop the recording (see [`SignalStop::guard`]).
+#[derive(Debug)]
+pub struct RecordingGuard<'a>(&'a SignalStop);
+
+impl Drop for RecordingGuard<'_> {
+    fn drop(&mut self) {
+        self.0.idle.store(true, Ordering::SeqCst);
+    }
+}
+
+/// `trial --record DIR`: [`evaluate_recorded_with`] with SIGINT / SIGTERM handled for the
+/// whole recording.
 pub fn evaluate_recorded(
     genome: &Genome,
     task: Task,
@@ -19,10 +93,217 @@ pub fn evaluate_recorded(
     dir: &Path,
     source: &str,
 ) -> anyhow::Result<(Evaluation, u64)> {
+    let signals = SignalStop::install()?;
+    let _recording = signals.guard();
+    evaluate_recorded_with(genome, task, experiment_seed, individual, dir, source, Some(&signals), RecordRuns::All)
+}
+
+/// Evaluates `genome` as [`evaluate`] does and records every message into the bag folder
+/// `dir` (written as `<dir>.partial/` and renamed when complete). With `signals` (inside a
+/// [`SignalStop::guard`]), a SIGINT or SIGTERM finishes the bag as incomplete and returns an
+/// error naming the signal. `runs` chooses the runs whose messages are written. Returns the
+/// evaluation and the finished bag's message count.
+#[allow(clippy::too_many_arguments)]
+pub fn evaluate_recorded_with(
+    genome: &Genome,
+    task: Task,
+    experiment_seed: u64,
+    individual: u64,
+    dir: &Path,
+    source: &str,
+    signals: Option<&SignalStop>,
+    runs: RecordRuns,
+) -> anyhow::Result<(Evaluation, u64)> {
     let info = TrialInfo { task, genome: genome.clone(), experiment_seed, individual, source: source.to_string() };
     let mut recorder = BagRecorder::create(dir, info).with_context(|| format!("cannot start bag {}", dir.display()))?;
-    let eval = evaluate(genome, task, experiment_seed, individual, &mut recorder)
-        .with_context(|| format!("while recording bag {}", dir.display()))?;
-    let summary = recorder.finish().with_context(|| format!("cannot finish bag {}", dir.display()))?;
-    Ok((eval, summary.message_count))
+    if runs == RecordRuns::First {
+        recorder = recorder.first_runs(1);
+    }
+    if let Some(s) = signals {
+        recorder = recorder.with_stop(Arc::clone(&s.stop));
+    }
+    match evaluate(genome, task, experiment_seed, individual, &mut recorder) {
+        Ok(eval) => {
+            let summary = recorder.finish().with_context(|| format!("cannot finish bag {}", dir.display()))?;
+            Ok((eval, summary.message_count))
+        }
+        Err(e) if is_stop_error(&e) => {
+            let reason = signals.and_then(SignalStop::caught).unwrap_or("signal");
+            let summary = recorder.finish_stopped(reason).with_context(|| format!("cannot finish bag {}", dir.display()))?;
+            bail!(
+                "stopped by {reason}: bag {} finished with {} messages, marked incomplete",
+                summary.dir.display(),
+                summary.message_count
+            )
+        }
+        Err(e) => Err(e).with_context(|| format!("while recording bag {}", dir.display())),
+    }
+}
+
+/// Which runs of an evaluation a bag holds the messages of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum RecordRuns {
+    /// Every run (T-maze: run 0 and its retests).
+    #[default]
+    All,
+    /// Run 0 only; the retests are still evaluated and listed in the metadata.
+    First,
+}
+
+/// `evolver_node record`: one evaluation into a bag, as `trial --record`, with a choice of
+/// runs (a T-maze bag of run 0 alone is a sixth of the whole evaluation's).
+#[derive(Debug, clap::Args)]
+pub struct RecordArgs {
+    /// The task: phototaxis or tmaze.
+    #[arg(long)]
+    pub task: Task,
+    /// Genome JSON file.
+    #[arg(long)]
+    pub genome: PathBuf,
+    /// Experiment seed (with the individual id it sets every trial seed, §10).
+    #[arg(long)]
+    pub seed: u64,
+    /// Individual id (as in the GA; feeds the trial seeds).
+    #[arg(long, default_value_t = 0)]
+    pub individual: u64,
+    /// Runs whose messages are written: all, or first (run 0 only).
+    #[arg(long, value_enum, default_value_t = RecordRuns::All)]
+    pub runs: RecordRuns,
+    /// The bag folder to write (must not exist).
+    pub dir: PathBuf,
+}
+
+/// Runs `record`: prints the evaluation as `trial` does (JSON) after the bag is finished.
+pub fn run(args: RecordArgs) -> anyhow::Result<()> {
+    let genome = super::files::load_genome(&args.genome)?;
+    let signals = SignalStop::install()?;
+    let _recording = signals.guard();
+    let source = format!("evolver_node record --runs {:?} (in process)", args.runs).to_lowercase();
+    let (eval, messages) =
+        evaluate_recorded_with(&genome, args.task, args.seed, args.individual, &args.dir, &source, Some(&signals), args.runs)?;
+    eprintln!("recorded {messages} messages to {}", args.dir.display());
+    let report = serde_json::json!({
+        "task": args.task.as_str(), "synapse": genome.synapse.as_str(), "seed": args.seed,
+        "individual": args.individual, "fitness": eval.fitness, "solved": eval.solved,
+        "steps": eval.steps(), "runs": eval.runs,
+    });
+    println!("{}", serde_json::to_string_pretty(&report)?);
+    Ok(())
+}
+
+/// `evolve --record`: which evaluations become bags under `OUT/bags/`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+pub enum RecordMode {
+    /// No bags.
+    #[default]
+    None,
+    /// The final best individual's evaluation, re-run after the GA ends: `best_ind<ID>`.
+    Best,
+    /// Each time the best-so-far improves (generation 0 included): `gen<G>_ind<ID>`.
+    Improvements,
+    /// Every evaluation, re-run after its batch: `ind<ID>` (big: a T-maze bag with retests
+    /// is a few MB, and an experiment makes thousands of evaluations).
+    All,
+}
+
+/// What `evolve` records and where; see [`RecordMode`].
+#[derive(Debug)]
+pub struct EvolveRecording {
+    mode: RecordMode,
+    dir: PathBuf,
+    task: Task,
+    seed: u64,
+    best_so_far: Option<f64>,
+    signals: Option<SignalStop>,
+}
+
+impl EvolveRecording {
+    /// Prepares `out/bags/` (unless `mode` is none) and the signal flags.
+    pub fn new(mode: RecordMode, out: &Path, ga: &GaConfig) -> anyhow::Result<EvolveRecording> {
+        let dir = out.join("bags");
+        let signals = if mode == RecordMode::None {
+            None
+        } else {
+            std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+            Some(SignalStop::install()?)
+        };
+        if mode == RecordMode::All {
+            eprintln!("warning: --record all writes one bag per evaluation into {} (several GB for a full run)", dir.display());
+        }
+        Ok(EvolveRecording { mode, dir, task: ga.task, seed: ga.seed, best_so_far: None, signals })
+    }
+
+    fn record(&self, genome: &Genome, individual: u64, name: &str) -> anyhow::Result<()> {
+        let source = format!("evolver_node evolve --record {:?} (in process, re-run)", self.mode).to_lowercase();
+        let _recording = self.signals.as_ref().map(SignalStop::guard);
+        evaluate_recorded_with(genome, self.task, self.seed, individual, &self.dir.join(name), &source, self.signals.as_ref(), RecordRuns::All)?;
+        Ok(())
+    }
+
+    /// Wraps the GA's evaluator so that `--record all` records every evaluation.
+    pub fn evaluator<E: Evaluator>(&self, inner: E) -> RecordingEvaluator<E> {
+        let all = (self.mode == RecordMode::All).then(|| (self.dir.clone(), self.signals.clone()));
+        RecordingEvaluator { inner, all }
+    }
+
+    /// Call after generation 0 and after every step: records a new best-so-far.
+    pub fn after_generation<E: Evaluator>(&mut self, ga: &Ga<E>) -> anyhow::Result<()> {
+        let best = ga.best();
+        let improved = self.best_so_far.is_none_or(|b| better(self.task, best.evaluation.fitness, b));
+        if improved {
+            self.best_so_far = Some(best.evaluation.fitness);
+            if self.mode == RecordMode::Improvements {
+                self.record(&best.genome, best.id, &format!("gen{:05}_ind{}", ga.generation(), best.id))?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Call after the GA ends: `--record best` records the final best.
+    pub fn finish<E: Evaluator>(&self, ga: &Ga<E>) -> anyhow::Result<()> {
+        if self.mode == RecordMode::Best {
+            let best = ga.best();
+            self.record(&best.genome, best.id, &format!("best_ind{}", best.id))?;
+        }
+        Ok(())
+    }
+}
+
+/// An [`Evaluator`] that passes every batch to `inner` and, for `--record all`, then
+/// re-runs each job in process into its own bag (in parallel).
+pub struct RecordingEvaluator<E> {
+    inner: E,
+    all: Option<(PathBuf, Option<SignalStop>)>,
+}
+
+impl<E: Evaluator> RecordingEvaluator<E> {
+    fn record(&self, jobs: &[Job<'_>], task: Task, seed: u64) -> Result<(), EvolverError> {
+        let Some((dir, signals)) = &self.all else { return Ok(()) };
+        let _recording = signals.as_ref().map(SignalStop::guard);
+        let failed = jobs.par_iter().find_map_any(|j| {
+            let name = format!("ind{:06}", j.individual);
+            let source = "evolver_node evolve --record all (in process, re-run)";
+            evaluate_recorded_with(j.genome, task, seed, j.individual, &dir.join(&name), source, signals.as_ref(), RecordRuns::All).err()
+        });
+        match failed {
+            None => Ok(()),
+            Some(e) => Err(EvolverError::Record { recorder: "bag", path: Some(dir.clone()), source: std::io::Error::other(format!("{e:#}")) }),
+        }
+    }
+}
+
+impl<E: Evaluator> Evaluator for RecordingEvaluator<E> {
+    fn name(&self) -> &'static str {
+        self.inner.name()
+    }
+    fn evaluate(&mut self, genome: &Genome, task: Task, seed: u64, individual: u64) -> Result<Evaluation, EvolverError> {
+        let eval = self.inner.evaluate(genome, task, seed, individual)?;
+        self.record(&[Job { genome, individual }], task, seed)?;
+        Ok(eval)
+    }
+    fn evaluate_batch(&mut self, jobs: &[Job<'_>], task: Task, seed: u64) -> Result<Vec<Evaluation>, EvolverError> {
+        let evals = self.inner.evaluate_batch(jobs, task, seed)?;
+        self.record(jobs, task, seed)?;
+        Ok(evals)
+    }
 }

@@ -62,10 +62,15 @@ pub enum ReplayError {
 pub struct RecordedTrial {
     /// Task, genome, seeds.
     pub info: TrialInfo,
-    /// Start of each run, ns, by run index.
+    /// Start of each recorded run, ns, by run index (a bag may hold the first runs only).
     pub run_starts: Vec<u64>,
-    /// Fitness recorded in the metadata.
+    /// Runs of the evaluation (recorded or not).
+    pub total_runs: usize,
+    /// Fitness recorded in the metadata (of the finished runs when the bag is incomplete).
     pub fitness: f64,
+    /// Whether the bag holds the whole evaluation (`false`: the recording was stopped, e.g.
+    /// by SIGINT, and the bag holds a prefix of it). Bags without the key are complete.
+    pub complete: bool,
     /// `(relative topic, log time, message)`; messages of unknown types are skipped.
     pub messages: Vec<(String, u64, AnyMessage)>,
 }
@@ -94,8 +99,16 @@ impl RecordedTrial {
         let experiment_seed = parse("trial", "experiment_seed", meta(&m, "trial", "experiment_seed")?)?;
         let individual = parse("trial", "individual", meta(&m, "trial", "individual")?)?;
         let fitness = parse("trial", "fitness", meta(&m, "trial", "fitness")?)?;
-        let runs: usize = parse("trial", "runs", meta(&m, "trial", "runs")?)?;
+        let total_runs: usize = parse("trial", "runs", meta(&m, "trial", "runs")?)?;
+        let runs: usize = match meta(&m, "trial", "recorded_runs") {
+            Ok(text) => parse("trial", "recorded_runs", text)?,
+            Err(_) => total_runs,
+        };
         let source = meta(&m, "trial", "source").unwrap_or("").to_string();
+        let complete = match meta(&m, "trial", "complete") {
+            Ok(text) => parse("trial", "complete", text)?,
+            Err(_) => true,
+        };
         let mut run_starts = Vec::with_capacity(runs);
         for r in 0..runs {
             let key = format!("{r}.start_ns");
@@ -117,7 +130,7 @@ impl RecordedTrial {
             }
         }
         let info = TrialInfo { task, genome, experiment_seed, individual, source };
-        Ok(RecordedTrial { info, run_starts, fitness, messages })
+        Ok(RecordedTrial { info, run_starts, total_runs, fitness, complete, messages })
     }
 
     /// (run, step) of a log time, from the run starts.
@@ -166,13 +179,26 @@ fn locate(bag: &RecordedTrial, found: Option<(u64, Difference)>, compared: usize
     }
 }
 
-/// Re-runs the recorded genome, task and seeds in process and compares every message.
+/// Re-runs the recorded genome, task and seeds in process and compares every message. An
+/// bag of the first runs only is compared with the re-run's messages of those runs. An
+/// incomplete bag (stopped recording) is compared with the re-run's messages up to its
+/// last log time: at that time only the topics the bag holds (the stop may fall between
+/// an observation and its answer).
 pub fn check(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
     let i = &bag.info;
     let mut msgs = TrialMessages::new(VecSink::default());
     evaluate(&i.genome, i.task, i.experiment_seed, i.individual, &mut msgs)?;
-    let (sink, _) = msgs.into_parts();
-    let rerun: Vec<(String, u64, AnyMessage)> = sink.messages.into_iter().map(|(t, l, m)| (t.to_string(), l, m)).collect();
+    let (sink, spans) = msgs.into_parts();
+    let mut rerun: Vec<(String, u64, AnyMessage)> = sink.messages.into_iter().map(|(t, l, m)| (t.to_string(), l, m)).collect();
+    if let Some(next) = spans.get(bag.run_starts.len()).filter(|_| bag.run_starts.len() < bag.total_runs) {
+        rerun.retain(|(_, l, _)| *l < next.start_ns);
+    }
+    if !bag.complete {
+        let last = bag.messages.iter().map(|(_, l, _)| *l).max().unwrap_or(0);
+        let at_last: std::collections::HashSet<&str> =
+            bag.messages.iter().filter(|(_, l, _)| *l == last).map(|(t, _, _)| t.as_str()).collect();
+        rerun.retain(|(t, l, _)| *l < last || (*l == last && at_last.contains(t.as_str())));
+    }
     let compared = bag.messages.len();
     Ok(locate(bag, first_difference(&bag.messages, &rerun), compared))
 }
