@@ -11,7 +11,10 @@
 //! of the last few steps, the bitset of synapses whose presynaptic neuron spiked; the
 //! spikes arriving now are the OR over delays d of (synapses of delay d) ∧ ring[t − d].
 //! Coincidences (LS_i + LS_j > θ_LS, i.e. both spiked at t or t − 1 and one at t) are
-//! whole-word bit operations, and the unipolar counter S_c ∈ 0..3 is two bit planes.
+//! whole-word bit operations, and the unipolar counter S_c ∈ 0..3 is two bit planes;
+//! unipolar weights are read from the LRS plane, so a toggle is a bit flip. The step
+//! is monomorphised for 1–4 bitset words and per synapse type (`step`), and each
+//! neuron's input sum comes from a small cache keyed by its arrival pattern (`sum`).
 //! `tests/reference/` holds a plain implementation; a property test checks both agree
 //! bit for bit.
 
