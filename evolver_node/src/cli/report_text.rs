@@ -114,8 +114,11 @@ pub fn report_markdown(
         if paper_size { " This is the paper's size (§9)." } else { " **Smaller than the paper's study** (30 repeats, population 100, 1000 / 500 generations)." }
     ));
     let rate = |steps: u64, secs: f64| if secs > 0.0 { format!("{:.0}", steps as f64 / secs) } else { "—".into() };
+    if inputs.wall_seconds <= 0.0 {
+        md.push_str("- Wall time: no `replicate` session has finished yet (the replication is still running; each session appends its wall time to sessions.jsonl when it ends).\n");
+    }
     md.push_str(&format!(
-        "- Wall time (all `replicate` sessions): {:.0} s ({:.1} min). Robot steps of the complete runs: {}; {} steps/s over the replication's wall time, {} steps/s per run-thread.\n\n",
+        "- Wall time (all finished `replicate` sessions): {:.0} s ({:.1} min). Robot steps of the complete runs: {}; {} steps/s over the replication's wall time, {} steps/s per run-thread.\n\n",
         inputs.wall_seconds,
         inputs.wall_seconds / 60.0,
         inputs.robot_steps,
