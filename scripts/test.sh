@@ -22,7 +22,7 @@ scripts/in-netns.sh cargo test --workspace --offline --locked
 echo "== short evolve of each task"
 out="$(mktemp -d)"
 for task in phototaxis tmaze; do
-  target/release/evolver_node evolve --task "$task" --synapse unipolar \
+  "${CARGO_TARGET_DIR:-target}"/release/evolver_node evolve --task "$task" --synapse unipolar \
     --population 10 --generations 5 --seed 1 --out "$out/$task"
   test -s "$out/$task/generations.csv"
 done

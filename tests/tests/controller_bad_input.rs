@@ -25,6 +25,8 @@ use snn_msgs::{topics, SensorFrame, SetGenomeRequest, StartTrialRequest};
 const NS: &str = "/w0";
 /// A service call's limit (the 10 MB request takes a while on a loaded machine).
 const CALL: Duration = Duration::from_secs(10);
+/// Requests sent before a call counts as unanswered.
+const TRIES: usize = 6;
 
 fn vector(name: &str) -> String {
     let path = format!("{}/../../shared/spec/vectors/{name}", env!("CARGO_MANIFEST_DIR"));
@@ -68,11 +70,12 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
         settle("set_genome", || set_genome.wait_for_service(n)).await;
         settle("start_trial", || start_trial.wait_for_service(n)).await;
         // Sent again when no answer comes: a 10 MB request travels as ~170 DATA_FRAG
-        // submessages, and rustdds' fragment repair can lose one under load; a refusal is
+        // submessages, and rustdds' fragment repair can lose one under load (and, in a debug
+        // build, keep the reliable reader busy for a while after it); a refusal is
         // idempotent, so asking again is safe.
         let client = &set_genome;
         let try_call = |req: SetGenomeRequest| async move {
-            for _ in 0..3 {
+            for _ in 0..TRIES {
                 if let Some(r) = within(CALL, client.async_call_service(req.clone())).await {
                     return Some(r.unwrap());
                 }
@@ -81,7 +84,7 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
         };
         let call = |req: SetGenomeRequest| async move {
             let n = req.genome_json.len();
-            try_call(req).await.unwrap_or_else(|| panic!("set_genome gave no answer to 3 requests of {n} bytes"))
+            try_call(req).await.unwrap_or_else(|| panic!("set_genome gave no answer to {TRIES} requests of {n} bytes"))
         };
         let accepted = call(request(&old, "unipolar")).await;
         assert!(accepted.accepted, "{accepted:?}");
