@@ -29,7 +29,7 @@ const CALL: Duration = Duration::from_secs(10);
 const TRIES: usize = 6;
 
 fn vector(name: &str) -> String {
-    let path = format!("{}/../../shared/spec/vectors/{name}", env!("CARGO_MANIFEST_DIR"));
+    let path = format!("{}/../snn_controller_node/tests/vectors/{name}", env!("CARGO_MANIFEST_DIR"));
     std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 

@@ -19,7 +19,7 @@ fn bin(name: &str) -> std::path::PathBuf {
 }
 
 fn vector(name: &str) -> String {
-    format!("{}/../../shared/spec/vectors/{name}", env!("CARGO_MANIFEST_DIR"))
+    format!("{}/../snn_controller_node/tests/vectors/{name}", env!("CARGO_MANIFEST_DIR"))
 }
 
 fn evolver(args: &[&str]) -> String {

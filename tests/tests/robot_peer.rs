@@ -51,7 +51,7 @@ fn a_python_robot_gets_the_commands_the_genome_computes_in_process() {
     // the steps list below checks the first command is the network's step 0).
     std::thread::sleep(Duration::from_millis(500));
 
-    let text = std::fs::read_to_string(root.join("../shared/spec/vectors/1-unipolar.genome.json")).unwrap();
+    let text = std::fs::read_to_string(root.join("snn_controller_node/tests/vectors/1-unipolar.genome.json")).unwrap();
     let genome = Genome::from_json(&text).unwrap();
     let opts = GraphOptions::new("robot_peer_test").with_domain_id(Some(domains::ROBOT_PEER)).with_namespace(NS);
     let mut node = GraphNode::start(&opts).unwrap();
