@@ -9,7 +9,12 @@ use crate::node::{Mode, TopicSet};
 
 /// The arena simulator as a ROS 2 node (MODEL.md §5–§7, INTERFACES.md `arena_sim`).
 #[derive(Debug, Parser)]
-#[command(name = "arena_sim_node", version, about, args_conflicts_with_subcommands = true)]
+#[command(
+    name = "arena_sim_node",
+    version,
+    about,
+    args_conflicts_with_subcommands = true
+)]
 pub struct Cli {
     /// What to do (default: run).
     #[command(subcommand)]
@@ -62,10 +67,29 @@ mod tests {
 
     #[test]
     fn run_is_the_default_and_takes_the_same_options() {
-        let a = Cli::try_parse_from(["arena_sim_node", "--mode", "realtime", "--domain-id", "7"]).unwrap();
-        assert_eq!((a.run_args().mode, a.run_args().graph.domain_id), (Mode::Realtime, Some(7)));
-        let b = Cli::try_parse_from(["arena_sim_node", "run", "--topics", "frame", "--resend-ms", "50"]).unwrap();
-        assert_eq!((b.run_args().topics, b.run_args().resend_ms, b.run_args().mode), (TopicSet::Frame, 50, Mode::Lockstep));
+        let a = Cli::try_parse_from(["arena_sim_node", "--mode", "realtime", "--domain-id", "7"])
+            .unwrap();
+        assert_eq!(
+            (a.run_args().mode, a.run_args().graph.domain_id),
+            (Mode::Realtime, Some(7))
+        );
+        let b = Cli::try_parse_from([
+            "arena_sim_node",
+            "run",
+            "--topics",
+            "frame",
+            "--resend-ms",
+            "50",
+        ])
+        .unwrap();
+        assert_eq!(
+            (
+                b.run_args().topics,
+                b.run_args().resend_ms,
+                b.run_args().mode
+            ),
+            (TopicSet::Frame, 50, Mode::Lockstep)
+        );
         assert!(Cli::try_parse_from(["arena_sim_node", "--mode", "fast"]).is_err());
     }
 }

@@ -58,7 +58,10 @@ pub struct SimMessages {
 }
 
 fn header(stamp: Time, frame: &str) -> Header {
-    Header { stamp, frame_id: frame.to_string() }
+    Header {
+        stamp,
+        frame_id: frame.to_string(),
+    }
 }
 
 /// The `sensor_msgs/Range` of one IR reading (scaled `ir`).
@@ -76,7 +79,11 @@ pub fn range_message(ir: f64, frame: &str, stamp: Time) -> Range {
 
 /// The `sensor_msgs/Illuminance` of one light reading (scaled `light`); variance 0 (unknown).
 pub fn illuminance_message(light: f64, frame: &str, stamp: Time) -> Illuminance {
-    Illuminance { header: header(stamp, frame), illuminance: lux_from_light(light), variance: 0.0 }
+    Illuminance {
+        header: header(stamp, frame),
+        illuminance: lux_from_light(light),
+        variance: 0.0,
+    }
 }
 
 /// The `snn_msgs/TrialStatus` of `status` for trial `trial_id`. `reached_r2` is the T-maze's
@@ -98,7 +105,12 @@ pub fn trial_status_message(status: &TrialStatus, trial_id: u32, stamp: Time) ->
 
 /// Every message the simulator publishes for observation `obs` of trial `trial_id` with run
 /// status `status`, stamped `stamp_ns` (sim time, ns).
-pub fn sensor_messages(obs: &Observation, status: &TrialStatus, trial_id: u32, stamp_ns: u64) -> SimMessages {
+pub fn sensor_messages(
+    obs: &Observation,
+    status: &TrialStatus,
+    trial_id: u32,
+    stamp_ns: u64,
+) -> SimMessages {
     let stamp = Time::from_nanos(stamp_ns);
     let s = &obs.sensors;
     let ps = std::array::from_fn(|k| range_message(s.ir[k], IR_FRAMES[k], stamp));
@@ -113,22 +125,38 @@ pub fn sensor_messages(obs: &Observation, status: &TrialStatus, trial_id: u32, s
         bump_left: s.bump_left,
         bump_right: s.bump_right,
     };
-    let bumper = Bumper { header: header(stamp, BASE_FRAME), left: s.bump_left, right: s.bump_right };
+    let bumper = Bumper {
+        header: header(stamp, BASE_FRAME),
+        left: s.bump_left,
+        right: s.bump_right,
+    };
     let (linear, angular) = obs.velocity;
     let odom = Odometry {
         header: header(stamp, ODOM_FRAME),
         child_frame_id: BASE_FRAME.to_string(),
         pose: PoseWithCovariance {
             pose: PoseMsg {
-                position: Point { x: obs.pose.x, y: obs.pose.y, z: 0.0 },
+                position: Point {
+                    x: obs.pose.x,
+                    y: obs.pose.y,
+                    z: 0.0,
+                },
                 orientation: Quaternion::from_yaw(obs.pose.heading),
             },
             covariance: [0.0; 36],
         },
         twist: TwistWithCovariance {
             twist: Twist {
-                linear: Vector3 { x: linear, y: 0.0, z: 0.0 },
-                angular: Vector3 { x: 0.0, y: 0.0, z: angular },
+                linear: Vector3 {
+                    x: linear,
+                    y: 0.0,
+                    z: 0.0,
+                },
+                angular: Vector3 {
+                    x: 0.0,
+                    y: 0.0,
+                    z: angular,
+                },
             },
             covariance: [0.0; 36],
         },
@@ -156,7 +184,12 @@ mod tests {
             phase: 2,
             pose: Pose::new(0.25, -0.5, std::f64::consts::FRAC_PI_2),
             velocity: (0.05, -0.25),
-            sensors: SensorReadings { light: [0.5, 0.25, 0.0], ir: [1.0, 0.0, 0.5], bump_left: true, bump_right: false },
+            sensors: SensorReadings {
+                light: [0.5, 0.25, 0.0],
+                ir: [1.0, 0.0, 0.5],
+                bump_left: true,
+                bump_right: false,
+            },
             reversing: false,
         }
     }
@@ -180,25 +213,64 @@ mod tests {
     #[test]
     fn every_field_follows_the_observation() {
         let m = sensor_messages(&obs(), &status(), 3, 768_000_000);
-        let t = Time { sec: 0, nanosec: 768_000_000 };
+        let t = Time {
+            sec: 0,
+            nanosec: 768_000_000,
+        };
         assert_eq!(m.clock.clock, t);
-        assert_eq!([m.ls[0].illuminance, m.ls[1].illuminance, m.ls[2].illuminance], [512.0, 256.0, 0.0]);
+        assert_eq!(
+            [
+                m.ls[0].illuminance,
+                m.ls[1].illuminance,
+                m.ls[2].illuminance
+            ],
+            [512.0, 256.0, 0.0]
+        );
         assert_eq!((m.ps[0].range, m.ps[1].range), (0.0, 0.07));
         assert_eq!(m.ps[2].header.frame_id, "ps5");
         assert_eq!(m.ps[1].radiation_type, Range::INFRARED);
         assert!(m.ps.iter().chain([&m.ps[0]]).all(|r| r.header.stamp == t));
-        assert_eq!(m.sensor_frame.network_inputs(), [0.5, 0.25, 0.0, 1.0, 0.0, 0.5]);
-        assert_eq!((m.sensor_frame.step, m.sensor_frame.trial_id, m.sensor_frame.phase), (12, 3, 2));
+        assert_eq!(
+            m.sensor_frame.network_inputs(),
+            [0.5, 0.25, 0.0, 1.0, 0.0, 0.5]
+        );
+        assert_eq!(
+            (
+                m.sensor_frame.step,
+                m.sensor_frame.trial_id,
+                m.sensor_frame.phase
+            ),
+            (12, 3, 2)
+        );
         assert_eq!((m.bumper.left, m.bumper.right), (true, false));
         let q = m.odom.pose.pose.orientation;
         let h = std::f64::consts::FRAC_PI_4;
         assert!((q.z - h.sin()).abs() < 1e-15 && (q.w - h.cos()).abs() < 1e-15 && q.x == 0.0);
         assert!((q.yaw() - std::f64::consts::FRAC_PI_2).abs() < 1e-15);
-        assert_eq!(m.odom.pose.pose.position, Point { x: 0.25, y: -0.5, z: 0.0 });
-        assert_eq!((m.odom.twist.twist.linear.x, m.odom.twist.twist.angular.z), (0.05, -0.25));
-        assert_eq!((m.odom.header.frame_id.as_str(), m.odom.child_frame_id.as_str()), ("odom", "base_link"));
+        assert_eq!(
+            m.odom.pose.pose.position,
+            Point {
+                x: 0.25,
+                y: -0.5,
+                z: 0.0
+            }
+        );
+        assert_eq!(
+            (m.odom.twist.twist.linear.x, m.odom.twist.twist.angular.z),
+            (0.05, -0.25)
+        );
+        assert_eq!(
+            (
+                m.odom.header.frame_id.as_str(),
+                m.odom.child_frame_id.as_str()
+            ),
+            ("odom", "base_link")
+        );
         let s = &m.trial_status;
-        assert_eq!((s.trial_id, s.task.as_str(), s.phase, s.step, s.fitness), (3, "tmaze", 2, 12, 4006.0));
+        assert_eq!(
+            (s.trial_id, s.task.as_str(), s.phase, s.step, s.fitness),
+            (3, "tmaze", 2, 12, 4006.0)
+        );
         assert!(s.reached_r1 && !s.reached_r2 && !s.reached_goal && !s.done);
     }
 
@@ -222,13 +294,23 @@ mod tests {
         use snn_msgs::units;
         assert_eq!(units::IR_TABLE, IR_TABLE);
         assert_eq!(units::IR_MAX_RANGE, IR_RANGE);
-        assert_eq!((units::WHEEL_RADIUS, units::AXLE_LENGTH), (WHEEL_RADIUS, AXLE_LENGTH));
+        assert_eq!(
+            (units::WHEEL_RADIUS, units::AXLE_LENGTH),
+            (WHEEL_RADIUS, AXLE_LENGTH)
+        );
         for k in 0..=10_000 {
             let d = f64::from(k) * 1e-5 - 0.001; // −1 mm … 99 mm
             let want = ir_scaled(Some(d));
-            assert_eq!(units::ir_from_range(d).value.to_bits(), want.to_bits(), "d = {d}");
+            assert_eq!(
+                units::ir_from_range(d).value.to_bits(),
+                want.to_bits(),
+                "d = {d}"
+            );
             let (l, r) = (f64::from(k) * 6e-4 - 3.0, 3.0 - f64::from(k) * 5e-4);
-            assert_eq!(units::twist_from_wheels(l, r), WheelSpeeds::new(l, r).body_velocity());
+            assert_eq!(
+                units::twist_from_wheels(l, r),
+                WheelSpeeds::new(l, r).body_velocity()
+            );
         }
     }
 }

@@ -23,14 +23,24 @@ fn bench_trials(c: &mut Criterion) {
     for task in [Task::Phototaxis, Task::TMaze] {
         for synapse in SynapseType::ALL {
             let genome = random_genome(synapse, &mut experiment_rng(5));
-            let start = RunStart { task, experiment_seed: 5, individual: 0, run: 0, seed: 77 };
+            let start = RunStart {
+                task,
+                experiment_seed: 5,
+                individual: 0,
+                run: 0,
+                seed: 77,
+            };
             let mut network = Network::new(&genome);
-            let steps = run_trial(&mut network, &start, &mut NullRecorder).unwrap().steps;
+            let steps = run_trial(&mut network, &start, &mut NullRecorder)
+                .unwrap()
+                .steps;
             group.throughput(Throughput::Elements(steps));
             group.bench_function(format!("{task}/{synapse}/{steps}_steps"), |b| {
                 b.iter(|| {
                     network.reset();
-                    black_box(run_trial(&mut network, black_box(&start), &mut NullRecorder).unwrap())
+                    black_box(
+                        run_trial(&mut network, black_box(&start), &mut NullRecorder).unwrap(),
+                    )
                 })
             });
         }

@@ -39,7 +39,12 @@ use crate::EvolverError;
 /// (`snn_msgs::topics`), `log_time_ns` the sim time the message belongs to.
 pub trait MessageSink {
     /// Takes one message.
-    fn message(&mut self, topic: &'static str, log_time_ns: u64, msg: AnyMessage) -> Result<(), EvolverError>;
+    fn message(
+        &mut self,
+        topic: &'static str,
+        log_time_ns: u64,
+        msg: AnyMessage,
+    ) -> Result<(), EvolverError>;
 }
 
 /// Keeps messages in memory, in arrival order.
@@ -50,7 +55,12 @@ pub struct VecSink {
 }
 
 impl MessageSink for VecSink {
-    fn message(&mut self, topic: &'static str, log_time_ns: u64, msg: AnyMessage) -> Result<(), EvolverError> {
+    fn message(
+        &mut self,
+        topic: &'static str,
+        log_time_ns: u64,
+        msg: AnyMessage,
+    ) -> Result<(), EvolverError> {
         self.messages.push((topic, log_time_ns, msg));
         Ok(())
     }
@@ -72,14 +82,26 @@ pub fn emit_sim(sink: &mut dyn MessageSink, m: SimMessages, t: u64) -> Result<()
 }
 
 /// Writes the controller's messages of one answer in a fixed order.
-pub fn emit_controller(sink: &mut dyn MessageSink, m: ControllerMessages, t: u64) -> Result<(), EvolverError> {
+pub fn emit_controller(
+    sink: &mut dyn MessageSink,
+    m: ControllerMessages,
+    t: u64,
+) -> Result<(), EvolverError> {
     sink.message(topics::WHEEL_CMD.name(), t, m.wheel_cmd.into())?;
     sink.message(topics::CMD_VEL.name(), t, m.cmd_vel.into())?;
-    sink.message(topics::NETWORK_ACTIVITY.name(), t, m.network_activity.into())
+    sink.message(
+        topics::NETWORK_ACTIVITY.name(),
+        t,
+        m.network_activity.into(),
+    )
 }
 
 fn mismatch(what: String) -> EvolverError {
-    EvolverError::Record { recorder: "trial messages", path: None, source: std::io::Error::other(what) }
+    EvolverError::Record {
+        recorder: "trial messages",
+        path: None,
+        source: std::io::Error::other(what),
+    }
 }
 
 /// One finished run as the messages placed it in time.
@@ -117,7 +139,14 @@ pub struct TrialMessages<S: MessageSink> {
 impl<S: MessageSink> TrialMessages<S> {
     /// Emits into `sink`; the first run starts at sim time 0.
     pub fn new(sink: S) -> Self {
-        TrialMessages { sink, shadow: None, next_start_ns: 0, start_ns: 0, runs: Vec::new(), current: None }
+        TrialMessages {
+            sink,
+            shadow: None,
+            next_start_ns: 0,
+            start_ns: 0,
+            runs: Vec::new(),
+            current: None,
+        }
     }
     /// The run started and not yet ended, if any (a recording stopped inside it).
     pub fn current_run(&self) -> Option<&PartialRun> {
@@ -132,7 +161,9 @@ impl<S: MessageSink> TrialMessages<S> {
         (self.sink, self.runs)
     }
     fn publish_observation(&mut self) -> Result<(), EvolverError> {
-        let Some((trial, id)) = &self.shadow else { return Err(mismatch("a step came before run_start".into())) };
+        let Some((trial, id)) = &self.shadow else {
+            return Err(mismatch("a step came before run_start".into()));
+        };
         let obs = trial.observation();
         let t = self.start_ns + obs.step * ROBOT_STEP_NS;
         let m = sensor_messages(obs, &trial.status(), *id, t);
@@ -144,21 +175,38 @@ impl<S: MessageSink> Recorder for TrialMessages<S> {
     fn run_start(&mut self, start: &RunStart) -> Result<(), EvolverError> {
         self.start_ns = self.next_start_ns;
         self.shadow = Some((Trial::new(start.task, start.seed), start.run));
-        self.current = Some(PartialRun { run: start.run, seed: start.seed, steps: 0, start_ns: self.start_ns });
+        self.current = Some(PartialRun {
+            run: start.run,
+            seed: start.seed,
+            steps: 0,
+            start_ns: self.start_ns,
+        });
         self.publish_observation()
     }
 
     fn step(&mut self, r: &StepRecord) -> Result<(), EvolverError> {
-        let Some((trial, _)) = &mut self.shadow else { return Err(mismatch("a step came before run_start".into())) };
+        let Some((trial, _)) = &mut self.shadow else {
+            return Err(mismatch("a step came before run_start".into()));
+        };
         let before = trial.observation();
         if before.step != r.step || before.sensors != r.sensors {
-            return Err(mismatch(format!("run {} step {}: the runner's sensors differ from the trial's", r.run, r.step)));
+            return Err(mismatch(format!(
+                "run {} step {}: the runner's sensors differ from the trial's",
+                r.run, r.step
+            )));
         }
         let t = self.start_ns + r.step * ROBOT_STEP_NS;
         let wheels = (r.wheels.left, r.wheels.right);
-        emit_controller(&mut self.sink, controller_messages(&r.report, r.step, wheels, t), t)?;
+        emit_controller(
+            &mut self.sink,
+            controller_messages(&r.report, r.step, wheels, t),
+            t,
+        )?;
         if trial.step(r.wheels).pose != r.pose {
-            return Err(mismatch(format!("run {} step {}: the runner's pose differs from the trial's", r.run, r.step)));
+            return Err(mismatch(format!(
+                "run {} step {}: the runner's pose differs from the trial's",
+                r.run, r.step
+            )));
         }
         if let Some(c) = &mut self.current {
             c.steps = r.step + 1;
@@ -167,7 +215,10 @@ impl<S: MessageSink> Recorder for TrialMessages<S> {
     }
 
     fn run_end(&mut self, result: &RunResult) -> Result<(), EvolverError> {
-        self.runs.push(RunSpan { result: result.clone(), start_ns: self.start_ns });
+        self.runs.push(RunSpan {
+            result: result.clone(),
+            start_ns: self.start_ns,
+        });
         self.next_start_ns = self.start_ns + (result.steps + 1) * ROBOT_STEP_NS;
         self.shadow = None;
         self.current = None;
@@ -196,7 +247,11 @@ pub struct TrialBag {
 }
 
 fn bag_error(dir: &Path, e: snn_bag::BagError) -> EvolverError {
-    EvolverError::Record { recorder: "bag", path: Some(dir.to_path_buf()), source: std::io::Error::other(e) }
+    EvolverError::Record {
+        recorder: "bag",
+        path: Some(dir.to_path_buf()),
+        source: std::io::Error::other(e),
+    }
 }
 
 impl TrialBag {
@@ -205,13 +260,25 @@ impl TrialBag {
         let err = |e| bag_error(dir, e);
         let mut w = BagWriter::create(dir).map_err(err)?;
         let add = |w: &mut BagWriter| -> Result<Channels, snn_bag::BagError> {
-            fn one<T: RosMessage>(w: &mut BagWriter, t: &Topic<T>, ns: &str) -> Result<Channel<T>, snn_bag::BagError> {
+            fn one<T: RosMessage>(
+                w: &mut BagWriter,
+                t: &Topic<T>,
+                ns: &str,
+            ) -> Result<Channel<T>, snn_bag::BagError> {
                 w.add_topic(t, ns)
             }
             let ns = namespace;
             Ok(Channels {
-                ps: [one(w, &topics::PS0, ns)?, one(w, &topics::PS2, ns)?, one(w, &topics::PS5, ns)?],
-                ls: [one(w, &topics::LS0, ns)?, one(w, &topics::LS2, ns)?, one(w, &topics::LS5, ns)?],
+                ps: [
+                    one(w, &topics::PS0, ns)?,
+                    one(w, &topics::PS2, ns)?,
+                    one(w, &topics::PS5, ns)?,
+                ],
+                ls: [
+                    one(w, &topics::LS0, ns)?,
+                    one(w, &topics::LS2, ns)?,
+                    one(w, &topics::LS5, ns)?,
+                ],
                 bumper: one(w, &topics::BUMPER, ns)?,
                 sensor_frame: one(w, &topics::SENSOR_FRAME, ns)?,
                 cmd_vel: one(w, &topics::CMD_VEL, ns)?,
@@ -223,17 +290,34 @@ impl TrialBag {
             })
         };
         let ch = add(&mut w).map_err(err)?;
-        Ok(TrialBag { writer: w, ch, dir: dir.to_path_buf() })
+        Ok(TrialBag {
+            writer: w,
+            ch,
+            dir: dir.to_path_buf(),
+        })
     }
 
     /// Adds an MCAP metadata record.
-    pub fn add_metadata(&mut self, name: &str, map: BTreeMap<String, String>) -> Result<(), EvolverError> {
-        self.writer.add_metadata(name, map).map_err(|e| bag_error(&self.dir, e))
+    pub fn add_metadata(
+        &mut self,
+        name: &str,
+        map: BTreeMap<String, String>,
+    ) -> Result<(), EvolverError> {
+        self.writer
+            .add_metadata(name, map)
+            .map_err(|e| bag_error(&self.dir, e))
     }
 
     /// Adds an MCAP attachment.
-    pub fn add_attachment(&mut self, name: &str, media_type: &str, bytes: &[u8]) -> Result<(), EvolverError> {
-        self.writer.add_attachment(name, media_type, bytes).map_err(|e| bag_error(&self.dir, e))
+    pub fn add_attachment(
+        &mut self,
+        name: &str,
+        media_type: &str,
+        bytes: &[u8],
+    ) -> Result<(), EvolverError> {
+        self.writer
+            .add_attachment(name, media_type, bytes)
+            .map_err(|e| bag_error(&self.dir, e))
     }
 
     /// Completes the bag and renames it to its final name.
@@ -244,26 +328,42 @@ impl TrialBag {
 }
 
 impl MessageSink for TrialBag {
-    fn message(&mut self, topic: &'static str, t: u64, msg: AnyMessage) -> Result<(), EvolverError> {
+    fn message(
+        &mut self,
+        topic: &'static str,
+        t: u64,
+        msg: AnyMessage,
+    ) -> Result<(), EvolverError> {
         let index = |names: [&'static str; 3]| names.iter().position(|n| *n == topic);
         let ir = index(topics::IR_TOPICS.map(|t| t.name()));
         let light = index(topics::LIGHT_TOPICS.map(|t| t.name()));
         let (w, c) = (&mut self.writer, &self.ch);
         let done = match msg {
             AnyMessage::Range(m) if ir.is_some() => w.write(&c.ps[ir.unwrap_or(0)], t, &m),
-            AnyMessage::Illuminance(m) if light.is_some() => w.write(&c.ls[light.unwrap_or(0)], t, &m),
+            AnyMessage::Illuminance(m) if light.is_some() => {
+                w.write(&c.ls[light.unwrap_or(0)], t, &m)
+            }
             AnyMessage::Bumper(m) if topic == topics::BUMPER.name() => w.write(&c.bumper, t, &m),
-            AnyMessage::SensorFrame(m) if topic == topics::SENSOR_FRAME.name() => w.write(&c.sensor_frame, t, &m),
+            AnyMessage::SensorFrame(m) if topic == topics::SENSOR_FRAME.name() => {
+                w.write(&c.sensor_frame, t, &m)
+            }
             AnyMessage::Twist(m) if topic == topics::CMD_VEL.name() => w.write(&c.cmd_vel, t, &m),
-            AnyMessage::WheelCommand(m) if topic == topics::WHEEL_CMD.name() => w.write(&c.wheel_cmd, t, &m),
+            AnyMessage::WheelCommand(m) if topic == topics::WHEEL_CMD.name() => {
+                w.write(&c.wheel_cmd, t, &m)
+            }
             AnyMessage::Odometry(m) if topic == topics::ODOM.name() => w.write(&c.odom, t, &m),
             AnyMessage::Clock(m) if topic == topics::CLOCK.name() => w.write(&c.clock, t, &m),
-            AnyMessage::TrialStatus(m) if topic == topics::TRIAL_STATUS.name() => w.write(&c.trial_status, t, &m),
+            AnyMessage::TrialStatus(m) if topic == topics::TRIAL_STATUS.name() => {
+                w.write(&c.trial_status, t, &m)
+            }
             AnyMessage::NetworkActivity(m) if topic == topics::NETWORK_ACTIVITY.name() => {
                 w.write(&c.network_activity, t, &m)
             }
             other => {
-                return Err(mismatch(format!("{} is not the type of topic {topic}", other.ros_type())));
+                return Err(mismatch(format!(
+                    "{} is not the type of topic {topic}",
+                    other.ros_type()
+                )));
             }
         };
         done.map_err(|e| bag_error(&self.dir, e))
@@ -318,21 +418,42 @@ pub fn metadata_records(
 ) -> [(&'static str, BTreeMap<String, String>); 2] {
     let mut results: Vec<RunResult> = runs.iter().map(|r| r.result.clone()).collect();
     results.extend(unrecorded.iter().cloned());
-    let (fitness, solved) = if results.is_empty() { (f64::NAN, false) } else { crate::runner::combine_runs(info.task, &results) };
+    let (fitness, solved) = if results.is_empty() {
+        (f64::NAN, false)
+    } else {
+        crate::runner::combine_runs(info.task, &results)
+    };
     let partial = match completion {
-        Completion::Stopped { partial: Some(p), .. } => Some(p),
+        Completion::Stopped {
+            partial: Some(p), ..
+        } => Some(p),
         _ => None,
     };
     let mut trial = BTreeMap::from([
         ("task".to_string(), info.task.as_str().to_string()),
-        ("synapse".to_string(), info.genome.synapse.as_str().to_string()),
-        ("experiment_seed".to_string(), info.experiment_seed.to_string()),
+        (
+            "synapse".to_string(),
+            info.genome.synapse.as_str().to_string(),
+        ),
+        (
+            "experiment_seed".to_string(),
+            info.experiment_seed.to_string(),
+        ),
         ("individual".to_string(), info.individual.to_string()),
         ("fitness".to_string(), format!("{fitness:?}")),
         ("solved".to_string(), solved.to_string()),
-        ("runs".to_string(), (results.len() + usize::from(partial.is_some())).to_string()),
-        ("recorded_runs".to_string(), (runs.len() + usize::from(partial.is_some())).to_string()),
-        ("complete".to_string(), (*completion == Completion::Complete).to_string()),
+        (
+            "runs".to_string(),
+            (results.len() + usize::from(partial.is_some())).to_string(),
+        ),
+        (
+            "recorded_runs".to_string(),
+            (runs.len() + usize::from(partial.is_some())).to_string(),
+        ),
+        (
+            "complete".to_string(),
+            (*completion == Completion::Complete).to_string(),
+        ),
         ("source".to_string(), info.source.clone()),
         ("robot_step_ns".to_string(), ROBOT_STEP_NS.to_string()),
     ]);
@@ -340,7 +461,10 @@ pub fn metadata_records(
         trial.insert("stopped_by".to_string(), reason.clone());
     }
     let mut per_run = BTreeMap::new();
-    let spans = runs.iter().map(|s| (&s.result, Some(s.start_ns))).chain(unrecorded.iter().map(|r| (r, None)));
+    let spans = runs
+        .iter()
+        .map(|s| (&s.result, Some(s.start_ns)))
+        .chain(unrecorded.iter().map(|r| (r, None)));
     for (r, start_ns) in spans {
         let fields = [
             ("seed", r.seed.to_string()),
@@ -359,7 +483,12 @@ pub fn metadata_records(
         }
     }
     if let Some(p) = partial {
-        let fields = [("seed", p.seed.to_string()), ("steps", p.steps.to_string()), ("start_ns", p.start_ns.to_string()), ("complete", "false".into())];
+        let fields = [
+            ("seed", p.seed.to_string()),
+            ("steps", p.steps.to_string()),
+            ("start_ns", p.start_ns.to_string()),
+            ("complete", "false".into()),
+        ];
         for (k, v) in fields {
             per_run.insert(format!("{}.{k}", p.run), v);
         }
@@ -395,7 +524,15 @@ impl BagRecorder {
     /// Starts the bag `dir` for the evaluation described by `info`.
     pub fn create(dir: &Path, info: TrialInfo) -> Result<BagRecorder, EvolverError> {
         let inner = TrialMessages::new(TrialBag::create(dir, "/")?);
-        Ok(BagRecorder { inner, info, stop: None, dir: dir.to_path_buf(), keep_runs: u32::MAX, skipping: false, unrecorded: Vec::new() })
+        Ok(BagRecorder {
+            inner,
+            info,
+            stop: None,
+            dir: dir.to_path_buf(),
+            keep_runs: u32::MAX,
+            skipping: false,
+            unrecorded: Vec::new(),
+        })
     }
 
     /// Records the messages of runs `0..n` only (`n = 1`: run 0, without the T-maze
@@ -431,7 +568,10 @@ impl BagRecorder {
     /// message written so far, the metadata marked `complete = false`, the genome.
     pub fn finish_stopped(self, reason: &str) -> Result<BagSummary, EvolverError> {
         let partial = self.inner.current_run().cloned();
-        self.finish_as(Completion::Stopped { reason: reason.to_string(), partial })
+        self.finish_as(Completion::Stopped {
+            reason: reason.to_string(),
+            partial,
+        })
     }
 
     fn finish_as(self, completion: Completion) -> Result<BagSummary, EvolverError> {
@@ -439,7 +579,11 @@ impl BagRecorder {
         for (name, map) in metadata_records(&self.info, &runs, &self.unrecorded, &completion) {
             bag.add_metadata(name, map)?;
         }
-        bag.add_attachment(GENOME_ATTACHMENT, "application/json", self.info.genome.to_json().as_bytes())?;
+        bag.add_attachment(
+            GENOME_ATTACHMENT,
+            "application/json",
+            self.info.genome.to_json().as_bytes(),
+        )?;
         bag.finish()
     }
 }

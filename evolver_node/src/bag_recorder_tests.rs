@@ -2,12 +2,12 @@
 //! and a bag of it reads back with its metadata and genome.
 
 use super::*;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 use crate::recorder::VecRecorder;
 use crate::runner::evaluate;
 use crate::seeds::experiment_rng;
 use snn_controller_node::genome::SynapseType;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 fn genome(seed: u64) -> Genome {
     crate::mutation::random_genome(SynapseType::Unipolar, &mut experiment_rng(seed))
@@ -40,12 +40,22 @@ fn bag_holds_every_step_record_and_is_self_contained() {
     let g = genome(4);
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("trial");
-    let info = TrialInfo { task: Task::TMaze, genome: g.clone(), experiment_seed: 9, individual: 1, source: "test".into() };
+    let info = TrialInfo {
+        task: Task::TMaze,
+        genome: g.clone(),
+        experiment_seed: 9,
+        individual: 1,
+        source: "test".into(),
+    };
     let mut rec = BagRecorder::create(&dir, info).unwrap();
     assert!(tmp.path().join("trial.partial").is_dir());
     let mut vec = VecRecorder::default();
     let eval = evaluate(&g, Task::TMaze, 9, 1, &mut Tee(&mut vec, &mut rec)).unwrap();
-    assert_eq!((eval.runs.len(), eval.fitness), (1, 8000.0), "pick a genome that misses R1");
+    assert_eq!(
+        (eval.runs.len(), eval.fitness),
+        (1, 8000.0),
+        "pick a genome that misses R1"
+    );
     let summary = rec.finish().unwrap();
     assert!(!tmp.path().join("trial.partial").exists());
     let reader = snn_bag::BagReader::open(&summary.dir).unwrap();
@@ -60,22 +70,42 @@ fn bag_holds_every_step_record_and_is_self_contained() {
     assert_eq!((frames.len(), cmds.len()), (n as usize + 1, n as usize));
     for (k, r) in vec.steps.iter().enumerate() {
         let f: snn_msgs::SensorFrame = frames[k].decode().unwrap();
-        assert_eq!((frames[k].log_time, f.step, f.network_inputs()), (k as u64 * 64_000_000, k as u64, r.inputs));
+        assert_eq!(
+            (frames[k].log_time, f.step, f.network_inputs()),
+            (k as u64 * 64_000_000, k as u64, r.inputs)
+        );
         let o: snn_msgs::Odometry = odoms[k + 1].decode().unwrap();
-        assert_eq!((o.pose.pose.position.x, o.pose.pose.position.y), (r.pose.x, r.pose.y));
+        assert_eq!(
+            (o.pose.pose.position.x, o.pose.pose.position.y),
+            (r.pose.x, r.pose.y)
+        );
         let c: snn_msgs::WheelCommand = cmds[k].decode().unwrap();
-        assert_eq!((cmds[k].log_time, c.left, c.right, c.action.as_str()), (k as u64 * 64_000_000, r.wheels.left, r.wheels.right, r.report.action.as_str()));
+        assert_eq!(
+            (cmds[k].log_time, c.left, c.right, c.action.as_str()),
+            (
+                k as u64 * 64_000_000,
+                r.wheels.left,
+                r.wheels.right,
+                r.report.action.as_str()
+            )
+        );
     }
     let last: snn_msgs::TrialStatus = of("/trial_status").last().unwrap().decode().unwrap();
     assert!(last.done && !last.reached_r1);
     assert_eq!(last.fitness, 8000.0);
     let meta = reader.metadata().unwrap();
-    assert_eq!(meta["trial"]["fitness"].parse::<f64>().unwrap(), eval.fitness);
+    assert_eq!(
+        meta["trial"]["fitness"].parse::<f64>().unwrap(),
+        eval.fitness
+    );
     assert_eq!(meta["trial"]["synapse"], "unipolar");
     assert_eq!(meta["runs"]["0.steps"], n.to_string());
     let att = reader.attachments().unwrap();
     let genome_att = att.iter().find(|a| a.name == GENOME_ATTACHMENT).unwrap();
-    assert_eq!(Genome::from_json(std::str::from_utf8(&genome_att.data).unwrap()).unwrap(), g);
+    assert_eq!(
+        Genome::from_json(std::str::from_utf8(&genome_att.data).unwrap()).unwrap(),
+        g
+    );
 }
 
 /// Runs follow each other in sim time: run r + 1 starts one tick after run r's final
@@ -84,14 +114,39 @@ fn bag_holds_every_step_record_and_is_self_contained() {
 #[test]
 fn runs_follow_each_other_in_sim_time() {
     let mut msgs = TrialMessages::new(VecSink::default());
-    let start = |run| RunStart { task: Task::TMaze, experiment_seed: 1, individual: 0, run, seed: 40 + u64::from(run) };
+    let start = |run| RunStart {
+        task: Task::TMaze,
+        experiment_seed: 1,
+        individual: 0,
+        run,
+        seed: 40 + u64::from(run),
+    };
     msgs.run_start(&start(0)).unwrap();
-    let result = RunResult { run: 0, seed: 40, fitness: 8000.0, steps: 2, reached_r1: false, reached_goal: false, steps_phase1: 2, steps_phase2: 0 };
+    let result = RunResult {
+        run: 0,
+        seed: 40,
+        fitness: 8000.0,
+        steps: 2,
+        reached_r1: false,
+        reached_goal: false,
+        steps_phase1: 2,
+        steps_phase2: 0,
+    };
     msgs.run_end(&result).unwrap();
     msgs.run_start(&start(1)).unwrap();
     let (sink, runs) = msgs.into_parts();
     assert_eq!(runs[0].start_ns, 0);
-    let frames: Vec<_> = sink.messages.iter().filter_map(|(_, t, m)| if let AnyMessage::SensorFrame(f) = m { Some((*t, f.trial_id)) } else { None }).collect();
+    let frames: Vec<_> = sink
+        .messages
+        .iter()
+        .filter_map(|(_, t, m)| {
+            if let AnyMessage::SensorFrame(f) = m {
+                Some((*t, f.trial_id))
+            } else {
+                None
+            }
+        })
+        .collect();
     assert_eq!(frames, [(0, 0), (192_000_000, 1)]);
 }
 
@@ -100,8 +155,14 @@ fn runs_follow_each_other_in_sim_time() {
 fn wrong_type_for_a_topic_is_refused() {
     let tmp = tempfile::tempdir().unwrap();
     let mut bag = TrialBag::create(&tmp.path().join("b"), "/").unwrap();
-    let err = bag.message("odom", 0, snn_msgs::Clock::default().into()).unwrap_err();
-    assert!(err.to_string().contains("rosgraph_msgs/msg/Clock is not the type of topic odom"), "{err}");
+    let err = bag
+        .message("odom", 0, snn_msgs::Clock::default().into())
+        .unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("rosgraph_msgs/msg/Clock is not the type of topic odom"),
+        "{err}"
+    );
 }
 
 /// Sets `flag` when step `at` comes (stands in for the signal handler).
@@ -131,18 +192,60 @@ fn a_stopped_recording_is_a_valid_bag_marked_incomplete() {
     let g = genome(4);
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("stopped");
-    let info = TrialInfo { task: Task::TMaze, genome: g.clone(), experiment_seed: 9, individual: 1, source: "test".into() };
+    let info = TrialInfo {
+        task: Task::TMaze,
+        genome: g.clone(),
+        experiment_seed: 9,
+        individual: 1,
+        source: "test".into(),
+    };
     let flag = Arc::new(AtomicBool::new(false));
-    let mut rec = BagRecorder::create(&dir, info).unwrap().with_stop(Arc::clone(&flag));
-    let err = evaluate(&g, Task::TMaze, 9, 1, &mut Tee(&mut StopAt(100, flag), &mut rec)).unwrap_err();
+    let mut rec = BagRecorder::create(&dir, info)
+        .unwrap()
+        .with_stop(Arc::clone(&flag));
+    let err = evaluate(
+        &g,
+        Task::TMaze,
+        9,
+        1,
+        &mut Tee(&mut StopAt(100, flag), &mut rec),
+    )
+    .unwrap_err();
     assert!(is_stop_error(&err), "{err}");
     let summary = rec.finish_stopped("SIGINT").unwrap();
     assert_eq!(summary.message_count, 11 * 101 + 3 * 100);
-    let meta = snn_bag::BagReader::open(&summary.dir).unwrap().metadata().unwrap();
-    assert_eq!((meta["trial"]["complete"].as_str(), meta["trial"]["stopped_by"].as_str()), ("false", "SIGINT"));
-    assert_eq!((meta["trial"]["runs"].as_str(), meta["trial"]["fitness"].as_str()), ("1", "NaN"));
-    assert_eq!((meta["runs"]["0.steps"].as_str(), meta["runs"]["0.complete"].as_str(), meta["runs"]["0.start_ns"].as_str()), ("100", "false", "0"));
+    let meta = snn_bag::BagReader::open(&summary.dir)
+        .unwrap()
+        .metadata()
+        .unwrap();
+    assert_eq!(
+        (
+            meta["trial"]["complete"].as_str(),
+            meta["trial"]["stopped_by"].as_str()
+        ),
+        ("false", "SIGINT")
+    );
+    assert_eq!(
+        (
+            meta["trial"]["runs"].as_str(),
+            meta["trial"]["fitness"].as_str()
+        ),
+        ("1", "NaN")
+    );
+    assert_eq!(
+        (
+            meta["runs"]["0.steps"].as_str(),
+            meta["runs"]["0.complete"].as_str(),
+            meta["runs"]["0.start_ns"].as_str()
+        ),
+        ("100", "false", "0")
+    );
     let bag = crate::replay::RecordedTrial::load(&summary.dir).unwrap();
     assert!(!bag.complete);
-    assert_eq!(crate::replay::check(&bag).unwrap(), crate::replay::Outcome::Identical { compared: 11 * 101 + 3 * 100 });
+    assert_eq!(
+        crate::replay::check(&bag).unwrap(),
+        crate::replay::Outcome::Identical {
+            compared: 11 * 101 + 3 * 100
+        }
+    );
 }

@@ -44,7 +44,9 @@ pub trait Evaluator {
         task: Task,
         experiment_seed: u64,
     ) -> Result<Vec<Evaluation>, EvolverError> {
-        jobs.iter().map(|j| self.evaluate(j.genome, task, experiment_seed, j.individual)).collect()
+        jobs.iter()
+            .map(|j| self.evaluate(j.genome, task, experiment_seed, j.individual))
+            .collect()
     }
 }
 
@@ -82,7 +84,15 @@ impl Evaluator for InProcess {
         experiment_seed: u64,
     ) -> Result<Vec<Evaluation>, EvolverError> {
         jobs.par_iter()
-            .map(|j| evaluate(j.genome, task, experiment_seed, j.individual, &mut NullRecorder))
+            .map(|j| {
+                evaluate(
+                    j.genome,
+                    task,
+                    experiment_seed,
+                    j.individual,
+                    &mut NullRecorder,
+                )
+            })
             .collect()
     }
 }

@@ -76,7 +76,14 @@ pub fn default_generations(task: Task) -> u64 {
 impl GaConfig {
     /// §9 defaults: population 100, the task's generations, seed 0, node rule "text".
     pub fn new(task: Task, synapse: SynapseType) -> GaConfig {
-        GaConfig { task, synapse, population: 100, generations: default_generations(task), seed: 0, node_rule: NodeRule::Text }
+        GaConfig {
+            task,
+            synapse,
+            population: 100,
+            generations: default_generations(task),
+            seed: 0,
+            node_rule: NodeRule::Text,
+        }
     }
 
     /// Checks the ranges.
@@ -147,7 +154,10 @@ pub fn roulette_pick(weights: &[f64], u: f64) -> Option<usize> {
 pub fn worst(task: Task, population: &[Individual], count: usize) -> Vec<usize> {
     let mut order: Vec<usize> = (0..population.len()).collect();
     order.sort_by(|&a, &b| {
-        let (fa, fb) = (population[a].evaluation.fitness, population[b].evaluation.fitness);
+        let (fa, fb) = (
+            population[a].evaluation.fitness,
+            population[b].evaluation.fitness,
+        );
         let worse_first = match task {
             Task::Phototaxis => fa.total_cmp(&fb),
             Task::TMaze => fb.total_cmp(&fa),
@@ -177,39 +187,83 @@ impl<E: Evaluator> Ga<E> {
     pub fn new(config: GaConfig, mut evaluator: E) -> Result<Self, EvolverError> {
         config.validate()?;
         let mut rng = experiment_rng(config.seed);
-        let genomes: Vec<Genome> = (0..config.population).map(|_| random_genome(config.synapse, &mut rng)).collect();
-        let jobs: Vec<Job<'_>> =
-            genomes.iter().enumerate().map(|(k, genome)| Job { genome, individual: k as u64 }).collect();
+        let genomes: Vec<Genome> = (0..config.population)
+            .map(|_| random_genome(config.synapse, &mut rng))
+            .collect();
+        let jobs: Vec<Job<'_>> = genomes
+            .iter()
+            .enumerate()
+            .map(|(k, genome)| Job {
+                genome,
+                individual: k as u64,
+            })
+            .collect();
         let evaluations = checked_batch(&mut evaluator, &jobs, config.task, config.seed)?;
         let population: Vec<Individual> = genomes
             .into_iter()
             .zip(evaluations)
             .enumerate()
-            .map(|(k, (genome, evaluation))| Individual { id: k as u64, born: 0, genome, evaluation })
+            .map(|(k, (genome, evaluation))| Individual {
+                id: k as u64,
+                born: 0,
+                genome,
+                evaluation,
+            })
             .collect();
         let first_solved = population.iter().any(|i| i.evaluation.solved).then_some(0);
         let next_id = population.len() as u64;
-        Ok(Ga { evaluations: next_id, config, evaluator, rng, population, generation: 0, next_id, first_solved })
+        Ok(Ga {
+            evaluations: next_id,
+            config,
+            evaluator,
+            rng,
+            population,
+            generation: 0,
+            next_id,
+            first_solved,
+        })
     }
 
     /// Runs one generation and returns its statistics.
     pub fn step(&mut self) -> Result<GenerationStats, EvolverError> {
         let task = self.config.task;
-        let weights: Vec<f64> = self.population.iter().map(|i| roulette_weight(task, i.evaluation.fitness)).collect();
-        let parent = |rng: &mut ExperimentRng| roulette_pick(&weights, rng.random::<f64>()).unwrap_or(0);
+        let weights: Vec<f64> = self
+            .population
+            .iter()
+            .map(|i| roulette_weight(task, i.evaluation.fitness))
+            .collect();
+        let parent =
+            |rng: &mut ExperimentRng| roulette_pick(&weights, rng.random::<f64>()).unwrap_or(0);
         let (a, b) = (parent(&mut self.rng), parent(&mut self.rng));
-        let mut children = [self.population[a].genome.clone(), self.population[b].genome.clone()];
+        let mut children = [
+            self.population[a].genome.clone(),
+            self.population[b].genome.clone(),
+        ];
         for child in &mut children {
             mutate(child, self.config.node_rule, &mut self.rng);
         }
         let ids = [self.next_id, self.next_id + 1];
-        let jobs = [Job { genome: &children[0], individual: ids[0] }, Job { genome: &children[1], individual: ids[1] }];
+        let jobs = [
+            Job {
+                genome: &children[0],
+                individual: ids[0],
+            },
+            Job {
+                genome: &children[1],
+                individual: ids[1],
+            },
+        ];
         let evaluations = checked_batch(&mut self.evaluator, &jobs, task, self.config.seed)?;
         self.generation += 1;
         self.next_id += 2;
         self.evaluations += 2;
         for ((genome, evaluation), id) in children.into_iter().zip(evaluations).zip(ids) {
-            self.population.push(Individual { id, born: self.generation, genome, evaluation });
+            self.population.push(Individual {
+                id,
+                born: self.generation,
+                genome,
+                evaluation,
+            });
         }
         for k in worst(task, &self.population, 2).into_iter().rev() {
             self.population.remove(k);
@@ -222,7 +276,12 @@ impl<E: Evaluator> Ga<E> {
 
     /// Statistics of the current population.
     pub fn stats(&self) -> GenerationStats {
-        GenerationStats::of(self.config.task, self.generation, &self.population, self.first_solved)
+        GenerationStats::of(
+            self.config.task,
+            self.generation,
+            &self.population,
+            self.first_solved,
+        )
     }
 
     /// The settings.
@@ -270,7 +329,10 @@ fn checked_batch<E: Evaluator>(
 ) -> Result<Vec<Evaluation>, EvolverError> {
     let evaluations = evaluator.evaluate_batch(jobs, task, seed)?;
     if evaluations.len() != jobs.len() {
-        return Err(EvolverError::BatchSize { expected: jobs.len(), got: evaluations.len() });
+        return Err(EvolverError::BatchSize {
+            expected: jobs.len(),
+            got: evaluations.len(),
+        });
     }
     Ok(evaluations)
 }

@@ -6,8 +6,26 @@ use crate::runner::RunResult;
 
 fn individual(id: u64, fitness: f64) -> Individual {
     let genome = random_genome(SynapseType::Unipolar, &mut experiment_rng(id));
-    let run = RunResult { run: 0, seed: 0, fitness, steps: 0, reached_r1: false, reached_goal: false, steps_phase1: 0, steps_phase2: 0 };
-    Individual { id, born: 0, genome, evaluation: Evaluation { fitness, solved: false, runs: vec![run] } }
+    let run = RunResult {
+        run: 0,
+        seed: 0,
+        fitness,
+        steps: 0,
+        reached_r1: false,
+        reached_goal: false,
+        steps_phase1: 0,
+        steps_phase2: 0,
+    };
+    Individual {
+        id,
+        born: 0,
+        genome,
+        evaluation: Evaluation {
+            fitness,
+            solved: false,
+            runs: vec![run],
+        },
+    }
 }
 
 /// §9: phototaxis weights are the fitness itself; a non-positive fitness gets the tiny
@@ -17,7 +35,10 @@ fn roulette_weights_per_task() {
     assert_eq!(roulette_weight(Task::Phototaxis, 11800.0), 11800.0);
     assert_eq!(roulette_weight(Task::Phototaxis, 322.5), 322.5);
     assert_eq!(roulette_weight(Task::Phototaxis, 0.0), MIN_ROULETTE_WEIGHT);
-    assert_eq!(roulette_weight(Task::Phototaxis, -40.0), MIN_ROULETTE_WEIGHT);
+    assert_eq!(
+        roulette_weight(Task::Phototaxis, -40.0),
+        MIN_ROULETTE_WEIGHT
+    );
     assert_eq!(roulette_weight(Task::TMaze, 8000.0), 1.0);
     assert_eq!(roulette_weight(Task::TMaze, 1500.0), 6501.0);
     assert_eq!(roulette_weight(Task::TMaze, 700.0), 7301.0);
@@ -41,7 +62,10 @@ fn roulette_pick_walks_the_cumulative_weights() {
 /// R1-less controller is picked only for u·11001 < 1, and the best for u·11001 ≥ 4001.
 #[test]
 fn tmaze_roulette_favours_few_steps() {
-    let w: Vec<f64> = [8000.0, 4001.0, 1001.0].iter().map(|&f| roulette_weight(Task::TMaze, f)).collect();
+    let w: Vec<f64> = [8000.0, 4001.0, 1001.0]
+        .iter()
+        .map(|&f| roulette_weight(Task::TMaze, f))
+        .collect();
     assert_eq!(w, vec![1.0, 4000.0, 7000.0]);
     assert_eq!(roulette_pick(&w, 0.5 / 11001.0), Some(0));
     assert_eq!(roulette_pick(&w, 2.0 / 11001.0), Some(1));
@@ -50,7 +74,9 @@ fn tmaze_roulette_favours_few_steps() {
     // Picks follow the weights: over many draws the best is taken ~7000/11001 = 63.6 % of the time.
     let mut rng = experiment_rng(8);
     let n = 20_000;
-    let best = (0..n).filter(|_| roulette_pick(&w, rng.random::<f64>()) == Some(2)).count();
+    let best = (0..n)
+        .filter(|_| roulette_pick(&w, rng.random::<f64>()) == Some(2))
+        .count();
     assert!((best as f64 / n as f64 - 7000.0 / 11001.0).abs() < 0.01);
 }
 
@@ -59,30 +85,62 @@ fn tmaze_roulette_favours_few_steps() {
 /// of the three 300s, id 1. T-maze 8000, 1000, 8000, 8000, 2000 → delete ids 0 and 2.
 #[test]
 fn replacement_deletes_the_worst_oldest_first() {
-    let pop: Vec<Individual> =
-        [500.0, 300.0, 300.0, 900.0, 300.0, 100.0].iter().enumerate().map(|(k, &f)| individual(k as u64, f)).collect();
+    let pop: Vec<Individual> = [500.0, 300.0, 300.0, 900.0, 300.0, 100.0]
+        .iter()
+        .enumerate()
+        .map(|(k, &f)| individual(k as u64, f))
+        .collect();
     assert_eq!(worst(Task::Phototaxis, &pop, 2), vec![1, 5]);
-    let pop: Vec<Individual> =
-        [8000.0, 1000.0, 8000.0, 8000.0, 2000.0].iter().enumerate().map(|(k, &f)| individual(k as u64, f)).collect();
+    let pop: Vec<Individual> = [8000.0, 1000.0, 8000.0, 8000.0, 2000.0]
+        .iter()
+        .enumerate()
+        .map(|(k, &f)| individual(k as u64, f))
+        .collect();
     assert_eq!(worst(Task::TMaze, &pop, 2), vec![0, 2]);
     // Age is the id, not the position: a younger individual stored first is kept.
-    let pop = vec![individual(9, 300.0), individual(4, 300.0), individual(7, 300.0)];
+    let pop = vec![
+        individual(9, 300.0),
+        individual(4, 300.0),
+        individual(7, 300.0),
+    ];
     assert_eq!(worst(Task::Phototaxis, &pop, 2), vec![1, 2]);
 }
 
 /// §9: settings are checked.
 #[test]
 fn population_below_two_is_refused() {
-    let config = GaConfig { population: 1, ..GaConfig::new(Task::TMaze, SynapseType::Bipolar) };
-    assert!(matches!(Ga::new(config, InProcess), Err(EvolverError::Config { field: "population", .. })));
-    assert_eq!(GaConfig::new(Task::Phototaxis, SynapseType::Unipolar).generations, 1000);
-    assert_eq!(GaConfig::new(Task::TMaze, SynapseType::Unipolar).generations, 500);
+    let config = GaConfig {
+        population: 1,
+        ..GaConfig::new(Task::TMaze, SynapseType::Bipolar)
+    };
+    assert!(matches!(
+        Ga::new(config, InProcess),
+        Err(EvolverError::Config {
+            field: "population",
+            ..
+        })
+    ));
+    assert_eq!(
+        GaConfig::new(Task::Phototaxis, SynapseType::Unipolar).generations,
+        1000
+    );
+    assert_eq!(
+        GaConfig::new(Task::TMaze, SynapseType::Unipolar).generations,
+        500
+    );
 }
 
 fn short_run(threads: usize) -> (Vec<String>, Vec<u64>) {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap();
     pool.install(|| {
-        let config = GaConfig { population: 4, seed: 3, ..GaConfig::new(Task::TMaze, SynapseType::Unipolar) };
+        let config = GaConfig {
+            population: 4,
+            seed: 3,
+            ..GaConfig::new(Task::TMaze, SynapseType::Unipolar)
+        };
         let mut ga = Ga::new(config, InProcess).unwrap();
         let mut rows = vec![ga.stats().csv_row()];
         for g in 1..=3 {

@@ -116,17 +116,33 @@ fn new_weight(synapse: SynapseType, rng: &mut impl Rng) -> f64 {
 /// ```
 pub fn random_genome(synapse: SynapseType, rng: &mut impl Rng) -> Genome {
     let mut rate = || rng.random::<f64>() * INITIAL_RATE_MAX;
-    let rates = Rates { mu: rate(), tau: rate(), omega: rate(), psi: rate() };
+    let rates = Rates {
+        mu: rate(),
+        tau: rate(),
+        omega: rate(),
+        psi: rate(),
+    };
     let hidden: Vec<HiddenNeuron> = (0..INITIAL_HIDDEN)
-        .map(|_| HiddenNeuron { excitatory: rng.random_bool(0.5) })
+        .map(|_| HiddenNeuron {
+            excitatory: rng.random_bool(0.5),
+        })
         .collect();
     let mut connections = Vec::new();
     for (from, to) in sites(INITIAL_HIDDEN) {
         if rng.random_bool(SITE_PROBABILITY) {
-            connections.push(Connection { from, to, weight: new_weight(synapse, rng) });
+            connections.push(Connection {
+                from,
+                to,
+                weight: new_weight(synapse, rng),
+            });
         }
     }
-    Genome { synapse, hidden, connections, rates }
+    Genome {
+        synapse,
+        hidden,
+        connections,
+        rates,
+    }
 }
 
 /// Mutates a child copied from its parent, in the order of §8:
@@ -236,7 +252,12 @@ fn shift_hidden(node: NodeRef, f: impl Fn(u16) -> u16) -> NodeRef {
 
 fn add_neuron(genome: &mut Genome, position: usize, rng: &mut impl Rng) {
     let p = position as u16;
-    genome.hidden.insert(position, HiddenNeuron { excitatory: rng.random_bool(0.5) });
+    genome.hidden.insert(
+        position,
+        HiddenNeuron {
+            excitatory: rng.random_bool(0.5),
+        },
+    );
     let bump = |k: u16| if k >= p { k + 1 } else { k };
     for c in &mut genome.connections {
         c.from = shift_hidden(c.from, bump);
@@ -246,7 +267,11 @@ fn add_neuron(genome: &mut Genome, position: usize, rng: &mut impl Rng) {
     let new = NodeRef::Hidden(p);
     for (from, to) in sites(h).filter(|&(from, to)| from == new || to == new) {
         if rng.random_bool(SITE_PROBABILITY) {
-            genome.connections.push(Connection { from, to, weight: new_weight(genome.synapse, rng) });
+            genome.connections.push(Connection {
+                from,
+                to,
+                weight: new_weight(genome.synapse, rng),
+            });
         }
     }
     genome.sort_connections();
@@ -256,7 +281,9 @@ fn remove_neuron(genome: &mut Genome, position: usize) {
     let p = position as u16;
     genome.hidden.remove(position);
     let gone = NodeRef::Hidden(p);
-    genome.connections.retain(|c| c.from != gone && c.to != gone);
+    genome
+        .connections
+        .retain(|c| c.from != gone && c.to != gone);
     let drop = |k: u16| if k > p { k - 1 } else { k };
     for c in &mut genome.connections {
         c.from = shift_hidden(c.from, drop);

@@ -5,16 +5,33 @@ use crate::seeds::experiment_rng;
 use proptest::prelude::*;
 use snn_controller_node::genome::NodeRef::{Hidden, Input, Output};
 
-fn genome(synapse: SynapseType, hidden: usize, sites: &[(NodeRef, NodeRef)], rates: Rates) -> Genome {
+fn genome(
+    synapse: SynapseType,
+    hidden: usize,
+    sites: &[(NodeRef, NodeRef)],
+    rates: Rates,
+) -> Genome {
     Genome {
         synapse,
         hidden: vec![HiddenNeuron { excitatory: true }; hidden],
-        connections: sites.iter().map(|&(from, to)| Connection { from, to, weight: 0.9 }).collect(),
+        connections: sites
+            .iter()
+            .map(|&(from, to)| Connection {
+                from,
+                to,
+                weight: 0.9,
+            })
+            .collect(),
         rates,
     }
 }
 
-const ZERO: Rates = Rates { mu: 0.0, tau: 0.0, omega: 0.0, psi: 0.0 };
+const ZERO: Rates = Rates {
+    mu: 0.0,
+    tau: 0.0,
+    omega: 0.0,
+    psi: 0.0,
+};
 
 fn pairs(g: &Genome) -> Vec<(NodeRef, NodeRef)> {
     g.connections.iter().map(|c| (c.from, c.to)).collect()
@@ -57,7 +74,8 @@ fn stored_weights_by_synapse_type() {
     let b = random_genome(SynapseType::Bipolar, &mut rng);
     assert!(b.connections.iter().all(|c| c.weight == 0.5));
     let c = random_genome(SynapseType::Constant, &mut rng);
-    let distinct: std::collections::BTreeSet<u64> = c.connections.iter().map(|c| c.weight.to_bits()).collect();
+    let distinct: std::collections::BTreeSet<u64> =
+        c.connections.iter().map(|c| c.weight.to_bits()).collect();
     assert!(distinct.len() > c.connections.len() / 2);
 }
 
@@ -80,12 +98,25 @@ fn removing_a_neuron_renumbers_positions() {
     let mut g = genome(
         SynapseType::Unipolar,
         3,
-        &[(Input(0), Hidden(0)), (Hidden(0), Hidden(2)), (Hidden(2), Hidden(1)), (Hidden(1), Output(0)), (Hidden(2), Output(1))],
+        &[
+            (Input(0), Hidden(0)),
+            (Hidden(0), Hidden(2)),
+            (Hidden(2), Hidden(1)),
+            (Hidden(1), Output(0)),
+            (Hidden(2), Output(1)),
+        ],
         ZERO,
     );
     remove_neuron(&mut g, 1);
     assert_eq!(g.hidden_count(), 2);
-    assert_eq!(pairs(&g), vec![(Input(0), Hidden(0)), (Hidden(0), Hidden(1)), (Hidden(1), Output(1))]);
+    assert_eq!(
+        pairs(&g),
+        vec![
+            (Input(0), Hidden(0)),
+            (Hidden(0), Hidden(1)),
+            (Hidden(1), Output(1))
+        ]
+    );
     g.validate().unwrap();
 }
 
@@ -95,14 +126,22 @@ fn removing_a_neuron_renumbers_positions() {
 fn adding_a_neuron_renumbers_positions() {
     let mut rng = experiment_rng(6);
     for _ in 0..20 {
-        let mut g = genome(SynapseType::Unipolar, 2, &[(Hidden(0), Hidden(1)), (Hidden(1), Output(1))], ZERO);
+        let mut g = genome(
+            SynapseType::Unipolar,
+            2,
+            &[(Hidden(0), Hidden(1)), (Hidden(1), Output(1))],
+            ZERO,
+        );
         add_neuron(&mut g, 0, &mut rng);
         assert_eq!(g.hidden_count(), 3);
         g.validate().unwrap();
         let p = pairs(&g);
         assert!(p.contains(&(Hidden(1), Hidden(2))));
         assert!(p.contains(&(Hidden(2), Output(1))));
-        let new: Vec<_> = p.iter().filter(|&&(f, t)| f == Hidden(0) || t == Hidden(0)).collect();
+        let new: Vec<_> = p
+            .iter()
+            .filter(|&&(f, t)| f == Hidden(0) || t == Hidden(0))
+            .collect();
         assert_eq!(new.len(), p.len() - 2);
     }
 }
@@ -111,7 +150,17 @@ fn node_events(rule: NodeRule, omega: f64, hidden: usize, n: usize) -> (usize, u
     let mut rng = experiment_rng(7);
     let (mut added, mut removed, mut refused) = (0, 0, 0);
     for _ in 0..n {
-        let mut g = genome(SynapseType::Unipolar, hidden, &[], Rates { mu: 0.0, tau: 0.0, omega, psi: 1.0 });
+        let mut g = genome(
+            SynapseType::Unipolar,
+            hidden,
+            &[],
+            Rates {
+                mu: 0.0,
+                tau: 0.0,
+                omega,
+                psi: 1.0,
+            },
+        );
         match mutate(&mut g, rule, &mut rng) {
             NodeEvent::Added(_) => added += 1,
             NodeEvent::Removed(_) => removed += 1,

@@ -150,7 +150,11 @@ pub struct CsvPathRecorder<W: Write> {
 pub const PATH_CSV_HEADER: &str = "step,run,phase,x,y,heading,action";
 
 fn io_error(source: std::io::Error) -> EvolverError {
-    EvolverError::Record { recorder: "csv path", path: None, source }
+    EvolverError::Record {
+        recorder: "csv path",
+        path: None,
+        source,
+    }
 }
 
 impl<W: Write> CsvPathRecorder<W> {

@@ -83,7 +83,9 @@ pub fn combine_runs(task: Task, runs: &[RunResult]) -> (f64, bool) {
     let fitness = runs.iter().map(|r| r.fitness).sum::<f64>() / runs.len() as f64;
     let solved = match task {
         Task::Phototaxis => runs[0].reached_goal,
-        Task::TMaze => runs.len() == 1 + TMAZE_RETESTS as usize && runs.iter().all(|r| r.reached_goal),
+        Task::TMaze => {
+            runs.len() == 1 + TMAZE_RETESTS as usize && runs.iter().all(|r| r.reached_goal)
+        }
     };
     (fitness, solved)
 }
@@ -152,7 +154,9 @@ pub fn evaluate(
     individual: u64,
     recorder: &mut dyn Recorder,
 ) -> Result<Evaluation, EvolverError> {
-    genome.validate().map_err(|source| EvolverError::Genome { individual, source })?;
+    genome
+        .validate()
+        .map_err(|source| EvolverError::Genome { individual, source })?;
     let mut network = Network::new(genome);
     evaluate_with(task, experiment_seed, individual, |start| {
         network.reset();
@@ -173,7 +177,13 @@ pub fn evaluate_with(
     let mut runs = Vec::new();
     let mut run = 0u32;
     loop {
-        let start = RunStart { task, experiment_seed, individual, run, seed: trial_seed(experiment_seed, individual, run) };
+        let start = RunStart {
+            task,
+            experiment_seed,
+            individual,
+            run,
+            seed: trial_seed(experiment_seed, individual, run),
+        };
         runs.push(run_one(&start)?);
         let retest = matches!(task, Task::TMaze) && runs[0].reached_r1 && run < TMAZE_RETESTS;
         if !retest {
@@ -182,7 +192,11 @@ pub fn evaluate_with(
         run += 1;
     }
     let (fitness, solved) = combine_runs(task, &runs);
-    Ok(Evaluation { fitness, solved, runs })
+    Ok(Evaluation {
+        fitness,
+        solved,
+        runs,
+    })
 }
 
 #[cfg(test)]

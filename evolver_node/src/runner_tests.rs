@@ -7,7 +7,16 @@ use crate::seeds::experiment_rng;
 use snn_controller_node::genome::SynapseType;
 
 fn run(run: u32, fitness: f64, reached_r1: bool, reached_goal: bool) -> RunResult {
-    RunResult { run, seed: 0, fitness, steps: 0, reached_r1, reached_goal, steps_phase1: 0, steps_phase2: 0 }
+    RunResult {
+        run,
+        seed: 0,
+        fitness,
+        steps: 0,
+        reached_r1,
+        reached_goal,
+        steps_phase1: 0,
+        steps_phase2: 0,
+    }
 }
 
 /// §7: the controller fitness is the mean of its 6 run fitnesses, and it is solved only if
@@ -34,7 +43,10 @@ fn tmaze_fitness_is_the_mean_of_the_six_runs() {
         .collect();
     assert_eq!(combine_runs(Task::TMaze, &all), (7000.0 / 6.0, true));
     // R1 never reached: one run of 8000, not solved.
-    assert_eq!(combine_runs(Task::TMaze, &[run(0, 8000.0, false, false)]), (8000.0, false));
+    assert_eq!(
+        combine_runs(Task::TMaze, &[run(0, 8000.0, false, false)]),
+        (8000.0, false)
+    );
     // Fewer than 6 runs is never solved.
     assert!(!combine_runs(Task::TMaze, &all[..5]).1);
 }
@@ -42,8 +54,14 @@ fn tmaze_fitness_is_the_mean_of_the_six_runs() {
 /// §6: phototaxis has one run; its fitness is the run fitness, solved = goal reached.
 #[test]
 fn phototaxis_fitness_is_the_run_fitness() {
-    assert_eq!(combine_runs(Task::Phototaxis, &[run(0, 11800.0, false, true)]), (11800.0, true));
-    assert_eq!(combine_runs(Task::Phototaxis, &[run(0, 322.5, false, false)]), (322.5, false));
+    assert_eq!(
+        combine_runs(Task::Phototaxis, &[run(0, 11800.0, false, true)]),
+        (11800.0, true)
+    );
+    assert_eq!(
+        combine_runs(Task::Phototaxis, &[run(0, 322.5, false, false)]),
+        (322.5, false)
+    );
     assert_eq!(combine_runs(Task::Phototaxis, &[]), (0.0, false));
 }
 
@@ -99,7 +117,14 @@ fn tmaze_retests_follow_a_run_that_reached_r1() {
     let (mut with_retests, mut without) = (0, 0);
     for individual in 0..40u64 {
         let genome = random_genome(SynapseType::Unipolar, &mut rng);
-        let eval = evaluate(&genome, Task::TMaze, 1, individual, &mut crate::recorder::NullRecorder).unwrap();
+        let eval = evaluate(
+            &genome,
+            Task::TMaze,
+            1,
+            individual,
+            &mut crate::recorder::NullRecorder,
+        )
+        .unwrap();
         if !eval.runs[0].reached_r1 {
             assert_eq!(eval.runs.len(), 1);
             assert_eq!(eval.fitness, 8000.0);
@@ -114,13 +139,27 @@ fn tmaze_retests_follow_a_run_that_reached_r1() {
         for (k, r) in eval.runs.iter().enumerate() {
             assert_eq!(r.run, k as u32);
             assert_eq!(r.seed, trial_seed(1, individual, k as u32));
-            let start = RunStart { task: Task::TMaze, experiment_seed: 1, individual, run: k as u32, seed: r.seed };
-            let fresh = run_trial(&mut Network::new(&genome), &start, &mut crate::recorder::NullRecorder).unwrap();
+            let start = RunStart {
+                task: Task::TMaze,
+                experiment_seed: 1,
+                individual,
+                run: k as u32,
+                seed: r.seed,
+            };
+            let fresh = run_trial(
+                &mut Network::new(&genome),
+                &start,
+                &mut crate::recorder::NullRecorder,
+            )
+            .unwrap();
             assert_eq!(&fresh, r);
         }
         if with_retests == 2 {
             break;
         }
     }
-    assert!(with_retests >= 1 && without >= 1, "retests {with_retests}, single runs {without}");
+    assert!(
+        with_retests >= 1 && without >= 1,
+        "retests {with_retests}, single runs {without}"
+    );
 }

@@ -75,7 +75,10 @@ mod tests {
         let first = splitmix64(0);
         assert_eq!(first, 0xE220_A839_7B1D_CDAF);
         assert_eq!(trial_seed(0, 0, 0), splitmix64(splitmix64(first)));
-        assert_eq!(trial_seed(5, 9, 2), splitmix64(splitmix64(splitmix64(5) ^ 9) ^ 2));
+        assert_eq!(
+            trial_seed(5, 9, 2),
+            splitmix64(splitmix64(splitmix64(5) ^ 9) ^ 2)
+        );
     }
 
     /// §10 / §7: the six runs of one T-maze controller all get distinct seeds, and so do
@@ -93,14 +96,18 @@ mod tests {
     /// §10: the experiment generator is a pure function of the seed.
     #[test]
     fn experiment_rng_is_reproducible() {
-        let a: Vec<u64> = (0..4).map({
-            let mut r = experiment_rng(11);
-            move |_| r.random()
-        }).collect();
-        let b: Vec<u64> = (0..4).map({
-            let mut r = experiment_rng(11);
-            move |_| r.random()
-        }).collect();
+        let a: Vec<u64> = (0..4)
+            .map({
+                let mut r = experiment_rng(11);
+                move |_| r.random()
+            })
+            .collect();
+        let b: Vec<u64> = (0..4)
+            .map({
+                let mut r = experiment_rng(11);
+                move |_| r.random()
+            })
+            .collect();
         assert_eq!(a, b);
         let c: u64 = experiment_rng(12).random();
         assert_ne!(a[0], c);

@@ -39,7 +39,12 @@ pub const GENERATIONS_CSV_HEADER: &str =
 impl GenerationStats {
     /// Computes the figures of `population` (non-empty; an empty one gives zeros).
     /// Means are summed in population order, so they are reproducible bit for bit.
-    pub fn of(task: Task, generation: u64, population: &[Individual], first_solved: Option<u64>) -> Self {
+    pub fn of(
+        task: Task,
+        generation: u64,
+        population: &[Individual],
+        first_solved: Option<u64>,
+    ) -> Self {
         let n = population.len().max(1) as f64;
         let mean = |f: &dyn Fn(&Individual) -> f64| population.iter().map(f).sum::<f64>() / n;
         let best = population

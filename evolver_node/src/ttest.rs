@@ -71,11 +71,23 @@ fn finish(difference: f64, se: f64, df: f64) -> Option<TTest> {
         if difference == 0.0 {
             return None;
         }
-        let t = if difference > 0.0 { f64::INFINITY } else { f64::NEG_INFINITY };
-        return Some(TTest { t, df, p_value: 0.0 });
+        let t = if difference > 0.0 {
+            f64::INFINITY
+        } else {
+            f64::NEG_INFINITY
+        };
+        return Some(TTest {
+            t,
+            df,
+            p_value: 0.0,
+        });
     }
     let t = difference / se;
-    Some(TTest { t, df, p_value: two_tailed_p(t, df) })
+    Some(TTest {
+        t,
+        df,
+        p_value: two_tailed_p(t, df),
+    })
 }
 
 /// Two-tailed p-value of Student's t distribution with `df` degrees of freedom.
@@ -202,8 +214,14 @@ mod tests {
     /// Generations-to-solve shaped data: 30 repeats each, mostly zeros against a skewed sample.
     #[test]
     fn student_matches_scipy_on_generations_to_solve_shaped_data() {
-        let a = [0., 0., 0., 1., 0., 0., 0., 0., 5., 0., 0., 0., 0., 0., 0., 2., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0., 0.];
-        let b = [3., 10., 0., 150., 2., 8., 40., 1., 0., 12., 5., 7., 90., 3., 4., 2., 11., 0., 6., 1., 9., 30., 2., 4., 5., 1., 0., 80., 2., 6.];
+        let a = [
+            0., 0., 0., 1., 0., 0., 0., 0., 5., 0., 0., 0., 0., 0., 0., 2., 0., 0., 0., 0., 0., 0.,
+            0., 0., 0., 0., 0., 0., 0., 0.,
+        ];
+        let b = [
+            3., 10., 0., 150., 2., 8., 40., 1., 0., 12., 5., 7., 90., 3., 4., 2., 11., 0., 6., 1.,
+            9., 30., 2., 4., 5., 1., 0., 80., 2., 6.,
+        ];
         let r = student(&a, &b).unwrap();
         assert!(close(r.t, -2.665196196597732, 1e-12), "{r:?}");
         assert_eq!(r.df, 58.0);

@@ -14,7 +14,10 @@ const BIN: &str = env!("CARGO_BIN_EXE_evolver_node");
 const TIMEOUT: Duration = Duration::from_secs(600);
 
 fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("crate sits in the workspace").to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("crate sits in the workspace")
+        .to_path_buf()
 }
 
 /// The genome shipped in `bags/`: as individual 324 of experiment seed 1 its run 0 reaches R1,
@@ -25,7 +28,12 @@ fn long_genome() -> PathBuf {
 }
 
 fn spawn(args: &[&str]) -> Child {
-    Command::new(BIN).args(args).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().expect("start evolver_node")
+    Command::new(BIN)
+        .args(args)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("start evolver_node")
 }
 
 /// Waits for `child` (killed and failing the test after [`TIMEOUT`]).
@@ -45,31 +53,61 @@ fn finish(mut child: Child) -> Output {
 fn wait_for(path: &Path, child: &mut Child) {
     let start = Instant::now();
     while !path.exists() {
-        assert!(child.try_wait().expect("wait").is_none(), "evolver_node ended before {} appeared", path.display());
-        assert!(start.elapsed() < TIMEOUT, "{} never appeared", path.display());
+        assert!(
+            child.try_wait().expect("wait").is_none(),
+            "evolver_node ended before {} appeared",
+            path.display()
+        );
+        assert!(
+            start.elapsed() < TIMEOUT,
+            "{} never appeared",
+            path.display()
+        );
         std::thread::sleep(Duration::from_millis(10));
     }
     std::thread::sleep(Duration::from_millis(300));
 }
 
 fn signal(child: &Child, name: &str) {
-    let status = Command::new("kill").args(["-s", name, &child.id().to_string()]).status().expect("kill runs");
+    let status = Command::new("kill")
+        .args(["-s", name, &child.id().to_string()])
+        .status()
+        .expect("kill runs");
     assert!(status.success(), "kill -s {name} failed");
 }
 
 fn trial_record(dir: &Path) -> Child {
     let genome = long_genome();
-    spawn(&["trial", "--task", "tmaze", "--genome", genome.to_str().unwrap(), "--seed", "1", "--individual", "324", "--record", dir.to_str().unwrap()])
+    spawn(&[
+        "trial",
+        "--task",
+        "tmaze",
+        "--genome",
+        genome.to_str().unwrap(),
+        "--seed",
+        "1",
+        "--individual",
+        "324",
+        "--record",
+        dir.to_str().unwrap(),
+    ])
 }
 
 fn partial(dir: &Path) -> PathBuf {
-    dir.with_file_name(format!("{}.partial", dir.file_name().unwrap().to_string_lossy()))
+    dir.with_file_name(format!(
+        "{}.partial",
+        dir.file_name().unwrap().to_string_lossy()
+    ))
 }
 
 fn assert_identical(dir: &Path) -> RecordedTrial {
     let bag = RecordedTrial::load(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
     let outcome = check(&bag).unwrap();
-    assert!(matches!(outcome, Outcome::Identical { compared } if compared == bag.messages.len()), "{}: {outcome}", dir.display());
+    assert!(
+        matches!(outcome, Outcome::Identical { compared } if compared == bag.messages.len()),
+        "{}: {outcome}",
+        dir.display()
+    );
     bag
 }
 
@@ -88,14 +126,28 @@ fn sigint_and_sigterm_finish_the_bag_marked_incomplete() {
         let out = finish(child);
         let stderr = String::from_utf8_lossy(&out.stderr);
         assert_eq!(out.status.code(), Some(1), "SIG{sig}: {stderr}");
-        assert!(stderr.contains(&format!("stopped by SIG{sig}")) && stderr.contains("marked incomplete"), "{stderr}");
+        assert!(
+            stderr.contains(&format!("stopped by SIG{sig}"))
+                && stderr.contains("marked incomplete"),
+            "{stderr}"
+        );
         assert!(dir.join("metadata.yaml").is_file() && !partial(&dir).exists());
         let meta = snn_bag::BagReader::open(&dir).unwrap().metadata().unwrap();
-        assert_eq!((meta["trial"]["complete"].as_str(), meta["trial"]["stopped_by"].as_str()), ("false", format!("SIG{sig}").as_str()));
+        assert_eq!(
+            (
+                meta["trial"]["complete"].as_str(),
+                meta["trial"]["stopped_by"].as_str()
+            ),
+            ("false", format!("SIG{sig}").as_str())
+        );
         let bag = assert_identical(&dir);
         assert!(!bag.complete);
         // 6 runs of the whole evaluation hold ≈ 14 messages × 25 000 steps.
-        assert!(!bag.messages.is_empty() && bag.messages.len() < 14 * 25_000, "{} messages", bag.messages.len());
+        assert!(
+            !bag.messages.is_empty() && bag.messages.len() < 14 * 25_000,
+            "{} messages",
+            bag.messages.len()
+        );
     }
 }
 
@@ -107,20 +159,54 @@ fn sigint_and_sigterm_finish_the_bag_marked_incomplete() {
 fn evolve_records_improvements_and_sigkill_spares_finished_bags() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("evo");
-    let args = ["evolve", "--task", "tmaze", "--synapse", "unipolar", "--population", "4", "--generations", "2", "--seed", "11"];
+    let args = [
+        "evolve",
+        "--task",
+        "tmaze",
+        "--synapse",
+        "unipolar",
+        "--population",
+        "4",
+        "--generations",
+        "2",
+        "--seed",
+        "11",
+    ];
     let mut all: Vec<&str> = args.to_vec();
     all.extend(["--record", "improvements", "--out", out.to_str().unwrap()]);
     let done = finish(spawn(&all));
-    assert!(done.status.success(), "{}", String::from_utf8_lossy(&done.stderr));
+    assert!(
+        done.status.success(),
+        "{}",
+        String::from_utf8_lossy(&done.stderr)
+    );
     let bags_dir = out.join("bags");
-    let mut bags: Vec<PathBuf> = std::fs::read_dir(&bags_dir).unwrap().map(|e| e.unwrap().path()).collect();
+    let mut bags: Vec<PathBuf> = std::fs::read_dir(&bags_dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
     bags.sort();
     assert!(!bags.is_empty());
-    assert!(bags[0].file_name().unwrap().to_string_lossy().starts_with("gen00000_ind"), "{bags:?}");
-    let summary: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+    assert!(
+        bags[0]
+            .file_name()
+            .unwrap()
+            .to_string_lossy()
+            .starts_with("gen00000_ind"),
+        "{bags:?}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
     let last = RecordedTrial::load(bags.last().unwrap()).unwrap();
-    assert_eq!(last.fitness, summary["best"]["fitness"].as_f64().unwrap(), "the last improvement is the final best");
-    let before: Vec<Vec<u8>> = bags.iter().map(|b| std::fs::read(mcap_of(b)).unwrap()).collect();
+    assert_eq!(
+        last.fitness,
+        summary["best"]["fitness"].as_f64().unwrap(),
+        "the last improvement is the final best"
+    );
+    let before: Vec<Vec<u8>> = bags
+        .iter()
+        .map(|b| std::fs::read(mcap_of(b)).unwrap())
+        .collect();
     for b in &bags {
         assert_identical(b);
     }
@@ -132,9 +218,17 @@ fn evolve_records_improvements_and_sigkill_spares_finished_bags() {
     let out = finish(child);
     assert!(!out.status.success());
     assert!(partial(&killed).is_dir() && !killed.exists());
-    assert!(!partial(&killed).join("metadata.yaml").exists(), "an unfinished bag has no metadata.yaml");
+    assert!(
+        !partial(&killed).join("metadata.yaml").exists(),
+        "an unfinished bag has no metadata.yaml"
+    );
     for (b, bytes) in bags.iter().zip(&before) {
-        assert_eq!(&std::fs::read(mcap_of(b)).unwrap(), bytes, "{} changed", b.display());
+        assert_eq!(
+            &std::fs::read(mcap_of(b)).unwrap(),
+            bytes,
+            "{} changed",
+            b.display()
+        );
         assert_identical(b);
     }
 }
@@ -146,26 +240,55 @@ fn evolve_records_all_evaluations_or_the_best() {
     let tmp = tempfile::tempdir().unwrap();
     for mode in ["all", "best"] {
         let out = tmp.path().join(mode);
-        let args = ["evolve", "--task", "tmaze", "--synapse", "unipolar", "--population", "2", "--generations", "1", "--seed", "5", "--record", mode, "--out", out.to_str().unwrap()];
+        let args = [
+            "evolve",
+            "--task",
+            "tmaze",
+            "--synapse",
+            "unipolar",
+            "--population",
+            "2",
+            "--generations",
+            "1",
+            "--seed",
+            "5",
+            "--record",
+            mode,
+            "--out",
+            out.to_str().unwrap(),
+        ];
         let done = finish(spawn(&args));
         let stderr = String::from_utf8_lossy(&done.stderr);
         assert!(done.status.success(), "{stderr}");
-        let mut names: Vec<String> = std::fs::read_dir(out.join("bags")).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        let mut names: Vec<String> = std::fs::read_dir(out.join("bags"))
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
         names.sort();
-        let summary: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
+        let summary: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
         if mode == "all" {
             assert!(stderr.contains("warning: --record all"), "{stderr}");
             assert_eq!(names, ["ind000000", "ind000001", "ind000002", "ind000003"]);
         } else {
             assert_eq!(names, [format!("best_ind{}", summary["best"]["id"])]);
         }
-        let meta = snn_bag::BagReader::open(out.join("bags").join(names.last().unwrap())).unwrap().metadata().unwrap();
-        assert_eq!(meta["trial"]["source"], format!("evolver_node evolve --record {mode} (in process, re-run)"));
+        let meta = snn_bag::BagReader::open(out.join("bags").join(names.last().unwrap()))
+            .unwrap()
+            .metadata()
+            .unwrap();
+        assert_eq!(
+            meta["trial"]["source"],
+            format!("evolver_node evolve --record {mode} (in process, re-run)")
+        );
     }
 }
 
 fn mcap_of(dir: &Path) -> PathBuf {
-    dir.join(format!("{}_0.mcap", dir.file_name().unwrap().to_string_lossy()))
+    dir.join(format!(
+        "{}_0.mcap",
+        dir.file_name().unwrap().to_string_lossy()
+    ))
 }
 
 /// The shipped bag (bags/README.md): run 0 of a 6-run evaluation, reaching R1 then R2 (§7);
@@ -174,12 +297,34 @@ fn mcap_of(dir: &Path) -> PathBuf {
 fn shipped_bag_replays_identically() {
     let dir = workspace().join("bags/tmaze_unipolar");
     let meta = snn_bag::BagReader::open(&dir).unwrap().metadata().unwrap();
-    assert_eq!((meta["runs"]["0.reached_r1"].as_str(), meta["runs"]["0.reached_goal"].as_str()), ("true", "true"));
+    assert_eq!(
+        (
+            meta["runs"]["0.reached_r1"].as_str(),
+            meta["runs"]["0.reached_goal"].as_str()
+        ),
+        ("true", "true")
+    );
     assert_eq!(meta["trial"]["complete"], "true");
     // run 0 only is recorded (bags/README.md: size); the evaluation had 6 runs
-    assert_eq!((meta["trial"]["recorded_runs"].as_str(), meta["trial"]["runs"].as_str()), ("1", "6"));
-    let out = Command::new(BIN).args(["replay", dir.to_str().unwrap(), "--check", "--drive"]).output().unwrap();
+    assert_eq!(
+        (
+            meta["trial"]["recorded_runs"].as_str(),
+            meta["trial"]["runs"].as_str()
+        ),
+        ("1", "6")
+    );
+    let out = Command::new(BIN)
+        .args(["replay", dir.to_str().unwrap(), "--check", "--drive"])
+        .output()
+        .unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{stdout}{}", String::from_utf8_lossy(&out.stderr));
-    assert!(stdout.contains("check: identical") && stdout.contains("drive: identical"), "{stdout}");
+    assert!(
+        out.status.success(),
+        "{stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("check: identical") && stdout.contains("drive: identical"),
+        "{stdout}"
+    );
 }

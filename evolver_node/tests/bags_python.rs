@@ -19,7 +19,10 @@ use snn_controller_node::genome::SynapseType;
 use snn_controller_node::messages::controller_messages;
 
 fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).parent().expect("crate sits in the workspace").to_path_buf()
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .parent()
+        .expect("crate sits in the workspace")
+        .to_path_buf()
 }
 
 fn python() -> PathBuf {
@@ -61,10 +64,17 @@ fn f(v: &Value) -> f64 {
 /// the final trial_status is done with the run fitness 8000, which the metadata repeats.
 #[test]
 fn trial_bag_reads_back_in_rosbags_and_mcap_ros2_as_the_trial_ran() {
-    let genome = evolver_node::mutation::random_genome(SynapseType::Unipolar, &mut experiment_rng(4));
+    let genome =
+        evolver_node::mutation::random_genome(SynapseType::Unipolar, &mut experiment_rng(4));
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("trial");
-    let info = TrialInfo { task: Task::TMaze, genome: genome.clone(), experiment_seed: 9, individual: 1, source: "test".into() };
+    let info = TrialInfo {
+        task: Task::TMaze,
+        genome: genome.clone(),
+        experiment_seed: 9,
+        individual: 1,
+        source: "test".into(),
+    };
     let mut bag = BagRecorder::create(&dir, info).unwrap();
     let mut vec = VecRecorder::default();
     let eval = evaluate(&genome, Task::TMaze, 9, 1, &mut Tee(&mut vec, &mut bag)).unwrap();
@@ -80,31 +90,91 @@ fn trial_bag_reads_back_in_rosbags_and_mcap_ros2_as_the_trial_ran() {
         .output()
         .expect("python starts");
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "trial_values.py failed:\n{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "trial_values.py failed:\n{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let report: Value = serde_json::from_str(stdout.trim()).unwrap();
     assert_eq!(report["chunk_compression"], serde_json::json!(["zstd"]));
-    assert_eq!(report["metadata"]["trial"]["fitness"].as_str().unwrap().parse::<f64>().unwrap(), eval.fitness);
+    assert_eq!(
+        report["metadata"]["trial"]["fitness"]
+            .as_str()
+            .unwrap()
+            .parse::<f64>()
+            .unwrap(),
+        eval.fitness
+    );
 
     for reader in ["rosbags", "mcap_ros2"] {
         let v = &report[reader];
         let count = (11 * (n + 1) + 3 * n) as u64;
-        assert_eq!((v["count"].as_u64(), v["message_count"].as_u64()), (Some(count), Some(count)), "{reader}");
-        assert_eq!(v["topics"]["/odom"].as_u64(), Some(n as u64 + 1), "{reader}");
-        let (odom, wheel, twist) = (v["odom"].as_array().unwrap(), v["wheel_cmd"].as_array().unwrap(), v["cmd_vel"].as_array().unwrap());
+        assert_eq!(
+            (v["count"].as_u64(), v["message_count"].as_u64()),
+            (Some(count), Some(count)),
+            "{reader}"
+        );
+        assert_eq!(
+            v["topics"]["/odom"].as_u64(),
+            Some(n as u64 + 1),
+            "{reader}"
+        );
+        let (odom, wheel, twist) = (
+            v["odom"].as_array().unwrap(),
+            v["wheel_cmd"].as_array().unwrap(),
+            v["cmd_vel"].as_array().unwrap(),
+        );
         for (k, r) in vec.steps.iter().enumerate() {
             let t = k as u64 * STEP_NS;
             let o = &odom[k + 1];
-            assert_eq!((o[0].as_u64(), f(&o[1]), f(&o[2])), (Some(t + STEP_NS), r.pose.x, r.pose.y), "{reader} odom {k}");
+            assert_eq!(
+                (o[0].as_u64(), f(&o[1]), f(&o[2])),
+                (Some(t + STEP_NS), r.pose.x, r.pose.y),
+                "{reader} odom {k}"
+            );
             let w = &wheel[k];
-            let cmd = (w[0].as_u64(), w[1].as_u64(), f(&w[2]), f(&w[3]), w[4].as_str());
-            assert_eq!(cmd, (Some(t), Some(k as u64), r.wheels.left, r.wheels.right, Some(r.report.action.as_str())), "{reader} wheel_cmd {k}");
-            let c = controller_messages(&r.report, r.step, (r.wheels.left, r.wheels.right), t).cmd_vel;
+            let cmd = (
+                w[0].as_u64(),
+                w[1].as_u64(),
+                f(&w[2]),
+                f(&w[3]),
+                w[4].as_str(),
+            );
+            assert_eq!(
+                cmd,
+                (
+                    Some(t),
+                    Some(k as u64),
+                    r.wheels.left,
+                    r.wheels.right,
+                    Some(r.report.action.as_str())
+                ),
+                "{reader} wheel_cmd {k}"
+            );
+            let c =
+                controller_messages(&r.report, r.step, (r.wheels.left, r.wheels.right), t).cmd_vel;
             let tw = &twist[k];
-            assert_eq!((tw[0].as_u64(), f(&tw[1]), f(&tw[2])), (Some(t), c.linear.x, c.angular.z), "{reader} cmd_vel {k}");
+            assert_eq!(
+                (tw[0].as_u64(), f(&tw[1]), f(&tw[2])),
+                (Some(t), c.linear.x, c.angular.z),
+                "{reader} cmd_vel {k}"
+            );
         }
         let status = v["status"].as_array().unwrap();
         let last = status.last().unwrap();
-        assert_eq!((last[1].as_u64(), last[2].as_u64(), f(&last[4]), last[5].as_bool()), (Some(0), Some(n as u64), eval.runs[0].fitness, Some(true)), "{reader}");
-        assert!(status[..status.len() - 1].iter().all(|s| s[5] == false), "{reader}: done before the end");
+        assert_eq!(
+            (
+                last[1].as_u64(),
+                last[2].as_u64(),
+                f(&last[4]),
+                last[5].as_bool()
+            ),
+            (Some(0), Some(n as u64), eval.runs[0].fitness, Some(true)),
+            "{reader}"
+        );
+        assert!(
+            status[..status.len() - 1].iter().all(|s| s[5] == false),
+            "{reader}: done before the end"
+        );
     }
 }

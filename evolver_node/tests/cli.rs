@@ -32,7 +32,21 @@ fn run(args: &[&str], threads: &str) -> Output {
 
 fn evolve(out: &Path, threads: &str) -> Output {
     let out = out.to_str().unwrap();
-    let args = ["evolve", "--task", "tmaze", "--synapse", "unipolar", "--population", "10", "--generations", "5", "--seed", "11", "--out", out];
+    let args = [
+        "evolve",
+        "--task",
+        "tmaze",
+        "--synapse",
+        "unipolar",
+        "--population",
+        "10",
+        "--generations",
+        "5",
+        "--seed",
+        "11",
+        "--out",
+        out,
+    ];
     run(&args, threads)
 }
 
@@ -42,11 +56,27 @@ fn evolve_is_byte_identical_across_runs_and_thread_counts() {
     let dir = tempfile::tempdir().unwrap();
     let (a, b) = (dir.path().join("a"), dir.path().join("b"));
     let ra = evolve(&a, "1");
-    assert!(ra.status.success(), "{}", String::from_utf8_lossy(&ra.stderr));
+    assert!(
+        ra.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ra.stderr)
+    );
     let rb = evolve(&b, "2");
-    assert!(rb.status.success(), "{}", String::from_utf8_lossy(&rb.stderr));
-    for file in ["generations.csv", "best_genome.json", "population.json", "summary.json"] {
-        let (fa, fb) = (std::fs::read(a.join(file)).unwrap(), std::fs::read(b.join(file)).unwrap());
+    assert!(
+        rb.status.success(),
+        "{}",
+        String::from_utf8_lossy(&rb.stderr)
+    );
+    for file in [
+        "generations.csv",
+        "best_genome.json",
+        "population.json",
+        "summary.json",
+    ] {
+        let (fa, fb) = (
+            std::fs::read(a.join(file)).unwrap(),
+            std::fs::read(b.join(file)).unwrap(),
+        );
         assert_eq!(fa, fb, "{file} differs");
     }
     let csv = std::fs::read_to_string(a.join("generations.csv")).unwrap();
@@ -69,22 +99,54 @@ fn trial_reruns_identically_and_writes_its_path() {
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let genome = out.join("best_genome.json");
     let path = dir.path().join("path.csv");
-    let args = ["trial", "--task", "tmaze", "--genome", genome.to_str().unwrap(), "--seed", "4", "--individual", "2", "--path", path.to_str().unwrap()];
+    let args = [
+        "trial",
+        "--task",
+        "tmaze",
+        "--genome",
+        genome.to_str().unwrap(),
+        "--seed",
+        "4",
+        "--individual",
+        "2",
+        "--path",
+        path.to_str().unwrap(),
+    ];
     let first = run(&args, "1");
-    assert!(first.status.success(), "{}", String::from_utf8_lossy(&first.stderr));
+    assert!(
+        first.status.success(),
+        "{}",
+        String::from_utf8_lossy(&first.stderr)
+    );
     let second = run(&args, "2");
     assert_eq!(first.stdout, second.stdout);
     let report: serde_json::Value = serde_json::from_slice(&first.stdout).unwrap();
     let steps = report["steps"].as_u64().unwrap();
     let runs = report["runs"].as_array().unwrap();
     assert!(runs.len() == 1 || runs.len() == 6);
-    assert_eq!(runs.iter().map(|r| r["steps"].as_u64().unwrap()).sum::<u64>(), steps);
+    assert_eq!(
+        runs.iter()
+            .map(|r| r["steps"].as_u64().unwrap())
+            .sum::<u64>(),
+        steps
+    );
     let csv = std::fs::read_to_string(&path).unwrap();
     let mut lines = csv.lines();
     assert_eq!(lines.next(), Some("step,run,phase,x,y,heading,action"));
     assert_eq!(lines.count() as u64, steps);
     // A missing genome file is a clean error, not a panic.
-    let bad = run(&["trial", "--task", "tmaze", "--genome", "/nonexistent.json", "--seed", "1"], "1");
+    let bad = run(
+        &[
+            "trial",
+            "--task",
+            "tmaze",
+            "--genome",
+            "/nonexistent.json",
+            "--seed",
+            "1",
+        ],
+        "1",
+    );
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("cannot read genome file"));
 }

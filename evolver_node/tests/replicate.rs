@@ -8,12 +8,26 @@ use std::time::{Duration, Instant};
 
 const BIN: &str = env!("CARGO_BIN_EXE_evolver_node");
 const TIMEOUT: Duration = Duration::from_secs(900);
-const ARGS: [&str; 10] =
-    ["replicate", "--quick", "--repeats", "2", "--population", "6", "--phototaxis-generations", "6", "--tmaze-generations", "3"];
+const ARGS: [&str; 10] = [
+    "replicate",
+    "--quick",
+    "--repeats",
+    "2",
+    "--population",
+    "6",
+    "--phototaxis-generations",
+    "6",
+    "--tmaze-generations",
+    "3",
+];
 
 fn command(out: &Path) -> Command {
     let mut c = Command::new(BIN);
-    c.args(ARGS).args(["--jobs", "2", "--seed", "5", "--out"]).arg(out).stdout(Stdio::piped()).stderr(Stdio::piped());
+    c.args(ARGS)
+        .args(["--jobs", "2", "--seed", "5", "--out"])
+        .arg(out)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
     c
 }
 
@@ -31,20 +45,34 @@ fn finish(mut child: std::process::Child) -> Output {
 
 fn complete_runs(out: &Path) -> usize {
     std::fs::read_dir(out.join("runs"))
-        .map(|d| d.filter_map(Result::ok).filter(|e| e.path().join("summary.json").exists()).count())
+        .map(|d| {
+            d.filter_map(Result::ok)
+                .filter(|e| e.path().join("summary.json").exists())
+                .count()
+        })
         .unwrap_or(0)
 }
 
 /// Every file of every run except timing.json (wall time), as (relative path, bytes).
 fn run_files(out: &Path) -> Vec<(String, Vec<u8>)> {
     let mut files = Vec::new();
-    let mut dirs: Vec<_> = std::fs::read_dir(out.join("runs")).unwrap().map(|e| e.unwrap().path()).collect();
+    let mut dirs: Vec<_> = std::fs::read_dir(out.join("runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
     dirs.sort();
     for dir in dirs {
-        let mut names: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
+        let mut names: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
         names.sort();
         for name in names.into_iter().filter(|n| n != "timing.json") {
-            let rel = format!("{}/{}", dir.file_name().unwrap().to_string_lossy(), name.to_string_lossy());
+            let rel = format!(
+                "{}/{}",
+                dir.file_name().unwrap().to_string_lossy(),
+                name.to_string_lossy()
+            );
             files.push((rel, std::fs::read(dir.join(&name)).unwrap()));
         }
     }
@@ -56,7 +84,11 @@ fn killed_replication_resumes_to_identical_results() {
     let tmp = tempfile::tempdir().unwrap();
     let (calm, killed) = (tmp.path().join("calm"), tmp.path().join("killed"));
     let undisturbed = finish(command(&calm).spawn().unwrap());
-    assert!(undisturbed.status.success(), "{}", String::from_utf8_lossy(&undisturbed.stderr));
+    assert!(
+        undisturbed.status.success(),
+        "{}",
+        String::from_utf8_lossy(&undisturbed.stderr)
+    );
     assert_eq!(complete_runs(&calm), 12, "2 repeats x 3 synapses x 2 tasks");
 
     // Kill (SIGKILL: no clean-up possible) once the first run is complete.
@@ -76,19 +108,41 @@ fn killed_replication_resumes_to_identical_results() {
     assert!(resumed.status.success(), "{log}");
     assert!(log.contains(&format!("{before} already complete")), "{log}");
     assert_eq!(run_files(&calm), run_files(&killed));
-    assert_eq!(std::fs::read(calm.join("replication.json")).unwrap(), std::fs::read(killed.join("replication.json")).unwrap());
+    assert_eq!(
+        std::fs::read(calm.join("replication.json")).unwrap(),
+        std::fs::read(killed.join("replication.json")).unwrap()
+    );
 
     // The report of the resumed replication is written and names the tables.
-    let report = Command::new(BIN).arg("report").arg(&killed).output().unwrap();
-    assert!(report.status.success(), "{}", String::from_utf8_lossy(&report.stderr));
+    let report = Command::new(BIN)
+        .arg("report")
+        .arg(&killed)
+        .output()
+        .unwrap();
+    assert!(
+        report.status.success(),
+        "{}",
+        String::from_utf8_lossy(&report.stderr)
+    );
     let md = std::fs::read_to_string(killed.join("REPORT.md")).unwrap();
-    for heading in ["## Headline", "## Table 1", "## Table 2", "## Table 3", "## Table 4"] {
+    for heading in [
+        "## Headline",
+        "## Table 1",
+        "## Table 2",
+        "## Table 3",
+        "## Table 4",
+    ] {
         assert!(md.contains(heading), "{heading} missing");
     }
     assert!(killed.join("figures/fig9_tmaze_paths.png").exists());
 
     // Another config into the same directory is refused.
-    let other = Command::new(BIN).args(ARGS).args(["--seed", "6", "--out"]).arg(&killed).output().unwrap();
+    let other = Command::new(BIN)
+        .args(ARGS)
+        .args(["--seed", "6", "--out"])
+        .arg(&killed)
+        .output()
+        .unwrap();
     assert!(!other.status.success());
     assert!(String::from_utf8_lossy(&other.stderr).contains("different config"));
 }

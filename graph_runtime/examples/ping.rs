@@ -14,7 +14,10 @@ use std::time::{Duration, Instant};
 
 use anyhow::{anyhow, bail, Context as _};
 use clap::Parser;
-use common::{percentile, GraphArgs, TriggerRequest, TriggerResponse, Twist, Vector3, CMD_VEL_ECHO, PONG_TRIGGER};
+use common::{
+    percentile, GraphArgs, TriggerRequest, TriggerResponse, Twist, Vector3, CMD_VEL_ECHO,
+    PONG_TRIGGER,
+};
 use futures::FutureExt;
 use graph_runtime::snn_msgs::topics;
 use graph_runtime::{qos, GraphNode};
@@ -49,13 +52,25 @@ struct Link {
 
 fn twist(seq: u64) -> Twist {
     Twist {
-        linear: Vector3 { x: 0.5, y: seq as f64, z: 0.0 },
-        angular: Vector3 { x: 0.0, y: 0.0, z: -1.25 },
+        linear: Vector3 {
+            x: 0.5,
+            y: seq as f64,
+            z: 0.0,
+        },
+        angular: Vector3 {
+            x: 0.0,
+            y: 0.0,
+            z: -1.25,
+        },
     }
 }
 
 impl Link {
-    async fn within<T>(&self, what: &str, fut: impl std::future::Future<Output = T>) -> anyhow::Result<T> {
+    async fn within<T>(
+        &self,
+        what: &str,
+        fut: impl std::future::Future<Output = T>,
+    ) -> anyhow::Result<T> {
         futures::select! {
             v = fut.fuse() => Ok(v),
             _ = smol::Timer::after(self.timeout).fuse() => bail!("timed out after {:?} waiting for {what}", self.timeout),
@@ -71,14 +86,20 @@ impl Link {
     }
 
     async fn round_trip(&self, seq: u64) -> anyhow::Result<Twist> {
-        self.out.async_publish(twist(seq)).await.map_err(|e| anyhow!("publish: {e:?}"))?;
+        self.out
+            .async_publish(twist(seq))
+            .await
+            .map_err(|e| anyhow!("publish: {e:?}"))?;
         self.echo().await
     }
 
     async fn call(&self) -> anyhow::Result<TriggerResponse> {
-        self.within("a Trigger response", self.trigger.async_call_service(TriggerRequest::default()))
-            .await?
-            .map_err(|e| anyhow!("service call: {e:?}"))
+        self.within(
+            "a Trigger response",
+            self.trigger.async_call_service(TriggerRequest::default()),
+        )
+        .await?
+        .map_err(|e| anyhow!("service call: {e:?}"))
     }
 }
 
@@ -90,7 +111,13 @@ fn main() -> anyhow::Result<()> {
     let out = node.publish_to(&topics::CMD_VEL)?;
     let back = node.subscribe_to(&CMD_VEL_ECHO)?;
     let trigger = node.client_of(&PONG_TRIGGER)?;
-    let link = Link { node, out, back, trigger, timeout: Duration::from_secs_f64(cli.timeout_s) };
+    let link = Link {
+        node,
+        out,
+        back,
+        trigger,
+        timeout: Duration::from_secs_f64(cli.timeout_s),
+    };
     let result = smol::block_on(run(&cli, &link, started));
     match result {
         Ok(()) => Ok(()),
@@ -103,10 +130,22 @@ fn main() -> anyhow::Result<()> {
 
 async fn run(cli: &Cli, link: &Link, started: Instant) -> anyhow::Result<()> {
     let node = link.node.node();
-    link.within("pong's cmd_vel subscription", link.out.wait_for_subscription(node)).await?;
-    link.within("pong's cmd_vel_echo publisher", link.back.wait_for_publisher(node)).await?;
+    link.within(
+        "pong's cmd_vel subscription",
+        link.out.wait_for_subscription(node),
+    )
+    .await?;
+    link.within(
+        "pong's cmd_vel_echo publisher",
+        link.back.wait_for_publisher(node),
+    )
+    .await?;
     let topics_ms = started.elapsed().as_secs_f64() * 1e3;
-    link.within("the pong/trigger service", link.trigger.wait_for_service(node)).await?;
+    link.within(
+        "the pong/trigger service",
+        link.trigger.wait_for_service(node),
+    )
+    .await?;
     let service_ms = started.elapsed().as_secs_f64() * 1e3;
     // Both directions are matched on our side; the first round trip shows they are on pong's too.
     let first = link.round_trip(0).await.context("first round trip")?;
@@ -143,7 +182,13 @@ async fn run(cli: &Cli, link: &Link, started: Instant) -> anyhow::Result<()> {
     Ok(())
 }
 
-async fn bench(cli: &Cli, link: &Link, topics_ms: f64, service_ms: f64, first_ms: f64) -> anyhow::Result<()> {
+async fn bench(
+    cli: &Cli,
+    link: &Link,
+    topics_ms: f64,
+    service_ms: f64,
+    first_ms: f64,
+) -> anyhow::Result<()> {
     let n = cli.count.max(1);
     // Lock-step: one message in flight.
     let mut rtt = Vec::with_capacity(n as usize);
@@ -152,7 +197,10 @@ async fn bench(cli: &Cli, link: &Link, topics_ms: f64, service_ms: f64, first_ms
         let t = Instant::now();
         let back = link.round_trip(seq).await?;
         if back.linear.y != seq as f64 {
-            bail!("lock-step echo out of order: sent {seq}, got {}", back.linear.y);
+            bail!(
+                "lock-step echo out of order: sent {seq}, got {}",
+                back.linear.y
+            );
         }
         rtt.push(t.elapsed().as_secs_f64() * 1e6);
     }
@@ -165,12 +213,18 @@ async fn bench(cli: &Cli, link: &Link, topics_ms: f64, service_ms: f64, first_ms
     while got < n {
         while sent < n && sent - got < window {
             sent += 1;
-            link.out.async_publish(twist(sent)).await.map_err(|e| anyhow!("publish: {e:?}"))?;
+            link.out
+                .async_publish(twist(sent))
+                .await
+                .map_err(|e| anyhow!("publish: {e:?}"))?;
         }
         let back = link.echo().await?;
         got += 1;
         if back.linear.y != got as f64 {
-            bail!("pipelined echo out of order: expected {got}, got {}", back.linear.y);
+            bail!(
+                "pipelined echo out of order: expected {got}, got {}",
+                back.linear.y
+            );
         }
     }
     let pipelined_per_s = n as f64 / t1.elapsed().as_secs_f64();

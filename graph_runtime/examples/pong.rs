@@ -40,13 +40,20 @@ fn main() -> anyhow::Result<()> {
     let shutdown = Shutdown::on_signals()?;
     let (cli, opts) = common::parse_cli::<Cli>("pong", |c| &c.graph)?;
     let mut node = GraphNode::start(&opts)?;
-    let summary = if cli.relay { relay(&mut node, &shutdown)? } else { echo(&mut node, &shutdown)? };
+    let summary = if cli.relay {
+        relay(&mut node, &shutdown)?
+    } else {
+        echo(&mut node, &shutdown)?
+    };
     println!("{summary}");
     Ok(())
 }
 
 fn ready(node: &GraphNode) {
-    println!("{}", serde_json::json!({"ready": node.node().fully_qualified_name(), "domain_id": node.context().domain_id()}));
+    println!(
+        "{}",
+        serde_json::json!({"ready": node.node().fully_qualified_name(), "domain_id": node.context().domain_id()})
+    );
 }
 
 fn echo(node: &mut GraphNode, shutdown: &Shutdown) -> anyhow::Result<serde_json::Value> {
@@ -73,13 +80,22 @@ fn echo(node: &mut GraphNode, shutdown: &Shutdown) -> anyhow::Result<serde_json:
             };
             match event {
                 Event::Message(twist) => {
-                    twist_out.async_publish(twist).await.map_err(|e| anyhow!("echo: {e:?}"))?;
+                    twist_out
+                        .async_publish(twist)
+                        .await
+                        .map_err(|e| anyhow!("echo: {e:?}"))?;
                     echoed += 1;
                 }
                 Event::Trigger(id) => {
                     calls += 1;
-                    let response = TriggerResponse { success: true, message: format!("pong {calls}") };
-                    server.async_send_response(id, response).await.map_err(|e| anyhow!("reply: {e:?}"))?;
+                    let response = TriggerResponse {
+                        success: true,
+                        message: format!("pong {calls}"),
+                    };
+                    server
+                        .async_send_response(id, response)
+                        .await
+                        .map_err(|e| anyhow!("reply: {e:?}"))?;
                 }
                 Event::Shutdown => break,
             }
@@ -108,10 +124,19 @@ fn relay(node: &mut GraphNode, shutdown: &Shutdown) -> anyhow::Result<serde_json
             match event {
                 Event::Message(range) => {
                     let answer = Twist {
-                        linear: Vector3 { x: f64::from(range.range), ..Vector3::default() },
-                        angular: Vector3 { z: f64::from(range.header.stamp.sec), ..Vector3::default() },
+                        linear: Vector3 {
+                            x: f64::from(range.range),
+                            ..Vector3::default()
+                        },
+                        angular: Vector3 {
+                            z: f64::from(range.header.stamp.sec),
+                            ..Vector3::default()
+                        },
                     };
-                    twist_out.async_publish(answer).await.map_err(|e| anyhow!("relay: {e:?}"))?;
+                    twist_out
+                        .async_publish(answer)
+                        .await
+                        .map_err(|e| anyhow!("relay: {e:?}"))?;
                     relayed += 1;
                 }
                 Event::Trigger(_) => {}

@@ -3,7 +3,10 @@
 //! [`parse_node_cli`], which splits off `--ros-args`, runs clap on the rest and resolves one
 //! [`GraphOptions`] (defaults < environment < `--ros-args` < these options).
 
-use crate::{parse_domain_id, DiscoveryRange, EnvSettings, GraphError, GraphOptions, RosArgs, ServiceMappingKind};
+use crate::{
+    parse_domain_id, DiscoveryRange, EnvSettings, GraphError, GraphOptions, RosArgs,
+    ServiceMappingKind,
+};
 
 /// Graph options on the command line; `#[command(flatten)]` it into a binary's parser.
 ///
@@ -40,7 +43,9 @@ fn domain_id_arg(text: &str) -> Result<u16, GraphError> {
 impl GraphArgs {
     /// Applies these explicit options over `opts`.
     pub fn apply(&self, opts: GraphOptions) -> GraphOptions {
-        opts.with_domain_id(self.domain_id).with_discovery(self.discovery).with_service_mapping(self.service_mapping)
+        opts.with_domain_id(self.domain_id)
+            .with_discovery(self.discovery)
+            .with_service_mapping(self.service_mapping)
     }
 }
 
@@ -74,7 +79,11 @@ where
     let program = argv.next().unwrap_or_else(|| default_node_name.to_owned());
     let (app_args, ros) = crate::split_ros_args(argv)?;
     let cli = C::try_parse_from(std::iter::once(program).chain(app_args))?;
-    let opts = graph(&cli).apply(GraphOptions::new(default_node_name).with_env(env).with_ros_args(&ros));
+    let opts = graph(&cli).apply(
+        GraphOptions::new(default_node_name)
+            .with_env(env)
+            .with_ros_args(&ros),
+    );
     Ok((cli, opts, ros))
 }
 
@@ -91,38 +100,88 @@ mod tests {
         mode: String,
     }
 
-    fn parse(argv: &[&str], env: EnvSettings) -> Result<(Sim, GraphOptions, RosArgs), NodeCliError> {
+    fn parse(
+        argv: &[&str],
+        env: EnvSettings,
+    ) -> Result<(Sim, GraphOptions, RosArgs), NodeCliError> {
         parse_node_cli::<Sim, _, _>(argv.iter().copied(), "arena_sim", &env, |c| &c.graph)
     }
 
     #[test]
     fn launch_file_command_line_resolves_to_one_options_value() {
-        let env = EnvSettings { domain_id: Some(5), discovery: None };
+        let env = EnvSettings {
+            domain_id: Some(5),
+            discovery: None,
+        };
         let (cli, opts, ros) = parse(
-            &["arena_sim_node", "--mode", "realtime", "--ros-args", "-r", "__ns:=/w1", "-p", "seed:=3", "--log-level", "debug"],
+            &[
+                "arena_sim_node",
+                "--mode",
+                "realtime",
+                "--ros-args",
+                "-r",
+                "__ns:=/w1",
+                "-p",
+                "seed:=3",
+                "--log-level",
+                "debug",
+            ],
             env,
         )
         .unwrap();
         assert_eq!(cli.mode, "realtime");
         assert_eq!(opts.domain_id, 5);
-        assert_eq!(opts.node_name().unwrap().fully_qualified_name(), "/w1/arena_sim");
-        assert_eq!(opts.parameter("seed"), Some(&ros2_client::ParameterValue::Integer(3)));
+        assert_eq!(
+            opts.node_name().unwrap().fully_qualified_name(),
+            "/w1/arena_sim"
+        );
+        assert_eq!(
+            opts.parameter("seed"),
+            Some(&ros2_client::ParameterValue::Integer(3))
+        );
         assert_eq!(ros.log_level.as_deref(), Some("debug"));
     }
 
     #[test]
     fn explicit_options_win_over_the_environment() {
-        let env = EnvSettings { domain_id: Some(5), discovery: Some(DiscoveryRange::Subnet) };
-        let (_, opts, _) = parse(&["sim", "--domain-id", "77", "--discovery", "localhost", "--service-mapping", "cyclone"], env).unwrap();
-        assert_eq!((opts.domain_id, opts.discovery, opts.service_mapping), (77, DiscoveryRange::Localhost, ServiceMappingKind::Cyclone));
+        let env = EnvSettings {
+            domain_id: Some(5),
+            discovery: Some(DiscoveryRange::Subnet),
+        };
+        let (_, opts, _) = parse(
+            &[
+                "sim",
+                "--domain-id",
+                "77",
+                "--discovery",
+                "localhost",
+                "--service-mapping",
+                "cyclone",
+            ],
+            env,
+        )
+        .unwrap();
+        assert_eq!(
+            (opts.domain_id, opts.discovery, opts.service_mapping),
+            (77, DiscoveryRange::Localhost, ServiceMappingKind::Cyclone)
+        );
     }
 
     #[test]
     fn errors_say_which_layer_refused() {
-        assert!(matches!(parse(&["sim", "--domain-id", "233"], EnvSettings::default()), Err(NodeCliError::Clap(_))));
-        assert!(matches!(parse(&["sim", "--bogus"], EnvSettings::default()), Err(NodeCliError::Clap(_))));
         assert!(matches!(
-            parse(&["sim", "--ros-args", "--params-file", "x.yaml"], EnvSettings::default()),
+            parse(&["sim", "--domain-id", "233"], EnvSettings::default()),
+            Err(NodeCliError::Clap(_))
+        ));
+        assert!(matches!(
+            parse(&["sim", "--bogus"], EnvSettings::default()),
+            Err(NodeCliError::Clap(_))
+        ));
+        assert!(matches!(
+            parse(
+                &["sim", "--ros-args", "--params-file", "x.yaml"],
+                EnvSettings::default()
+            ),
             Err(NodeCliError::Graph(GraphError::UnsupportedRosArg { .. }))
         ));
     }

@@ -92,7 +92,9 @@ impl FromStr for ServiceMappingKind {
         match text.trim().to_ascii_lowercase().as_str() {
             "enhanced" => Ok(ServiceMappingKind::Enhanced),
             "cyclone" => Ok(ServiceMappingKind::Cyclone),
-            _ => Err(GraphError::BadServiceMapping { value: text.to_owned() }),
+            _ => Err(GraphError::BadServiceMapping {
+                value: text.to_owned(),
+            }),
         }
     }
 }
@@ -147,27 +149,34 @@ impl EnvSettings {
             Some(text) => Some(parse_domain_id(&text, "ROS_DOMAIN_ID")?),
             None => None,
         };
-        let mut discovery = match non_empty("ROS_AUTOMATIC_DISCOVERY_RANGE") {
-            Some(text) => Some(text.parse::<DiscoveryRange>().map_err(|_| {
-                GraphError::BadDiscoveryRange {
-                    value: text.clone(),
-                    source_name: "ROS_AUTOMATIC_DISCOVERY_RANGE",
-                }
-            })?),
-            None => None,
-        };
+        let mut discovery =
+            match non_empty("ROS_AUTOMATIC_DISCOVERY_RANGE") {
+                Some(text) => Some(text.parse::<DiscoveryRange>().map_err(|_| {
+                    GraphError::BadDiscoveryRange {
+                        value: text.clone(),
+                        source_name: "ROS_AUTOMATIC_DISCOVERY_RANGE",
+                    }
+                })?),
+                None => None,
+            };
         if non_empty("ROS_LOCALHOST_ONLY").as_deref().map(str::trim) == Some("1")
             && discovery != Some(DiscoveryRange::Off)
         {
             discovery = Some(DiscoveryRange::Localhost);
         }
-        Ok(EnvSettings { domain_id, discovery })
+        Ok(EnvSettings {
+            domain_id,
+            discovery,
+        })
     }
 }
 
 /// Parses a domain id, refusing values whose ports would not fit (ids above [`MAX_DOMAIN_ID`]).
 pub fn parse_domain_id(text: &str, source_name: &'static str) -> Result<u16, GraphError> {
-    let bad = || GraphError::BadDomainId { value: text.to_owned(), source_name };
+    let bad = || GraphError::BadDomainId {
+        value: text.to_owned(),
+        source_name,
+    };
     let id: u16 = text.trim().parse().map_err(|_| bad())?;
     if id > MAX_DOMAIN_ID {
         return Err(bad());

@@ -25,7 +25,9 @@ mod ros_args;
 mod shutdown;
 mod typed;
 
-pub use discovery::{parse_domain_id, DiscoveryRange, EnvSettings, ServiceMappingKind, MAX_DOMAIN_ID};
+pub use discovery::{
+    parse_domain_id, DiscoveryRange, EnvSettings, ServiceMappingKind, MAX_DOMAIN_ID,
+};
 pub use error::GraphError;
 pub use node::{context, participant, resolve_name, GraphNode};
 pub use options::GraphOptions;

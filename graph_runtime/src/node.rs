@@ -8,8 +8,8 @@ use std::net::{IpAddr, Ipv4Addr};
 use std::thread::JoinHandle;
 
 use ros2_client::{
-    Client, Context, Message, MessageTypeName, Name, Node, NodeOptions, Publisher, QosProfile, Server,
-    ServiceMapping, ServiceTypeName, Subscription,
+    Client, Context, Message, MessageTypeName, Name, Node, NodeOptions, Publisher, QosProfile,
+    Server, ServiceMapping, ServiceTypeName, Subscription,
 };
 use rustdds::{DomainParticipant, DomainParticipantBuilder};
 use serde::{de::DeserializeOwned, Serialize};
@@ -26,9 +26,14 @@ pub fn participant(opts: &GraphOptions) -> Result<DomainParticipant, GraphError>
     let builder = match opts.discovery {
         DiscoveryRange::Localhost => builder.with_only_networks([IpAddr::V4(Ipv4Addr::LOCALHOST)]),
         DiscoveryRange::Subnet => builder,
-        DiscoveryRange::Off => builder.with_only_networks(Vec::<IpAddr>::new()).same_host_loopback(false),
+        DiscoveryRange::Off => builder
+            .with_only_networks(Vec::<IpAddr>::new())
+            .same_host_loopback(false),
     };
-    builder.build().map_err(|e| GraphError::Participant { domain_id: opts.domain_id, reason: e.to_string() })
+    builder.build().map_err(|e| GraphError::Participant {
+        domain_id: opts.domain_id,
+        reason: e.to_string(),
+    })
 }
 
 /// Creates the ros2-client context on a fresh participant (see [`participant`]).
@@ -38,7 +43,10 @@ pub fn context(opts: &GraphOptions) -> Result<Context, GraphError> {
 
 fn create_err<E: std::fmt::Debug>(what: impl Into<String>) -> impl FnOnce(E) -> GraphError {
     let what = what.into();
-    move |e| GraphError::Create { what, reason: format!("{e:?}") }
+    move |e| GraphError::Create {
+        what,
+        reason: format!("{e:?}"),
+    }
 }
 
 /// A running ROS 2 node: its context, the ros2-client `Node`, and the spinner thread that
@@ -75,7 +83,9 @@ impl GraphNode {
         for (param, value) in &opts.parameters {
             node_options = node_options.declare_parameter(param, value.clone());
         }
-        let mut node = context.new_node(name.clone(), node_options).map_err(create_err(format!("node {}", name.fully_qualified_name())))?;
+        let mut node = context
+            .new_node(name.clone(), node_options)
+            .map_err(create_err(format!("node {}", name.fully_qualified_name())))?;
         let spinner = node.spinner().map_err(create_err("spinner"))?;
         let thread_name = format!("spin {}", name.fully_qualified_name());
         let handle = std::thread::Builder::new()
@@ -86,7 +96,12 @@ impl GraphNode {
                 }
             })
             .map_err(create_err("spinner thread"))?;
-        Ok(GraphNode { node: Some(node), context, service_mapping: opts.service_mapping.to_ros(), spinner: Some(handle) })
+        Ok(GraphNode {
+            node: Some(node),
+            context,
+            service_mapping: opts.service_mapping.to_ros(),
+            spinner: Some(handle),
+        })
     }
 
     /// The ros2-client node (for what the helpers below do not cover).
@@ -118,7 +133,9 @@ impl GraphNode {
         qos: &QosProfile,
     ) -> Result<Publisher<M>, GraphError> {
         let topic = self.topic(relative, package, type_name, qos)?;
-        self.node_mut().create_publisher(&topic, Some(qos.clone())).map_err(create_err(format!("publisher {relative}")))
+        self.node_mut()
+            .create_publisher(&topic, Some(qos.clone()))
+            .map_err(create_err(format!("publisher {relative}")))
     }
 
     /// A subscription to topic `relative` of ROS type `package/msg/type_name`.
@@ -130,10 +147,18 @@ impl GraphNode {
         qos: &QosProfile,
     ) -> Result<Subscription<M>, GraphError> {
         let topic = self.topic(relative, package, type_name, qos)?;
-        self.node_mut().create_subscription(&topic, Some(qos.clone())).map_err(create_err(format!("subscription {relative}")))
+        self.node_mut()
+            .create_subscription(&topic, Some(qos.clone()))
+            .map_err(create_err(format!("subscription {relative}")))
     }
 
-    fn topic(&mut self, relative: &str, package: &str, type_name: &str, qos: &QosProfile) -> Result<rustdds::Topic, GraphError> {
+    fn topic(
+        &mut self,
+        relative: &str,
+        package: &str,
+        type_name: &str,
+        qos: &QosProfile,
+    ) -> Result<rustdds::Topic, GraphError> {
         let name = self.name(relative)?;
         self.node_mut()
             .create_topic(&name, MessageTypeName::new(package, type_name), qos)
@@ -141,7 +166,12 @@ impl GraphNode {
     }
 
     /// A service server for `relative` of type `package/srv/type_name`, with this node's mapping.
-    pub fn server<Req, Resp>(&mut self, relative: &str, package: &str, type_name: &str) -> Result<Server<Req, Resp>, GraphError>
+    pub fn server<Req, Resp>(
+        &mut self,
+        relative: &str,
+        package: &str,
+        type_name: &str,
+    ) -> Result<Server<Req, Resp>, GraphError>
     where
         Req: Message + Clone + 'static,
         Resp: Message + 'static,
@@ -149,12 +179,23 @@ impl GraphNode {
         let name = self.name(relative)?;
         let (qos, mapping) = (crate::qos::service(), self.service_mapping);
         self.node_mut()
-            .create_server(mapping, &name, &ServiceTypeName::new(package, type_name), qos.clone(), qos)
+            .create_server(
+                mapping,
+                &name,
+                &ServiceTypeName::new(package, type_name),
+                qos.clone(),
+                qos,
+            )
             .map_err(create_err(format!("service server {relative}")))
     }
 
     /// A service client for `relative` of type `package/srv/type_name`, with this node's mapping.
-    pub fn client<Req, Resp>(&mut self, relative: &str, package: &str, type_name: &str) -> Result<Client<Req, Resp>, GraphError>
+    pub fn client<Req, Resp>(
+        &mut self,
+        relative: &str,
+        package: &str,
+        type_name: &str,
+    ) -> Result<Client<Req, Resp>, GraphError>
     where
         Req: Message + Clone + 'static,
         Resp: Message + 'static,
@@ -162,7 +203,13 @@ impl GraphNode {
         let name = self.name(relative)?;
         let (qos, mapping) = (crate::qos::service(), self.service_mapping);
         self.node_mut()
-            .create_client(mapping, &name, &ServiceTypeName::new(package, type_name), qos.clone(), qos)
+            .create_client(
+                mapping,
+                &name,
+                &ServiceTypeName::new(package, type_name),
+                qos.clone(),
+                qos,
+            )
             .map_err(create_err(format!("service client {relative}")))
     }
 }
@@ -191,7 +238,11 @@ impl Drop for GraphNode {
 /// assert_eq!(name.to_dds_name("rq", &node, "Request"), "rq/w0/arena_sim/start_trialRequest");
 /// ```
 pub fn resolve_name(namespace: &str, relative: &str) -> Result<Name, GraphError> {
-    let full = if namespace == "/" { format!("/{relative}") } else { format!("{namespace}/{relative}") };
+    let full = if namespace == "/" {
+        format!("/{relative}")
+    } else {
+        format!("{namespace}/{relative}")
+    };
     let bad = |e: ros2_client::names::NameError| GraphError::BadNodeName {
         namespace: namespace.to_owned(),
         node_name: relative.to_owned(),
@@ -209,11 +260,23 @@ mod tests {
     #[test]
     fn names_resolve_to_ros_2_dds_topic_names() {
         let root = NodeName::new("/", "sim").unwrap();
-        assert_eq!(resolve_name("/", "cmd_vel").unwrap().to_dds_name("rt", &root, ""), "rt/cmd_vel");
-        let w0 = NodeName::new("/w0", "sim").unwrap();
-        assert_eq!(resolve_name("/w0", "ps0").unwrap().to_dds_name("rt", &w0, ""), "rt/w0/ps0");
         assert_eq!(
-            resolve_name("/", "snn_controller/set_genome").unwrap().to_dds_name("rr", &root, "Reply"),
+            resolve_name("/", "cmd_vel")
+                .unwrap()
+                .to_dds_name("rt", &root, ""),
+            "rt/cmd_vel"
+        );
+        let w0 = NodeName::new("/w0", "sim").unwrap();
+        assert_eq!(
+            resolve_name("/w0", "ps0")
+                .unwrap()
+                .to_dds_name("rt", &w0, ""),
+            "rt/w0/ps0"
+        );
+        assert_eq!(
+            resolve_name("/", "snn_controller/set_genome")
+                .unwrap()
+                .to_dds_name("rr", &root, "Reply"),
             "rr/snn_controller/set_genomeReply"
         );
         assert!(resolve_name("/w0", "bad name").is_err());

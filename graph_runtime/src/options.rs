@@ -48,7 +48,9 @@ impl GraphOptions {
 
     /// Defaults, then the process environment, then `ros`.
     pub fn from_process(default_name: &str, ros: &RosArgs) -> Result<GraphOptions, GraphError> {
-        Ok(GraphOptions::new(default_name).with_env(&EnvSettings::from_process()?).with_ros_args(ros))
+        Ok(GraphOptions::new(default_name)
+            .with_env(&EnvSettings::from_process()?)
+            .with_ros_args(ros))
     }
 
     /// Applies the environment variables that are set.
@@ -115,7 +117,11 @@ impl GraphOptions {
 
     /// The last value given for parameter `name`.
     pub fn parameter(&self, name: &str) -> Option<&ParameterValue> {
-        self.parameters.iter().rev().find(|(n, _)| n == name).map(|(_, v)| v)
+        self.parameters
+            .iter()
+            .rev()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v)
     }
 }
 
@@ -125,8 +131,16 @@ mod tests {
     use crate::split_ros_args;
 
     fn env(pairs: &[(&str, &str)]) -> Result<EnvSettings, GraphError> {
-        let owned: Vec<(String, String)> = pairs.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
-        EnvSettings::from_lookup(move |name| owned.iter().find(|(k, _)| k == name).map(|(_, v)| v.clone()))
+        let owned: Vec<(String, String)> = pairs
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        EnvSettings::from_lookup(move |name| {
+            owned
+                .iter()
+                .find(|(k, _)| k == name)
+                .map(|(_, v)| v.clone())
+        })
     }
 
     #[test]
@@ -135,13 +149,21 @@ mod tests {
         assert_eq!(opts.domain_id, 0);
         assert_eq!(opts.discovery, DiscoveryRange::Localhost);
         assert_eq!(opts.service_mapping, ServiceMappingKind::Enhanced);
-        assert_eq!(opts.node_name().unwrap().fully_qualified_name(), "/arena_sim");
+        assert_eq!(
+            opts.node_name().unwrap().fully_qualified_name(),
+            "/arena_sim"
+        );
     }
 
     #[test]
     fn environment_then_ros_args_then_explicit_options() {
-        let e = env(&[("ROS_DOMAIN_ID", "12"), ("ROS_AUTOMATIC_DISCOVERY_RANGE", "subnet")]).unwrap();
-        let (_, ros) = split_ros_args(["--ros-args", "-r", "__node:=ctl", "-r", "__ns:=/w3"]).unwrap();
+        let e = env(&[
+            ("ROS_DOMAIN_ID", "12"),
+            ("ROS_AUTOMATIC_DISCOVERY_RANGE", "subnet"),
+        ])
+        .unwrap();
+        let (_, ros) =
+            split_ros_args(["--ros-args", "-r", "__node:=ctl", "-r", "__ns:=/w3"]).unwrap();
         let opts = GraphOptions::new("snn_controller")
             .with_env(&e)
             .with_ros_args(&ros)
@@ -156,9 +178,17 @@ mod tests {
 
     #[test]
     fn localhost_only_narrows_a_subnet_range() {
-        let e = env(&[("ROS_AUTOMATIC_DISCOVERY_RANGE", "SUBNET"), ("ROS_LOCALHOST_ONLY", "1")]).unwrap();
+        let e = env(&[
+            ("ROS_AUTOMATIC_DISCOVERY_RANGE", "SUBNET"),
+            ("ROS_LOCALHOST_ONLY", "1"),
+        ])
+        .unwrap();
         assert_eq!(e.discovery, Some(DiscoveryRange::Localhost));
-        let off = env(&[("ROS_AUTOMATIC_DISCOVERY_RANGE", "OFF"), ("ROS_LOCALHOST_ONLY", "1")]).unwrap();
+        let off = env(&[
+            ("ROS_AUTOMATIC_DISCOVERY_RANGE", "OFF"),
+            ("ROS_LOCALHOST_ONLY", "1"),
+        ])
+        .unwrap();
         assert_eq!(off.discovery, Some(DiscoveryRange::Off));
         assert_eq!(env(&[("ROS_LOCALHOST_ONLY", "0")]).unwrap().discovery, None);
     }
@@ -166,16 +196,27 @@ mod tests {
     #[test]
     fn bad_environment_values_name_the_variable() {
         let err = env(&[("ROS_DOMAIN_ID", "233")]).unwrap_err().to_string();
-        assert!(err.contains("ROS_DOMAIN_ID") && err.contains("0..=232"), "{err}");
+        assert!(
+            err.contains("ROS_DOMAIN_ID") && err.contains("0..=232"),
+            "{err}"
+        );
         assert!(env(&[("ROS_DOMAIN_ID", "-1")]).is_err());
-        let err = env(&[("ROS_AUTOMATIC_DISCOVERY_RANGE", "WAN")]).unwrap_err().to_string();
-        assert!(err.contains("ROS_AUTOMATIC_DISCOVERY_RANGE") && err.contains("SUBNET"), "{err}");
+        let err = env(&[("ROS_AUTOMATIC_DISCOVERY_RANGE", "WAN")])
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains("ROS_AUTOMATIC_DISCOVERY_RANGE") && err.contains("SUBNET"),
+            "{err}"
+        );
         assert_eq!(env(&[("ROS_DOMAIN_ID", "")]).unwrap().domain_id, None);
     }
 
     #[test]
     fn invalid_namespace_is_refused() {
         let opts = GraphOptions::new("sim").with_namespace("w0 bad");
-        assert!(matches!(opts.node_name(), Err(GraphError::BadNodeName { .. })));
+        assert!(matches!(
+            opts.node_name(),
+            Err(GraphError::BadNodeName { .. })
+        ));
     }
 }

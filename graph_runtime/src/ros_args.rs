@@ -36,7 +36,11 @@ pub struct RosArgs {
 impl RosArgs {
     /// The last value given for parameter `name`.
     pub fn parameter(&self, name: &str) -> Option<&ParameterValue> {
-        self.parameters.iter().rev().find(|(n, _)| n == name).map(|(_, v)| v)
+        self.parameters
+            .iter()
+            .rev()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v)
     }
 }
 
@@ -102,14 +106,24 @@ where
     Ok((app, ros))
 }
 
-fn value_of(flag: &str, next: Option<String>, expected: &'static str) -> Result<String, GraphError> {
-    next.ok_or_else(|| GraphError::MissingRosArgValue { flag: flag.to_owned(), expected })
+fn value_of(
+    flag: &str,
+    next: Option<String>,
+    expected: &'static str,
+) -> Result<String, GraphError> {
+    next.ok_or_else(|| GraphError::MissingRosArgValue {
+        flag: flag.to_owned(),
+        expected,
+    })
 }
 
 fn assignment<'a>(flag: &str, text: &'a str) -> Result<(&'a str, &'a str), GraphError> {
     match text.split_once(":=") {
         Some((name, value)) if !name.is_empty() => Ok((name, value)),
-        _ => Err(GraphError::MalformedAssignment { flag: flag.to_owned(), value: text.to_owned() }),
+        _ => Err(GraphError::MalformedAssignment {
+            flag: flag.to_owned(),
+            value: text.to_owned(),
+        }),
     }
 }
 
@@ -130,7 +144,10 @@ fn apply_remap(ros: &mut RosArgs, flag: &str, text: &str) -> Result<(), GraphErr
 
 fn parse_log_level(text: &str) -> Result<String, GraphError> {
     // `--log-level name:=level` sets one logger; these nodes have one, so take the level.
-    let level = text.rsplit_once(":=").map_or(text, |(_, level)| level).to_ascii_lowercase();
+    let level = text
+        .rsplit_once(":=")
+        .map_or(text, |(_, level)| level)
+        .to_ascii_lowercase();
     match level.as_str() {
         "debug" | "info" | "warn" | "error" | "fatal" => Ok(level),
         _ => Err(GraphError::UnsupportedRosArg {
@@ -145,7 +162,11 @@ fn parse_log_level(text: &str) -> Result<String, GraphError> {
 pub fn parse_parameter_value(text: &str) -> ParameterValue {
     let trimmed = text.trim();
     if let Some(inner) = trimmed.strip_prefix('[').and_then(|t| t.strip_suffix(']')) {
-        let items: Vec<&str> = inner.split(',').map(str::trim).filter(|s| !s.is_empty()).collect();
+        let items: Vec<&str> = inner
+            .split(',')
+            .map(str::trim)
+            .filter(|s| !s.is_empty())
+            .collect();
         let scalars: Vec<ParameterValue> = items.iter().map(|s| parse_scalar(s)).collect();
         if let Some(array) = homogeneous_array(&scalars) {
             return array;
@@ -164,7 +185,10 @@ fn parse_scalar(text: &str) -> ParameterValue {
     if let Ok(i) = text.parse::<i64>() {
         return ParameterValue::Integer(i);
     }
-    let looks_numeric = text.chars().next().is_some_and(|c| c.is_ascii_digit() || "+-.".contains(c));
+    let looks_numeric = text
+        .chars()
+        .next()
+        .is_some_and(|c| c.is_ascii_digit() || "+-.".contains(c));
     if looks_numeric {
         if let Ok(x) = text.parse::<f64>() {
             return ParameterValue::Double(x);
@@ -185,12 +209,37 @@ fn unquote(text: &str) -> &str {
 fn homogeneous_array(items: &[ParameterValue]) -> Option<ParameterValue> {
     use ParameterValue as P;
     if items.iter().all(|v| matches!(v, P::Boolean(_))) {
-        return Some(P::BooleanArray(items.iter().filter_map(|v| if let P::Boolean(b) = v { Some(*b) } else { None }).collect()));
+        return Some(P::BooleanArray(
+            items
+                .iter()
+                .filter_map(|v| {
+                    if let P::Boolean(b) = v {
+                        Some(*b)
+                    } else {
+                        None
+                    }
+                })
+                .collect(),
+        ));
     }
     if items.iter().all(|v| matches!(v, P::Integer(_))) {
-        return Some(P::IntegerArray(items.iter().filter_map(|v| if let P::Integer(i) = v { Some(*i) } else { None }).collect()));
+        return Some(P::IntegerArray(
+            items
+                .iter()
+                .filter_map(|v| {
+                    if let P::Integer(i) = v {
+                        Some(*i)
+                    } else {
+                        None
+                    }
+                })
+                .collect(),
+        ));
     }
-    if items.iter().all(|v| matches!(v, P::Integer(_) | P::Double(_))) {
+    if items
+        .iter()
+        .all(|v| matches!(v, P::Integer(_) | P::Double(_)))
+    {
         return Some(P::DoubleArray(
             items
                 .iter()
@@ -216,22 +265,52 @@ mod tests {
     #[test]
     fn launch_style_command_line_is_split_and_typed() {
         let (app, ros) = split(&[
-            "--mode", "lockstep", "--ros-args", "-r", "__node:=sim", "-r", "__ns:=/w1", "-p",
-            "use_sim_time:=true", "-p", "seed:=17", "-p", "task:=tmaze", "--log-level", "WARN",
+            "--mode",
+            "lockstep",
+            "--ros-args",
+            "-r",
+            "__node:=sim",
+            "-r",
+            "__ns:=/w1",
+            "-p",
+            "use_sim_time:=true",
+            "-p",
+            "seed:=17",
+            "-p",
+            "task:=tmaze",
+            "--log-level",
+            "WARN",
         ])
         .unwrap();
         assert_eq!(app, ["--mode", "lockstep"]);
         assert_eq!(ros.node_name.as_deref(), Some("sim"));
         assert_eq!(ros.namespace.as_deref(), Some("/w1"));
-        assert_eq!(ros.parameter("use_sim_time"), Some(&ParameterValue::Boolean(true)));
+        assert_eq!(
+            ros.parameter("use_sim_time"),
+            Some(&ParameterValue::Boolean(true))
+        );
         assert_eq!(ros.parameter("seed"), Some(&ParameterValue::Integer(17)));
-        assert_eq!(ros.parameter("task"), Some(&ParameterValue::String("tmaze".into())));
+        assert_eq!(
+            ros.parameter("task"),
+            Some(&ParameterValue::String("tmaze".into()))
+        );
         assert_eq!(ros.log_level.as_deref(), Some("warn"));
     }
 
     #[test]
     fn double_dash_returns_to_program_arguments() {
-        let (app, ros) = split(&["a", "--ros-args", "-p", "x:=1", "--", "b", "--ros-args", "-p", "x:=2"]).unwrap();
+        let (app, ros) = split(&[
+            "a",
+            "--ros-args",
+            "-p",
+            "x:=1",
+            "--",
+            "b",
+            "--ros-args",
+            "-p",
+            "x:=2",
+        ])
+        .unwrap();
         assert_eq!(app, ["a", "b"]);
         assert_eq!(ros.parameter("x"), Some(&ParameterValue::Integer(2)));
         assert_eq!(ros.parameters.len(), 2);
@@ -248,20 +327,38 @@ mod tests {
     fn params_file_is_refused_with_a_reason() {
         let err = split(&["--ros-args", "--params-file", "/tmp/p.yaml"]).unwrap_err();
         let text = err.to_string();
-        assert!(text.contains("--params-file") && text.contains("-p name:=value"), "{text}");
+        assert!(
+            text.contains("--params-file") && text.contains("-p name:=value"),
+            "{text}"
+        );
     }
 
     #[test]
     fn topic_remap_and_unknown_flags_are_refused() {
-        assert!(matches!(split(&["--ros-args", "-r", "cmd_vel:=foo"]), Err(GraphError::UnsupportedRosArg { .. })));
-        assert!(matches!(split(&["--ros-args", "--frobnicate"]), Err(GraphError::UnsupportedRosArg { .. })));
+        assert!(matches!(
+            split(&["--ros-args", "-r", "cmd_vel:=foo"]),
+            Err(GraphError::UnsupportedRosArg { .. })
+        ));
+        assert!(matches!(
+            split(&["--ros-args", "--frobnicate"]),
+            Err(GraphError::UnsupportedRosArg { .. })
+        ));
     }
 
     #[test]
     fn missing_or_malformed_values_are_errors() {
-        assert!(matches!(split(&["--ros-args", "-p"]), Err(GraphError::MissingRosArgValue { .. })));
-        assert!(matches!(split(&["--ros-args", "-p", "novalue"]), Err(GraphError::MalformedAssignment { .. })));
-        assert!(matches!(split(&["--ros-args", "-r", ":=x"]), Err(GraphError::MalformedAssignment { .. })));
+        assert!(matches!(
+            split(&["--ros-args", "-p"]),
+            Err(GraphError::MissingRosArgValue { .. })
+        ));
+        assert!(matches!(
+            split(&["--ros-args", "-p", "novalue"]),
+            Err(GraphError::MalformedAssignment { .. })
+        ));
+        assert!(matches!(
+            split(&["--ros-args", "-r", ":=x"]),
+            Err(GraphError::MalformedAssignment { .. })
+        ));
         assert!(split(&["--ros-args", "--log-level", "loud"]).is_err());
     }
 
@@ -269,11 +366,29 @@ mod tests {
     fn parameter_values_follow_yaml_scalars() {
         assert_eq!(parse_parameter_value("-3"), ParameterValue::Integer(-3));
         assert_eq!(parse_parameter_value("1e-3"), ParameterValue::Double(0.001));
-        assert_eq!(parse_parameter_value("'42'"), ParameterValue::String("42".into()));
-        assert_eq!(parse_parameter_value("inf"), ParameterValue::String("inf".into()));
-        assert_eq!(parse_parameter_value("[1, 2]"), ParameterValue::IntegerArray(vec![1, 2]));
-        assert_eq!(parse_parameter_value("[1, 2.5]"), ParameterValue::DoubleArray(vec![1.0, 2.5]));
-        assert_eq!(parse_parameter_value("[true,false]"), ParameterValue::BooleanArray(vec![true, false]));
-        assert_eq!(parse_parameter_value("[/w0, /w1]"), ParameterValue::StringArray(vec!["/w0".into(), "/w1".into()]));
+        assert_eq!(
+            parse_parameter_value("'42'"),
+            ParameterValue::String("42".into())
+        );
+        assert_eq!(
+            parse_parameter_value("inf"),
+            ParameterValue::String("inf".into())
+        );
+        assert_eq!(
+            parse_parameter_value("[1, 2]"),
+            ParameterValue::IntegerArray(vec![1, 2])
+        );
+        assert_eq!(
+            parse_parameter_value("[1, 2.5]"),
+            ParameterValue::DoubleArray(vec![1.0, 2.5])
+        );
+        assert_eq!(
+            parse_parameter_value("[true,false]"),
+            ParameterValue::BooleanArray(vec![true, false])
+        );
+        assert_eq!(
+            parse_parameter_value("[/w0, /w1]"),
+            ParameterValue::StringArray(vec!["/w0".into(), "/w1".into()])
+        );
     }
 }

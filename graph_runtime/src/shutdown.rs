@@ -41,17 +41,24 @@ impl Shutdown {
     /// A flag that only code raises (no signal handlers).
     pub fn new() -> Shutdown {
         let (sender, receiver) = smol::channel::bounded(1);
-        Shutdown { flag: Arc::new(AtomicBool::new(false)), sender, receiver }
+        Shutdown {
+            flag: Arc::new(AtomicBool::new(false)),
+            sender,
+            receiver,
+        }
     }
 
     /// A flag raised by SIGINT and SIGTERM. A second such signal terminates the process at once.
     /// Call it once per process, early in `main`.
     pub fn on_signals() -> Result<Shutdown, GraphError> {
         let shutdown = Shutdown::new();
-        let err = |e: std::io::Error| GraphError::Signals { reason: e.to_string() };
+        let err = |e: std::io::Error| GraphError::Signals {
+            reason: e.to_string(),
+        };
         for signal in [SIGINT, SIGTERM] {
             // Order matters: the conditional handler sees the flag as it was before this signal.
-            signal_hook::flag::register_conditional_shutdown(signal, 1, Arc::clone(&shutdown.flag)).map_err(err)?;
+            signal_hook::flag::register_conditional_shutdown(signal, 1, Arc::clone(&shutdown.flag))
+                .map_err(err)?;
             signal_hook::flag::register(signal, Arc::clone(&shutdown.flag)).map_err(err)?;
         }
         let mut signals = signal_hook::iterator::Signals::new([SIGINT, SIGTERM]).map_err(err)?;

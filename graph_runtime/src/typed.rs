@@ -17,17 +17,36 @@ impl GraphNode {
     /// let cmd_vel = node.publish_to(&topics::CMD_VEL).unwrap();
     /// cmd_vel.publish(Twist::default()).unwrap();
     /// ```
-    pub fn publish_to<T: RosMessage + Message>(&mut self, topic: &Topic<T>) -> Result<Publisher<T>, GraphError> {
-        self.publisher(topic.name(), T::PACKAGE, T::NAME, &QosProfile::from(topic.qos()))
+    pub fn publish_to<T: RosMessage + Message>(
+        &mut self,
+        topic: &Topic<T>,
+    ) -> Result<Publisher<T>, GraphError> {
+        self.publisher(
+            topic.name(),
+            T::PACKAGE,
+            T::NAME,
+            &QosProfile::from(topic.qos()),
+        )
     }
 
     /// A subscription to `topic`.
-    pub fn subscribe_to<T: RosMessage + Message + 'static>(&mut self, topic: &Topic<T>) -> Result<Subscription<T>, GraphError> {
-        self.subscription(topic.name(), T::PACKAGE, T::NAME, &QosProfile::from(topic.qos()))
+    pub fn subscribe_to<T: RosMessage + Message + 'static>(
+        &mut self,
+        topic: &Topic<T>,
+    ) -> Result<Subscription<T>, GraphError> {
+        self.subscription(
+            topic.name(),
+            T::PACKAGE,
+            T::NAME,
+            &QosProfile::from(topic.qos()),
+        )
     }
 
     /// A server for `service` with this node's service mapping.
-    pub fn serve<S>(&mut self, service: &ServiceName<S>) -> Result<Server<S::Request, S::Response>, GraphError>
+    pub fn serve<S>(
+        &mut self,
+        service: &ServiceName<S>,
+    ) -> Result<Server<S::Request, S::Response>, GraphError>
     where
         S: RosService,
         S::Request: Message + 'static,
@@ -37,7 +56,10 @@ impl GraphNode {
     }
 
     /// A client of `service` with this node's service mapping.
-    pub fn client_of<S>(&mut self, service: &ServiceName<S>) -> Result<Client<S::Request, S::Response>, GraphError>
+    pub fn client_of<S>(
+        &mut self,
+        service: &ServiceName<S>,
+    ) -> Result<Client<S::Request, S::Response>, GraphError>
     where
         S: RosService,
         S::Request: Message + 'static,

@@ -67,7 +67,11 @@ fn ir_floor_top() -> (f64, f64) {
 /// The range (m from the shell) whose scaled IR reading is `scaled` (clamped to [0, 1];
 /// NaN reads as 0): the inverse of the piecewise-linear table.
 pub fn range_from_ir(scaled: f64) -> f64 {
-    let s = if scaled.is_nan() { 0.0 } else { scaled.clamp(0.0, 1.0) };
+    let s = if scaled.is_nan() {
+        0.0
+    } else {
+        scaled.clamp(0.0, 1.0)
+    };
     let (floor, top) = ir_floor_top();
     let raw = floor + s * (top - floor);
     for pair in IR_TABLE.windows(2) {
@@ -83,7 +87,10 @@ pub fn range_from_ir(scaled: f64) -> f64 {
 /// seen, negative ranges as touching (both flagged); beyond [`IR_MAX_RANGE`] reads 0.
 pub fn ir_from_range(range: f64) -> Clamped {
     if range.is_nan() || range == f64::INFINITY {
-        return Clamped { value: 0.0, clamped: true };
+        return Clamped {
+            value: 0.0,
+            clamped: true,
+        };
     }
     let (floor, top) = ir_floor_top();
     let raw = if range <= 0.0 {
@@ -100,7 +107,10 @@ pub fn ir_from_range(range: f64) -> Clamped {
         raw
     };
     let value = ((raw - floor) / (top - floor)).clamp(0.0, 1.0);
-    Clamped { value, clamped: range < 0.0 }
+    Clamped {
+        value,
+        clamped: range < 0.0,
+    }
 }
 
 /// The illuminance (lux) published for a scaled light reading.
@@ -111,10 +121,16 @@ pub fn lux_from_light(scaled: f64) -> f64 {
 /// The scaled light input for a reported illuminance (lux): NaN → 0; clamped to [0, 1].
 pub fn light_from_lux(lux: f64) -> Clamped {
     if lux.is_nan() {
-        return Clamped { value: 0.0, clamped: true };
+        return Clamped {
+            value: 0.0,
+            clamped: true,
+        };
     }
     let s = lux / LIGHT_FULL_SCALE_LUX;
-    Clamped { value: s.clamp(0.0, 1.0), clamped: !(0.0..=1.0).contains(&s) }
+    Clamped {
+        value: s.clamp(0.0, 1.0),
+        clamped: !(0.0..=1.0).contains(&s),
+    }
 }
 
 /// `cmd_vel` (linear.x m/s, angular.z rad/s) for wheel speeds `left`, `right` (rad/s):
@@ -129,7 +145,10 @@ pub fn twist_from_wheels(left: f64, right: f64) -> (f64, f64) {
 /// the inverse of [`twist_from_wheels`] (to rounding).
 pub fn wheels_from_twist(linear: f64, angular: f64) -> (f64, f64) {
     let half = angular * AXLE_LENGTH / 2.0;
-    ((linear - half) / WHEEL_RADIUS, (linear + half) / WHEEL_RADIUS)
+    (
+        (linear - half) / WHEEL_RADIUS,
+        (linear + half) / WHEEL_RADIUS,
+    )
 }
 
 #[cfg(test)]
@@ -160,7 +179,10 @@ mod tests {
             let s = f64::from(k) / 100_000.0;
             let back = ir_from_range(range_from_ir(s));
             assert!(!back.clamped);
-            assert!((back.value - s).abs() <= 4.0 * f64::EPSILON, "{s} → {back:?}");
+            assert!(
+                (back.value - s).abs() <= 4.0 * f64::EPSILON,
+                "{s} → {back:?}"
+            );
             let back32 = ir_from_range(f64::from(range_from_ir(s) as f32));
             worst32 = worst32.max((back32.value - s).abs());
         }
@@ -169,10 +191,34 @@ mod tests {
 
     #[test]
     fn bad_ir_ranges_clamp_and_say_so() {
-        assert_eq!(ir_from_range(f64::NAN), Clamped { value: 0.0, clamped: true });
-        assert_eq!(ir_from_range(f64::INFINITY), Clamped { value: 0.0, clamped: true });
-        assert_eq!(ir_from_range(-0.5), Clamped { value: 1.0, clamped: true });
-        assert_eq!(ir_from_range(3.0), Clamped { value: 0.0, clamped: false });
+        assert_eq!(
+            ir_from_range(f64::NAN),
+            Clamped {
+                value: 0.0,
+                clamped: true
+            }
+        );
+        assert_eq!(
+            ir_from_range(f64::INFINITY),
+            Clamped {
+                value: 0.0,
+                clamped: true
+            }
+        );
+        assert_eq!(
+            ir_from_range(-0.5),
+            Clamped {
+                value: 1.0,
+                clamped: true
+            }
+        );
+        assert_eq!(
+            ir_from_range(3.0),
+            Clamped {
+                value: 0.0,
+                clamped: false
+            }
+        );
         assert_eq!(range_from_ir(f64::NAN), 0.07);
         assert_eq!(range_from_ir(7.0), 0.0);
     }
@@ -182,12 +228,36 @@ mod tests {
     fn light_round_trip_is_exact_and_bad_lux_clamps() {
         for k in 0..=100_000 {
             let s = f64::from(k) / 100_000.0;
-            assert_eq!(light_from_lux(lux_from_light(s)), Clamped { value: s, clamped: false });
+            assert_eq!(
+                light_from_lux(lux_from_light(s)),
+                Clamped {
+                    value: s,
+                    clamped: false
+                }
+            );
         }
         assert_eq!(lux_from_light(0.5), 512.0);
-        assert_eq!(light_from_lux(f64::NAN), Clamped { value: 0.0, clamped: true });
-        assert_eq!(light_from_lux(2048.0), Clamped { value: 1.0, clamped: true });
-        assert_eq!(light_from_lux(-1.0), Clamped { value: 0.0, clamped: true });
+        assert_eq!(
+            light_from_lux(f64::NAN),
+            Clamped {
+                value: 0.0,
+                clamped: true
+            }
+        );
+        assert_eq!(
+            light_from_lux(2048.0),
+            Clamped {
+                value: 1.0,
+                clamped: true
+            }
+        );
+        assert_eq!(
+            light_from_lux(-1.0),
+            Clamped {
+                value: 0.0,
+                clamped: true
+            }
+        );
     }
 
     /// §5: r = 0.0205 m, L = 0.052 m. Both wheels 2 rad/s → 0.041 m/s straight; left 0,

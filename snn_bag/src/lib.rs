@@ -10,4 +10,6 @@ pub mod yaml;
 
 pub use error::BagError;
 pub use reader::{BagAttachment, BagMessage, BagReader, ChunkInfo, TopicInfo};
-pub use writer::{BagOptions, BagSummary, BagWriter, Channel, ChunkCompression, ROSBAG2_METADATA_RECORD};
+pub use writer::{
+    BagOptions, BagSummary, BagWriter, Channel, ChunkCompression, ROSBAG2_METADATA_RECORD,
+};

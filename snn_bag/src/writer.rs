@@ -55,7 +55,12 @@ pub struct BagOptions {
 
 impl Default for BagOptions {
     fn default() -> Self {
-        BagOptions { compression: ChunkCompression::Zstd, level: 6, chunk_size: 4 << 20, message_indexes: true }
+        BagOptions {
+            compression: ChunkCompression::Zstd,
+            level: 6,
+            chunk_size: 4 << 20,
+            message_indexes: true,
+        }
     }
 }
 

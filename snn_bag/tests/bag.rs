@@ -5,7 +5,9 @@ mod common;
 
 use std::collections::BTreeMap;
 
-use snn_bag::{BagError, BagOptions, BagReader, BagWriter, ChunkCompression, ROSBAG2_METADATA_RECORD};
+use snn_bag::{
+    BagError, BagOptions, BagReader, BagWriter, ChunkCompression, ROSBAG2_METADATA_RECORD,
+};
 use snn_msgs::{topics, Clock, Qos, RosMessage, Time, Twist, Vector3};
 
 #[test]
@@ -232,7 +234,14 @@ fn chunk_options_set_compression_chunking_and_message_indexes() {
         let mut bag = BagWriter::create_with(tmp.path().join(name), options).unwrap();
         let ch = bag.add_topic(&topics::CMD_VEL, "/").unwrap();
         for k in 0..20_000u64 {
-            let twist = Twist { linear: Vector3 { x: (k % 7) as f64, y: 0.0, z: 0.0 }, angular: Vector3::default() };
+            let twist = Twist {
+                linear: Vector3 {
+                    x: (k % 7) as f64,
+                    y: 0.0,
+                    z: 0.0,
+                },
+                angular: Vector3::default(),
+            };
             bag.write(&ch, k * 64_000_000, &twist).unwrap();
         }
         let reader = BagReader::open(bag.finish().unwrap().dir).unwrap();
@@ -242,14 +251,51 @@ fn chunk_options_set_compression_chunking_and_message_indexes() {
     let default = write("default", BagOptions::default());
     assert_eq!(default.len(), 1);
     // one MessageIndex record: opcode 1 + length 8 + channel id 2 + array length 4 + 16 per message
-    assert_eq!((default[0].compression.as_str(), default[0].message_index_bytes), ("zstd", 1 + 8 + 2 + 4 + 16 * 20_000));
-    assert!(default[0].compressed_size * 10 < default[0].uncompressed_size, "{default:?}");
-    let bare = write("bare", BagOptions { message_indexes: false, ..BagOptions::default() });
+    assert_eq!(
+        (
+            default[0].compression.as_str(),
+            default[0].message_index_bytes
+        ),
+        ("zstd", 1 + 8 + 2 + 4 + 16 * 20_000)
+    );
+    assert!(
+        default[0].compressed_size * 10 < default[0].uncompressed_size,
+        "{default:?}"
+    );
+    let bare = write(
+        "bare",
+        BagOptions {
+            message_indexes: false,
+            ..BagOptions::default()
+        },
+    );
     assert_eq!(bare[0].message_index_bytes, 0);
-    let small = write("small", BagOptions { chunk_size: 1024, ..BagOptions::default() });
+    let small = write(
+        "small",
+        BagOptions {
+            chunk_size: 1024,
+            ..BagOptions::default()
+        },
+    );
     assert!(small.len() > 100, "{} chunks", small.len());
-    let lz4 = write("lz4", BagOptions { compression: ChunkCompression::Lz4, level: 0, ..BagOptions::default() });
+    let lz4 = write(
+        "lz4",
+        BagOptions {
+            compression: ChunkCompression::Lz4,
+            level: 0,
+            ..BagOptions::default()
+        },
+    );
     assert_eq!(lz4[0].compression, "lz4");
-    let plain = write("plain", BagOptions { compression: ChunkCompression::None, ..BagOptions::default() });
-    assert_eq!((plain[0].compression.as_str(), plain[0].compressed_size), ("", plain[0].uncompressed_size));
+    let plain = write(
+        "plain",
+        BagOptions {
+            compression: ChunkCompression::None,
+            ..BagOptions::default()
+        },
+    );
+    assert_eq!(
+        (plain[0].compression.as_str(), plain[0].compressed_size),
+        ("", plain[0].uncompressed_size)
+    );
 }

@@ -57,7 +57,9 @@ mod tests {
             "in.csv",
         ])
         .unwrap();
-        let Command::Simulate(args) = cli.command else { panic!("not simulate") };
+        let Command::Simulate(args) = cli.command else {
+            panic!("not simulate")
+        };
         assert_eq!(args.genome, PathBuf::from("g.json"));
         assert_eq!(args.inputs, PathBuf::from("in.csv"));
     }

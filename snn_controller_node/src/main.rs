@@ -15,10 +15,11 @@ use snn_controller_node::simulate::{format_reports, parse_inputs, simulate};
 use cli::{Cli, Command, SimulateArgs};
 
 fn main() -> ExitCode {
-    let outcome = node::app::split_args().and_then(|(argv, ros)| match Cli::parse_from(argv).command {
-        Command::Simulate(args) => run_simulate(&args),
-        Command::Run(args) => node::app::run(&args, &ros),
-    });
+    let outcome =
+        node::app::split_args().and_then(|(argv, ros)| match Cli::parse_from(argv).command {
+            Command::Simulate(args) => run_simulate(&args),
+            Command::Run(args) => node::app::run(&args, &ros),
+        });
     match outcome {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {

@@ -40,14 +40,39 @@ pub struct ControllerMessages {
 
 /// The messages answering robot step `step` with `report` and wheel speeds `wheels`
 /// (left, right rad/s), stamped `stamp_ns` (the sim time of the step answered).
-pub fn controller_messages(report: &StepReport, step: u64, wheels: (f64, f64), stamp_ns: u64) -> ControllerMessages {
+pub fn controller_messages(
+    report: &StepReport,
+    step: u64,
+    wheels: (f64, f64),
+    stamp_ns: u64,
+) -> ControllerMessages {
     let stamp = Time::from_nanos(stamp_ns);
-    let header = Header { stamp, frame_id: String::new() };
+    let header = Header {
+        stamp,
+        frame_id: String::new(),
+    };
     let (left, right) = wheels;
     let (v, w) = twist_from_wheels(left, right);
     ControllerMessages {
-        wheel_cmd: WheelCommand { header: header.clone(), step, left, right, action: report.action.as_str().to_string() },
-        cmd_vel: Twist { linear: Vector3 { x: v, y: 0.0, z: 0.0 }, angular: Vector3 { x: 0.0, y: 0.0, z: w } },
+        wheel_cmd: WheelCommand {
+            header: header.clone(),
+            step,
+            left,
+            right,
+            action: report.action.as_str().to_string(),
+        },
+        cmd_vel: Twist {
+            linear: Vector3 {
+                x: v,
+                y: 0.0,
+                z: 0.0,
+            },
+            angular: Vector3 {
+                x: 0.0,
+                y: 0.0,
+                z: w,
+            },
+        },
         network_activity: NetworkActivity {
             header,
             step,
@@ -87,7 +112,11 @@ impl fmt::Display for InputWarning {
             StandardInput::Ir(k) => (format!("ps{}", POSITIONS[usize::from(k.min(2))]), "m"),
             StandardInput::Light(k) => (format!("ls{}", POSITIONS[usize::from(k.min(2))]), "lux"),
         };
-        write!(f, "{topic} reading {} {unit} is out of range; using scaled {}", self.received, self.used)
+        write!(
+            f,
+            "{topic} reading {} {unit} is out of range; using scaled {}",
+            self.received, self.used
+        )
     }
 }
 
@@ -101,14 +130,28 @@ pub fn inputs_from_standard(ranges: [f64; 3], lux: [f64; 3]) -> ([f64; 6], Vec<I
     let mut take = |slot: usize, input: StandardInput, received: f64, c: Clamped| {
         inputs[slot] = c.value;
         if c.clamped {
-            warnings.push(InputWarning { input, received, used: c.value });
+            warnings.push(InputWarning {
+                input,
+                received,
+                used: c.value,
+            });
         }
     };
     for k in 0..3 {
-        take(k, StandardInput::Light(k as u8), lux[k], light_from_lux(lux[k]));
+        take(
+            k,
+            StandardInput::Light(k as u8),
+            lux[k],
+            light_from_lux(lux[k]),
+        );
     }
     for k in 0..3 {
-        take(3 + k, StandardInput::Ir(k as u8), ranges[k], ir_from_range(ranges[k]));
+        take(
+            3 + k,
+            StandardInput::Ir(k as u8),
+            ranges[k],
+            ir_from_range(ranges[k]),
+        );
     }
     (inputs, warnings)
 }
@@ -122,26 +165,58 @@ mod tests {
     /// ω = 0.0205 · (1.425 − 2.85) / 0.052 (turning clockwise, negative).
     #[test]
     fn commands_follow_the_action_and_the_kinematics() {
-        let report = StepReport { action: Action::Right, output_spikes: [0, 4], mean_weight: 0.25, weight_changes: 3, lrs_synapses: 1 };
+        let report = StepReport {
+            action: Action::Right,
+            output_spikes: [0, 4],
+            mean_weight: 0.25,
+            weight_changes: 3,
+            lrs_synapses: 1,
+        };
         let wheels = Action::Right.wheel_speeds(WHEEL_SPEED_MAX);
         let m = controller_messages(&report, 41, wheels, 2_624_000_000);
         assert_eq!(wheels, (2.85, 1.425));
-        assert_eq!((m.wheel_cmd.left, m.wheel_cmd.right, m.wheel_cmd.action.as_str()), (2.85, 1.425, "right"));
-        assert_eq!(m.wheel_cmd.header.stamp, Time { sec: 2, nanosec: 624_000_000 });
+        assert_eq!(
+            (
+                m.wheel_cmd.left,
+                m.wheel_cmd.right,
+                m.wheel_cmd.action.as_str()
+            ),
+            (2.85, 1.425, "right")
+        );
+        assert_eq!(
+            m.wheel_cmd.header.stamp,
+            Time {
+                sec: 2,
+                nanosec: 624_000_000
+            }
+        );
         assert_eq!(m.cmd_vel.linear.x, 0.0205 * (2.85 + 1.425) / 2.0);
         assert_eq!(m.cmd_vel.angular.z, 0.0205 * (1.425 - 2.85) / 0.052);
         assert!(m.cmd_vel.angular.z < 0.0);
         let a = &m.network_activity;
-        assert_eq!((a.step, a.output_spikes, a.mean_weight, a.weight_changes, a.lrs_synapses), (41, [0, 4], 0.25, 3, 1));
+        assert_eq!(
+            (
+                a.step,
+                a.output_spikes,
+                a.mean_weight,
+                a.weight_changes,
+                a.lrs_synapses
+            ),
+            (41, [0, 4], 0.25, 3, 1)
+        );
     }
 
     /// NaN IR reads as nothing seen, a negative range as touching, 2048 lux as full light,
     /// NaN lux as dark: four warnings, naming ps0, ps5, ls2 and ls5.
     #[test]
     fn bad_standard_readings_clamp_with_warnings() {
-        let (inputs, warnings) = inputs_from_standard([f64::NAN, 0.07, -1.0], [0.0, 2048.0, f64::NAN]);
+        let (inputs, warnings) =
+            inputs_from_standard([f64::NAN, 0.07, -1.0], [0.0, 2048.0, f64::NAN]);
         assert_eq!(inputs, [0.0, 1.0, 0.0, 0.0, 0.0, 1.0]);
-        let names: Vec<String> = warnings.iter().map(|w| w.to_string()[..3].to_string()).collect();
+        let names: Vec<String> = warnings
+            .iter()
+            .map(|w| w.to_string()[..3].to_string())
+            .collect();
         assert_eq!(names, ["ls2", "ls5", "ps0", "ps5"]);
         assert!(warnings[0].to_string().contains("2048 lux"));
     }
@@ -152,8 +227,16 @@ mod tests {
     fn standard_inputs_invert_the_published_units() {
         use snn_msgs::units::{lux_from_light, range_from_ir};
         let want = [0.125, 0.7, 0.0, 0.347, 1.0, 0.0];
-        let ranges = [range_from_ir(want[3]), range_from_ir(want[4]), range_from_ir(want[5])];
-        let lux = [lux_from_light(want[0]), lux_from_light(want[1]), lux_from_light(want[2])];
+        let ranges = [
+            range_from_ir(want[3]),
+            range_from_ir(want[4]),
+            range_from_ir(want[5]),
+        ];
+        let lux = [
+            lux_from_light(want[0]),
+            lux_from_light(want[1]),
+            lux_from_light(want[2]),
+        ];
         let (inputs, warnings) = inputs_from_standard(ranges, lux);
         assert!(warnings.is_empty());
         assert_eq!(inputs[..3], want[..3]);

@@ -32,7 +32,12 @@ struct Args {
 }
 
 fn parse_args() -> Result<Args, String> {
-    let mut a = Args { topics: "frame".into(), trials: 6, realtime_steps: 150, domain: 90 };
+    let mut a = Args {
+        topics: "frame".into(),
+        trials: 6,
+        realtime_steps: 150,
+        domain: 90,
+    };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
         let value = it.next().ok_or_else(|| format!("{flag} needs a value"))?;
@@ -57,7 +62,12 @@ async fn within<T>(limit: Duration, fut: impl std::future::Future<Output = T>) -
 
 fn rss_kib() -> Option<u64> {
     let text = std::fs::read_to_string("/proc/self/status").ok()?;
-    text.lines().find(|l| l.starts_with("VmRSS:"))?.split_whitespace().nth(1)?.parse().ok()
+    text.lines()
+        .find(|l| l.starts_with("VmRSS:"))?
+        .split_whitespace()
+        .nth(1)?
+        .parse()
+        .ok()
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -65,18 +75,33 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args = parse_args()?;
     let t = args.topics.as_str();
     let (sim, ctl) = pair(args.domain, NS, &["--topics", t], &["--topics", t])?;
-    let opts = GraphOptions::new("graph_bench").with_domain_id(Some(args.domain)).with_namespace(NS);
+    let opts = GraphOptions::new("graph_bench")
+        .with_domain_id(Some(args.domain))
+        .with_namespace(NS);
     let mut node = GraphNode::start(&opts)?;
     let set_genome = node.client_of(&topics::SET_GENOME)?;
     let start_trial = node.client_of(&topics::START_TRIAL)?;
-    let genome = std::fs::read_to_string(format!("{}/../snn_controller_node/tests/vectors/1-unipolar.genome.json", env!("CARGO_MANIFEST_DIR")))?;
+    let genome = std::fs::read_to_string(format!(
+        "{}/../snn_controller_node/tests/vectors/1-unipolar.genome.json",
+        env!("CARGO_MANIFEST_DIR")
+    ))?;
     let call_limit = Duration::from_secs(5);
 
     let ready = |what: &str| format!("{what} not reachable");
     smol::block_on(async {
         for _ in 0..120 {
-            if within(Duration::from_millis(250), set_genome.wait_for_service(node.node())).await.is_some()
-                && within(Duration::from_millis(250), start_trial.wait_for_service(node.node())).await.is_some()
+            if within(
+                Duration::from_millis(250),
+                set_genome.wait_for_service(node.node()),
+            )
+            .await
+            .is_some()
+                && within(
+                    Duration::from_millis(250),
+                    start_trial.wait_for_service(node.node()),
+                )
+                .await
+                .is_some()
             {
                 return Ok(());
             }
@@ -86,13 +111,27 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     let start = |seed: u64, trial_id: u32, mode: &str| -> Result<(), String> {
         smol::block_on(async {
-            let req = SetGenomeRequest { genome_json: genome.clone(), synapse_type: "unipolar".into() };
-            let r = within(call_limit, set_genome.async_call_service(req)).await.ok_or("set_genome timed out")?.map_err(|e| format!("{e:?}"))?;
+            let req = SetGenomeRequest {
+                genome_json: genome.clone(),
+                synapse_type: "unipolar".into(),
+            };
+            let r = within(call_limit, set_genome.async_call_service(req))
+                .await
+                .ok_or("set_genome timed out")?
+                .map_err(|e| format!("{e:?}"))?;
             if !r.accepted {
                 return Err(r.message);
             }
-            let req = StartTrialRequest { task: "tmaze".into(), seed, trial_id, mode: mode.into() };
-            let r = within(call_limit, start_trial.async_call_service(req)).await.ok_or("start_trial timed out")?.map_err(|e| format!("{e:?}"))?;
+            let req = StartTrialRequest {
+                task: "tmaze".into(),
+                seed,
+                trial_id,
+                mode: mode.into(),
+            };
+            let r = within(call_limit, start_trial.async_call_service(req))
+                .await
+                .ok_or("start_trial timed out")?
+                .map_err(|e| format!("{e:?}"))?;
             if r.accepted {
                 Ok(())
             } else {
@@ -115,9 +154,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     start(99, 1000, "realtime")?;
     std::thread::sleep(Duration::from_millis(64 * args.realtime_steps));
     sim.signal("TERM")?;
-    let sim_summary = line_with(&sim, "summary", Duration::from_secs(10), "the sim's summary")?;
+    let sim_summary = line_with(
+        &sim,
+        "summary",
+        Duration::from_secs(10),
+        "the sim's summary",
+    )?;
     ctl.signal("TERM")?;
-    let ctl_summary = line_with(&ctl, "summary", Duration::from_secs(10), "the controller's summary")?;
+    let ctl_summary = line_with(
+        &ctl,
+        "summary",
+        Duration::from_secs(10),
+        "the controller's summary",
+    )?;
     let report = serde_json::json!({
         "topics": t,
         "lockstep": {"trials": args.trials, "steps": steps, "seconds": seconds, "steps_per_s": steps as f64 / seconds},

@@ -29,12 +29,23 @@ pub fn node(name: &str, args: &[String]) -> Result<Proc, ProcError> {
 
 /// The graph options every node of a test gets: its domain and `namespace` as `--ros-args`.
 pub fn graph_args(domain: u16, namespace: &str) -> Vec<String> {
-    strings(&["--domain-id", &domain.to_string(), "--ros-args", "-r", &format!("__ns:={namespace}")])
+    strings(&[
+        "--domain-id",
+        &domain.to_string(),
+        "--ros-args",
+        "-r",
+        &format!("__ns:={namespace}"),
+    ])
 }
 
 /// A worker pair in `namespace`: `arena_sim_node` and `snn_controller_node run`, each with
 /// its extra options (`--topics frame`, `--input standard`, …) before the graph options.
-pub fn pair(domain: u16, namespace: &str, sim_extra: &[&str], ctl_extra: &[&str]) -> Result<(Proc, Proc), ProcError> {
+pub fn pair(
+    domain: u16,
+    namespace: &str,
+    sim_extra: &[&str],
+    ctl_extra: &[&str],
+) -> Result<(Proc, Proc), ProcError> {
     let mut sim = strings(sim_extra);
     sim.extend(graph_args(domain, namespace));
     let sim = node("arena_sim_node", &sim)?;
@@ -52,7 +63,12 @@ pub fn controller(domain: u16, namespace: &str, extra: &[&str]) -> Result<Proc, 
 
 /// The next JSON line of `proc` that has the key `key` (e.g. `trial_end`; lines with other
 /// keys, such as the sim's `trial_start`, are skipped); its value. At most `timeout` in all.
-pub fn line_with(proc: &Proc, key: &str, timeout: Duration, waiting_for: &'static str) -> Result<serde_json::Value, ProcError> {
+pub fn line_with(
+    proc: &Proc,
+    key: &str,
+    timeout: Duration,
+    waiting_for: &'static str,
+) -> Result<serde_json::Value, ProcError> {
     let deadline = std::time::Instant::now() + timeout;
     loop {
         let left = deadline.saturating_duration_since(std::time::Instant::now());

@@ -47,8 +47,14 @@ pub fn interface_names(proc_net_dev: &str) -> Vec<String> {
 
 /// Ok when the only interface is a working `lo`; otherwise says what to do.
 pub fn require_loopback_netns() -> Result<(), NetnsError> {
-    let text = std::fs::read_to_string("/proc/self/net/dev").map_err(|e| NetnsError::Unreadable { reason: e.to_string() })?;
-    let others: Vec<String> = interface_names(&text).into_iter().filter(|n| n != "lo").collect();
+    let text =
+        std::fs::read_to_string("/proc/self/net/dev").map_err(|e| NetnsError::Unreadable {
+            reason: e.to_string(),
+        })?;
+    let others: Vec<String> = interface_names(&text)
+        .into_iter()
+        .filter(|n| n != "lo")
+        .collect();
     if !others.is_empty() {
         return Err(NetnsError::NotIsolated { interfaces: others });
     }
@@ -57,11 +63,17 @@ pub fn require_loopback_netns() -> Result<(), NetnsError> {
 
 fn loopback_round_trip() -> Result<(), String> {
     let socket = UdpSocket::bind("127.0.0.1:0").map_err(|e| format!("bind 127.0.0.1: {e}"))?;
-    socket.set_read_timeout(Some(Duration::from_secs(2))).map_err(|e| e.to_string())?;
+    socket
+        .set_read_timeout(Some(Duration::from_secs(2)))
+        .map_err(|e| e.to_string())?;
     let me = socket.local_addr().map_err(|e| e.to_string())?;
-    socket.send_to(b"netns-check", me).map_err(|e| format!("send to {me}: {e}"))?;
+    socket
+        .send_to(b"netns-check", me)
+        .map_err(|e| format!("send to {me}: {e}"))?;
     let mut buf = [0u8; 32];
-    let (n, _) = socket.recv_from(&mut buf).map_err(|e| format!("receive on {me}: {e}"))?;
+    let (n, _) = socket
+        .recv_from(&mut buf)
+        .map_err(|e| format!("receive on {me}: {e}"))?;
     if &buf[..n] == b"netns-check" {
         Ok(())
     } else {

@@ -62,19 +62,42 @@ pub enum ProcError {
 /// exists and is not older than the test profile's (CI builds `--release` before the tests,
 /// scripts/test.sh; graph trials in release are ~10× faster), else the test profile's.
 pub fn built_binary(name: &str, example: bool, package: &str) -> Result<PathBuf, ProcError> {
-    let exe = std::env::current_exe().map_err(|e| ProcError::Io { what: "locate", name: "test executable".into(), reason: e.to_string() })?;
-    let profile_dir = exe.parent().and_then(|deps| deps.parent()).map(PathBuf::from).unwrap_or_default();
-    let in_dir = |dir: &Path| if example { dir.join("examples").join(name) } else { dir.join(name) };
+    let exe = std::env::current_exe().map_err(|e| ProcError::Io {
+        what: "locate",
+        name: "test executable".into(),
+        reason: e.to_string(),
+    })?;
+    let profile_dir = exe
+        .parent()
+        .and_then(|deps| deps.parent())
+        .map(PathBuf::from)
+        .unwrap_or_default();
+    let in_dir = |dir: &Path| {
+        if example {
+            dir.join("examples").join(name)
+        } else {
+            dir.join(name)
+        }
+    };
     let own = in_dir(&profile_dir);
-    let release = profile_dir.parent().map(|target| in_dir(&target.join("release")));
+    let release = profile_dir
+        .parent()
+        .map(|target| in_dir(&target.join("release")));
     if let Some(release) = release.filter(|r| r.is_file() && !older(r, &own)) {
         return Ok(release);
     }
     if own.is_file() {
         return Ok(own);
     }
-    let kind = if example { format!("--example {name}") } else { format!("--bin {name}") };
-    Err(ProcError::NotBuilt { path: own.display().to_string(), hint: format!("cargo build -p {package} {kind}") })
+    let kind = if example {
+        format!("--example {name}")
+    } else {
+        format!("--bin {name}")
+    };
+    Err(ProcError::NotBuilt {
+        path: own.display().to_string(),
+        hint: format!("cargo build -p {package} {kind}"),
+    })
 }
 
 /// Whether `a` was modified before `b` (false when either time is unknown).
@@ -92,14 +115,29 @@ pub struct Proc {
 
 impl Proc {
     /// Starts `program args…` with stdout piped and stderr inherited (shown by failing tests).
-    pub fn spawn(name: &str, program: &PathBuf, args: &[String], env: &[(&str, &str)]) -> Result<Proc, ProcError> {
+    pub fn spawn(
+        name: &str,
+        program: &PathBuf,
+        args: &[String],
+        env: &[(&str, &str)],
+    ) -> Result<Proc, ProcError> {
         let mut cmd = Command::new(program);
-        cmd.args(args).stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::inherit());
+        cmd.args(args)
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::inherit());
         for (k, v) in env {
             cmd.env(k, v);
         }
-        let mut child = cmd.spawn().map_err(|e| ProcError::Io { what: "spawn", name: name.into(), reason: e.to_string() })?;
-        let stdout = child.stdout.take().ok_or_else(|| ProcError::Closed { name: name.into() })?;
+        let mut child = cmd.spawn().map_err(|e| ProcError::Io {
+            what: "spawn",
+            name: name.into(),
+            reason: e.to_string(),
+        })?;
+        let stdout = child
+            .stdout
+            .take()
+            .ok_or_else(|| ProcError::Closed { name: name.into() })?;
         let (tx, lines) = mpsc::channel();
         std::thread::spawn(move || {
             for line in BufReader::new(stdout).lines().map_while(Result::ok) {
@@ -108,7 +146,11 @@ impl Proc {
                 }
             }
         });
-        Ok(Proc { name: name.into(), child, lines })
+        Ok(Proc {
+            name: name.into(),
+            child,
+            lines,
+        })
     }
 
     /// The OS process id.
@@ -117,15 +159,31 @@ impl Proc {
     }
 
     /// The next stdout line parsed as JSON, waiting at most `timeout`.
-    pub fn json_line(&self, timeout: Duration, waiting_for: &'static str) -> Result<serde_json::Value, ProcError> {
+    pub fn json_line(
+        &self,
+        timeout: Duration,
+        waiting_for: &'static str,
+    ) -> Result<serde_json::Value, ProcError> {
         let line = match self.lines.recv_timeout(timeout) {
             Ok(line) => line,
             Err(RecvTimeoutError::Timeout) => {
-                return Err(ProcError::Timeout { name: self.name.clone(), seconds: timeout.as_secs_f64(), waiting_for })
+                return Err(ProcError::Timeout {
+                    name: self.name.clone(),
+                    seconds: timeout.as_secs_f64(),
+                    waiting_for,
+                })
             }
-            Err(RecvTimeoutError::Disconnected) => return Err(ProcError::Closed { name: self.name.clone() }),
+            Err(RecvTimeoutError::Disconnected) => {
+                return Err(ProcError::Closed {
+                    name: self.name.clone(),
+                })
+            }
         };
-        serde_json::from_str(&line).map_err(|e| ProcError::NotJson { name: self.name.clone(), line, reason: e.to_string() })
+        serde_json::from_str(&line).map_err(|e| ProcError::NotJson {
+            name: self.name.clone(),
+            line,
+            reason: e.to_string(),
+        })
     }
 
     /// Sends `signal` ("TERM", "INT") with the system's `kill`.
@@ -134,11 +192,19 @@ impl Proc {
             .arg(format!("-{signal}"))
             .arg(self.pid().to_string())
             .status()
-            .map_err(|e| ProcError::Io { what: "signal", name: self.name.clone(), reason: e.to_string() })?;
+            .map_err(|e| ProcError::Io {
+                what: "signal",
+                name: self.name.clone(),
+                reason: e.to_string(),
+            })?;
         if status.success() {
             Ok(())
         } else {
-            Err(ProcError::Io { what: "signal", name: self.name.clone(), reason: format!("kill -{signal} exited with {status}") })
+            Err(ProcError::Io {
+                what: "signal",
+                name: self.name.clone(),
+                reason: format!("kill -{signal} exited with {status}"),
+            })
         }
     }
 
@@ -148,11 +214,23 @@ impl Proc {
         loop {
             match self.child.try_wait() {
                 Ok(Some(status)) => return Ok(status),
-                Ok(None) if Instant::now() < deadline => std::thread::sleep(Duration::from_millis(20)),
-                Ok(None) => {
-                    return Err(ProcError::Timeout { name: self.name.clone(), seconds: timeout.as_secs_f64(), waiting_for: "exit" })
+                Ok(None) if Instant::now() < deadline => {
+                    std::thread::sleep(Duration::from_millis(20))
                 }
-                Err(e) => return Err(ProcError::Io { what: "wait for", name: self.name.clone(), reason: e.to_string() }),
+                Ok(None) => {
+                    return Err(ProcError::Timeout {
+                        name: self.name.clone(),
+                        seconds: timeout.as_secs_f64(),
+                        waiting_for: "exit",
+                    })
+                }
+                Err(e) => {
+                    return Err(ProcError::Io {
+                        what: "wait for",
+                        name: self.name.clone(),
+                        reason: e.to_string(),
+                    })
+                }
             }
         }
     }

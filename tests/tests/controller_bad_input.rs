@@ -29,7 +29,10 @@ const CALL: Duration = Duration::from_secs(10);
 const TRIES: usize = 6;
 
 fn vector(name: &str) -> String {
-    let path = format!("{}/../snn_controller_node/tests/vectors/{name}", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/../snn_controller_node/tests/vectors/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    );
     std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
 }
 
@@ -45,7 +48,10 @@ async fn within<T>(limit: Duration, fut: impl std::future::Future<Output = T>) -
 async fn settle<F: std::future::Future<Output = ()>>(what: &str, fut: impl Fn() -> F) {
     let deadline = Instant::now() + STARTUP;
     while within(Duration::from_millis(250), fut()).await.is_none() {
-        assert!(Instant::now() < deadline, "{what} not matched within {STARTUP:?}");
+        assert!(
+            Instant::now() < deadline,
+            "{what} not matched within {STARTUP:?}"
+        );
     }
 }
 
@@ -54,8 +60,16 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
     if let Err(e) = require_loopback_netns() {
         panic!("{e}");
     }
-    let (sim, mut ctl) = pair(domains::BAD_INPUT, NS, &["--topics", "frame"], &["--topics", "frame"]).unwrap();
-    let opts = GraphOptions::new("bad_input_test").with_domain_id(Some(domains::BAD_INPUT)).with_namespace(NS);
+    let (sim, mut ctl) = pair(
+        domains::BAD_INPUT,
+        NS,
+        &["--topics", "frame"],
+        &["--topics", "frame"],
+    )
+    .unwrap();
+    let opts = GraphOptions::new("bad_input_test")
+        .with_domain_id(Some(domains::BAD_INPUT))
+        .with_namespace(NS);
     let mut node = GraphNode::start(&opts).unwrap();
     let set_genome = node.client_of(&topics::SET_GENOME).unwrap();
     let start_trial = node.client_of(&topics::START_TRIAL).unwrap();
@@ -64,7 +78,10 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
 
     let old = vector("1-unipolar.genome.json");
     let genome = Genome::from_json(&old).unwrap();
-    let request = |json: &str, synapse: &str| SetGenomeRequest { genome_json: json.to_owned(), synapse_type: synapse.to_owned() };
+    let request = |json: &str, synapse: &str| SetGenomeRequest {
+        genome_json: json.to_owned(),
+        synapse_type: synapse.to_owned(),
+    };
     smol::block_on(async {
         let n = node.node();
         settle("set_genome", || set_genome.wait_for_service(n)).await;
@@ -84,63 +101,130 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
         };
         let call = |req: SetGenomeRequest| async move {
             let n = req.genome_json.len();
-            try_call(req).await.unwrap_or_else(|| panic!("set_genome gave no answer to {TRIES} requests of {n} bytes"))
+            try_call(req).await.unwrap_or_else(|| {
+                panic!("set_genome gave no answer to {TRIES} requests of {n} bytes")
+            })
         };
         let accepted = call(request(&old, "unipolar")).await;
         assert!(accepted.accepted, "{accepted:?}");
 
         // 1e999 overflows f64 (a parser would make it +inf: refused as out of range); 10 MB is ten times MAX_GENOME_JSON_BYTES.
         let first_weight = format!("\"weight\": {}", genome.connections[0].weight);
-        assert!(old.contains(&first_weight), "the vector's first weight is written as {first_weight}");
+        assert!(
+            old.contains(&first_weight),
+            "the vector's first weight is written as {first_weight}"
+        );
         // rustdds (release build) does not always deliver a 10 MB sample at all (its fragment
         // repair gives up): then the transport refused it, the node never saw it. 1.5 MB, over
         // the 1 MiB limit too, does arrive and must be refused by the node.
         let huge = format!("{}{}", old, " ".repeat(10 << 20));
         if let Some(resp) = try_call(request(&huge, "unipolar")).await {
-            assert!(!resp.accepted && resp.message.contains("bytes"), "10 MB: {resp:?}");
+            assert!(
+                !resp.accepted && resp.message.contains("bytes"),
+                "10 MB: {resp:?}"
+            );
         }
         let big = format!("{}{}", old, " ".repeat(3 << 19));
         let bad = [
-            (request("{\"version\": 1, \"synapse\": ", "unipolar"), "not valid JSON"),
+            (
+                request("{\"version\": 1, \"synapse\": ", "unipolar"),
+                "not valid JSON",
+            ),
             (request(&old, "bipolar"), "synapse type is unipolar"),
             (request(&big, "unipolar"), "bytes"),
-            (request(&old.replacen(&first_weight, "\"weight\": 1e999", 1), "unipolar"), "out of range"),
+            (
+                request(
+                    &old.replacen(&first_weight, "\"weight\": 1e999", 1),
+                    "unipolar",
+                ),
+                "out of range",
+            ),
         ];
         for (req, says) in bad {
             let resp = call(req).await;
             assert!(!resp.accepted, "{says}: accepted");
-            assert!(resp.message.contains(says), "refused with {:?}, expected it to say {says:?}", resp.message);
+            assert!(
+                resp.message.contains(says),
+                "refused with {:?}, expected it to say {says:?}",
+                resp.message
+            );
         }
 
         // The old genome still runs: one lock-step run through the sim equals the in-process run.
         let seed = 77;
-        let req = StartTrialRequest { task: "tmaze".into(), seed, trial_id: 1, mode: "lockstep".into() };
-        let resp = within(CALL, start_trial.async_call_service(req)).await.expect("start_trial answered").unwrap();
+        let req = StartTrialRequest {
+            task: "tmaze".into(),
+            seed,
+            trial_id: 1,
+            mode: "lockstep".into(),
+        };
+        let resp = within(CALL, start_trial.async_call_service(req))
+            .await
+            .expect("start_trial answered")
+            .unwrap();
         assert!(resp.accepted, "{resp:?}");
     });
-    let end = line_with(&sim, "trial_end", Duration::from_secs(120), "the sim's trial_end line").unwrap();
+    let end = line_with(
+        &sim,
+        "trial_end",
+        Duration::from_secs(120),
+        "the sim's trial_end line",
+    )
+    .unwrap();
     let mut net = Network::new(&genome);
-    let start = RunStart { task: Task::TMaze, experiment_seed: 0, individual: 0, run: 0, seed: 77 };
+    let start = RunStart {
+        task: Task::TMaze,
+        experiment_seed: 0,
+        individual: 0,
+        run: 0,
+        seed: 77,
+    };
     let mut rec = VecRecorder::default();
     let local = run_trial(&mut net, &start, &mut rec).unwrap();
     let pose = rec.steps.last().unwrap().pose;
     assert_eq!(end["steps"].as_u64(), Some(local.steps));
-    assert_eq!(end["fitness"].as_f64().map(f64::to_bits), Some(local.fitness.to_bits()));
-    let got = [end["x"].as_f64().unwrap(), end["y"].as_f64().unwrap(), end["heading"].as_f64().unwrap()];
-    assert_eq!(got.map(f64::to_bits), [pose.x, pose.y, pose.heading].map(f64::to_bits), "final pose {got:?} vs {pose:?}");
+    assert_eq!(
+        end["fitness"].as_f64().map(f64::to_bits),
+        Some(local.fitness.to_bits())
+    );
+    let got = [
+        end["x"].as_f64().unwrap(),
+        end["y"].as_f64().unwrap(),
+        end["heading"].as_f64().unwrap(),
+    ];
+    assert_eq!(
+        got.map(f64::to_bits),
+        [pose.x, pose.y, pose.heading].map(f64::to_bits),
+        "final pose {got:?} vs {pose:?}"
+    );
 
     // NaN and out-of-range readings: clamped (NaN → 0, §1 range [0, 1]), answered, no crash.
     // Its stamp (copied into the answer) tells its wheel_cmd from the trial's, still queued.
-    let mut frame = SensorFrame { step: 0, trial_id: 4242, light: [f64::NAN, 1.5, 0.25], ir: [-3.0, f64::INFINITY, 0.5], ..SensorFrame::default() };
+    let mut frame = SensorFrame {
+        step: 0,
+        trial_id: 4242,
+        light: [f64::NAN, 1.5, 0.25],
+        ir: [-3.0, f64::INFINITY, 0.5],
+        ..SensorFrame::default()
+    };
     frame.header.stamp.sec = 4242;
     let mut fresh = Network::new(&genome);
     let report = fresh.robot_step(&[0.0, 1.0, 0.25, 0.0, 1.0, 0.5]);
     let (left, right) = report.action.wheel_speeds(WHEEL_SPEED_MAX);
     smol::block_on(async {
-        let resp = within(CALL, set_genome.async_call_service(request(&old, "unipolar"))).await.expect("set_genome answered").unwrap();
+        let resp = within(
+            CALL,
+            set_genome.async_call_service(request(&old, "unipolar")),
+        )
+        .await
+        .expect("set_genome answered")
+        .unwrap();
         assert!(resp.accepted, "{resp:?}");
         let n = node.node();
-        settle("sensor_frame subscriber", || frames.wait_for_subscription(n)).await;
+        settle("sensor_frame subscriber", || {
+            frames.wait_for_subscription(n)
+        })
+        .await;
         let mut stream = Box::pin(answers.async_stream());
         let deadline = Instant::now() + STARTUP;
         // Sent again until answered: a volatile writer may drop what it sends before the
@@ -153,9 +237,15 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
                 _ => assert!(Instant::now() < deadline, "no wheel_cmd for the NaN frame"),
             }
         };
-        assert_eq!((cmd.step, cmd.left, cmd.right, cmd.action.as_str()), (0, left, right, report.action.as_str()));
+        assert_eq!(
+            (cmd.step, cmd.left, cmd.right, cmd.action.as_str()),
+            (0, left, right, report.action.as_str())
+        );
     });
-    assert!(ctl.wait(Duration::from_millis(100)).is_err(), "the controller is still running");
+    assert!(
+        ctl.wait(Duration::from_millis(100)).is_err(),
+        "the controller is still running"
+    );
     ctl.signal("TERM").unwrap();
     assert!(ctl.wait(Duration::from_secs(10)).unwrap().success());
     let _ = sim.signal("TERM");

@@ -24,7 +24,21 @@ fn bin(name: &str) -> PathBuf {
 
 fn evolve_args(out: &Path) -> Vec<String> {
     let o = out.display().to_string();
-    strings(&["evolve", "--task", "tmaze", "--synapse", "unipolar", "--population", "6", "--generations", "2", "--seed", "9", "--out", &o])
+    strings(&[
+        "evolve",
+        "--task",
+        "tmaze",
+        "--synapse",
+        "unipolar",
+        "--population",
+        "6",
+        "--generations",
+        "2",
+        "--seed",
+        "9",
+        "--out",
+        &o,
+    ])
 }
 
 #[test]
@@ -39,11 +53,23 @@ fn a_controller_killed_mid_trial_is_replaced_and_the_evolution_is_unchanged() {
     let dir = std::env::temp_dir().join(format!("graph-killed-{}", std::process::id()));
     let (local, graph) = (dir.join("local"), dir.join("graph"));
 
-    let status = Command::new(bin("evolver_node")).args(evolve_args(&local)).status().expect("run evolver_node");
+    let status = Command::new(bin("evolver_node"))
+        .args(evolve_args(&local))
+        .status()
+        .expect("run evolver_node");
     assert!(status.success(), "in-process evolve failed");
 
     let mut args = evolve_args(&graph);
-    args.extend(strings(&["--backend", "graph", "--workers", NS, "--domain-id", &DOMAIN.to_string(), "--stall-s", "2"]));
+    args.extend(strings(&[
+        "--backend",
+        "graph",
+        "--workers",
+        NS,
+        "--domain-id",
+        &DOMAIN.to_string(),
+        "--stall-s",
+        "2",
+    ]));
     let mut evolver = Proc::spawn("evolver_node", &bin("evolver_node"), &args, &[]).unwrap();
 
     // Kill the controller 20 ms into the 4th trial (a lock-step T-maze run is hundreds of
@@ -59,7 +85,9 @@ fn a_controller_killed_mid_trial_is_replaced_and_the_evolution_is_unchanged() {
     };
     let mut starts = 0;
     while starts < 4 {
-        let line = sim.json_line(Duration::from_secs(60), "the sim's trial lines").unwrap();
+        let line = sim
+            .json_line(Duration::from_secs(60), "the sim's trial lines")
+            .unwrap();
         starts += usize::from(line.get("trial_start").is_some());
         note(&line);
     }
@@ -78,6 +106,9 @@ fn a_controller_killed_mid_trial_is_replaced_and_the_evolution_is_unchanged() {
         note(&line);
     }
     let abandoned: Vec<_> = started.difference(&ended).collect();
-    assert!(!abandoned.is_empty(), "the kill did not land mid-trial: every started trial ended");
+    assert!(
+        !abandoned.is_empty(),
+        "the kill did not land mid-trial: every started trial ended"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -17,11 +17,26 @@ fn bin(name: &str) -> PathBuf {
 }
 
 fn evolve(out: &Path, extra: &[&str]) {
-    let mut args = vec!["evolve", "--task", "tmaze", "--synapse", "unipolar", "--population", "10", "--generations", "3", "--seed", "4"];
+    let mut args = vec![
+        "evolve",
+        "--task",
+        "tmaze",
+        "--synapse",
+        "unipolar",
+        "--population",
+        "10",
+        "--generations",
+        "3",
+        "--seed",
+        "4",
+    ];
     let o = out.display().to_string();
     args.extend(["--out", o.as_str()]);
     args.extend(extra);
-    let status = Command::new(bin("evolver_node")).args(&args).status().expect("run evolver_node");
+    let status = Command::new(bin("evolver_node"))
+        .args(&args)
+        .status()
+        .expect("run evolver_node");
     assert!(status.success(), "evolver_node {args:?} failed");
 }
 
@@ -38,10 +53,24 @@ fn graph_evolution_writes_the_same_generations_csv_as_in_process() {
     let dir = std::env::temp_dir().join(format!("graph-evolve-{}", std::process::id()));
     let (local, graph) = (dir.join("local"), dir.join("graph"));
     evolve(&local, &[]);
-    evolve(&graph, &["--backend", "graph", "--workers", "/w0,/w1", "--domain-id", &d]);
+    evolve(
+        &graph,
+        &[
+            "--backend",
+            "graph",
+            "--workers",
+            "/w0,/w1",
+            "--domain-id",
+            &d,
+        ],
+    );
     let a = std::fs::read(local.join("generations.csv")).unwrap();
     let b = std::fs::read(graph.join("generations.csv")).unwrap();
     assert_eq!(String::from_utf8_lossy(&b), String::from_utf8_lossy(&a));
-    assert_eq!(a.iter().filter(|&&c| c == b'\n').count(), 5, "header + generations 0..=3");
+    assert_eq!(
+        a.iter().filter(|&&c| c == b'\n').count(),
+        5,
+        "header + generations 0..=3"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

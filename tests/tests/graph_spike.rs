@@ -57,8 +57,15 @@ fn twists_echo_unchanged_and_trigger_answers_in_order_across_processes() {
     server.signal("TERM").unwrap();
     let summary = server.json_line(STARTUP, "pong's summary").unwrap();
     // 20 checked echoes plus the first, discovery-confirming round trip.
-    assert_eq!((&summary["echoed"], &summary["calls"]), (&json!(21), &json!(3)), "{summary}");
-    assert!(server.wait(STARTUP).unwrap().success(), "pong must exit 0 after SIGTERM");
+    assert_eq!(
+        (&summary["echoed"], &summary["calls"]),
+        (&json!(21), &json!(3)),
+        "{summary}"
+    );
+    assert!(
+        server.wait(STARTUP).unwrap().success(),
+        "pong must exit 0 after SIGTERM"
+    );
 }
 
 #[test]
@@ -67,7 +74,11 @@ fn sigint_ends_a_node_cleanly() {
     let mut server = pong(domains::SIGINT, &[]);
     server.signal("INT").unwrap();
     let summary = server.json_line(STARTUP, "pong's summary").unwrap();
-    assert_eq!((&summary["echoed"], &summary["calls"]), (&json!(0), &json!(0)), "{summary}");
+    assert_eq!(
+        (&summary["echoed"], &summary["calls"]),
+        (&json!(0), &json!(0)),
+        "{summary}"
+    );
     assert!(server.wait(STARTUP).unwrap().success());
 }
 
@@ -76,11 +87,20 @@ fn namespaces_separate_two_robots_on_one_domain() {
     isolated();
     let _w0 = pong(domains::NAMESPACES, &["--ros-args", "-r", "__ns:=/w0"]);
     // A ping in /w1 finds nobody: its topics are rt/w1/..., pong's are rt/w0/...
-    let mut stray = ping(domains::NAMESPACES, &["--timeout-s", "2", "--ros-args", "-r", "__ns:=/w1"]);
+    let mut stray = ping(
+        domains::NAMESPACES,
+        &["--timeout-s", "2", "--ros-args", "-r", "__ns:=/w1"],
+    );
     let status = stray.wait(STARTUP).unwrap();
     assert_eq!(status.code(), Some(2), "ping in /w1 must time out");
-    let mut same = ping(domains::NAMESPACES, &["--count", "5", "--ros-args", "-r", "__ns:=/w0"]);
-    assert_eq!(same.json_line(STARTUP, "ping's report").unwrap()["echoed"], json!(5));
+    let mut same = ping(
+        domains::NAMESPACES,
+        &["--count", "5", "--ros-args", "-r", "__ns:=/w0"],
+    );
+    assert_eq!(
+        same.json_line(STARTUP, "ping's report").unwrap()["echoed"],
+        json!(5)
+    );
     assert!(same.wait(STARTUP).unwrap().success());
 }
 
@@ -96,15 +116,25 @@ fn different_domains_do_not_see_each_other() {
 fn discovery_off_finds_no_peer() {
     isolated();
     let _server = pong(domains::DISCOVERY_OFF, &["--discovery", "OFF"]);
-    let mut client = ping(domains::DISCOVERY_OFF, &["--discovery", "OFF", "--timeout-s", "2"]);
-    assert_eq!(client.wait(STARTUP).unwrap().code(), Some(2), "OFF must not discover the other process");
+    let mut client = ping(
+        domains::DISCOVERY_OFF,
+        &["--discovery", "OFF", "--timeout-s", "2"],
+    );
+    assert_eq!(
+        client.wait(STARTUP).unwrap().code(),
+        Some(2),
+        "OFF must not discover the other process"
+    );
 }
 
 #[test]
 fn cyclone_service_mapping_works_between_our_processes() {
     isolated();
     let _server = pong(domains::CYCLONE_MAPPING, &["--service-mapping", "cyclone"]);
-    let mut client = ping(domains::CYCLONE_MAPPING, &["--count", "2", "--service-mapping", "cyclone"]);
+    let mut client = ping(
+        domains::CYCLONE_MAPPING,
+        &["--count", "2", "--service-mapping", "cyclone"],
+    );
     let report = client.json_line(STARTUP, "ping's report").unwrap();
     assert_eq!(report["service"], json!(["pong 1", "pong 2", "pong 3"]));
     assert!(client.wait(STARTUP).unwrap().success());
@@ -115,7 +145,16 @@ fn environment_domain_id_is_honoured() {
     isolated();
     let _server = pong(domains::ENV_DOMAIN, &[]);
     let d = (domains::ENV_DOMAIN).to_string();
-    let mut client = Proc::spawn("ping", &example("ping"), &args(&["--count", "1"]), &[("ROS_DOMAIN_ID", &d)]).unwrap();
-    assert_eq!(client.json_line(STARTUP, "ping's report").unwrap()["domain_id"], json!(domains::ENV_DOMAIN));
+    let mut client = Proc::spawn(
+        "ping",
+        &example("ping"),
+        &args(&["--count", "1"]),
+        &[("ROS_DOMAIN_ID", &d)],
+    )
+    .unwrap();
+    assert_eq!(
+        client.json_line(STARTUP, "ping's report").unwrap()["domain_id"],
+        json!(domains::ENV_DOMAIN)
+    );
     assert!(client.wait(STARTUP).unwrap().success());
 }

@@ -19,12 +19,22 @@ fn bin(name: &str) -> std::path::PathBuf {
 }
 
 fn vector(name: &str) -> String {
-    format!("{}/../snn_controller_node/tests/vectors/{name}", env!("CARGO_MANIFEST_DIR"))
+    format!(
+        "{}/../snn_controller_node/tests/vectors/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    )
 }
 
 fn evolver(args: &[&str]) -> String {
-    let out = Command::new(bin("evolver_node")).args(args).output().expect("run evolver_node");
-    assert!(out.status.success(), "evolver_node {args:?}: {}", String::from_utf8_lossy(&out.stderr));
+    let out = Command::new(bin("evolver_node"))
+        .args(args)
+        .output()
+        .expect("run evolver_node");
+    assert!(
+        out.status.success(),
+        "evolver_node {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     String::from_utf8(out.stdout).unwrap()
 }
 
@@ -34,7 +44,11 @@ fn final_poses(csv: &str) -> Vec<[f64; 3]> {
     for line in csv.lines().skip(1) {
         let f: Vec<&str> = line.split(',').collect();
         let run: u32 = f[1].parse().unwrap();
-        let pose = [f[3].parse().unwrap(), f[4].parse().unwrap(), f[5].parse().unwrap()];
+        let pose = [
+            f[3].parse().unwrap(),
+            f[4].parse().unwrap(),
+            f[5].parse().unwrap(),
+        ];
         match last.last_mut() {
             Some((r, p)) if *r == run => *p = pose,
             _ => last.push((run, pose)),
@@ -51,23 +65,60 @@ fn graph_trials_equal_in_process_trials_bit_for_bit_for_each_synapse_type() {
     let d = DOMAIN.to_string();
     // Only the lock-step topics (sensor_frame, wheel_cmd, trial_status): the answer is the same
     // with every topic (the bad-input and robot-peer tests run those), and 3× faster.
-    let (sim, _ctl) = pair(DOMAIN, "/w0", &["--topics", "frame"], &["--topics", "frame"]).unwrap();
+    let (sim, _ctl) = pair(
+        DOMAIN,
+        "/w0",
+        &["--topics", "frame"],
+        &["--topics", "frame"],
+    )
+    .unwrap();
     let dir = std::env::temp_dir().join(format!("graph-lockstep-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    for (genome, seed) in [("1-unipolar.genome.json", "3"), ("2-bipolar.genome.json", "5"), ("3-constant.genome.json", "8")] {
+    for (genome, seed) in [
+        ("1-unipolar.genome.json", "3"),
+        ("2-bipolar.genome.json", "5"),
+        ("3-constant.genome.json", "8"),
+    ] {
         let g = vector(genome);
         let path = dir.join("path.csv").display().to_string();
-        let local = evolver(&["trial", "--task", "tmaze", "--genome", &g, "--seed", seed, "--path", &path]);
-        let graph = evolver(&["trial", "--backend", "graph", "--workers", "/w0", "--domain-id", &d, "--task", "tmaze", "--genome", &g, "--seed", seed]);
-        assert_eq!(graph, local, "{genome}: the graph's evaluation differs from the in-process one");
+        let local = evolver(&[
+            "trial", "--task", "tmaze", "--genome", &g, "--seed", seed, "--path", &path,
+        ]);
+        let graph = evolver(&[
+            "trial",
+            "--backend",
+            "graph",
+            "--workers",
+            "/w0",
+            "--domain-id",
+            &d,
+            "--task",
+            "tmaze",
+            "--genome",
+            &g,
+            "--seed",
+            seed,
+        ]);
+        assert_eq!(
+            graph, local,
+            "{genome}: the graph's evaluation differs from the in-process one"
+        );
         let report: serde_json::Value = serde_json::from_str(&graph).unwrap();
         let runs = report["runs"].as_array().unwrap().len();
         let poses = final_poses(&std::fs::read_to_string(&path).unwrap());
         assert_eq!(poses.len(), runs);
         for (k, pose) in poses.iter().enumerate() {
             let end = line_with(&sim, "trial_end", STARTUP, "the sim's trial_end line").unwrap();
-            let got = [end["x"].as_f64().unwrap(), end["y"].as_f64().unwrap(), end["heading"].as_f64().unwrap()];
-            assert_eq!(got.map(f64::to_bits), pose.map(f64::to_bits), "{genome} run {k}: final pose {got:?} vs in process {pose:?}");
+            let got = [
+                end["x"].as_f64().unwrap(),
+                end["y"].as_f64().unwrap(),
+                end["heading"].as_f64().unwrap(),
+            ];
+            assert_eq!(
+                got.map(f64::to_bits),
+                pose.map(f64::to_bits),
+                "{genome} run {k}: final pose {got:?} vs in process {pose:?}"
+            );
             assert_eq!(end["steps"], report["runs"][k]["steps"]);
             assert_eq!(end["fitness"], report["runs"][k]["fitness"]);
         }

@@ -36,14 +36,44 @@ fn a_python_robot_gets_the_commands_the_genome_computes_in_process() {
     }
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("..");
     let python = root.join(".venv/bin/python");
-    assert!(python.is_file(), "{} missing: run scripts/python-env.sh first", python.display());
+    assert!(
+        python.is_file(),
+        "{} missing: run scripts/python-env.sh first",
+        python.display()
+    );
     let mut ctl = controller(domains::ROBOT_PEER, NS, &["--input", "standard"]).unwrap();
 
-    let script = root.join("tests/graph_python/dds_peer.py").display().to_string();
+    let script = root
+        .join("tests/graph_python/dds_peer.py")
+        .display()
+        .to_string();
     let ranges = RANGES.map(|r| r.to_string()).join(",");
-    let lux = LUX.map(|l| if l.is_nan() { "nan".to_string() } else { l.to_string() }).join(",");
+    let lux = LUX
+        .map(|l| {
+            if l.is_nan() {
+                "nan".to_string()
+            } else {
+                l.to_string()
+            }
+        })
+        .join(",");
     let d = domains::ROBOT_PEER.to_string();
-    let args = strings(&[&script, "--robot", "--domain", &d, "--namespace", NS, "--ranges", &ranges, "--lux", &lux, "--count", &COUNT.to_string(), "--timeout", "60"]);
+    let args = strings(&[
+        &script,
+        "--robot",
+        "--domain",
+        &d,
+        "--namespace",
+        NS,
+        "--ranges",
+        &ranges,
+        "--lux",
+        &lux,
+        "--count",
+        &COUNT.to_string(),
+        "--timeout",
+        "60",
+    ]);
     let mut peer = Proc::spawn("dds_peer.py --robot", &python, &args, &[]).unwrap();
     line_with(&peer, "matched", STARTUP, "the peer's matched line").unwrap();
     // Matching is per direction: give the controller's writers time to match the peer's readers
@@ -51,9 +81,14 @@ fn a_python_robot_gets_the_commands_the_genome_computes_in_process() {
     // the steps list below checks the first command is the network's step 0).
     std::thread::sleep(Duration::from_millis(500));
 
-    let text = std::fs::read_to_string(root.join("snn_controller_node/tests/vectors/1-unipolar.genome.json")).unwrap();
+    let text = std::fs::read_to_string(
+        root.join("snn_controller_node/tests/vectors/1-unipolar.genome.json"),
+    )
+    .unwrap();
     let genome = Genome::from_json(&text).unwrap();
-    let opts = GraphOptions::new("robot_peer_test").with_domain_id(Some(domains::ROBOT_PEER)).with_namespace(NS);
+    let opts = GraphOptions::new("robot_peer_test")
+        .with_domain_id(Some(domains::ROBOT_PEER))
+        .with_namespace(NS);
     let mut node = GraphNode::start(&opts).unwrap();
     let client = node.client_of(&topics::SET_GENOME).unwrap();
     smol::block_on(async {
@@ -68,35 +103,59 @@ fn a_python_robot_gets_the_commands_the_genome_computes_in_process() {
             }
             assert!(Instant::now() < deadline, "set_genome not reachable");
         }
-        let req = SetGenomeRequest { genome_json: text.clone(), synapse_type: "unipolar".into() };
+        let req = SetGenomeRequest {
+            genome_json: text.clone(),
+            synapse_type: "unipolar".into(),
+        };
         let resp = client.async_call_service(req).await.unwrap();
         assert!(resp.accepted, "{resp:?}");
     });
 
     let report = loop {
-        let line = peer.json_line(Duration::from_secs(90), "the peer's report").unwrap();
+        let line = peer
+            .json_line(Duration::from_secs(90), "the peer's report")
+            .unwrap();
         if line.get("cmd_vel").is_some() {
             break line;
         }
     };
     let steps: Vec<u64> = serde_json::from_value(report["steps"].clone()).unwrap();
-    assert_eq!(steps.first(), Some(&0), "the first network_activity the peer saw is not step 0: {steps:?}");
+    assert_eq!(
+        steps.first(),
+        Some(&0),
+        "the first network_activity the peer saw is not step 0: {steps:?}"
+    );
     let got: Vec<[f64; 2]> = serde_json::from_value(report["cmd_vel"].clone()).unwrap();
     assert_eq!(got.len(), COUNT);
 
     let (inputs, warnings) = inputs_from_standard(RANGES.map(f64::from), LUX);
-    assert_eq!(warnings.len(), 2, "the NaN lux and the negative range are clamped: {warnings:?}");
+    assert_eq!(
+        warnings.len(),
+        2,
+        "the NaN lux and the negative range are clamped: {warnings:?}"
+    );
     let mut net = Network::new(&genome);
     let expected: Vec<[f64; 2]> = (0..COUNT as u64)
         .map(|step| {
             let report = net.robot_step(&inputs);
-            let m = controller_messages(&report, step, report.action.wheel_speeds(WHEEL_SPEED_MAX), 0);
+            let m = controller_messages(
+                &report,
+                step,
+                report.action.wheel_speeds(WHEEL_SPEED_MAX),
+                0,
+            );
             [m.cmd_vel.linear.x, m.cmd_vel.angular.z]
         })
         .collect();
-    assert_eq!(got, expected, "cmd_vel over DDS vs in process, tick by tick");
+    assert_eq!(
+        got, expected,
+        "cmd_vel over DDS vs in process, tick by tick"
+    );
     assert!(peer.wait(Duration::from_secs(10)).unwrap().success());
-    assert!(ctl.wait(Duration::from_millis(100)).is_err(), "the controller survived the bad readings");
+    assert!(
+        ctl.wait(Duration::from_millis(100)).is_err(),
+        "the controller survived the bad readings"
+    );
     ctl.signal("TERM").unwrap();
     assert!(ctl.wait(Duration::from_secs(10)).unwrap().success());
 }

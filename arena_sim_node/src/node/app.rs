@@ -23,11 +23,14 @@ pub fn main() -> ExitCode {
 
 fn run() -> anyhow::Result<()> {
     let env = EnvSettings::from_process()?;
-    let (cli, opts, ros) = match parse_node_cli::<Cli, _, _>(std::env::args(), "arena_sim", &env, |c| &c.run_args().graph) {
-        Ok(parsed) => parsed,
-        Err(NodeCliError::Clap(e)) => e.exit(),
-        Err(e) => return Err(e.into()),
-    };
+    let (cli, opts, ros) =
+        match parse_node_cli::<Cli, _, _>(std::env::args(), "arena_sim", &env, |c| {
+            &c.run_args().graph
+        }) {
+            Ok(parsed) => parsed,
+            Err(NodeCliError::Clap(e)) => e.exit(),
+            Err(e) => return Err(e.into()),
+        };
     init_logging(ros.log_level.as_deref());
     let shutdown = Shutdown::on_signals()?;
     let args = cli.run_args();
@@ -42,10 +45,12 @@ fn run() -> anyhow::Result<()> {
 
 /// `RUST_LOG` if set, else `--ros-args --log-level`, else the graph default filter.
 pub fn init_logging(ros_level: Option<&str>) {
-    let filter = std::env::var("RUST_LOG").ok().unwrap_or_else(|| match ros_level {
-        Some(level) => format!("{level},rustdds=off,ros2_client=error"),
-        None => DEFAULT_LOG_FILTER.to_owned(),
-    });
+    let filter = std::env::var("RUST_LOG")
+        .ok()
+        .unwrap_or_else(|| match ros_level {
+            Some(level) => format!("{level},rustdds=off,ros2_client=error"),
+            None => DEFAULT_LOG_FILTER.to_owned(),
+        });
     let _ = tracing_subscriber::fmt()
         .with_env_filter(tracing_subscriber::EnvFilter::new(filter))
         .with_writer(std::io::stderr)

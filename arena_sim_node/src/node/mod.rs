@@ -24,16 +24,16 @@ use std::str::FromStr;
 use std::time::{Duration, Instant};
 
 use anyhow::anyhow;
-use snn_msgs::units::wheels_from_twist;
 use arena_sim_node::{Task, Trial, WheelSpeeds};
 use futures::{FutureExt, StreamExt};
 use graph_runtime::{GraphNode, GraphOptions, Shutdown};
 use ros2_client::service::RmwRequestId;
 use ros2_client::Server;
+use snn_msgs::units::wheels_from_twist;
 use snn_msgs::{topics, StartTrialRequest, StartTrialResponse, Twist, WheelCommand};
 
-pub use publish::TopicSet;
 use publish::Outputs;
+pub use publish::TopicSet;
 use stats::Samples;
 
 /// How the simulator advances a trial.
@@ -122,7 +122,10 @@ pub fn run(opts: &GraphOptions, settings: SimSettings, shutdown: &Shutdown) -> a
         steps: 0,
         resends: 0,
     };
-    println!("{}", serde_json::json!({"ready": node.node().fully_qualified_name(), "domain_id": node.context().domain_id()}));
+    println!(
+        "{}",
+        serde_json::json!({"ready": node.node().fully_qualified_name(), "domain_id": node.context().domain_id()})
+    );
     smol::block_on(async {
         let mut wheels = Box::pin(wheel_in.async_stream());
         let mut twists = Box::pin(twist_in.async_stream());
@@ -153,7 +156,10 @@ pub fn run(opts: &GraphOptions, settings: SimSettings, shutdown: &Shutdown) -> a
                 Event::Shutdown => break,
                 Event::StartTrial(id, req) => {
                     let response = sim.start(&req);
-                    server.async_send_response(id, response).await.map_err(|e| anyhow!("start_trial reply: {e:?}"))?;
+                    server
+                        .async_send_response(id, response)
+                        .await
+                        .map_err(|e| anyhow!("start_trial reply: {e:?}"))?;
                     sim.publish_first_step()?;
                 }
                 other => sim.handle(other)?,
@@ -196,31 +202,60 @@ impl Sim {
     fn start(&mut self, req: &StartTrialRequest) -> StartTrialResponse {
         let refuse = |message: String| {
             tracing::warn!(%message, "start_trial refused");
-            StartTrialResponse { accepted: false, message, ..StartTrialResponse::default() }
+            StartTrialResponse {
+                accepted: false,
+                message,
+                ..StartTrialResponse::default()
+            }
         };
         let task = match Task::from_str(&req.task) {
             Ok(t) => t,
             Err(e) => return refuse(e.to_string()),
         };
-        let mode = if req.mode.is_empty() { Ok(self.settings.default_mode) } else { Mode::from_str(&req.mode) };
+        let mode = if req.mode.is_empty() {
+            Ok(self.settings.default_mode)
+        } else {
+            Mode::from_str(&req.mode)
+        };
         let mode = match mode {
             Ok(m) => m,
             Err(e) => return refuse(e),
         };
         if let Some(old) = self.running.take() {
-            tracing::warn!(trial_id = old.id, step = old.trial.observation().step, "trial replaced before it ended");
+            tracing::warn!(
+                trial_id = old.id,
+                step = old.trial.observation().step,
+                "trial replaced before it ended"
+            );
         }
         let trial = Trial::new(task, req.seed);
         let pose = trial.observation().pose;
         self.latest = WheelSpeeds::default();
         self.last_tick = None;
-        self.running = Some(Running { trial, id: req.trial_id, seed: req.seed, mode, sent_at: Instant::now(), resends: 0 });
+        self.running = Some(Running {
+            trial,
+            id: req.trial_id,
+            seed: req.seed,
+            mode,
+            sent_at: Instant::now(),
+            resends: 0,
+        });
         self.trials += 1;
-        println!("{}", serde_json::json!({"trial_start": {"trial_id": req.trial_id, "task": task.as_str(), "seed": req.seed,
-            "mode": format!("{mode:?}").to_lowercase()}}));
+        println!(
+            "{}",
+            serde_json::json!({"trial_start": {"trial_id": req.trial_id, "task": task.as_str(), "seed": req.seed,
+            "mode": format!("{mode:?}").to_lowercase()}})
+        );
         StartTrialResponse {
             accepted: true,
-            message: format!("trial {} started: {} seed {} {:?}", req.trial_id, task.as_str(), req.seed, mode).to_lowercase(),
+            message: format!(
+                "trial {} started: {} seed {} {:?}",
+                req.trial_id,
+                task.as_str(),
+                req.seed,
+                mode
+            )
+            .to_lowercase(),
             start_x: pose.x,
             start_y: pose.y,
             start_theta: pose.heading,
@@ -228,18 +263,25 @@ impl Sim {
     }
 
     fn on_wheels(&mut self, cmd: WheelCommand) -> anyhow::Result<()> {
-        let Some(r) = &mut self.running else { return Ok(()) };
+        let Some(r) = &mut self.running else {
+            return Ok(());
+        };
         let answers_current = cmd.step == r.trial.observation().step;
         let wheels = WheelSpeeds::new(cmd.left, cmd.right);
         match r.mode {
             Mode::Lockstep if answers_current => self.advance(wheels),
             Mode::Lockstep => {
-                tracing::debug!(got = cmd.step, want = r.trial.observation().step, "wheel_cmd for another step ignored");
+                tracing::debug!(
+                    got = cmd.step,
+                    want = r.trial.observation().step,
+                    "wheel_cmd for another step ignored"
+                );
                 Ok(())
             }
             Mode::Realtime => {
                 if answers_current {
-                    self.latency_us.push(r.sent_at.elapsed().as_secs_f64() * 1e6);
+                    self.latency_us
+                        .push(r.sent_at.elapsed().as_secs_f64() * 1e6);
                 }
                 self.latest = wheels;
                 Ok(())
@@ -252,16 +294,23 @@ impl Sim {
             return Ok(());
         }
         if let Some(last) = self.last_tick {
-            self.period_us.push(at.duration_since(last).as_secs_f64() * 1e6);
+            self.period_us
+                .push(at.duration_since(last).as_secs_f64() * 1e6);
         }
         self.last_tick = Some(at);
         self.advance(self.latest)
     }
 
     fn on_resend_check(&mut self) -> anyhow::Result<()> {
-        let Some(r) = &mut self.running else { return Ok(()) };
+        let Some(r) = &mut self.running else {
+            return Ok(());
+        };
         if r.mode == Mode::Lockstep && r.sent_at.elapsed() >= self.settings.resend {
-            tracing::info!(trial_id = r.id, step = r.trial.observation().step, "no wheel_cmd yet: sending the frame again");
+            tracing::info!(
+                trial_id = r.id,
+                step = r.trial.observation().step,
+                "no wheel_cmd yet: sending the frame again"
+            );
             self.out.resend_frame(r.id, &r.trial)?;
             r.sent_at = Instant::now();
             r.resends += 1;
@@ -272,7 +321,9 @@ impl Sim {
 
     /// One robot step with `wheels`, then publish the next step (or the end).
     fn advance(&mut self, wheels: WheelSpeeds) -> anyhow::Result<()> {
-        let Some(r) = &mut self.running else { return Ok(()) };
+        let Some(r) = &mut self.running else {
+            return Ok(());
+        };
         r.trial.step(wheels);
         self.steps += 1;
         self.out.step(r.id, &r.trial)?;

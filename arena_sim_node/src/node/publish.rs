@@ -45,11 +45,18 @@ pub const FRAME_STATUS_EVERY: u64 = 64;
 /// writer blocks when a reader it still counts as matched stopped acknowledging (a killed
 /// controller, until its lease ends), and the node must outlive that (lock-step re-sends the
 /// frame; the evolver re-makes a stalled run).
-fn publish<M: serde::Serialize + std::fmt::Debug>(p: &Publisher<M>, m: M, topic: &str) -> anyhow::Result<()> {
+fn publish<M: serde::Serialize + std::fmt::Debug>(
+    p: &Publisher<M>,
+    m: M,
+    topic: &str,
+) -> anyhow::Result<()> {
     match p.publish(m) {
         Ok(()) => Ok(()),
         Err(ros2_client::WriteError::WouldBlock { .. }) => {
-            tracing::warn!(topic, "publish would block (a matched reader stopped acknowledging): message dropped");
+            tracing::warn!(
+                topic,
+                "publish would block (a matched reader stopped acknowledging): message dropped"
+            );
             Ok(())
         }
         Err(e) => Err(anyhow!("publishing {topic}: {e}")),
@@ -59,8 +66,16 @@ fn publish<M: serde::Serialize + std::fmt::Debug>(p: &Publisher<M>, m: M, topic:
 impl Outputs {
     /// Creates every publisher on `node`.
     pub fn new(node: &mut GraphNode, set: TopicSet) -> anyhow::Result<Outputs> {
-        let ps = [node.publish_to(&topics::PS0)?, node.publish_to(&topics::PS2)?, node.publish_to(&topics::PS5)?];
-        let ls = [node.publish_to(&topics::LS0)?, node.publish_to(&topics::LS2)?, node.publish_to(&topics::LS5)?];
+        let ps = [
+            node.publish_to(&topics::PS0)?,
+            node.publish_to(&topics::PS2)?,
+            node.publish_to(&topics::PS5)?,
+        ];
+        let ls = [
+            node.publish_to(&topics::LS0)?,
+            node.publish_to(&topics::LS2)?,
+            node.publish_to(&topics::LS5)?,
+        ];
         Ok(Outputs {
             ps,
             ls,

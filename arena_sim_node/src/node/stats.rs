@@ -15,7 +15,10 @@ impl Samples {
     pub fn figures(&self) -> serde_json::Value {
         let mut v = self.0.clone();
         v.sort_by(f64::total_cmp);
-        let pick = |p: f64| v.get(((v.len() as f64 - 1.0) * p / 100.0).round() as usize).copied();
+        let pick = |p: f64| {
+            v.get(((v.len() as f64 - 1.0) * p / 100.0).round() as usize)
+                .copied()
+        };
         serde_json::json!({"n": v.len(), "p50": pick(50.0), "p99": pick(99.0), "max": v.last()})
     }
 }

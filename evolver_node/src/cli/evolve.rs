@@ -51,17 +51,27 @@ impl BackendArgs {
         match self.backend {
             Backend::Inprocess => Ok(Box::new(InProcess)),
             Backend::Graph => {
-                let filter = std::env::var("RUST_LOG").unwrap_or_else(|_| graph_runtime::DEFAULT_LOG_FILTER.to_owned());
-                let _ = tracing_subscriber::fmt().with_env_filter(tracing_subscriber::EnvFilter::new(filter)).with_writer(std::io::stderr).try_init();
+                let filter = std::env::var("RUST_LOG")
+                    .unwrap_or_else(|_| graph_runtime::DEFAULT_LOG_FILTER.to_owned());
+                let _ = tracing_subscriber::fmt()
+                    .with_env_filter(tracing_subscriber::EnvFilter::new(filter))
+                    .with_writer(std::io::stderr)
+                    .try_init();
                 let env = graph_runtime::EnvSettings::from_process()?;
-                let opts = self.graph.apply(graph_runtime::GraphOptions::new("evolver").with_env(&env));
+                let opts = self
+                    .graph
+                    .apply(graph_runtime::GraphOptions::new("evolver").with_env(&env));
                 let secs = |s: f64| std::time::Duration::from_secs_f64(s.max(0.01));
                 let timeouts = evolver_node::graph::Timeouts {
                     stall: secs(self.stall_s),
                     reachable: secs(self.reachable_s),
                     ..evolver_node::graph::Timeouts::default()
                 };
-                Ok(Box::new(evolver_node::graph::GraphEvaluator::connect(&opts, &self.workers, timeouts)?))
+                Ok(Box::new(evolver_node::graph::GraphEvaluator::connect(
+                    &opts,
+                    &self.workers,
+                    timeouts,
+                )?))
             }
         }
     }
@@ -123,13 +133,20 @@ impl EvolveArgs {
             task: self.task,
             synapse: self.synapse,
             population: self.population,
-            generations: self.generations.unwrap_or_else(|| default_generations(self.task)),
+            generations: self
+                .generations
+                .unwrap_or_else(|| default_generations(self.task)),
             seed: self.seed,
             node_rule: self.node_rule,
         };
         ga.validate()?;
         prepare_out_dir(&self.out, self.force)?;
-        Ok(EvolveConfig { ga, out: self.out, backend: self.backend, record: self.record })
+        Ok(EvolveConfig {
+            ga,
+            out: self.out,
+            backend: self.backend,
+            record: self.record,
+        })
     }
 }
 
@@ -143,7 +160,10 @@ fn progress(total: u64) -> ProgressBar {
 }
 
 fn message(s: &GenerationStats) -> String {
-    let first = s.first_solved.map(|g| g.to_string()).unwrap_or_else(|| "-".into());
+    let first = s
+        .first_solved
+        .map(|g| g.to_string())
+        .unwrap_or_else(|| "-".into());
     format!("best {:.1} mean {:.1} first solved {first}", s.best, s.mean)
 }
 
@@ -201,9 +221,18 @@ fn write_results<E: Evaluator>(out: &Path, ga: &Ga<E>, rows: &[String]) -> anyho
         "final": stats,
     });
     write_atomic(&out.join("generations.csv"), csv(rows).as_bytes())?;
-    write_atomic(&out.join("best_genome.json"), (best.genome.to_json() + "\n").as_bytes())?;
-    write_atomic(&out.join("population.json"), (serde_json::to_string_pretty(ga.population())? + "\n").as_bytes())?;
-    write_atomic(&out.join("summary.json"), (serde_json::to_string_pretty(&summary)? + "\n").as_bytes())?;
+    write_atomic(
+        &out.join("best_genome.json"),
+        (best.genome.to_json() + "\n").as_bytes(),
+    )?;
+    write_atomic(
+        &out.join("population.json"),
+        (serde_json::to_string_pretty(ga.population())? + "\n").as_bytes(),
+    )?;
+    write_atomic(
+        &out.join("summary.json"),
+        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
+    )?;
     Ok(())
 }
 
@@ -227,30 +256,94 @@ mod tests {
     fn evolve_defaults_follow_section_9() {
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().join("o").to_string_lossy().into_owned();
-        let a = parse(&["--task", "phototaxis", "--synapse", "unipolar", "--out", &out]).unwrap();
-        assert_eq!((a.population, a.seed, a.node_rule, a.force), (100, 0, NodeRule::Text, false));
+        let a = parse(&[
+            "--task",
+            "phototaxis",
+            "--synapse",
+            "unipolar",
+            "--out",
+            &out,
+        ])
+        .unwrap();
+        assert_eq!(
+            (a.population, a.seed, a.node_rule, a.force),
+            (100, 0, NodeRule::Text, false)
+        );
         let c = a.validate().unwrap();
         assert_eq!(c.ga.generations, 1000);
-        let c = parse(&["--task", "tmaze", "--synapse", "constant", "--out", &out, "--node-rule", "tables"])
-            .unwrap()
-            .validate()
-            .unwrap();
-        assert_eq!((c.ga.generations, c.ga.node_rule, c.ga.synapse), (500, NodeRule::Tables, SynapseType::Constant));
+        let c = parse(&[
+            "--task",
+            "tmaze",
+            "--synapse",
+            "constant",
+            "--out",
+            &out,
+            "--node-rule",
+            "tables",
+        ])
+        .unwrap()
+        .validate()
+        .unwrap();
+        assert_eq!(
+            (c.ga.generations, c.ga.node_rule, c.ga.synapse),
+            (500, NodeRule::Tables, SynapseType::Constant)
+        );
     }
 
     #[test]
     fn evolve_rejects_bad_settings() {
-        assert!(parse(&["--task", "phototaxis", "--synapse", "memristor", "--out", "x"]).is_err());
-        assert!(parse(&["--task", "phototaxis", "--synapse", "bipolar", "--out", "x", "--node-rule", "both"]).is_err());
+        assert!(parse(&[
+            "--task",
+            "phototaxis",
+            "--synapse",
+            "memristor",
+            "--out",
+            "x"
+        ])
+        .is_err());
+        assert!(parse(&[
+            "--task",
+            "phototaxis",
+            "--synapse",
+            "bipolar",
+            "--out",
+            "x",
+            "--node-rule",
+            "both"
+        ])
+        .is_err());
         assert!(parse(&["--task", "phototaxis", "--synapse", "bipolar"]).is_err());
         let dir = tempfile::tempdir().unwrap();
         let out = dir.path().to_string_lossy().into_owned();
-        let small = parse(&["--task", "tmaze", "--synapse", "bipolar", "--out", &out, "--population", "1"]).unwrap();
-        assert!(small.validate().unwrap_err().to_string().contains("population"));
+        let small = parse(&[
+            "--task",
+            "tmaze",
+            "--synapse",
+            "bipolar",
+            "--out",
+            &out,
+            "--population",
+            "1",
+        ])
+        .unwrap();
+        assert!(small
+            .validate()
+            .unwrap_err()
+            .to_string()
+            .contains("population"));
         std::fs::write(dir.path().join("keep.txt"), "x").unwrap();
         let full = parse(&["--task", "tmaze", "--synapse", "bipolar", "--out", &out]).unwrap();
         assert!(full.validate().unwrap_err().to_string().contains("--force"));
-        let forced = parse(&["--task", "tmaze", "--synapse", "bipolar", "--out", &out, "--force"]).unwrap();
+        let forced = parse(&[
+            "--task",
+            "tmaze",
+            "--synapse",
+            "bipolar",
+            "--out",
+            &out,
+            "--force",
+        ])
+        .unwrap();
         assert!(forced.validate().is_ok());
     }
 }

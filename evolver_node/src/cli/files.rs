@@ -10,11 +10,17 @@ use snn_controller_node::genome::{Genome, MAX_GENOME_JSON_BYTES};
 /// Reads and validates a genome JSON file, refusing files over the genome size limit
 /// before reading them.
 pub fn load_genome(path: &Path) -> anyhow::Result<Genome> {
-    let size = fs::metadata(path).with_context(|| format!("cannot read genome file {}", path.display()))?.len();
+    let size = fs::metadata(path)
+        .with_context(|| format!("cannot read genome file {}", path.display()))?
+        .len();
     if size > MAX_GENOME_JSON_BYTES as u64 {
-        bail!("genome file {} is {size} bytes; at most {MAX_GENOME_JSON_BYTES} are accepted", path.display());
+        bail!(
+            "genome file {} is {size} bytes; at most {MAX_GENOME_JSON_BYTES} are accepted",
+            path.display()
+        );
     }
-    let text = fs::read_to_string(path).with_context(|| format!("cannot read genome file {}", path.display()))?;
+    let text = fs::read_to_string(path)
+        .with_context(|| format!("cannot read genome file {}", path.display()))?;
     Genome::from_json(&text).with_context(|| format!("invalid genome in {}", path.display()))
 }
 
@@ -29,10 +35,14 @@ pub fn prepare_out_dir(dir: &Path, force: bool) -> anyhow::Result<()> {
             .next()
             .is_some();
         if non_empty && !force {
-            bail!("--out {} is not empty; pass --force to overwrite its files", dir.display());
+            bail!(
+                "--out {} is not empty; pass --force to overwrite its files",
+                dir.display()
+            );
         }
     } else {
-        fs::create_dir_all(dir).with_context(|| format!("cannot create --out {}", dir.display()))?;
+        fs::create_dir_all(dir)
+            .with_context(|| format!("cannot create --out {}", dir.display()))?;
     }
     Ok(())
 }
@@ -40,12 +50,19 @@ pub fn prepare_out_dir(dir: &Path, force: bool) -> anyhow::Result<()> {
 /// Writes `bytes` to `path` atomically: a temporary file in the same directory, synced,
 /// then renamed over `path`.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
     let tmp: PathBuf = path.with_file_name(format!(".{name}.tmp"));
-    let mut file = fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
-    file.write_all(bytes).and_then(|()| file.sync_all()).with_context(|| format!("cannot write {}", tmp.display()))?;
+    let mut file =
+        fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
+    file.write_all(bytes)
+        .and_then(|()| file.sync_all())
+        .with_context(|| format!("cannot write {}", tmp.display()))?;
     drop(file);
-    fs::rename(&tmp, path).with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))
+    fs::rename(&tmp, path)
+        .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))
 }
 
 #[cfg(test)]
@@ -71,7 +88,9 @@ mod tests {
     #[test]
     fn bad_genome_files_are_reported() {
         let dir = tempfile::tempdir().unwrap();
-        let missing = load_genome(&dir.path().join("none.json")).unwrap_err().to_string();
+        let missing = load_genome(&dir.path().join("none.json"))
+            .unwrap_err()
+            .to_string();
         assert!(missing.contains("cannot read genome file"), "{missing}");
         let bad = dir.path().join("bad.json");
         fs::write(&bad, "{\"version\": 1}").unwrap();

@@ -46,9 +46,12 @@ impl SignalStop {
         };
         for sig in [SIGINT, SIGTERM] {
             let fail = || format!("cannot install the handler of signal {sig}");
-            signal_hook::flag::register_conditional_default(sig, Arc::clone(&s.idle)).with_context(fail)?;
-            signal_hook::flag::register_conditional_shutdown(sig, 128 + sig, Arc::clone(&s.stop)).with_context(fail)?;
-            signal_hook::flag::register_usize(sig, Arc::clone(&s.which), sig as usize).with_context(fail)?;
+            signal_hook::flag::register_conditional_default(sig, Arc::clone(&s.idle))
+                .with_context(fail)?;
+            signal_hook::flag::register_conditional_shutdown(sig, 128 + sig, Arc::clone(&s.stop))
+                .with_context(fail)?;
+            signal_hook::flag::register_usize(sig, Arc::clone(&s.which), sig as usize)
+                .with_context(fail)?;
             signal_hook::flag::register(sig, Arc::clone(&s.stop)).with_context(fail)?;
         }
         Ok(s)
@@ -95,7 +98,16 @@ pub fn evaluate_recorded(
 ) -> anyhow::Result<(Evaluation, u64)> {
     let signals = SignalStop::install()?;
     let _recording = signals.guard();
-    evaluate_recorded_with(genome, task, experiment_seed, individual, dir, source, Some(&signals), RecordRuns::All)
+    evaluate_recorded_with(
+        genome,
+        task,
+        experiment_seed,
+        individual,
+        dir,
+        source,
+        Some(&signals),
+        RecordRuns::All,
+    )
 }
 
 /// Evaluates `genome` as [`evaluate`] does and records every message into the bag folder
@@ -114,8 +126,15 @@ pub fn evaluate_recorded_with(
     signals: Option<&SignalStop>,
     runs: RecordRuns,
 ) -> anyhow::Result<(Evaluation, u64)> {
-    let info = TrialInfo { task, genome: genome.clone(), experiment_seed, individual, source: source.to_string() };
-    let mut recorder = BagRecorder::create(dir, info).with_context(|| format!("cannot start bag {}", dir.display()))?;
+    let info = TrialInfo {
+        task,
+        genome: genome.clone(),
+        experiment_seed,
+        individual,
+        source: source.to_string(),
+    };
+    let mut recorder = BagRecorder::create(dir, info)
+        .with_context(|| format!("cannot start bag {}", dir.display()))?;
     if runs == RecordRuns::First {
         recorder = recorder.first_runs(1);
     }
@@ -124,12 +143,16 @@ pub fn evaluate_recorded_with(
     }
     match evaluate(genome, task, experiment_seed, individual, &mut recorder) {
         Ok(eval) => {
-            let summary = recorder.finish().with_context(|| format!("cannot finish bag {}", dir.display()))?;
+            let summary = recorder
+                .finish()
+                .with_context(|| format!("cannot finish bag {}", dir.display()))?;
             Ok((eval, summary.message_count))
         }
         Err(e) if is_stop_error(&e) => {
             let reason = signals.and_then(SignalStop::caught).unwrap_or("signal");
-            let summary = recorder.finish_stopped(reason).with_context(|| format!("cannot finish bag {}", dir.display()))?;
+            let summary = recorder
+                .finish_stopped(reason)
+                .with_context(|| format!("cannot finish bag {}", dir.display()))?;
             bail!(
                 "stopped by {reason}: bag {} finished with {} messages, marked incomplete",
                 summary.dir.display(),
@@ -179,8 +202,16 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
     let signals = SignalStop::install()?;
     let _recording = signals.guard();
     let source = format!("evolver_node record --runs {:?} (in process)", args.runs).to_lowercase();
-    let (eval, messages) =
-        evaluate_recorded_with(&genome, args.task, args.seed, args.individual, &args.dir, &source, Some(&signals), args.runs)?;
+    let (eval, messages) = evaluate_recorded_with(
+        &genome,
+        args.task,
+        args.seed,
+        args.individual,
+        &args.dir,
+        &source,
+        Some(&signals),
+        args.runs,
+    )?;
     eprintln!("recorded {messages} messages to {}", args.dir.display());
     let report = serde_json::json!({
         "task": args.task.as_str(), "synapse": genome.synapse.as_str(), "seed": args.seed,
@@ -224,19 +255,40 @@ impl EvolveRecording {
         let signals = if mode == RecordMode::None {
             None
         } else {
-            std::fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
+            std::fs::create_dir_all(&dir)
+                .with_context(|| format!("cannot create {}", dir.display()))?;
             Some(SignalStop::install()?)
         };
         if mode == RecordMode::All {
             eprintln!("warning: --record all writes one bag per evaluation into {} (several GB for a full run)", dir.display());
         }
-        Ok(EvolveRecording { mode, dir, task: ga.task, seed: ga.seed, best_so_far: None, signals })
+        Ok(EvolveRecording {
+            mode,
+            dir,
+            task: ga.task,
+            seed: ga.seed,
+            best_so_far: None,
+            signals,
+        })
     }
 
     fn record(&self, genome: &Genome, individual: u64, name: &str) -> anyhow::Result<()> {
-        let source = format!("evolver_node evolve --record {:?} (in process, re-run)", self.mode).to_lowercase();
+        let source = format!(
+            "evolver_node evolve --record {:?} (in process, re-run)",
+            self.mode
+        )
+        .to_lowercase();
         let _recording = self.signals.as_ref().map(SignalStop::guard);
-        evaluate_recorded_with(genome, self.task, self.seed, individual, &self.dir.join(name), &source, self.signals.as_ref(), RecordRuns::All)?;
+        evaluate_recorded_with(
+            genome,
+            self.task,
+            self.seed,
+            individual,
+            &self.dir.join(name),
+            &source,
+            self.signals.as_ref(),
+            RecordRuns::All,
+        )?;
         Ok(())
     }
 
@@ -249,11 +301,17 @@ impl EvolveRecording {
     /// Call after generation 0 and after every step: records a new best-so-far.
     pub fn after_generation<E: Evaluator>(&mut self, ga: &Ga<E>) -> anyhow::Result<()> {
         let best = ga.best();
-        let improved = self.best_so_far.is_none_or(|b| better(self.task, best.evaluation.fitness, b));
+        let improved = self
+            .best_so_far
+            .is_none_or(|b| better(self.task, best.evaluation.fitness, b));
         if improved {
             self.best_so_far = Some(best.evaluation.fitness);
             if self.mode == RecordMode::Improvements {
-                self.record(&best.genome, best.id, &format!("gen{:05}_ind{}", ga.generation(), best.id))?;
+                self.record(
+                    &best.genome,
+                    best.id,
+                    &format!("gen{:05}_ind{}", ga.generation(), best.id),
+                )?;
             }
         }
         Ok(())
@@ -278,16 +336,32 @@ pub struct RecordingEvaluator<E> {
 
 impl<E: Evaluator> RecordingEvaluator<E> {
     fn record(&self, jobs: &[Job<'_>], task: Task, seed: u64) -> Result<(), EvolverError> {
-        let Some((dir, signals)) = &self.all else { return Ok(()) };
+        let Some((dir, signals)) = &self.all else {
+            return Ok(());
+        };
         let _recording = signals.as_ref().map(SignalStop::guard);
         let failed = jobs.par_iter().find_map_any(|j| {
             let name = format!("ind{:06}", j.individual);
             let source = "evolver_node evolve --record all (in process, re-run)";
-            evaluate_recorded_with(j.genome, task, seed, j.individual, &dir.join(&name), source, signals.as_ref(), RecordRuns::All).err()
+            evaluate_recorded_with(
+                j.genome,
+                task,
+                seed,
+                j.individual,
+                &dir.join(&name),
+                source,
+                signals.as_ref(),
+                RecordRuns::All,
+            )
+            .err()
         });
         match failed {
             None => Ok(()),
-            Some(e) => Err(EvolverError::Record { recorder: "bag", path: Some(dir.clone()), source: std::io::Error::other(format!("{e:#}")) }),
+            Some(e) => Err(EvolverError::Record {
+                recorder: "bag",
+                path: Some(dir.clone()),
+                source: std::io::Error::other(format!("{e:#}")),
+            }),
         }
     }
 }
@@ -296,12 +370,23 @@ impl<E: Evaluator> Evaluator for RecordingEvaluator<E> {
     fn name(&self) -> &'static str {
         self.inner.name()
     }
-    fn evaluate(&mut self, genome: &Genome, task: Task, seed: u64, individual: u64) -> Result<Evaluation, EvolverError> {
+    fn evaluate(
+        &mut self,
+        genome: &Genome,
+        task: Task,
+        seed: u64,
+        individual: u64,
+    ) -> Result<Evaluation, EvolverError> {
         let eval = self.inner.evaluate(genome, task, seed, individual)?;
         self.record(&[Job { genome, individual }], task, seed)?;
         Ok(eval)
     }
-    fn evaluate_batch(&mut self, jobs: &[Job<'_>], task: Task, seed: u64) -> Result<Vec<Evaluation>, EvolverError> {
+    fn evaluate_batch(
+        &mut self,
+        jobs: &[Job<'_>],
+        task: Task,
+        seed: u64,
+    ) -> Result<Vec<Evaluation>, EvolverError> {
         let evals = self.inner.evaluate_batch(jobs, task, seed)?;
         self.record(jobs, task, seed)?;
         Ok(evals)

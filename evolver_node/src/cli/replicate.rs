@@ -81,24 +81,36 @@ pub struct ReplicateConfig {
 impl ReplicateArgs {
     /// Builds the replication config (preset, then explicit options) and checks it.
     pub fn validate(self) -> anyhow::Result<ReplicateConfig> {
-        let base = if self.quick { ReplicationConfig::quick(self.seed) } else { ReplicationConfig::paper(self.seed) };
+        let base = if self.quick {
+            ReplicationConfig::quick(self.seed)
+        } else {
+            ReplicationConfig::paper(self.seed)
+        };
         let config = ReplicationConfig {
             tasks: self.tasks.iter().map(Task::to_string).collect(),
             synapses: self.synapses,
             repeats: self.repeats.unwrap_or(base.repeats),
             population: self.population.unwrap_or(base.population),
-            phototaxis_generations: self.phototaxis_generations.unwrap_or(base.phototaxis_generations),
+            phototaxis_generations: self
+                .phototaxis_generations
+                .unwrap_or(base.phototaxis_generations),
             tmaze_generations: self.tmaze_generations.unwrap_or(base.tmaze_generations),
             node_rule: self.node_rule,
             ..base
         };
         config.validate()?;
-        let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+        let cores = std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1);
         let jobs = self.jobs.unwrap_or(cores);
         if jobs == 0 {
             bail!("--jobs must be at least 1");
         }
-        Ok(ReplicateConfig { config, jobs, out: self.out })
+        Ok(ReplicateConfig {
+            config,
+            jobs,
+            out: self.out,
+        })
     }
 }
 
@@ -106,7 +118,8 @@ impl ReplicateArgs {
 fn open_replication(out: &Path, config: &ReplicationConfig) -> anyhow::Result<()> {
     let manifest = out.join(MANIFEST);
     if manifest.exists() {
-        let text = fs::read_to_string(&manifest).with_context(|| format!("cannot read {}", manifest.display()))?;
+        let text = fs::read_to_string(&manifest)
+            .with_context(|| format!("cannot read {}", manifest.display()))?;
         let existing: ReplicationConfig = serde_json::from_str(&text)
             .with_context(|| format!("{} is not a replication manifest", manifest.display()))?;
         if &existing != config {
@@ -125,11 +138,18 @@ fn open_replication(out: &Path, config: &ReplicationConfig) -> anyhow::Result<()
             bail!("--out {} exists and is not a directory", out.display());
         }
         if fs::read_dir(out)?.next().is_some() {
-            bail!("--out {} is not empty and holds no {MANIFEST}; choose a new or empty directory", out.display());
+            bail!(
+                "--out {} is not empty and holds no {MANIFEST}; choose a new or empty directory",
+                out.display()
+            );
         }
     }
-    fs::create_dir_all(out.join("runs")).with_context(|| format!("cannot create {}", out.display()))?;
-    write_atomic(&manifest, (serde_json::to_string_pretty(config)? + "\n").as_bytes())
+    fs::create_dir_all(out.join("runs"))
+        .with_context(|| format!("cannot create {}", out.display()))?;
+    write_atomic(
+        &manifest,
+        (serde_json::to_string_pretty(config)? + "\n").as_bytes(),
+    )
 }
 
 /// The runs still to do; incomplete run directories (no `summary.json`) are deleted.
@@ -141,7 +161,8 @@ fn pending_runs(out: &Path, plan: Vec<RunSpec>) -> anyhow::Result<Vec<RunSpec>> 
             continue;
         }
         if dir.exists() {
-            fs::remove_dir_all(&dir).with_context(|| format!("cannot remove incomplete run {}", dir.display()))?;
+            fs::remove_dir_all(&dir)
+                .with_context(|| format!("cannot remove incomplete run {}", dir.display()))?;
         }
         pending.push(run);
     }
@@ -161,9 +182,18 @@ fn cost(run: &RunSpec) -> u64 {
 
 enum Event {
     Started,
-    Generation { cost: u64 },
-    Finished { name: String, line: String, steps: u64 },
-    Failed { name: String, error: String },
+    Generation {
+        cost: u64,
+    },
+    Finished {
+        name: String,
+        line: String,
+        steps: u64,
+    },
+    Failed {
+        name: String,
+        error: String,
+    },
 }
 
 /// Runs the replication (or resumes it).
@@ -187,15 +217,27 @@ pub fn run(config: ReplicateConfig) -> anyhow::Result<()> {
     let (tx, rx) = mpsc::channel::<Event>();
     let workers: Vec<_> = (0..config.jobs.min(pending.len()))
         .map(|_| {
-            let (pending, next, tx, out) = (Arc::clone(&pending), Arc::clone(&next), tx.clone(), out.clone());
+            let (pending, next, tx, out) = (
+                Arc::clone(&pending),
+                Arc::clone(&next),
+                tx.clone(),
+                out.clone(),
+            );
             std::thread::spawn(move || loop {
                 let k = next.fetch_add(1, Ordering::SeqCst);
                 let Some(run) = pending.get(k) else { break };
                 let _ = tx.send(Event::Started);
                 let result = run_one(&out, run, &tx);
                 let event = match result {
-                    Ok((line, steps)) => Event::Finished { name: run.name(), line, steps },
-                    Err(e) => Event::Failed { name: run.name(), error: format!("{e:#}") },
+                    Ok((line, steps)) => Event::Finished {
+                        name: run.name(),
+                        line,
+                        steps,
+                    },
+                    Err(e) => Event::Failed {
+                        name: run.name(),
+                        error: format!("{e:#}"),
+                    },
                 };
                 let _ = tx.send(event);
             })
@@ -203,12 +245,16 @@ pub fn run(config: ReplicateConfig) -> anyhow::Result<()> {
         .collect();
     drop(tx);
     let bar = ProgressBar::new(total_cost.max(1));
-    let style = ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {percent}% ETA {eta_precise} {msg}")
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> ");
+    let style = ProgressStyle::with_template(
+        "{elapsed_precise} [{bar:30}] {percent}% ETA {eta_precise} {msg}",
+    )
+    .unwrap_or_else(|_| ProgressStyle::default_bar())
+    .progress_chars("=> ");
     bar.set_style(style);
-    let (mut done, mut running, mut failed, mut steps, mut progress) = (already, 0usize, Vec::new(), 0u64, 0u64);
-    let status = |done: usize, running: usize| format!("runs done {done}/{total}, running {running}");
+    let (mut done, mut running, mut failed, mut steps, mut progress) =
+        (already, 0usize, Vec::new(), 0u64, 0u64);
+    let status =
+        |done: usize, running: usize| format!("runs done {done}/{total}, running {running}");
     bar.set_message(status(done, running));
     for event in rx {
         match event {
@@ -217,12 +263,20 @@ pub fn run(config: ReplicateConfig) -> anyhow::Result<()> {
                 progress += cost;
                 bar.set_position(progress);
             }
-            Event::Finished { name, line, steps: s } => {
+            Event::Finished {
+                name,
+                line,
+                steps: s,
+            } => {
                 running -= 1;
                 done += 1;
                 steps += s;
                 let elapsed = started.elapsed().as_secs_f64();
-                let eta = if progress > 0 { elapsed * (total_cost.saturating_sub(progress)) as f64 / progress as f64 } else { 0.0 };
+                let eta = if progress > 0 {
+                    elapsed * (total_cost.saturating_sub(progress)) as f64 / progress as f64
+                } else {
+                    0.0
+                };
                 bar.suspend(|| {
                     eprintln!("[{elapsed:>7.0} s] {done}/{total} done, {running} running, ETA {eta:.0} s: {name} {line}")
                 });
@@ -236,7 +290,8 @@ pub fn run(config: ReplicateConfig) -> anyhow::Result<()> {
         bar.set_message(status(done, running));
     }
     for w in workers {
-        w.join().map_err(|_| anyhow::anyhow!("a worker thread panicked"))?;
+        w.join()
+            .map_err(|_| anyhow::anyhow!("a worker thread panicked"))?;
     }
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
@@ -244,7 +299,10 @@ pub fn run(config: ReplicateConfig) -> anyhow::Result<()> {
         "runs_total": total, "runs_complete_before": already, "runs_complete_after": done,
         "jobs": config.jobs, "wall_seconds": wall, "robot_steps": steps,
     });
-    let mut log = fs::OpenOptions::new().create(true).append(true).open(out.join("sessions.jsonl"))?;
+    let mut log = fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(out.join("sessions.jsonl"))?;
     writeln!(log, "{session}")?;
     eprintln!("replicate: {done}/{total} runs complete in {}; this session {wall:.1} s, {steps} robot steps", out.display());
     if !failed.is_empty() {
@@ -263,11 +321,15 @@ fn run_one(out: &Path, run: &RunSpec, tx: &mpsc::Sender<Event>) -> anyhow::Resul
     let evaluator = CountingEvaluator::new(SerialEvaluator);
     let counts = evaluator.counts();
     let mut ga = Ga::new(run.ga.clone(), evaluator)?;
-    let _ = tx.send(Event::Generation { cost: run.ga.population as u64 * per_evaluation });
+    let _ = tx.send(Event::Generation {
+        cost: run.ga.population as u64 * per_evaluation,
+    });
     let mut rows = vec![ga.stats().csv_row()];
     while ga.generation() < run.ga.generations {
         rows.push(ga.step()?.csv_row());
-        let _ = tx.send(Event::Generation { cost: 2 * per_evaluation });
+        let _ = tx.send(Event::Generation {
+            cost: 2 * per_evaluation,
+        });
     }
     let best = ga.best();
     let stats = ga.stats();
@@ -289,15 +351,33 @@ fn run_one(out: &Path, run: &RunSpec, tx: &mpsc::Sender<Event>) -> anyhow::Resul
     }
     // The order matters: summary.json last marks the run complete.
     write_atomic(&dir.join("generations.csv"), csv.as_bytes())?;
-    write_atomic(&dir.join("best_genome.json"), (best.genome.to_json() + "\n").as_bytes())?;
-    write_atomic(&dir.join("population.json"), (serde_json::to_string_pretty(ga.population())? + "\n").as_bytes())?;
+    write_atomic(
+        &dir.join("best_genome.json"),
+        (best.genome.to_json() + "\n").as_bytes(),
+    )?;
+    write_atomic(
+        &dir.join("population.json"),
+        (serde_json::to_string_pretty(ga.population())? + "\n").as_bytes(),
+    )?;
     let steps = counts.robot_steps();
     let wall = started.elapsed().as_secs_f64();
     let timing = serde_json::json!({ "wall_seconds": wall, "robot_steps": steps, "steps_per_second": steps as f64 / wall.max(1e-9) });
-    write_atomic(&dir.join("timing.json"), (serde_json::to_string_pretty(&timing)? + "\n").as_bytes())?;
-    write_atomic(&dir.join("summary.json"), (serde_json::to_string_pretty(&summary)? + "\n").as_bytes())?;
-    let first = ga.first_solved().map(|g| g.to_string()).unwrap_or_else(|| "never".into());
-    Ok((format!("{wall:.0} s, best {:.1}, first solved {first}", stats.best), steps))
+    write_atomic(
+        &dir.join("timing.json"),
+        (serde_json::to_string_pretty(&timing)? + "\n").as_bytes(),
+    )?;
+    write_atomic(
+        &dir.join("summary.json"),
+        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
+    )?;
+    let first = ga
+        .first_solved()
+        .map(|g| g.to_string())
+        .unwrap_or_else(|| "never".into());
+    Ok((
+        format!("{wall:.0} s, best {:.1}, first solved {first}", stats.best),
+        steps,
+    ))
 }
 
 #[cfg(test)]
@@ -320,12 +400,32 @@ mod tests {
     fn defaults_are_the_paper_and_quick_is_overridable() {
         let c = parse(&["--out", "x"]).validate().unwrap();
         assert_eq!(c.config, ReplicationConfig::paper(1));
-        let q = parse(&["--out", "x", "--quick", "--repeats", "2", "--tasks", "tmaze", "--synapses", "unipolar,constant"])
-            .validate()
-            .unwrap();
-        assert_eq!((q.config.repeats, q.config.population, q.config.tmaze_generations), (2, 20, 10));
+        let q = parse(&[
+            "--out",
+            "x",
+            "--quick",
+            "--repeats",
+            "2",
+            "--tasks",
+            "tmaze",
+            "--synapses",
+            "unipolar,constant",
+        ])
+        .validate()
+        .unwrap();
+        assert_eq!(
+            (
+                q.config.repeats,
+                q.config.population,
+                q.config.tmaze_generations
+            ),
+            (2, 20, 10)
+        );
         assert_eq!(q.config.tasks, ["tmaze"]);
-        assert_eq!(q.config.synapses, [SynapseType::Unipolar, SynapseType::Constant]);
+        assert_eq!(
+            q.config.synapses,
+            [SynapseType::Unipolar, SynapseType::Constant]
+        );
         assert!(q.config.quick);
         assert!(parse(&["--out", "x", "--jobs", "0"]).validate().is_err());
         assert!(parse(&["--out", "x", "--repeats", "0"]).validate().is_err());
@@ -339,20 +439,30 @@ mod tests {
         let quick = ReplicationConfig::quick(1);
         open_replication(&out, &quick).unwrap();
         open_replication(&out, &quick).unwrap();
-        let other = ReplicationConfig { repeats: 4, ..quick.clone() };
+        let other = ReplicationConfig {
+            repeats: 4,
+            ..quick.clone()
+        };
         let err = open_replication(&out, &other).unwrap_err().to_string();
         assert!(err.contains("different config"), "{err}");
         let stranger = dir.path().join("stranger");
         fs::create_dir_all(&stranger).unwrap();
         fs::write(stranger.join("a.txt"), "x").unwrap();
-        assert!(open_replication(&stranger, &quick).unwrap_err().to_string().contains("not empty"));
+        assert!(open_replication(&stranger, &quick)
+            .unwrap_err()
+            .to_string()
+            .contains("not empty"));
     }
 
     /// Complete runs (summary.json present) are kept, incomplete directories deleted.
     #[test]
     fn incomplete_runs_are_redone() {
         let dir = tempfile::tempdir().unwrap();
-        let config = ReplicationConfig { repeats: 1, tasks: vec!["tmaze".into()], ..ReplicationConfig::quick(1) };
+        let config = ReplicationConfig {
+            repeats: 1,
+            tasks: vec!["tmaze".into()],
+            ..ReplicationConfig::quick(1)
+        };
         let plan = config.plan();
         let runs = dir.path().join("runs");
         fs::create_dir_all(runs.join(plan[0].name())).unwrap();

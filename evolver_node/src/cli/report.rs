@@ -63,7 +63,8 @@ pub struct Inputs {
 }
 
 fn read_json(path: &Path) -> anyhow::Result<serde_json::Value> {
-    let text = fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
+    let text =
+        fs::read_to_string(path).with_context(|| format!("cannot read {}", path.display()))?;
     serde_json::from_str(&text).with_context(|| format!("{} is not JSON", path.display()))
 }
 
@@ -83,7 +84,8 @@ pub fn load(dir: &Path) -> anyhow::Result<Inputs> {
         let final_stats: GenerationStats = serde_json::from_value(summary["final"].clone())
             .with_context(|| format!("{}: no final statistics", run_dir.display()))?;
         let csv = fs::read_to_string(run_dir.join("generations.csv"))?;
-        let curve = parse_generations_csv(&csv).with_context(|| format!("{}", run_dir.display()))?;
+        let curve =
+            parse_generations_csv(&csv).with_context(|| format!("{}", run_dir.display()))?;
         let timing = read_json(&run_dir.join("timing.json")).ok();
         runs.push(RunData {
             task: spec.task,
@@ -93,7 +95,9 @@ pub fn load(dir: &Path) -> anyhow::Result<Inputs> {
             first_solved: summary["first_solved"].as_u64(),
             final_stats,
             curve,
-            best_id: summary["best"]["id"].as_u64().context("summary.json: best.id")?,
+            best_id: summary["best"]["id"]
+                .as_u64()
+                .context("summary.json: best.id")?,
             robot_steps: timing.as_ref().and_then(|t| t["robot_steps"].as_u64()),
             wall_seconds: timing.as_ref().and_then(|t| t["wall_seconds"].as_f64()),
         });
@@ -109,11 +113,22 @@ pub fn load(dir: &Path) -> anyhow::Result<Inputs> {
         .sum();
     let robot_steps = runs.iter().filter_map(|r| r.robot_steps).sum();
     let run_seconds = runs.iter().filter_map(|r| r.wall_seconds).sum();
-    Ok(Inputs { config, planned: plan.len(), runs, wall_seconds, robot_steps, run_seconds })
+    Ok(Inputs {
+        config,
+        planned: plan.len(),
+        runs,
+        wall_seconds,
+        robot_steps,
+        run_seconds,
+    })
 }
 
 /// Re-runs the final best controller of the best T-maze repeat of each synapse type.
-fn replay_best(dir: &Path, inputs: &Inputs, synapses: &[SynapseType]) -> anyhow::Result<Vec<Replayed>> {
+fn replay_best(
+    dir: &Path,
+    inputs: &Inputs,
+    synapses: &[SynapseType],
+) -> anyhow::Result<Vec<Replayed>> {
     let mut out = Vec::new();
     for &s in synapses {
         let best = inputs
@@ -128,38 +143,74 @@ fn replay_best(dir: &Path, inputs: &Inputs, synapses: &[SynapseType]) -> anyhow:
         let mut recorder = VecRecorder::default();
         let evaluation = evaluate(&genome, Task::TMaze, run.seed, run.best_id, &mut recorder)?;
         if evaluation.fitness != run.final_stats.best {
-            bail!("{name}: re-running the best controller gave fitness {} but the run recorded {}", evaluation.fitness, run.final_stats.best);
+            bail!(
+                "{name}: re-running the best controller gave fitness {} but the run recorded {}",
+                evaluation.fitness,
+                run.final_stats.best
+            );
         }
-        out.push(Replayed { run: run.clone(), evaluation, recorder, genome_json: genome.to_json() });
+        out.push(Replayed {
+            run: run.clone(),
+            evaluation,
+            recorder,
+            genome_json: genome.to_json(),
+        });
     }
     Ok(out)
 }
 
 /// A figure to draw, on whichever backend.
 enum Figure<'a> {
-    Generations { title: String, task: Task, rates: bool },
+    Generations {
+        title: String,
+        task: Task,
+        rates: bool,
+    },
     Paths(&'a [Trace<'a>]),
     Weights(&'a [Trace<'a>]),
 }
 
 impl Figure<'_> {
-    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, plotters::coord::Shift>, runs: &[RunData], synapses: &[SynapseType]) -> DrawResult
+    fn draw<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, plotters::coord::Shift>,
+        runs: &[RunData],
+        synapses: &[SynapseType],
+    ) -> DrawResult
     where
         DB::ErrorType: 'static,
     {
         match self {
             Figure::Generations { title, task, rates } => {
-                let panels = if *rates { figures::rate_panels() } else { figures::controller_panels() };
+                let panels = if *rates {
+                    figures::rate_panels()
+                } else {
+                    figures::controller_panels()
+                };
                 figures::draw_generations(root, title, runs, *task, synapses, &panels)
             }
-            Figure::Paths(t) => figures::draw_paths(root, "Figure 9: best T-maze controller of each type, run 0", t),
-            Figure::Weights(t) => figures::draw_weights(root, "Figure 10: best T-maze memristive controllers, first 900 robot steps of run 0", t),
+            Figure::Paths(t) => figures::draw_paths(
+                root,
+                "Figure 9: best T-maze controller of each type, run 0",
+                t,
+            ),
+            Figure::Weights(t) => figures::draw_weights(
+                root,
+                "Figure 10: best T-maze memristive controllers, first 900 robot steps of run 0",
+                t,
+            ),
         }
     }
 }
 
 /// Draws one figure as `<stem>.png` and `<stem>.svg`.
-fn draw_both(dir: &Path, stem: &str, figure: &Figure<'_>, runs: &[RunData], synapses: &[SynapseType]) -> anyhow::Result<()> {
+fn draw_both(
+    dir: &Path,
+    stem: &str,
+    figure: &Figure<'_>,
+    runs: &[RunData],
+    synapses: &[SynapseType],
+) -> anyhow::Result<()> {
     let size = match figure {
         Figure::Generations { .. } => (1100, 900),
         _ => (1200, 620),
@@ -167,11 +218,15 @@ fn draw_both(dir: &Path, stem: &str, figure: &Figure<'_>, runs: &[RunData], syna
     let png = dir.join(format!("{stem}.png"));
     {
         let root = BitMapBackend::new(&png, size).into_drawing_area();
-        figure.draw(&root, runs, synapses).map_err(|e| anyhow::anyhow!("drawing {}: {e}", png.display()))?;
+        figure
+            .draw(&root, runs, synapses)
+            .map_err(|e| anyhow::anyhow!("drawing {}: {e}", png.display()))?;
     }
     let svg = dir.join(format!("{stem}.svg"));
     let root = SVGBackend::new(&svg, size).into_drawing_area();
-    figure.draw(&root, runs, synapses).map_err(|e| anyhow::anyhow!("drawing {}: {e}", svg.display()))?;
+    figure
+        .draw(&root, runs, synapses)
+        .map_err(|e| anyhow::anyhow!("drawing {}: {e}", svg.display()))?;
     Ok(())
 }
 
@@ -183,33 +238,110 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
     let synapses = inputs.config.synapses.clone();
     let tasks = inputs.config.parsed_tasks()?;
     let figures_dir = out.join("figures");
-    fs::create_dir_all(&figures_dir).with_context(|| format!("cannot create {}", figures_dir.display()))?;
+    fs::create_dir_all(&figures_dir)
+        .with_context(|| format!("cannot create {}", figures_dir.display()))?;
     let runs = &inputs.runs;
     for &task in &tasks {
-        let (a, b) = if task == Task::Phototaxis { (5, 6) } else { (7, 8) };
+        let (a, b) = if task == Task::Phototaxis {
+            (5, 6)
+        } else {
+            (7, 8)
+        };
         let title = format!("Figure {a}: {task}, mean over repeats (bars: standard error)");
-        draw_both(&figures_dir, &format!("fig{a}_{task}"), &Figure::Generations { title, task, rates: false }, runs, &synapses)?;
-        let title = format!("Figure {b}: {task}, mutation rates, mean over repeats (bars: standard error)");
-        draw_both(&figures_dir, &format!("fig{b}_{task}"), &Figure::Generations { title, task, rates: true }, runs, &synapses)?;
+        draw_both(
+            &figures_dir,
+            &format!("fig{a}_{task}"),
+            &Figure::Generations {
+                title,
+                task,
+                rates: false,
+            },
+            runs,
+            &synapses,
+        )?;
+        let title =
+            format!("Figure {b}: {task}, mutation rates, mean over repeats (bars: standard error)");
+        draw_both(
+            &figures_dir,
+            &format!("fig{b}_{task}"),
+            &Figure::Generations {
+                title,
+                task,
+                rates: true,
+            },
+            runs,
+            &synapses,
+        )?;
     }
-    let replayed = if tasks.contains(&Task::TMaze) { replay_best(dir, &inputs, &synapses)? } else { Vec::new() };
-    let run0: Vec<Vec<_>> = replayed.iter().map(|r| r.recorder.steps.iter().filter(|s| s.run == 0).cloned().collect()).collect();
+    let replayed = if tasks.contains(&Task::TMaze) {
+        replay_best(dir, &inputs, &synapses)?
+    } else {
+        Vec::new()
+    };
+    let run0: Vec<Vec<_>> = replayed
+        .iter()
+        .map(|r| {
+            r.recorder
+                .steps
+                .iter()
+                .filter(|s| s.run == 0)
+                .cloned()
+                .collect()
+        })
+        .collect();
     if !replayed.is_empty() {
-        let traces: Vec<Trace<'_>> = replayed.iter().zip(&run0).map(|(r, s)| Trace { synapse: r.run.synapse, steps: s }).collect();
-        draw_both(&figures_dir, "fig9_tmaze_paths", &Figure::Paths(&traces), runs, &synapses)?;
-        let memristive: Vec<Trace<'_>> =
-            traces.iter().filter(|t| t.synapse != SynapseType::Constant).map(|t| Trace { synapse: t.synapse, steps: t.steps }).collect();
-        draw_both(&figures_dir, "fig10_tmaze_weights", &Figure::Weights(&memristive), runs, &synapses)?;
+        let traces: Vec<Trace<'_>> = replayed
+            .iter()
+            .zip(&run0)
+            .map(|(r, s)| Trace {
+                synapse: r.run.synapse,
+                steps: s,
+            })
+            .collect();
+        draw_both(
+            &figures_dir,
+            "fig9_tmaze_paths",
+            &Figure::Paths(&traces),
+            runs,
+            &synapses,
+        )?;
+        let memristive: Vec<Trace<'_>> = traces
+            .iter()
+            .filter(|t| t.synapse != SynapseType::Constant)
+            .map(|t| Trace {
+                synapse: t.synapse,
+                steps: t.steps,
+            })
+            .collect();
+        draw_both(
+            &figures_dir,
+            "fig10_tmaze_weights",
+            &Figure::Weights(&memristive),
+            runs,
+            &synapses,
+        )?;
         for r in &replayed {
-            write_atomic(&figures_dir.join(format!("best_tmaze_{}.json", r.run.synapse)), (r.genome_json.clone() + "\n").as_bytes())?;
+            write_atomic(
+                &figures_dir.join(format!("best_tmaze_{}.json", r.run.synapse)),
+                (r.genome_json.clone() + "\n").as_bytes(),
+            )?;
         }
     }
     let report = text::report_markdown(&inputs, &tasks, &synapses, &replayed, &run0);
     write_atomic(&out.join("REPORT.md"), report.as_bytes())?;
-    write_atomic(&out.join("runs.csv"), evolver_node::report::runs_csv(runs).as_bytes())?;
-    write_atomic(&out.join("curves.csv"), evolver_node::report::curves_csv(runs, &tasks, &synapses).as_bytes())?;
+    write_atomic(
+        &out.join("runs.csv"),
+        evolver_node::report::runs_csv(runs).as_bytes(),
+    )?;
+    write_atomic(
+        &out.join("curves.csv"),
+        evolver_node::report::curves_csv(runs, &tasks, &synapses).as_bytes(),
+    )?;
     let summary = text::summary_json(&inputs, &synapses, &replayed);
-    write_atomic(&out.join("summary.json"), (serde_json::to_string_pretty(&summary)? + "\n").as_bytes())?;
+    write_atomic(
+        &out.join("summary.json"),
+        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
+    )?;
     if out != *dir {
         for f in [MANIFEST, "sessions.jsonl"] {
             if dir.join(f).exists() {
@@ -217,6 +349,11 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
             }
         }
     }
-    eprintln!("report: {} of {} runs; wrote {}", runs.len(), inputs.planned, out.join("REPORT.md").display());
+    eprintln!(
+        "report: {} of {} runs; wrote {}",
+        runs.len(),
+        inputs.planned,
+        out.join("REPORT.md").display()
+    );
     Ok(())
 }

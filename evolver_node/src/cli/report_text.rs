@@ -3,7 +3,9 @@
 use arena_sim_node::Task;
 use evolver_node::recorder::StepRecord;
 use evolver_node::report::tables::{num, pval, test};
-use evolver_node::report::{claim_verdicts, counts, render_table, tables_json, values, Metric, Sample};
+use evolver_node::report::{
+    claim_verdicts, counts, render_table, tables_json, values, Metric, Sample,
+};
 use snn_controller_node::genome::SynapseType;
 
 use super::{Inputs, Replayed};
@@ -28,27 +30,52 @@ pub fn command(inputs: &Inputs) -> String {
 fn headline(inputs: &Inputs, tasks: &[Task], synapses: &[SynapseType]) -> String {
     let runs = &inputs.runs;
     let mut out = String::new();
-    let paper = |t: Task| if t == Task::Phototaxis { "0.26 vs 14.7 vs 77.6" } else { "12.47 vs 47.93 vs 27.73" };
+    let paper = |t: Task| {
+        if t == Task::Phototaxis {
+            "0.26 vs 14.7 vs 77.6"
+        } else {
+            "12.47 vs 47.93 vs 27.73"
+        }
+    };
     for &task in tasks {
         let mut parts = Vec::new();
         for &s in synapses {
             let (n, never) = counts(runs, task, s);
             let sample = Sample::of(&values(runs, task, s, Metric::GensToSolve));
-            let mean = if sample.n == 0 { "—".into() } else { num(sample.mean) };
+            let mean = if sample.n == 0 {
+                "—".into()
+            } else {
+                num(sample.mean)
+            };
             parts.push(format!("{s} {mean} (solved in {}/{n})", n - never));
         }
-        out.push_str(&format!("- **{task}**: generations to solve {} — paper {}.", parts.join(", "), paper(task)));
+        out.push_str(&format!(
+            "- **{task}**: generations to solve {} — paper {}.",
+            parts.join(", "),
+            paper(task)
+        ));
         let mut tests = Vec::new();
         let mut faster_than_all = true;
         for other in [SynapseType::Bipolar, SynapseType::Constant] {
             if !synapses.contains(&other) || !synapses.contains(&SynapseType::Unipolar) {
                 continue;
             }
-            match test(runs, task, Metric::GensToSolve, SynapseType::Unipolar, other) {
+            match test(
+                runs,
+                task,
+                Metric::GensToSolve,
+                SynapseType::Unipolar,
+                other,
+            ) {
                 Some(t) => {
                     let faster = t.t < 0.0 && t.significant(0.05);
                     faster_than_all &= faster;
-                    tests.push(format!("unipolar vs {other}: t({:.0}) = {:.2}, p = {}", t.df, t.t, pval(t.p_value)));
+                    tests.push(format!(
+                        "unipolar vs {other}: t({:.0}) = {:.2}, p = {}",
+                        t.df,
+                        t.t,
+                        pval(t.p_value)
+                    ));
                 }
                 None => {
                     faster_than_all = false;
@@ -96,10 +123,17 @@ pub fn report_markdown(
 ) -> String {
     let runs = &inputs.runs;
     let c = &inputs.config;
-    let mut md = String::from("# Replication report: \"Evolving Unipolar Memristor Spiking Neural Networks\"\n\n");
-    md.push_str("Written by `evolver_node report DIR` from the runs of `evolver_node replicate`.\n\n");
+    let mut md = String::from(
+        "# Replication report: \"Evolving Unipolar Memristor Spiking Neural Networks\"\n\n",
+    );
+    md.push_str(
+        "Written by `evolver_node report DIR` from the runs of `evolver_node replicate`.\n\n",
+    );
     md.push_str(&format!("- Command: `{}`\n", command(inputs)));
-    let paper_size = c.repeats == 30 && c.population == 100 && c.phototaxis_generations == 1000 && c.tmaze_generations == 500;
+    let paper_size = c.repeats == 30
+        && c.population == 100
+        && c.phototaxis_generations == 1000
+        && c.tmaze_generations == 500;
     md.push_str(&format!(
         "- Size: {} of {} planned runs complete{}; repeats {}, population {}, generations {} (phototaxis) / {} (T-maze), node rule {}, seed {}.{}\n",
         runs.len(),
@@ -113,7 +147,13 @@ pub fn report_markdown(
         c.seed,
         if paper_size { " This is the paper's size (§9)." } else { " **Smaller than the paper's study** (30 repeats, population 100, 1000 / 500 generations)." }
     ));
-    let rate = |steps: u64, secs: f64| if secs > 0.0 { format!("{:.0}", steps as f64 / secs) } else { "—".into() };
+    let rate = |steps: u64, secs: f64| {
+        if secs > 0.0 {
+            format!("{:.0}", steps as f64 / secs)
+        } else {
+            "—".into()
+        }
+    };
     if inputs.wall_seconds <= 0.0 {
         md.push_str("- Wall time: no `replicate` session has finished yet (the replication is still running; each session appends its wall time to sessions.jsonl when it ends).\n");
     }
@@ -130,8 +170,14 @@ pub fn report_markdown(
     md.push('\n');
     md.push_str("Where this replication differs from the paper, the MODEL.md decision most likely responsible:\n\n");
     let solved_share = |task: Task| {
-        let (n, never) = synapses.iter().map(|&s| counts(runs, task, s)).fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
-        let gens: Vec<f64> = synapses.iter().flat_map(|&s| values(runs, task, s, Metric::GensToSolve)).collect();
+        let (n, never) = synapses
+            .iter()
+            .map(|&s| counts(runs, task, s))
+            .fold((0, 0), |a, b| (a.0 + b.0, a.1 + b.1));
+        let gens: Vec<f64> = synapses
+            .iter()
+            .flat_map(|&s| values(runs, task, s, Metric::GensToSolve))
+            .collect();
         (n, n - never, Sample::of(&gens).mean)
     };
     let (n, solved, mean) = solved_share(Task::Phototaxis);
@@ -153,7 +199,11 @@ pub fn report_markdown(
         "Table 4: T-maze mutation rates",
     ];
     for table in 1..=4u8 {
-        let task = if table <= 2 { Task::Phototaxis } else { Task::TMaze };
+        let task = if table <= 2 {
+            Task::Phototaxis
+        } else {
+            Task::TMaze
+        };
         if !tasks.contains(&task) {
             continue;
         }
@@ -166,7 +216,10 @@ pub fn report_markdown(
         });
         let mine: Vec<_> = verdicts.iter().filter(|v| v.claim.table == table).collect();
         let held = mine.iter().filter(|v| v.holds == Some(true)).count();
-        md.push_str(&format!("**The paper's claims on this table: {held} of {} hold here.**\n\n", mine.len()));
+        md.push_str(&format!(
+            "**The paper's claims on this table: {held} of {} hold here.**\n\n",
+            mine.len()
+        ));
         for v in mine {
             md.push_str(&format!("- {}\n", v.text));
         }
@@ -174,7 +227,11 @@ pub fn report_markdown(
     }
     md.push_str("## Figures\n\n");
     for &task in tasks {
-        let (a, b) = if task == Task::Phototaxis { (5, 6) } else { (7, 8) };
+        let (a, b) = if task == Task::Phototaxis {
+            (5, 6)
+        } else {
+            (7, 8)
+        };
         md.push_str(&format!("![Figure {a}](figures/fig{a}_{task}.png)\n\n![Figure {b}](figures/fig{b}_{task}.png)\n\n"));
     }
     if !replayed.is_empty() {
@@ -183,8 +240,12 @@ pub fn report_markdown(
         md.push_str("| type | repeat | fitness | runs reaching R1 | runs reaching R2 | run 0 steps (phase 1 + 2) | mean weight, first 900 steps | weight changes, first 900 steps |\n|---|---|---|---|---|---|---|---|\n");
         for (r, steps) in replayed.iter().zip(run0) {
             let shown = &steps[..steps.len().min(900)];
-            let w = shown.iter().map(|s| s.report.mean_weight).sum::<f64>() / shown.len().max(1) as f64;
-            let changes: u64 = shown.iter().map(|s| u64::from(s.report.weight_changes)).sum();
+            let w =
+                shown.iter().map(|s| s.report.mean_weight).sum::<f64>() / shown.len().max(1) as f64;
+            let changes: u64 = shown
+                .iter()
+                .map(|s| u64::from(s.report.weight_changes))
+                .sum();
             let e = &r.evaluation;
             let r0 = &e.runs[0];
             md.push_str(&format!(
@@ -209,7 +270,11 @@ pub fn report_markdown(
 }
 
 /// summary.json: sizes, timing, tables with the paper's values, claim verdicts.
-pub fn summary_json(inputs: &Inputs, synapses: &[SynapseType], replayed: &[Replayed]) -> serde_json::Value {
+pub fn summary_json(
+    inputs: &Inputs,
+    synapses: &[SynapseType],
+    replayed: &[Replayed],
+) -> serde_json::Value {
     let verdicts: Vec<serde_json::Value> = claim_verdicts(&inputs.runs, synapses)
         .into_iter()
         .map(|v| {

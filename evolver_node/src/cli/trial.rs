@@ -63,7 +63,15 @@ impl TrialArgs {
         if self.backend.backend == Backend::Graph && self.path.is_some() {
             anyhow::bail!("--path records in process only: drop it with --backend graph (record the graph with a bag instead)");
         }
-        Ok(TrialConfig { task: self.task, genome, seed: self.seed, individual: self.individual, path: self.path, backend: self.backend, record: self.record })
+        Ok(TrialConfig {
+            task: self.task,
+            genome,
+            seed: self.seed,
+            individual: self.individual,
+            path: self.path,
+            backend: self.backend,
+            record: self.record,
+        })
     }
 }
 
@@ -85,26 +93,49 @@ pub fn report(config: &TrialConfig, eval: &Evaluation) -> serde_json::Value {
 pub fn run(config: TrialConfig) -> anyhow::Result<()> {
     if let Some(dir) = &config.record {
         let source = "evolver_node trial --record (in process)";
-        let (eval, messages) =
-            super::record::evaluate_recorded(&config.genome, config.task, config.seed, config.individual, dir, source)?;
+        let (eval, messages) = super::record::evaluate_recorded(
+            &config.genome,
+            config.task,
+            config.seed,
+            config.individual,
+            dir,
+            source,
+        )?;
         eprintln!("recorded {messages} messages to {}", dir.display());
         println!("{}", serde_json::to_string_pretty(&report(&config, &eval))?);
         return Ok(());
     }
-    let eval = match &config.path {
-        None if config.backend.backend == Backend::Graph => {
-            config.backend.evaluator()?.evaluate(&config.genome, config.task, config.seed, config.individual)?
-        }
-        None => evaluate(&config.genome, config.task, config.seed, config.individual, &mut NullRecorder)?,
-        Some(path) => {
-            let file = File::create(path).with_context(|| format!("cannot create --path {}", path.display()))?;
-            let mut recorder = CsvPathRecorder::new(BufWriter::new(file))?;
-            let eval = evaluate(&config.genome, config.task, config.seed, config.individual, &mut recorder)
+    let eval =
+        match &config.path {
+            None if config.backend.backend == Backend::Graph => config
+                .backend
+                .evaluator()?
+                .evaluate(&config.genome, config.task, config.seed, config.individual)?,
+            None => evaluate(
+                &config.genome,
+                config.task,
+                config.seed,
+                config.individual,
+                &mut NullRecorder,
+            )?,
+            Some(path) => {
+                let file = File::create(path)
+                    .with_context(|| format!("cannot create --path {}", path.display()))?;
+                let mut recorder = CsvPathRecorder::new(BufWriter::new(file))?;
+                let eval = evaluate(
+                    &config.genome,
+                    config.task,
+                    config.seed,
+                    config.individual,
+                    &mut recorder,
+                )
                 .with_context(|| format!("while writing --path {}", path.display()))?;
-            recorder.finish().with_context(|| format!("cannot finish --path {}", path.display()))?;
-            eval
-        }
-    };
+                recorder
+                    .finish()
+                    .with_context(|| format!("cannot finish --path {}", path.display()))?;
+                eval
+            }
+        };
     println!("{}", serde_json::to_string_pretty(&report(&config, &eval))?);
     Ok(())
 }
@@ -118,10 +149,21 @@ mod tests {
     #[test]
     fn parses_trial_arguments() {
         let cli = Cli::try_parse_from([
-            "evolver_node", "trial", "--task", "tmaze", "--genome", "g.json", "--seed", "7", "--path", "p.csv",
+            "evolver_node",
+            "trial",
+            "--task",
+            "tmaze",
+            "--genome",
+            "g.json",
+            "--seed",
+            "7",
+            "--path",
+            "p.csv",
         ])
         .unwrap();
-        let Command::Trial(args) = cli.command else { panic!("not trial") };
+        let Command::Trial(args) = cli.command else {
+            panic!("not trial")
+        };
         assert_eq!(args.task, Task::TMaze);
         assert_eq!(args.seed, 7);
         assert_eq!(args.individual, 0);
@@ -130,11 +172,30 @@ mod tests {
 
     #[test]
     fn rejects_bad_trial_arguments() {
-        let bad_task = Cli::try_parse_from(["evolver_node", "trial", "--task", "maze", "--genome", "g", "--seed", "1"]);
+        let bad_task = Cli::try_parse_from([
+            "evolver_node",
+            "trial",
+            "--task",
+            "maze",
+            "--genome",
+            "g",
+            "--seed",
+            "1",
+        ]);
         assert!(bad_task.unwrap_err().to_string().contains("maze"));
-        let no_seed = Cli::try_parse_from(["evolver_node", "trial", "--task", "tmaze", "--genome", "g"]);
+        let no_seed =
+            Cli::try_parse_from(["evolver_node", "trial", "--task", "tmaze", "--genome", "g"]);
         assert!(no_seed.is_err());
-        let bad_seed = Cli::try_parse_from(["evolver_node", "trial", "--task", "tmaze", "--genome", "g", "--seed", "-1"]);
+        let bad_seed = Cli::try_parse_from([
+            "evolver_node",
+            "trial",
+            "--task",
+            "tmaze",
+            "--genome",
+            "g",
+            "--seed",
+            "-1",
+        ]);
         assert!(bad_seed.is_err());
     }
 }

@@ -43,14 +43,26 @@ pub struct GraphEvaluator {
 
 impl GraphEvaluator {
     /// Connects to the pairs in `namespaces` (waits until their services are reachable).
-    pub fn connect(base: &GraphOptions, namespaces: &[String], timeouts: Timeouts) -> Result<GraphEvaluator, EvolverError> {
+    pub fn connect(
+        base: &GraphOptions,
+        namespaces: &[String],
+        timeouts: Timeouts,
+    ) -> Result<GraphEvaluator, EvolverError> {
         let workers = namespaces
             .iter()
             .map(|ns| Worker::connect(base, ns, timeouts))
             .collect::<Result<Vec<_>, _>>()
-            .map_err(|message| EvolverError::Backend { backend: BACKEND, individual: 0, message })?;
+            .map_err(|message| EvolverError::Backend {
+                backend: BACKEND,
+                individual: 0,
+                message,
+            })?;
         if workers.is_empty() {
-            return Err(EvolverError::Backend { backend: BACKEND, individual: 0, message: "no worker namespaces given".into() });
+            return Err(EvolverError::Backend {
+                backend: BACKEND,
+                individual: 0,
+                message: "no worker namespaces given".into(),
+            });
         }
         Ok(GraphEvaluator { workers })
     }
@@ -61,15 +73,25 @@ impl GraphEvaluator {
     }
 }
 
-fn evaluate_on(worker: &mut Worker, genome: &Genome, task: Task, seed: u64, individual: u64) -> Result<Evaluation, EvolverError> {
-    genome.validate().map_err(|source| EvolverError::Genome { individual, source })?;
+fn evaluate_on(
+    worker: &mut Worker,
+    genome: &Genome,
+    task: Task,
+    seed: u64,
+    individual: u64,
+) -> Result<Evaluation, EvolverError> {
+    genome
+        .validate()
+        .map_err(|source| EvolverError::Genome { individual, source })?;
     let json = genome.to_json();
     evaluate_with(task, seed, individual, |start| {
-        worker.run(&json, genome, start).map_err(|e| EvolverError::Backend {
-            backend: BACKEND,
-            individual,
-            message: format!("worker {} run {}: {e}", worker.namespace(), start.run),
-        })
+        worker
+            .run(&json, genome, start)
+            .map_err(|e| EvolverError::Backend {
+                backend: BACKEND,
+                individual,
+                message: format!("worker {} run {}: {e}", worker.namespace(), start.run),
+            })
     })
 }
 
@@ -78,13 +100,31 @@ impl Evaluator for GraphEvaluator {
         BACKEND
     }
 
-    fn evaluate(&mut self, genome: &Genome, task: Task, experiment_seed: u64, individual: u64) -> Result<Evaluation, EvolverError> {
-        evaluate_on(&mut self.workers[0], genome, task, experiment_seed, individual)
+    fn evaluate(
+        &mut self,
+        genome: &Genome,
+        task: Task,
+        experiment_seed: u64,
+        individual: u64,
+    ) -> Result<Evaluation, EvolverError> {
+        evaluate_on(
+            &mut self.workers[0],
+            genome,
+            task,
+            experiment_seed,
+            individual,
+        )
     }
 
-    fn evaluate_batch(&mut self, jobs: &[Job<'_>], task: Task, experiment_seed: u64) -> Result<Vec<Evaluation>, EvolverError> {
+    fn evaluate_batch(
+        &mut self,
+        jobs: &[Job<'_>],
+        task: Task,
+        experiment_seed: u64,
+    ) -> Result<Vec<Evaluation>, EvolverError> {
         let next = AtomicUsize::new(0);
-        let results: Vec<Mutex<Option<Result<Evaluation, EvolverError>>>> = jobs.iter().map(|_| Mutex::new(None)).collect();
+        let results: Vec<Mutex<Option<Result<Evaluation, EvolverError>>>> =
+            jobs.iter().map(|_| Mutex::new(None)).collect();
         std::thread::scope(|scope| {
             for worker in &mut self.workers {
                 let (next, results) = (&next, &results);
@@ -107,7 +147,11 @@ impl Evaluator for GraphEvaluator {
             .zip(jobs)
             .map(|(slot, job)| {
                 slot.into_inner().ok().flatten().unwrap_or_else(|| {
-                    Err(EvolverError::Backend { backend: BACKEND, individual: job.individual, message: "no worker left to run it".into() })
+                    Err(EvolverError::Backend {
+                        backend: BACKEND,
+                        individual: job.individual,
+                        message: "no worker left to run it".into(),
+                    })
                 })
             })
             .collect()

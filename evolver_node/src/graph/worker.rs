@@ -14,7 +14,9 @@ use futures::{FutureExt, StreamExt};
 use graph_runtime::{GraphNode, GraphOptions};
 use ros2_client::{Client, Subscription};
 use snn_controller_node::genome::Genome;
-use snn_msgs::{topics, SetGenomeRequest, SetGenomeResponse, StartTrialRequest, StartTrialResponse, TrialStatus};
+use snn_msgs::{
+    topics, SetGenomeRequest, SetGenomeResponse, StartTrialRequest, StartTrialResponse, TrialStatus,
+};
 
 use crate::recorder::RunStart;
 use crate::runner::RunResult;
@@ -34,7 +36,12 @@ pub struct Timeouts {
 
 impl Default for Timeouts {
     fn default() -> Self {
-        Timeouts { reachable: Duration::from_secs(60), call: Duration::from_secs(2), stall: Duration::from_secs(3), attempts: 5 }
+        Timeouts {
+            reachable: Duration::from_secs(60),
+            call: Duration::from_secs(2),
+            stall: Duration::from_secs(3),
+            attempts: 5,
+        }
     }
 }
 
@@ -88,7 +95,11 @@ pub struct Worker {
     node: GraphNode,
 }
 
-async fn within<T>(limit: Duration, what: &'static str, fut: impl std::future::Future<Output = T>) -> Result<T, AttemptError> {
+async fn within<T>(
+    limit: Duration,
+    what: &'static str,
+    fut: impl std::future::Future<Output = T>,
+) -> Result<T, AttemptError> {
     futures::select! {
         v = fut.fuse() => Ok(v),
         _ = FutureExt::fuse(smol::Timer::after(limit)) => Err(AttemptError::Timeout { what, seconds: limit.as_secs_f64() }),
@@ -115,7 +126,10 @@ async fn settle<F: std::future::Future<Output = ()>>(
     loop {
         let left = deadline.saturating_duration_since(Instant::now());
         if left.is_zero() {
-            return Err(AttemptError::Timeout { what, seconds: limit.as_secs_f64() });
+            return Err(AttemptError::Timeout {
+                what,
+                seconds: limit.as_secs_f64(),
+            });
         }
         if within(left.min(RECHECK), what, wait()).await.is_ok() {
             return Ok(());
@@ -125,7 +139,11 @@ async fn settle<F: std::future::Future<Output = ()>>(
 
 /// The run's result from the statuses of its trial: the final one, and the step of the first
 /// phase-2 status (the T-maze phase switch, = steps in phase 1).
-pub fn run_result(start: &RunStart, last: &TrialStatus, phase2_from: Option<u64>) -> Option<RunResult> {
+pub fn run_result(
+    start: &RunStart,
+    last: &TrialStatus,
+    phase2_from: Option<u64>,
+) -> Option<RunResult> {
     let steps = last.step;
     let steps_phase1 = match (start.task, last.phase) {
         (Task::TMaze, 2) => phase2_from?,
@@ -145,14 +163,32 @@ pub fn run_result(start: &RunStart, last: &TrialStatus, phase2_from: Option<u64>
 
 impl Worker {
     /// The client side of the pair in `namespace` (node `evolver` there), its services found.
-    pub fn connect(base: &GraphOptions, namespace: &str, timeouts: Timeouts) -> Result<Worker, String> {
+    pub fn connect(
+        base: &GraphOptions,
+        namespace: &str,
+        timeouts: Timeouts,
+    ) -> Result<Worker, String> {
         let opts = base.clone().with_namespace(namespace);
         let mut node = GraphNode::start(&opts).map_err(|e| e.to_string())?;
-        let set_genome = node.client_of(&topics::SET_GENOME).map_err(|e| e.to_string())?;
-        let start_trial = node.client_of(&topics::START_TRIAL).map_err(|e| e.to_string())?;
-        let status = node.subscribe_to(&topics::TRIAL_STATUS).map_err(|e| e.to_string())?;
-        let worker =
-            Worker { set_genome, start_trial, status, namespace: namespace.to_owned(), timeouts, next_trial_id: 0, reruns: 0, node };
+        let set_genome = node
+            .client_of(&topics::SET_GENOME)
+            .map_err(|e| e.to_string())?;
+        let start_trial = node
+            .client_of(&topics::START_TRIAL)
+            .map_err(|e| e.to_string())?;
+        let status = node
+            .subscribe_to(&topics::TRIAL_STATUS)
+            .map_err(|e| e.to_string())?;
+        let worker = Worker {
+            set_genome,
+            start_trial,
+            status,
+            namespace: namespace.to_owned(),
+            timeouts,
+            next_trial_id: 0,
+            reruns: 0,
+            node,
+        };
         smol::block_on(worker.reachable()).map_err(|e| format!("worker {namespace}: {e}"))?;
         Ok(worker)
     }
@@ -165,9 +201,18 @@ impl Worker {
     async fn reachable(&self) -> Result<(), AttemptError> {
         let (node, limit) = (self.node.node(), self.timeouts.reachable);
         let deadline = Instant::now() + limit;
-        settle(deadline, limit, "set_genome service", || self.set_genome.wait_for_service(node)).await?;
-        settle(deadline, limit, "start_trial service", || self.start_trial.wait_for_service(node)).await?;
-        settle(deadline, limit, "trial_status publisher", || self.status.wait_for_publisher(node)).await?;
+        settle(deadline, limit, "set_genome service", || {
+            self.set_genome.wait_for_service(node)
+        })
+        .await?;
+        settle(deadline, limit, "start_trial service", || {
+            self.start_trial.wait_for_service(node)
+        })
+        .await?;
+        settle(deadline, limit, "trial_status publisher", || {
+            self.status.wait_for_publisher(node)
+        })
+        .await?;
         Ok(())
     }
 
@@ -176,7 +221,12 @@ impl Worker {
     /// matched until its participant lease ends, 50 s with rustdds; until then the sim's
     /// reliable sensor_frame writer has a full send window and its frames are dropped, so a
     /// restarted controller gets no frame for up to that long.)
-    pub fn run(&mut self, genome_json: &str, genome: &Genome, start: &RunStart) -> Result<RunResult, AttemptError> {
+    pub fn run(
+        &mut self,
+        genome_json: &str,
+        genome: &Genome,
+        start: &RunStart,
+    ) -> Result<RunResult, AttemptError> {
         let mut attempt = 1;
         let mut first_failure: Option<Instant> = None;
         loop {
@@ -185,7 +235,8 @@ impl Worker {
                 Err(e)
                     if e.retryable()
                         && (attempt < self.timeouts.attempts
-                            || first_failure.get_or_insert_with(Instant::now).elapsed() < self.timeouts.reachable) =>
+                            || first_failure.get_or_insert_with(Instant::now).elapsed()
+                                < self.timeouts.reachable) =>
                 {
                     first_failure.get_or_insert_with(Instant::now);
                     tracing::warn!(worker = %self.namespace, individual = start.individual, run = start.run, attempt, error = %e,
@@ -199,30 +250,64 @@ impl Worker {
         }
     }
 
-    async fn attempt(&mut self, genome_json: &str, genome: &Genome, start: &RunStart) -> Result<RunResult, AttemptError> {
+    async fn attempt(
+        &mut self,
+        genome_json: &str,
+        genome: &Genome,
+        start: &RunStart,
+    ) -> Result<RunResult, AttemptError> {
         let call = self.timeouts.call;
-        let req = SetGenomeRequest { genome_json: genome_json.to_owned(), synapse_type: genome.synapse.as_str().to_owned() };
+        let req = SetGenomeRequest {
+            genome_json: genome_json.to_owned(),
+            synapse_type: genome.synapse.as_str().to_owned(),
+        };
         let resp = within(call, "set_genome", self.set_genome.async_call_service(req))
             .await?
-            .map_err(|e| AttemptError::Dds { what: "set_genome", reason: format!("{e:?}") })?;
+            .map_err(|e| AttemptError::Dds {
+                what: "set_genome",
+                reason: format!("{e:?}"),
+            })?;
         if !resp.accepted {
-            return Err(AttemptError::Refused { service: "set_genome", message: resp.message });
+            return Err(AttemptError::Refused {
+                service: "set_genome",
+                message: resp.message,
+            });
         }
         self.next_trial_id = self.next_trial_id.wrapping_add(1);
         let trial_id = self.next_trial_id;
-        let req = StartTrialRequest { task: start.task.as_str().into(), seed: start.seed, trial_id, mode: "lockstep".into() };
+        let req = StartTrialRequest {
+            task: start.task.as_str().into(),
+            seed: start.seed,
+            trial_id,
+            mode: "lockstep".into(),
+        };
         let mut statuses = Box::pin(self.status.async_stream());
-        let resp = within(call, "start_trial", self.start_trial.async_call_service(req))
-            .await?
-            .map_err(|e| AttemptError::Dds { what: "start_trial", reason: format!("{e:?}") })?;
+        let resp = within(
+            call,
+            "start_trial",
+            self.start_trial.async_call_service(req),
+        )
+        .await?
+        .map_err(|e| AttemptError::Dds {
+            what: "start_trial",
+            reason: format!("{e:?}"),
+        })?;
         if !resp.accepted {
-            return Err(AttemptError::Refused { service: "start_trial", message: resp.message });
+            return Err(AttemptError::Refused {
+                service: "start_trial",
+                message: resp.message,
+            });
         }
         let mut phase2_from = None;
         let mut last_seen = Instant::now();
         loop {
             let left = self.timeouts.stall.saturating_sub(last_seen.elapsed());
-            let next = within(left, "trial_status of the running trial", statuses.select_next_some()).await?;
+            let next = within(
+                left,
+                "trial_status of the running trial",
+                statuses.select_next_some(),
+            )
+            .await?;
             let Ok((status, _)) = next else { continue };
             if status.trial_id != trial_id {
                 continue;
@@ -246,19 +331,49 @@ mod tests {
     use super::*;
 
     fn start(task: Task) -> RunStart {
-        RunStart { task, experiment_seed: 1, individual: 2, run: 0, seed: 99 }
+        RunStart {
+            task,
+            experiment_seed: 1,
+            individual: 2,
+            run: 0,
+            seed: 99,
+        }
     }
 
     /// §7: a T-maze run that switched phase at step 120 and reached R2 at step 300 took 120
     /// phase-1 and 180 phase-2 steps; fitness st1 + st2 = 300 travels as float64.
     #[test]
     fn the_run_result_follows_from_the_final_status_and_the_phase_switch() {
-        let last = TrialStatus { task: "tmaze".into(), phase: 2, step: 300, fitness: 300.0, reached_r1: true, reached_goal: true, done: true, ..TrialStatus::default() };
+        let last = TrialStatus {
+            task: "tmaze".into(),
+            phase: 2,
+            step: 300,
+            fitness: 300.0,
+            reached_r1: true,
+            reached_goal: true,
+            done: true,
+            ..TrialStatus::default()
+        };
         let r = run_result(&start(Task::TMaze), &last, Some(120)).unwrap();
-        assert_eq!((r.steps, r.steps_phase1, r.steps_phase2, r.fitness, r.seed), (300, 120, 180, 300.0, 99));
-        assert!(run_result(&start(Task::TMaze), &last, None).is_none(), "a missed switch is not guessed");
-        let photo = TrialStatus { phase: 1, step: 8000, fitness: 1234.5, done: true, ..TrialStatus::default() };
+        assert_eq!(
+            (r.steps, r.steps_phase1, r.steps_phase2, r.fitness, r.seed),
+            (300, 120, 180, 300.0, 99)
+        );
+        assert!(
+            run_result(&start(Task::TMaze), &last, None).is_none(),
+            "a missed switch is not guessed"
+        );
+        let photo = TrialStatus {
+            phase: 1,
+            step: 8000,
+            fitness: 1234.5,
+            done: true,
+            ..TrialStatus::default()
+        };
         let r = run_result(&start(Task::Phototaxis), &photo, None).unwrap();
-        assert_eq!((r.steps_phase1, r.steps_phase2, r.reached_r1), (8000, 0, false));
+        assert_eq!(
+            (r.steps_phase1, r.steps_phase2, r.reached_r1),
+            (8000, 0, false)
+        );
     }
 }

@@ -40,7 +40,9 @@ pub fn paths(bag: &RecordedTrial) -> Vec<PathPoints> {
     let mut current = (0u32, 1u8);
     for (topic, _, m) in &bag.messages {
         match m {
-            AnyMessage::SensorFrame(f) if topic == "sensor_frame" => current = (f.trial_id, f.phase),
+            AnyMessage::SensorFrame(f) if topic == "sensor_frame" => {
+                current = (f.trial_id, f.phase)
+            }
             AnyMessage::Odometry(o) if topic == "odom" => {
                 let p = (o.pose.pose.position.x, o.pose.pose.position.y);
                 match out.last_mut() {
@@ -57,11 +59,22 @@ pub fn paths(bag: &RecordedTrial) -> Vec<PathPoints> {
 /// Draws the arena and the paths of `bag` to `out` (.png 900×900 or .svg).
 pub fn plot_trial(bag: &RecordedTrial, out: &Path) -> Result<(), PlotError> {
     let path = out.display().to_string();
-    let ext = out.extension().and_then(|e| e.to_str()).unwrap_or("").to_ascii_lowercase();
-    let fail = |e: &dyn std::fmt::Display| PlotError::Draw { path: path.clone(), message: e.to_string() };
+    let ext = out
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    let fail = |e: &dyn std::fmt::Display| PlotError::Draw {
+        path: path.clone(),
+        message: e.to_string(),
+    };
     match ext.as_str() {
-        "png" => draw(BitMapBackend::new(out, (900, 900)).into_drawing_area(), bag).map_err(|e| fail(&e)),
-        "svg" => draw(SVGBackend::new(out, (900, 900)).into_drawing_area(), bag).map_err(|e| fail(&e)),
+        "png" => {
+            draw(BitMapBackend::new(out, (900, 900)).into_drawing_area(), bag).map_err(|e| fail(&e))
+        }
+        "svg" => {
+            draw(SVGBackend::new(out, (900, 900)).into_drawing_area(), bag).map_err(|e| fail(&e))
+        }
         _ => Err(PlotError::Format { path: path.clone() }),
     }
 }
@@ -77,7 +90,10 @@ const RUN_COLOURS: [RGBColor; 6] = [
 
 type DrawResult = Result<(), Box<dyn std::error::Error>>;
 
-fn draw<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, bag: &RecordedTrial) -> DrawResult
+fn draw<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    bag: &RecordedTrial,
+) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
@@ -97,7 +113,12 @@ where
         .x_label_area_size(35)
         .y_label_area_size(45)
         .build_cartesian_2d(-1.05f64..1.05f64, -1.05f64..1.05f64)?;
-    chart.configure_mesh().disable_mesh().x_desc("x (m)").y_desc("y (m)").draw()?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("x (m)")
+        .y_desc("y (m)")
+        .draw()?;
     // goal zones (MODEL.md §6, §7)
     let zone = RGBColor(255, 235, 150).mix(0.6).filled();
     match task {
@@ -116,15 +137,30 @@ where
     // walls (outer boundary and box faces)
     let arena = Arena::for_task(task);
     for w in arena.walls() {
-        chart.draw_series(LineSeries::new([(w.a.x, w.a.y), (w.b.x, w.b.y)], BLACK.stroke_width(3)))?;
+        chart.draw_series(LineSeries::new(
+            [(w.a.x, w.a.y), (w.b.x, w.b.y)],
+            BLACK.stroke_width(3),
+        ))?;
     }
     let bulb = arena.bulb();
-    chart.draw_series([Circle::new((bulb.x, bulb.y), 9, RGBColor(255, 190, 0).filled())])?;
-    chart.draw_series([Text::new("bulb", (bulb.x - 0.09, bulb.y - 0.06), ("sans-serif", 16))])?;
+    chart.draw_series([Circle::new(
+        (bulb.x, bulb.y),
+        9,
+        RGBColor(255, 190, 0).filled(),
+    )])?;
+    chart.draw_series([Text::new(
+        "bulb",
+        (bulb.x - 0.09, bulb.y - 0.06),
+        ("sans-serif", 16),
+    )])?;
     // paths: one colour per run, phase 2 dashed-looking (thinner, lighter)
     for (run, phase, pts) in paths(bag) {
         let colour = RUN_COLOURS[run as usize % RUN_COLOURS.len()];
-        let style = if phase == 1 { colour.stroke_width(2) } else { colour.mix(0.55).stroke_width(2) };
+        let style = if phase == 1 {
+            colour.stroke_width(2)
+        } else {
+            colour.mix(0.55).stroke_width(2)
+        };
         chart
             .draw_series(LineSeries::new(pts.iter().copied(), style))?
             .label(format!("run {run} phase {phase}"))
@@ -133,7 +169,12 @@ where
             chart.draw_series([Circle::new(start, 4, colour.filled())])?;
         }
     }
-    chart.configure_series_labels().position(SeriesLabelPosition::LowerRight).background_style(WHITE.mix(0.85)).border_style(BLACK).draw()?;
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .draw()?;
     root.present()?;
     Ok(())
 }

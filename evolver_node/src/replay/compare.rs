@@ -24,8 +24,16 @@ pub struct Difference {
 
 impl fmt::Display for Difference {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let field = if self.field.is_empty() { String::new() } else { format!(" field {}", self.field) };
-        write!(f, "topic {}{field} (log time {} ns): bag {} vs replay {}", self.topic, self.log_time, self.recorded, self.replayed)
+        let field = if self.field.is_empty() {
+            String::new()
+        } else {
+            format!(" field {}", self.field)
+        };
+        write!(
+            f,
+            "topic {}{field} (log time {} ns): bag {} vs replay {}",
+            self.topic, self.log_time, self.recorded, self.replayed
+        )
     }
 }
 
@@ -51,7 +59,11 @@ fn first_field(path: &str, a: &Value, b: &Value) -> Option<(String, String, Stri
     match (a, b) {
         (Value::Object(x), Value::Object(y)) => {
             for (k, va) in x {
-                let sub = if path.is_empty() { k.clone() } else { format!("{path}.{k}") };
+                let sub = if path.is_empty() {
+                    k.clone()
+                } else {
+                    format!("{path}.{k}")
+                };
                 match y.get(k) {
                     Some(vb) => {
                         if let Some(d) = first_field(&sub, va, vb) {
@@ -63,9 +75,11 @@ fn first_field(path: &str, a: &Value, b: &Value) -> Option<(String, String, Stri
             }
             None
         }
-        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => {
-            x.iter().zip(y).enumerate().find_map(|(i, (va, vb))| first_field(&format!("{path}[{i}]"), va, vb))
-        }
+        (Value::Array(x), Value::Array(y)) if x.len() == y.len() => x
+            .iter()
+            .zip(y)
+            .enumerate()
+            .find_map(|(i, (va, vb))| first_field(&format!("{path}[{i}]"), va, vb)),
         _ if a == b => None,
         _ => Some((path.to_string(), a.to_string(), b.to_string())),
     }
@@ -73,9 +87,14 @@ fn first_field(path: &str, a: &Value, b: &Value) -> Option<(String, String, Stri
 
 /// The first difference between `recorded` and `replayed`, in (log time, topic) order;
 /// `None` when both hold the same messages. Returns the log time with it.
-pub fn first_difference(recorded: &[(String, u64, AnyMessage)], replayed: &[(String, u64, AnyMessage)]) -> Option<(u64, Difference)> {
+pub fn first_difference(
+    recorded: &[(String, u64, AnyMessage)],
+    replayed: &[(String, u64, AnyMessage)],
+) -> Option<(u64, Difference)> {
     let key = |v: &[(String, u64, AnyMessage)]| -> BTreeMap<(u64, String), AnyMessage> {
-        v.iter().map(|(t, l, m)| ((*l, t.clone()), m.clone())).collect()
+        v.iter()
+            .map(|(t, l, m)| ((*l, t.clone()), m.clone()))
+            .collect()
     };
     let (a, b) = (key(recorded), key(replayed));
     let mut keys: Vec<&(u64, String)> = a.keys().chain(b.keys()).collect();
@@ -83,7 +102,18 @@ pub fn first_difference(recorded: &[(String, u64, AnyMessage)], replayed: &[(Str
     keys.dedup();
     for k in keys {
         let (l, topic) = (k.0, k.1.clone());
-        let diff = |field: String, recorded: String, replayed: String| Some((l, Difference { topic: topic.clone(), log_time: l, field, recorded, replayed }));
+        let diff = |field: String, recorded: String, replayed: String| {
+            Some((
+                l,
+                Difference {
+                    topic: topic.clone(),
+                    log_time: l,
+                    field,
+                    recorded,
+                    replayed,
+                },
+            ))
+        };
         match (a.get(k), b.get(k)) {
             (Some(x), Some(y)) if x == y => {}
             (Some(x), Some(y)) => {

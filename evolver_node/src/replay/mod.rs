@@ -75,19 +75,34 @@ pub struct RecordedTrial {
     pub messages: Vec<(String, u64, AnyMessage)>,
 }
 
-fn meta<'a>(m: &'a BTreeMap<String, BTreeMap<String, String>>, record: &'static str, key: &str) -> Result<&'a str, ReplayError> {
-    m.get(record).and_then(|r| r.get(key)).map(String::as_str).ok_or_else(|| ReplayError::Metadata {
-        record,
-        key: key.to_string(),
-        reason: "missing".into(),
-    })
+fn meta<'a>(
+    m: &'a BTreeMap<String, BTreeMap<String, String>>,
+    record: &'static str,
+    key: &str,
+) -> Result<&'a str, ReplayError> {
+    m.get(record)
+        .and_then(|r| r.get(key))
+        .map(String::as_str)
+        .ok_or_else(|| ReplayError::Metadata {
+            record,
+            key: key.to_string(),
+            reason: "missing".into(),
+        })
 }
 
-fn parse<T: std::str::FromStr>(record: &'static str, key: &str, text: &str) -> Result<T, ReplayError>
+fn parse<T: std::str::FromStr>(
+    record: &'static str,
+    key: &str,
+    text: &str,
+) -> Result<T, ReplayError>
 where
     T::Err: fmt::Display,
 {
-    text.parse().map_err(|e: T::Err| ReplayError::Metadata { record, key: key.to_string(), reason: e.to_string() })
+    text.parse().map_err(|e: T::Err| ReplayError::Metadata {
+        record,
+        key: key.to_string(),
+        reason: e.to_string(),
+    })
 }
 
 impl RecordedTrial {
@@ -96,7 +111,11 @@ impl RecordedTrial {
         let reader = BagReader::open(path)?;
         let m = reader.metadata()?;
         let task: Task = parse("trial", "task", meta(&m, "trial", "task")?)?;
-        let experiment_seed = parse("trial", "experiment_seed", meta(&m, "trial", "experiment_seed")?)?;
+        let experiment_seed = parse(
+            "trial",
+            "experiment_seed",
+            meta(&m, "trial", "experiment_seed")?,
+        )?;
         let individual = parse("trial", "individual", meta(&m, "trial", "individual")?)?;
         let fitness = parse("trial", "fitness", meta(&m, "trial", "fitness")?)?;
         let total_runs: usize = parse("trial", "runs", meta(&m, "trial", "runs")?)?;
@@ -115,11 +134,14 @@ impl RecordedTrial {
             run_starts.push(parse("runs", &key, meta(&m, "runs", &key)?)?);
         }
         let attachments = reader.attachments()?;
-        let genome_text = attachments.iter().find(|a| a.name == GENOME_ATTACHMENT).ok_or_else(|| ReplayError::Metadata {
-            record: "attachments",
-            key: GENOME_ATTACHMENT.into(),
-            reason: "missing".into(),
-        })?;
+        let genome_text = attachments
+            .iter()
+            .find(|a| a.name == GENOME_ATTACHMENT)
+            .ok_or_else(|| ReplayError::Metadata {
+                record: "attachments",
+                key: GENOME_ATTACHMENT.into(),
+                reason: "missing".into(),
+            })?;
         let genome = Genome::from_json(&String::from_utf8_lossy(&genome_text.data))?;
         let mut messages = Vec::new();
         for msg in reader.messages()? {
@@ -129,13 +151,30 @@ impl RecordedTrial {
                 messages.push((topic, msg.log_time, any));
             }
         }
-        let info = TrialInfo { task, genome, experiment_seed, individual, source };
-        Ok(RecordedTrial { info, run_starts, total_runs, fitness, complete, messages })
+        let info = TrialInfo {
+            task,
+            genome,
+            experiment_seed,
+            individual,
+            source,
+        };
+        Ok(RecordedTrial {
+            info,
+            run_starts,
+            total_runs,
+            fitness,
+            complete,
+            messages,
+        })
     }
 
     /// (run, step) of a log time, from the run starts.
     pub fn run_step(&self, log_time: u64) -> (u32, u64) {
-        let run = self.run_starts.iter().rposition(|&s| s <= log_time).unwrap_or(0);
+        let run = self
+            .run_starts
+            .iter()
+            .rposition(|&s| s <= log_time)
+            .unwrap_or(0);
         let start = self.run_starts.get(run).copied().unwrap_or(0);
         (run as u32, (log_time - start.min(log_time)) / ROBOT_STEP_NS)
     }
@@ -163,8 +202,14 @@ pub enum Outcome {
 impl fmt::Display for Outcome {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Outcome::Identical { compared } => write!(f, "identical ({compared} messages compared)"),
-            Outcome::Differs { run, step, difference } => write!(f, "differs at run {run} step {step}: {difference}"),
+            Outcome::Identical { compared } => {
+                write!(f, "identical ({compared} messages compared)")
+            }
+            Outcome::Differs {
+                run,
+                step,
+                difference,
+            } => write!(f, "differs at run {run} step {step}: {difference}"),
         }
     }
 }
@@ -174,7 +219,11 @@ fn locate(bag: &RecordedTrial, found: Option<(u64, Difference)>, compared: usize
         None => Outcome::Identical { compared },
         Some((t, difference)) => {
             let (run, step) = bag.run_step(t);
-            Outcome::Differs { run, step, difference }
+            Outcome::Differs {
+                run,
+                step,
+                difference,
+            }
         }
     }
 }
@@ -187,20 +236,41 @@ fn locate(bag: &RecordedTrial, found: Option<(u64, Difference)>, compared: usize
 pub fn check(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
     let i = &bag.info;
     let mut msgs = TrialMessages::new(VecSink::default());
-    evaluate(&i.genome, i.task, i.experiment_seed, i.individual, &mut msgs)?;
+    evaluate(
+        &i.genome,
+        i.task,
+        i.experiment_seed,
+        i.individual,
+        &mut msgs,
+    )?;
     let (sink, spans) = msgs.into_parts();
-    let mut rerun: Vec<(String, u64, AnyMessage)> = sink.messages.into_iter().map(|(t, l, m)| (t.to_string(), l, m)).collect();
-    if let Some(next) = spans.get(bag.run_starts.len()).filter(|_| bag.run_starts.len() < bag.total_runs) {
+    let mut rerun: Vec<(String, u64, AnyMessage)> = sink
+        .messages
+        .into_iter()
+        .map(|(t, l, m)| (t.to_string(), l, m))
+        .collect();
+    if let Some(next) = spans
+        .get(bag.run_starts.len())
+        .filter(|_| bag.run_starts.len() < bag.total_runs)
+    {
         rerun.retain(|(_, l, _)| *l < next.start_ns);
     }
     if !bag.complete {
         let last = bag.messages.iter().map(|(_, l, _)| *l).max().unwrap_or(0);
-        let at_last: std::collections::HashSet<&str> =
-            bag.messages.iter().filter(|(_, l, _)| *l == last).map(|(t, _, _)| t.as_str()).collect();
+        let at_last: std::collections::HashSet<&str> = bag
+            .messages
+            .iter()
+            .filter(|(_, l, _)| *l == last)
+            .map(|(t, _, _)| t.as_str())
+            .collect();
         rerun.retain(|(t, l, _)| *l < last || (*l == last && at_last.contains(t.as_str())));
     }
     let compared = bag.messages.len();
-    Ok(locate(bag, first_difference(&bag.messages, &rerun), compared))
+    Ok(locate(
+        bag,
+        first_difference(&bag.messages, &rerun),
+        compared,
+    ))
 }
 
 /// Feeds the recorded sensor frames to a fresh network (reset when the trial id changes)
@@ -208,8 +278,12 @@ pub fn check(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
 /// frames the bag holds an answer to are stepped.
 pub fn drive(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
     let mut network = Network::try_new(&bag.info.genome)?;
-    let answered: std::collections::HashSet<u64> =
-        bag.messages.iter().filter(|(t, _, _)| t == "wheel_cmd").map(|(_, l, _)| *l).collect();
+    let answered: std::collections::HashSet<u64> = bag
+        .messages
+        .iter()
+        .filter(|(t, _, _)| t == "wheel_cmd")
+        .map(|(_, l, _)| *l)
+        .collect();
     let recorded: Vec<(String, u64, AnyMessage)> = bag
         .messages
         .iter()
@@ -219,7 +293,9 @@ pub fn drive(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
     let mut driven = Vec::with_capacity(recorded.len());
     let mut trial_id = None;
     for (topic, t, m) in &bag.messages {
-        let AnyMessage::SensorFrame(frame) = m else { continue };
+        let AnyMessage::SensorFrame(frame) = m else {
+            continue;
+        };
         if topic != "sensor_frame" || !answered.contains(t) {
             continue;
         }
@@ -228,10 +304,19 @@ pub fn drive(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
             trial_id = Some(frame.trial_id);
         }
         let report = network.robot_step(&frame.network_inputs());
-        let c = controller_messages(&report, frame.step, report.action.wheel_speeds(WHEEL_SPEED_MAX), *t);
+        let c = controller_messages(
+            &report,
+            frame.step,
+            report.action.wheel_speeds(WHEEL_SPEED_MAX),
+            *t,
+        );
         driven.push(("wheel_cmd".to_string(), *t, c.wheel_cmd.into()));
         driven.push(("cmd_vel".to_string(), *t, c.cmd_vel.into()));
-        driven.push(("network_activity".to_string(), *t, c.network_activity.into()));
+        driven.push((
+            "network_activity".to_string(),
+            *t,
+            c.network_activity.into(),
+        ));
     }
     let compared = recorded.len();
     Ok(locate(bag, first_difference(&recorded, &driven), compared))

@@ -10,7 +10,13 @@ use snn_controller_node::genome::SynapseType;
 
 fn record(dir: &Path) -> RecordedTrial {
     let genome = crate::mutation::random_genome(SynapseType::Unipolar, &mut experiment_rng(4));
-    let info = TrialInfo { task: Task::TMaze, genome: genome.clone(), experiment_seed: 9, individual: 1, source: "test".into() };
+    let info = TrialInfo {
+        task: Task::TMaze,
+        genome: genome.clone(),
+        experiment_seed: 9,
+        individual: 1,
+        source: "test".into(),
+    };
     let mut rec = BagRecorder::create(dir, info).unwrap();
     evaluate(&genome, Task::TMaze, 9, 1, &mut rec as &mut dyn Recorder).unwrap();
     rec.finish().unwrap();
@@ -21,9 +27,16 @@ fn record(dir: &Path) -> RecordedTrial {
 fn altered_copy(src: &Path, bag: &RecordedTrial, dir: &Path, step: u64) {
     let reader = BagReader::open(src).unwrap();
     let mut out = TrialBag::create(dir, "/").unwrap();
-    let names: Vec<&'static str> = snn_msgs::topics::TOPIC_TABLE.iter().map(|e| e.name).collect();
+    let names: Vec<&'static str> = snn_msgs::topics::TOPIC_TABLE
+        .iter()
+        .map(|e| e.name)
+        .collect();
     for (topic, t, m) in &bag.messages {
-        let name = names.iter().find(|n| **n == topic.as_str()).copied().unwrap();
+        let name = names
+            .iter()
+            .find(|n| **n == topic.as_str())
+            .copied()
+            .unwrap();
         let mut m = m.clone();
         if let AnyMessage::Odometry(o) = &mut m {
             if *t == step * ROBOT_STEP_NS {
@@ -51,12 +64,22 @@ fn check_and_drive_say_identical_and_an_altered_bag_is_caught() {
     assert_eq!(bag.fitness, 8000.0);
     let n = bag.messages.len();
     assert_eq!(check(&bag).unwrap(), Outcome::Identical { compared: n });
-    assert_eq!(drive(&bag).unwrap(), Outcome::Identical { compared: 3 * 4000 });
+    assert_eq!(
+        drive(&bag).unwrap(),
+        Outcome::Identical { compared: 3 * 4000 }
+    );
 
     let bad_dir = tmp.path().join("altered");
     altered_copy(&src, &bag, &bad_dir, 1234);
     let bad = RecordedTrial::load(&bad_dir).unwrap();
-    let Outcome::Differs { run, step, difference } = check(&bad).unwrap() else { panic!("not caught") };
+    let Outcome::Differs {
+        run,
+        step,
+        difference,
+    } = check(&bad).unwrap()
+    else {
+        panic!("not caught")
+    };
     assert_eq!((run, step, difference.topic.as_str()), (0, 1234, "odom"));
     assert_eq!(difference.field, "pose.pose.position.x");
     assert_eq!(difference.log_time, 1234 * 64_000_000);
@@ -67,9 +90,25 @@ fn check_and_drive_say_identical_and_an_altered_bag_is_caught() {
 /// A message missing on one side is named as missing.
 #[test]
 fn a_missing_message_is_reported() {
-    let clock = |ns| ("clock".to_string(), ns, AnyMessage::from(snn_msgs::Clock { clock: snn_msgs::Time::from_nanos(ns) }));
+    let clock = |ns| {
+        (
+            "clock".to_string(),
+            ns,
+            AnyMessage::from(snn_msgs::Clock {
+                clock: snn_msgs::Time::from_nanos(ns),
+            }),
+        )
+    };
     let (l, d) = first_difference(&[clock(0), clock(64)], &[clock(0)]).unwrap();
-    assert_eq!((l, d.topic.as_str(), d.recorded.as_str(), d.replayed.as_str()), (64, "clock", "present", "missing"));
+    assert_eq!(
+        (
+            l,
+            d.topic.as_str(),
+            d.recorded.as_str(),
+            d.replayed.as_str()
+        ),
+        (64, "clock", "present", "missing")
+    );
     let (_, d) = first_difference(&[clock(0)], &[clock(64)]).unwrap();
     assert_eq!((d.log_time, d.recorded.as_str()), (0, "present"));
 }

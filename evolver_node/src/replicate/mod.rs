@@ -120,13 +120,22 @@ impl ReplicationConfig {
     pub fn validate(&self) -> Result<(), EvolverError> {
         let tasks = self.parsed_tasks()?;
         let invalid = |field: &'static str, value: String, expected: &'static str| {
-            Err(EvolverError::Config { field, value, expected })
+            Err(EvolverError::Config {
+                field,
+                value,
+                expected,
+            })
         };
         if tasks.is_empty() || has_duplicates(&tasks) {
             return invalid("tasks", self.tasks.join(","), "one or more distinct tasks");
         }
         if self.synapses.is_empty() || has_duplicates(&self.synapses) {
-            let text = self.synapses.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(",");
+            let text = self
+                .synapses
+                .iter()
+                .map(|s| s.as_str())
+                .collect::<Vec<_>>()
+                .join(",");
             return invalid("synapses", text, "one or more distinct synapse types");
         }
         if self.repeats == 0 || self.repeats > 10_000 {
@@ -135,8 +144,11 @@ impl ReplicationConfig {
         if self.version != MANIFEST_VERSION {
             return invalid("version", self.version.to_string(), "manifest version 1");
         }
-        GaConfig { population: self.population, ..GaConfig::new(Task::Phototaxis, SynapseType::Unipolar) }
-            .validate()
+        GaConfig {
+            population: self.population,
+            ..GaConfig::new(Task::Phototaxis, SynapseType::Unipolar)
+        }
+        .validate()
     }
 
     /// Every run, repeat-major (all of repeat 0, then all of repeat 1, …), so that a
@@ -156,7 +168,12 @@ impl ReplicationConfig {
                         seed: run_seed(self.seed, task, synapse, repeat),
                         node_rule: self.node_rule,
                     };
-                    plan.push(RunSpec { task, synapse, repeat, ga });
+                    plan.push(RunSpec {
+                        task,
+                        synapse,
+                        repeat,
+                        ga,
+                    });
                 }
             }
         }
@@ -165,7 +182,10 @@ impl ReplicationConfig {
 }
 
 fn has_duplicates<T: PartialEq>(items: &[T]) -> bool {
-    items.iter().enumerate().any(|(k, a)| items[..k].contains(a))
+    items
+        .iter()
+        .enumerate()
+        .any(|(k, a)| items[..k].contains(a))
 }
 
 /// One run of a replication.

@@ -61,7 +61,8 @@ impl Counts {
     fn add(&self, evaluations: &[Evaluation]) {
         let steps: u64 = evaluations.iter().map(Evaluation::steps).sum();
         self.robot_steps.fetch_add(steps, Ordering::Relaxed);
-        self.evaluations.fetch_add(evaluations.len() as u64, Ordering::Relaxed);
+        self.evaluations
+            .fetch_add(evaluations.len() as u64, Ordering::Relaxed);
     }
 }
 
@@ -75,7 +76,10 @@ pub struct CountingEvaluator<E> {
 impl<E> CountingEvaluator<E> {
     /// Wraps `inner` with zero counts.
     pub fn new(inner: E) -> Self {
-        CountingEvaluator { inner, counts: Arc::default() }
+        CountingEvaluator {
+            inner,
+            counts: Arc::default(),
+        }
     }
     /// A handle on the counts (stays valid after the evaluator moved into a GA).
     pub fn counts(&self) -> Arc<Counts> {
@@ -95,7 +99,9 @@ impl<E: Evaluator> Evaluator for CountingEvaluator<E> {
         experiment_seed: u64,
         individual: u64,
     ) -> Result<Evaluation, EvolverError> {
-        let e = self.inner.evaluate(genome, task, experiment_seed, individual)?;
+        let e = self
+            .inner
+            .evaluate(genome, task, experiment_seed, individual)?;
         self.counts.add(std::slice::from_ref(&e));
         Ok(e)
     }

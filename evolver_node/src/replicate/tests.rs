@@ -14,7 +14,12 @@ fn paper_plan_is_the_section_9_design() {
     let photo = plan.iter().filter(|r| r.task == Task::Phototaxis).count();
     assert_eq!(photo, 90);
     assert!(plan.iter().all(|r| r.ga.population == 100));
-    assert!(plan.iter().all(|r| r.ga.generations == if r.task == Task::Phototaxis { 1000 } else { 500 }));
+    assert!(plan.iter().all(|r| r.ga.generations
+        == if r.task == Task::Phototaxis {
+            1000
+        } else {
+            500
+        }));
     // 180 distinct names and 180 distinct seeds.
     let names: std::collections::BTreeSet<_> = plan.iter().map(RunSpec::name).collect();
     let seeds: std::collections::BTreeSet<_> = plan.iter().map(|r| r.ga.seed).collect();
@@ -49,9 +54,19 @@ fn plan_is_repeat_major() {
 fn run_seed_is_the_documented_mix() {
     let expected = splitmix64(splitmix64(splitmix64(splitmix64(3) ^ 1) ^ 2) ^ 4);
     assert_eq!(run_seed(3, Task::TMaze, SynapseType::Constant, 4), expected);
-    assert_eq!(run_seed(0, Task::Phototaxis, SynapseType::Unipolar, 0), splitmix64(splitmix64(splitmix64(splitmix64(0)))));
-    let only_tmaze = ReplicationConfig { tasks: vec!["tmaze".into()], ..ReplicationConfig::paper(3) };
-    let run = only_tmaze.plan().into_iter().find(|r| r.synapse == SynapseType::Constant && r.repeat == 4).unwrap();
+    assert_eq!(
+        run_seed(0, Task::Phototaxis, SynapseType::Unipolar, 0),
+        splitmix64(splitmix64(splitmix64(splitmix64(0))))
+    );
+    let only_tmaze = ReplicationConfig {
+        tasks: vec!["tmaze".into()],
+        ..ReplicationConfig::paper(3)
+    };
+    let run = only_tmaze
+        .plan()
+        .into_iter()
+        .find(|r| r.synapse == SynapseType::Constant && r.repeat == 4)
+        .unwrap();
     assert_eq!(run.ga.seed, expected);
 }
 
@@ -64,12 +79,48 @@ fn bad_configs_are_refused_with_the_field_named() {
     };
     let base = ReplicationConfig::quick(1);
     assert!(base.validate().is_ok());
-    assert_eq!(field(ReplicationConfig { tasks: vec!["maze".into()], ..base.clone() }), "task");
-    assert_eq!(field(ReplicationConfig { tasks: vec![], ..base.clone() }), "tasks");
-    assert_eq!(field(ReplicationConfig { tasks: vec!["tmaze".into(), "tmaze".into()], ..base.clone() }), "tasks");
-    assert_eq!(field(ReplicationConfig { synapses: vec![], ..base.clone() }), "synapses");
-    assert_eq!(field(ReplicationConfig { repeats: 0, ..base.clone() }), "repeats");
-    assert_eq!(field(ReplicationConfig { population: 1, ..base.clone() }), "population");
+    assert_eq!(
+        field(ReplicationConfig {
+            tasks: vec!["maze".into()],
+            ..base.clone()
+        }),
+        "task"
+    );
+    assert_eq!(
+        field(ReplicationConfig {
+            tasks: vec![],
+            ..base.clone()
+        }),
+        "tasks"
+    );
+    assert_eq!(
+        field(ReplicationConfig {
+            tasks: vec!["tmaze".into(), "tmaze".into()],
+            ..base.clone()
+        }),
+        "tasks"
+    );
+    assert_eq!(
+        field(ReplicationConfig {
+            synapses: vec![],
+            ..base.clone()
+        }),
+        "synapses"
+    );
+    assert_eq!(
+        field(ReplicationConfig {
+            repeats: 0,
+            ..base.clone()
+        }),
+        "repeats"
+    );
+    assert_eq!(
+        field(ReplicationConfig {
+            population: 1,
+            ..base.clone()
+        }),
+        "population"
+    );
 }
 
 /// The manifest round-trips through JSON unchanged (resume compares it field by field).
@@ -77,7 +128,10 @@ fn bad_configs_are_refused_with_the_field_named() {
 fn manifest_round_trips() {
     let c = ReplicationConfig::quick(5);
     let text = serde_json::to_string(&c).unwrap();
-    assert!(text.contains("\"synapses\":[\"unipolar\",\"bipolar\",\"constant\"]"), "{text}");
+    assert!(
+        text.contains("\"synapses\":[\"unipolar\",\"bipolar\",\"constant\"]"),
+        "{text}"
+    );
     assert_eq!(serde_json::from_str::<ReplicationConfig>(&text).unwrap(), c);
 }
 
@@ -86,14 +140,28 @@ fn manifest_round_trips() {
 #[test]
 fn serial_and_counting_evaluators_agree_with_in_process() {
     let mut rng = experiment_rng(2);
-    let genomes: Vec<_> = (0..3).map(|_| random_genome(SynapseType::Bipolar, &mut rng)).collect();
-    let jobs: Vec<Job<'_>> = genomes.iter().enumerate().map(|(k, genome)| Job { genome, individual: k as u64 }).collect();
-    let a = InProcess.evaluate_batch(&jobs, Task::Phototaxis, 9).unwrap();
+    let genomes: Vec<_> = (0..3)
+        .map(|_| random_genome(SynapseType::Bipolar, &mut rng))
+        .collect();
+    let jobs: Vec<Job<'_>> = genomes
+        .iter()
+        .enumerate()
+        .map(|(k, genome)| Job {
+            genome,
+            individual: k as u64,
+        })
+        .collect();
+    let a = InProcess
+        .evaluate_batch(&jobs, Task::Phototaxis, 9)
+        .unwrap();
     let mut counting = CountingEvaluator::new(SerialEvaluator);
     let counts = counting.counts();
     let b = counting.evaluate_batch(&jobs, Task::Phototaxis, 9).unwrap();
     assert_eq!(a, b);
     assert_eq!(counts.evaluations(), 3);
-    assert_eq!(counts.robot_steps(), a.iter().map(|e| e.steps()).sum::<u64>());
+    assert_eq!(
+        counts.robot_steps(),
+        a.iter().map(|e| e.steps()).sum::<u64>()
+    );
     assert!(counts.robot_steps() >= 3);
 }

@@ -44,20 +44,44 @@ pub struct Panel {
 /// Figures 5 and 7's panels.
 pub fn controller_panels() -> [Panel; 4] {
     [
-        Panel { title: "(a) best fitness", field: |s| s.best },
-        Panel { title: "(b) avg. fitness", field: |s| s.mean },
-        Panel { title: "(c) nodes", field: |s| s.nodes_mean },
-        Panel { title: "(d) connectivity %", field: |s| s.connectivity_mean },
+        Panel {
+            title: "(a) best fitness",
+            field: |s| s.best,
+        },
+        Panel {
+            title: "(b) avg. fitness",
+            field: |s| s.mean,
+        },
+        Panel {
+            title: "(c) nodes",
+            field: |s| s.nodes_mean,
+        },
+        Panel {
+            title: "(d) connectivity %",
+            field: |s| s.connectivity_mean,
+        },
     ]
 }
 
 /// Figures 6 and 8's panels (μ added: it only moves in constant networks).
 pub fn rate_panels() -> [Panel; 4] {
     [
-        Panel { title: "(a) psi: node event rate", field: |s| s.psi_mean },
-        Panel { title: "(b) omega: node addition rate", field: |s| s.omega_mean },
-        Panel { title: "(c) tau: connection rate", field: |s| s.tau_mean },
-        Panel { title: "(d) mu: weight rate", field: |s| s.mu_mean },
+        Panel {
+            title: "(a) psi: node event rate",
+            field: |s| s.psi_mean,
+        },
+        Panel {
+            title: "(b) omega: node addition rate",
+            field: |s| s.omega_mean,
+        },
+        Panel {
+            title: "(c) tau: connection rate",
+            field: |s| s.tau_mean,
+        },
+        Panel {
+            title: "(d) mu: weight rate",
+            field: |s| s.mu_mean,
+        },
     ]
 }
 
@@ -76,9 +100,16 @@ where
     root.fill(&WHITE)?;
     let root = root.titled(title, ("sans-serif", 22))?;
     for (area, panel) in root.split_evenly((2, 2)).iter().zip(panels) {
-        let curves: Vec<(SynapseType, Vec<(u64, super::Sample)>)> =
-            synapses.iter().map(|&s| (s, curve(runs, task, s, panel.field))).collect();
-        let last = curves.iter().flat_map(|(_, c)| c.last().map(|p| p.0)).max().unwrap_or(1).max(1);
+        let curves: Vec<(SynapseType, Vec<(u64, super::Sample)>)> = synapses
+            .iter()
+            .map(|&s| (s, curve(runs, task, s, panel.field)))
+            .collect();
+        let last = curves
+            .iter()
+            .flat_map(|(_, c)| c.last().map(|p| p.0))
+            .max()
+            .unwrap_or(1)
+            .max(1);
         let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
         for (_, c) in &curves {
             for (_, s) in c {
@@ -96,19 +127,39 @@ where
             .x_label_area_size(30)
             .y_label_area_size(55)
             .build_cartesian_2d(0f64..last as f64, (lo - pad)..(hi + pad))?;
-        chart.configure_mesh().x_desc("generation").light_line_style(WHITE.mix(0.0)).draw()?;
+        chart
+            .configure_mesh()
+            .x_desc("generation")
+            .light_line_style(WHITE.mix(0.0))
+            .draw()?;
         for (s, c) in &curves {
             let col = colour(*s);
             chart
-                .draw_series(LineSeries::new(c.iter().map(|(g, v)| (*g as f64, v.mean)), col.stroke_width(2)))?
+                .draw_series(LineSeries::new(
+                    c.iter().map(|(g, v)| (*g as f64, v.mean)),
+                    col.stroke_width(2),
+                ))?
                 .label(s.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2))
+                });
             let every = (c.len() / ERROR_BARS).max(1);
             chart.draw_series(c.iter().step_by(every).map(|(g, v)| {
-                ErrorBar::new_vertical(*g as f64, v.mean - v.se(), v.mean, v.mean + v.se(), col.filled(), 5)
+                ErrorBar::new_vertical(
+                    *g as f64,
+                    v.mean - v.se(),
+                    v.mean,
+                    v.mean + v.se(),
+                    col.filled(),
+                    5,
+                )
             }))?;
         }
-        chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()?;
     }
     root.present()?;
     Ok(())
@@ -139,24 +190,43 @@ where
         .build_cartesian_2d(-1.05f64..1.05, -1.05f64..1.05)?;
     chart.configure_mesh().disable_mesh().draw()?;
     // Reward zones R1 (x < −0.8) and R2 (x > 0.8) in the cross-bar (§7), the start zone.
-    let zone = |x0: f64, x1: f64, y0: f64, y1: f64, c: RGBColor| Rectangle::new([(x0, y0), (x1, y1)], c.mix(0.18).filled());
+    let zone = |x0: f64, x1: f64, y0: f64, y1: f64, c: RGBColor| {
+        Rectangle::new([(x0, y0), (x1, y1)], c.mix(0.18).filled())
+    };
     chart.draw_series([
         zone(-1.0, -0.8, 0.2, 1.0, RGBColor(0, 150, 0)),
         zone(0.8, 1.0, 0.2, 1.0, RGBColor(230, 140, 0)),
         zone(-0.4, 0.4, -1.0, -0.4, RGBColor(120, 120, 120)),
     ])?;
-    chart.draw_series(["R1", "R2"].iter().zip([-0.97, 0.83]).map(|(t, x)| Text::new(*t, (x, 0.95), ("sans-serif", 14))))?;
+    chart.draw_series(
+        ["R1", "R2"]
+            .iter()
+            .zip([-0.97, 0.83])
+            .map(|(t, x)| Text::new(*t, (x, 0.95), ("sans-serif", 14))),
+    )?;
     let arena = Arena::for_task(Task::TMaze);
-    chart.draw_series(arena.walls().iter().map(|w| PathElement::new(vec![(w.a.x, w.a.y), (w.b.x, w.b.y)], BLACK.stroke_width(2))))?;
+    chart.draw_series(
+        arena
+            .walls()
+            .iter()
+            .map(|w| PathElement::new(vec![(w.a.x, w.a.y), (w.b.x, w.b.y)], BLACK.stroke_width(2))),
+    )?;
     let bulb = arena.bulb();
-    chart.draw_series([Circle::new((bulb.x, bulb.y), 6, RGBColor(240, 200, 0).filled())])?;
+    chart.draw_series([Circle::new(
+        (bulb.x, bulb.y),
+        6,
+        RGBColor(240, 200, 0).filled(),
+    )])?;
     for t in traces {
         let col = colour(t.synapse);
         // The step that reaches R1 ends at the new start (§7): cut the path at such jumps.
         let mut points: Vec<(f64, f64)> = Vec::new();
         for s in t.steps.iter().filter(|s| s.phase == phase) {
             let p = (s.pose.x, s.pose.y);
-            if points.last().is_some_and(|q| (q.0 - p.0).hypot(q.1 - p.1) > 0.2) {
+            if points
+                .last()
+                .is_some_and(|q| (q.0 - p.0).hypot(q.1 - p.1) > 0.2)
+            {
                 break;
             }
             points.push(p);
@@ -169,13 +239,22 @@ where
             chart.draw_series([Circle::new(p, 4, col.filled())])?;
         }
     }
-    chart.configure_series_labels().position(SeriesLabelPosition::LowerRight).background_style(WHITE.mix(0.9)).border_style(BLACK).draw()?;
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()?;
     Ok(())
 }
 
 /// Figure 9: the best T-maze controller of each type, its run 0 before the switch (phase 1,
 /// to R1) and after it (phase 2, to R2).
-pub fn draw_paths<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, title: &str, traces: &[Trace<'_>]) -> DrawResult
+pub fn draw_paths<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    traces: &[Trace<'_>],
+) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
@@ -193,7 +272,11 @@ type WeightSeries = (SynapseType, Vec<f64>, Vec<f64>, Option<u64>);
 
 /// Figure 10: mean synapse weight and cumulative weight changes over the first
 /// [`FIGURE10_STEPS`] robot steps of run 0 of each trace (memristive types).
-pub fn draw_weights<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, title: &str, traces: &[Trace<'_>]) -> DrawResult
+pub fn draw_weights<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    title: &str,
+    traces: &[Trace<'_>],
+) -> DrawResult
 where
     DB::ErrorType: 'static,
 {
@@ -207,16 +290,33 @@ where
             let steps = &t.steps[..shown(t)];
             let weights: Vec<f64> = steps.iter().map(|s| s.report.mean_weight).collect();
             let mut total = 0.0;
-            let cumulative: Vec<f64> = steps.iter().map(|s| { total += f64::from(s.report.weight_changes); total }).collect();
+            let cumulative: Vec<f64> = steps
+                .iter()
+                .map(|s| {
+                    total += f64::from(s.report.weight_changes);
+                    total
+                })
+                .collect();
             let switch = steps.iter().find(|s| s.phase == 2).map(|s| s.step);
             (t.synapse, weights, cumulative, switch)
         })
         .collect();
     let xmax = series.iter().map(|s| s.1.len()).max().unwrap_or(1).max(1) as f64;
     for (k, area) in halves.iter().enumerate() {
-        let ymax = series.iter().flat_map(|s| if k == 0 { s.1.iter() } else { s.2.iter() }).fold(0.0f64, |a, &b| a.max(b));
-        let ymax = if k == 0 { 1.0f64.max(ymax) } else { ymax.max(1.0) * 1.05 };
-        let caption = if k == 0 { "(a) mean synapse weight" } else { "(b) cumulative weight changes" };
+        let ymax = series
+            .iter()
+            .flat_map(|s| if k == 0 { s.1.iter() } else { s.2.iter() })
+            .fold(0.0f64, |a, &b| a.max(b));
+        let ymax = if k == 0 {
+            1.0f64.max(ymax)
+        } else {
+            ymax.max(1.0) * 1.05
+        };
+        let caption = if k == 0 {
+            "(a) mean synapse weight"
+        } else {
+            "(b) cumulative weight changes"
+        };
         let mut chart = ChartBuilder::on(area)
             .caption(caption, ("sans-serif", 16))
             .margin(10)
@@ -228,17 +328,34 @@ where
             let col = colour(*s);
             let ys = if k == 0 { weights } else { cumulative };
             let mean = weights.iter().sum::<f64>() / weights.len().max(1) as f64;
-            let label = if k == 0 { format!("{s} (avg {mean:.3})") } else { format!("{s} ({} total)", ys.last().copied().unwrap_or(0.0)) };
+            let label = if k == 0 {
+                format!("{s} (avg {mean:.3})")
+            } else {
+                format!("{s} ({} total)", ys.last().copied().unwrap_or(0.0))
+            };
             chart
-                .draw_series(LineSeries::new(ys.iter().enumerate().map(|(i, &y)| (i as f64, y)), col.stroke_width(2)))?
+                .draw_series(LineSeries::new(
+                    ys.iter().enumerate().map(|(i, &y)| (i as f64, y)),
+                    col.stroke_width(2),
+                ))?
                 .label(label)
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2)));
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 18, y)], col.stroke_width(2))
+                });
             if let Some(at) = switch {
                 let at = *at as f64;
-                chart.draw_series([PathElement::new(vec![(at, 0.0), (at, ymax)], col.mix(0.5).stroke_width(1))])?;
+                chart.draw_series([PathElement::new(
+                    vec![(at, 0.0), (at, ymax)],
+                    col.mix(0.5).stroke_width(1),
+                )])?;
             }
         }
-        chart.configure_series_labels().position(SeriesLabelPosition::LowerRight).background_style(WHITE.mix(0.9)).border_style(BLACK).draw()?;
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::LowerRight)
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()?;
     }
     root.present()?;
     Ok(())

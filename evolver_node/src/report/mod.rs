@@ -51,7 +51,13 @@ pub enum Metric {
 
 impl Metric {
     /// The columns of Tables 1 and 3.
-    pub const CONTROLLER: [Metric; 5] = [Metric::Best, Metric::Mean, Metric::GensToSolve, Metric::Nodes, Metric::Connectivity];
+    pub const CONTROLLER: [Metric; 5] = [
+        Metric::Best,
+        Metric::Mean,
+        Metric::GensToSolve,
+        Metric::Nodes,
+        Metric::Connectivity,
+    ];
     /// The columns of Tables 2 and 4.
     pub const RATES: [Metric; 4] = [Metric::Mu, Metric::Psi, Metric::Omega, Metric::Tau];
 
@@ -139,7 +145,11 @@ impl Sample {
     pub fn of(values: &[f64]) -> Sample {
         let n = values.len();
         if n == 0 {
-            return Sample { n, mean: 0.0, sd: 0.0 };
+            return Sample {
+                n,
+                mean: 0.0,
+                sd: 0.0,
+            };
         }
         let mean = values.iter().sum::<f64>() / n as f64;
         let sd = if n < 2 {
@@ -161,13 +171,22 @@ impl Sample {
 
 /// The values of `metric` over the runs of (task, synapse), in run order.
 pub fn values(runs: &[RunData], task: Task, synapse: SynapseType, metric: Metric) -> Vec<f64> {
-    runs.iter().filter(|r| r.task == task && r.synapse == synapse).filter_map(|r| metric.of(r)).collect()
+    runs.iter()
+        .filter(|r| r.task == task && r.synapse == synapse)
+        .filter_map(|r| metric.of(r))
+        .collect()
 }
 
 /// Repeats of (task, synapse) present, and how many never solved.
 pub fn counts(runs: &[RunData], task: Task, synapse: SynapseType) -> (usize, usize) {
-    let cell: Vec<&RunData> = runs.iter().filter(|r| r.task == task && r.synapse == synapse).collect();
-    (cell.len(), cell.iter().filter(|r| r.first_solved.is_none()).count())
+    let cell: Vec<&RunData> = runs
+        .iter()
+        .filter(|r| r.task == task && r.synapse == synapse)
+        .collect();
+    (
+        cell.len(),
+        cell.iter().filter(|r| r.first_solved.is_none()).count(),
+    )
 }
 
 /// The per-generation statistic a figure panel plots.
@@ -175,8 +194,16 @@ pub type Field = fn(&GenerationStats) -> f64;
 
 /// Per generation: the mean and standard error over the repeats of (task, synapse) of
 /// `field`. Generations beyond the shortest run's curve are left out.
-pub fn curve(runs: &[RunData], task: Task, synapse: SynapseType, field: Field) -> Vec<(u64, Sample)> {
-    let cell: Vec<&RunData> = runs.iter().filter(|r| r.task == task && r.synapse == synapse).collect();
+pub fn curve(
+    runs: &[RunData],
+    task: Task,
+    synapse: SynapseType,
+    field: Field,
+) -> Vec<(u64, Sample)> {
+    let cell: Vec<&RunData> = runs
+        .iter()
+        .filter(|r| r.task == task && r.synapse == synapse)
+        .collect();
     let len = cell.iter().map(|r| r.curve.len()).min().unwrap_or(0);
     (0..len)
         .map(|g| {
@@ -188,10 +215,12 @@ pub fn curve(runs: &[RunData], task: Task, synapse: SynapseType, field: Field) -
 
 /// Parses a `generations.csv` (header, then one row per generation).
 pub fn parse_generations_csv(text: &str) -> Result<Vec<GenerationStats>, EvolverError> {
-    let bad = |line: &str| EvolverError::Parse {
+    let bad = |line: &str| {
+        EvolverError::Parse {
         what: "generations.csv row",
         text: line.chars().take(120).collect(),
         expected: "generation,best,mean,nodes_mean,connectivity_mean,mu_mean,tau_mean,omega_mean,psi_mean,solved,first_solved",
+    }
     };
     let mut rows = Vec::new();
     for line in text.lines().skip(1).filter(|l| !l.trim().is_empty()) {
@@ -212,7 +241,11 @@ pub fn parse_generations_csv(text: &str) -> Result<Vec<GenerationStats>, Evolver
             omega_mean: num(7)?,
             psi_mean: num(8)?,
             solved: int(9)? as usize,
-            first_solved: if f[10].is_empty() { None } else { Some(int(10)?) },
+            first_solved: if f[10].is_empty() {
+                None
+            } else {
+                Some(int(10)?)
+            },
         });
     }
     Ok(rows)
@@ -238,9 +271,15 @@ pub fn curves_csv(runs: &[RunData], tasks: &[Task], synapses: &[SynapseType]) ->
     out.push('\n');
     for &task in tasks {
         for &synapse in synapses {
-            let columns: Vec<Vec<(u64, Sample)>> = fields.iter().map(|(_, f)| curve(runs, task, synapse, *f)).collect();
+            let columns: Vec<Vec<(u64, Sample)>> = fields
+                .iter()
+                .map(|(_, f)| curve(runs, task, synapse, *f))
+                .collect();
             for g in 0..columns[0].len() {
-                out.push_str(&format!("{task},{synapse},{},{}", columns[0][g].0, columns[0][g].1.n));
+                out.push_str(&format!(
+                    "{task},{synapse},{},{}",
+                    columns[0][g].0, columns[0][g].1.n
+                ));
                 for c in &columns {
                     out.push_str(&format!(",{},{}", c[g].1.mean, c[g].1.se()));
                 }
@@ -275,7 +314,9 @@ pub fn runs_csv(runs: &[RunData]) -> String {
             f.psi_mean,
             r.best_id,
             r.robot_steps.map(|s| s.to_string()).unwrap_or_default(),
-            r.wall_seconds.map(|s| format!("{s:.2}")).unwrap_or_default(),
+            r.wall_seconds
+                .map(|s| format!("{s:.2}"))
+                .unwrap_or_default(),
         ));
     }
     out

@@ -112,8 +112,20 @@ pub struct Claim {
     pub relation: Relation,
 }
 
-const fn claim(table: u8, metric: Metric, a: SynapseType, b: SynapseType, relation: Relation) -> Claim {
-    Claim { table, metric, a, b, relation }
+const fn claim(
+    table: u8,
+    metric: Metric,
+    a: SynapseType,
+    b: SynapseType,
+    relation: Relation,
+) -> Claim {
+    Claim {
+        table,
+        metric,
+        a,
+        b,
+        relation,
+    }
 }
 
 /// The claims of the Results sections, table by table.

@@ -60,27 +60,52 @@ pub fn table_layout(table: u8) -> (Task, &'static [Metric]) {
 }
 
 /// The Student t-test of `metric` between two types (None if impossible).
-pub fn test(runs: &[RunData], task: Task, metric: Metric, a: SynapseType, b: SynapseType) -> Option<TTest> {
-    student(&values(runs, task, a, metric), &values(runs, task, b, metric))
+pub fn test(
+    runs: &[RunData],
+    task: Task,
+    metric: Metric,
+    a: SynapseType,
+    b: SynapseType,
+) -> Option<TTest> {
+    student(
+        &values(runs, task, a, metric),
+        &values(runs, task, b, metric),
+    )
 }
 
 /// The types `synapse`'s value is significantly better (or higher) than.
-fn marks(runs: &[RunData], task: Task, metric: Metric, synapse: SynapseType, all: &[SynapseType]) -> Vec<SynapseType> {
+fn marks(
+    runs: &[RunData],
+    task: Task,
+    metric: Metric,
+    synapse: SynapseType,
+    all: &[SynapseType],
+) -> Vec<SynapseType> {
     let mine = Sample::of(&values(runs, task, synapse, metric));
     all.iter()
         .copied()
         .filter(|&o| o != synapse)
         .filter(|&o| {
             let other = Sample::of(&values(runs, task, o, metric));
-            test(runs, task, metric, synapse, o)
-                .is_some_and(|t| t.significant(ALPHA) && metric.a_is_better(task, mine.mean, other.mean))
+            test(runs, task, metric, synapse, o).is_some_and(|t| {
+                t.significant(ALPHA) && metric.a_is_better(task, mine.mean, other.mean)
+            })
         })
         .collect()
 }
 
 fn cell(mean: f64, sd: f64, marks: &[SynapseType]) -> String {
     let m: String = marks.iter().map(|&s| symbol(s)).collect();
-    format!("{}{} ({})", num(mean), if m.is_empty() { String::new() } else { format!(" {m}") }, num(sd))
+    format!(
+        "{}{} ({})",
+        num(mean),
+        if m.is_empty() {
+            String::new()
+        } else {
+            format!(" {m}")
+        },
+        num(sd)
+    )
 }
 
 /// Table `table` (1–4) as markdown: for each synapse type a row of this replication's
@@ -107,12 +132,18 @@ pub fn render_table(table: u8, runs: &[RunData], synapses: &[SynapseType]) -> St
                 let sample = Sample::of(&vals);
                 cell(sample.mean, sample.sd, &marks(runs, task, m, s, synapses))
             };
-            let extra = if m == Metric::GensToSolve { format!(" [never: {unsolved}/{n}]") } else { String::new() };
+            let extra = if m == Metric::GensToSolve {
+                format!(" [never: {unsolved}/{n}]")
+            } else {
+                String::new()
+            };
             out.push_str(&format!(" {text}{extra} |"));
         }
         out.push_str(&format!("\n| {} paper (n = 30) |", name(s)));
         for &m in metrics {
-            let text = paper_value(task, s, m).map(|p| cell(p.mean, p.sd, p.marks)).unwrap_or_else(|| "NA".into());
+            let text = paper_value(task, s, m)
+                .map(|p| cell(p.mean, p.sd, p.marks))
+                .unwrap_or_else(|| "NA".into());
             out.push_str(&format!(" {text} |"));
         }
         out.push('\n');
@@ -142,16 +173,23 @@ pub fn claim_verdicts(runs: &[RunData], synapses: &[SynapseType]) -> Vec<Verdict
         .filter(|c| synapses.contains(&c.a) && synapses.contains(&c.b))
         .map(|&claim| {
             let (task, _) = table_layout(claim.table);
-            let (va, vb) = (values(runs, task, claim.a, claim.metric), values(runs, task, claim.b, claim.metric));
+            let (va, vb) = (
+                values(runs, task, claim.a, claim.metric),
+                values(runs, task, claim.b, claim.metric),
+            );
             let (sa, sb) = (Sample::of(&va), Sample::of(&vb));
             let t = student(&va, &vb);
             let holds = t.map(|t| match claim.relation {
-                Relation::Better => t.significant(ALPHA) && claim.metric.a_is_better(task, sa.mean, sb.mean),
+                Relation::Better => {
+                    t.significant(ALPHA) && claim.metric.a_is_better(task, sa.mean, sb.mean)
+                }
                 Relation::NoDifference => !t.significant(ALPHA),
             });
             let stated = match claim.relation {
                 Relation::Better => match claim.metric {
-                    Metric::Best | Metric::Mean | Metric::GensToSolve => "significantly better than",
+                    Metric::Best | Metric::Mean | Metric::GensToSolve => {
+                        "significantly better than"
+                    }
                     _ => "significantly higher than",
                 },
                 Relation::NoDifference => "not significantly different from",
@@ -174,7 +212,13 @@ pub fn claim_verdicts(runs: &[RunData], synapses: &[SynapseType]) -> Vec<Verdict
                 num(sa.mean),
                 num(sb.mean)
             );
-            Verdict { claim, holds, test: t, means: (sa.mean, sb.mean), text }
+            Verdict {
+                claim,
+                holds,
+                test: t,
+                means: (sa.mean, sb.mean),
+                text,
+            }
         })
         .collect()
 }
@@ -201,7 +245,10 @@ pub fn tables_json(runs: &[RunData], synapses: &[SynapseType]) -> serde_json::Va
             }
             rows.insert(s.to_string(), serde_json::Value::Object(row));
         }
-        tables.insert(format!("table{table}"), serde_json::json!({ "task": task.to_string(), "rows": rows }));
+        tables.insert(
+            format!("table{table}"),
+            serde_json::json!({ "task": task.to_string(), "rows": rows }),
+        );
     }
     serde_json::Value::Object(tables)
 }

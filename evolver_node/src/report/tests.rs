@@ -20,7 +20,13 @@ fn stats(generation: u64, best: f64, psi: f64) -> GenerationStats {
     }
 }
 
-fn run(task: Task, synapse: SynapseType, repeat: u32, first_solved: Option<u64>, best: f64) -> RunData {
+fn run(
+    task: Task,
+    synapse: SynapseType,
+    repeat: u32,
+    first_solved: Option<u64>,
+    best: f64,
+) -> RunData {
     let curve = vec![stats(0, best - 10.0, 0.1), stats(1, best, 0.1)];
     RunData {
         task,
@@ -56,7 +62,15 @@ fn gens_to_solve_uses_solved_repeats_only() {
         run(Task::TMaze, SynapseType::Unipolar, 1, None, 3000.0),
         run(Task::TMaze, SynapseType::Unipolar, 2, Some(8), 3000.0),
     ];
-    assert_eq!(values(&runs, Task::TMaze, SynapseType::Unipolar, Metric::GensToSolve), [4.0, 8.0]);
+    assert_eq!(
+        values(
+            &runs,
+            Task::TMaze,
+            SynapseType::Unipolar,
+            Metric::GensToSolve
+        ),
+        [4.0, 8.0]
+    );
     assert_eq!(counts(&runs, Task::TMaze, SynapseType::Unipolar), (3, 1));
 }
 
@@ -66,23 +80,48 @@ fn gens_to_solve_uses_solved_repeats_only() {
 fn table_marks_significantly_better_cells_and_shows_the_paper() {
     let mut runs = Vec::new();
     for (k, g) in [0u64, 1, 0, 1].into_iter().enumerate() {
-        runs.push(run(Task::Phototaxis, SynapseType::Unipolar, k as u32, Some(g), 11000.0 + k as f64));
-        runs.push(run(Task::Phototaxis, SynapseType::Bipolar, k as u32, Some(g + 10), 11000.0 + k as f64));
+        runs.push(run(
+            Task::Phototaxis,
+            SynapseType::Unipolar,
+            k as u32,
+            Some(g),
+            11000.0 + k as f64,
+        ));
+        runs.push(run(
+            Task::Phototaxis,
+            SynapseType::Bipolar,
+            k as u32,
+            Some(g + 10),
+            11000.0 + k as f64,
+        ));
     }
     let synapses = [SynapseType::Unipolar, SynapseType::Bipolar];
     let table = render_table(1, &runs, &synapses);
     let rows: Vec<&str> = table.lines().collect();
-    assert!(rows[0].contains("Best fit") && rows[0].contains("Gens. to solve"), "{table}");
-    assert!(rows[2].contains("0.500 † (0.577) [never: 0/4]"), "{}", rows[2]);
+    assert!(
+        rows[0].contains("Best fit") && rows[0].contains("Gens. to solve"),
+        "{table}"
+    );
+    assert!(
+        rows[2].contains("0.500 † (0.577) [never: 0/4]"),
+        "{}",
+        rows[2]
+    );
     assert!(rows[3].contains("0.260 †\\* (1.28)"), "{}", rows[3]);
     assert!(rows[4].contains("10.50 (0.577)"), "{}", rows[4]);
     // Equal best fitness: no marker on either.
     assert!(rows[2].contains("11001.5 (1.29)"), "{}", rows[2]);
     let verdicts = claim_verdicts(&runs, &synapses);
-    let gens = verdicts.iter().find(|v| v.claim.table == 1 && v.claim.metric == Metric::GensToSolve).unwrap();
+    let gens = verdicts
+        .iter()
+        .find(|v| v.claim.table == 1 && v.claim.metric == Metric::GensToSolve)
+        .unwrap();
     assert_eq!(gens.claim.relation, Relation::Better);
     assert_eq!(gens.holds, Some(true));
-    let best = verdicts.iter().find(|v| v.claim.table == 1 && v.claim.metric == Metric::Best).unwrap();
+    let best = verdicts
+        .iter()
+        .find(|v| v.claim.table == 1 && v.claim.metric == Metric::Best)
+        .unwrap();
     assert_eq!(best.holds, Some(false), "{}", best.text);
 }
 
@@ -101,16 +140,38 @@ fn paper_values_are_the_published_ones() {
     let p = paper_value(Task::TMaze, SynapseType::Unipolar, Metric::GensToSolve).unwrap();
     assert_eq!((p.mean, p.sd), (12.47, 10.7));
     assert_eq!(p.marks, [SynapseType::Bipolar, SynapseType::Constant]);
-    assert_eq!(paper_value(Task::Phototaxis, SynapseType::Constant, Metric::GensToSolve).unwrap().mean, 77.6);
-    assert_eq!(paper_value(Task::Phototaxis, SynapseType::Bipolar, Metric::Mu), None);
-    assert_eq!(paper_value(Task::TMaze, SynapseType::Constant, Metric::Mu).unwrap().mean, 0.044);
+    assert_eq!(
+        paper_value(Task::Phototaxis, SynapseType::Constant, Metric::GensToSolve)
+            .unwrap()
+            .mean,
+        77.6
+    );
+    assert_eq!(
+        paper_value(Task::Phototaxis, SynapseType::Bipolar, Metric::Mu),
+        None
+    );
+    assert_eq!(
+        paper_value(Task::TMaze, SynapseType::Constant, Metric::Mu)
+            .unwrap()
+            .mean,
+        0.044
+    );
 }
 
 /// generations.csv round-trips through the parser; bad rows name what was expected.
 #[test]
 fn generations_csv_parses_back() {
-    let a = GenerationStats { first_solved: Some(1), solved: 2, ..stats(1, 11800.5, 0.07) };
-    let text = format!("{}\n{}\n{}\n", crate::stats::GENERATIONS_CSV_HEADER, stats(0, 9.0, 0.1).csv_row(), a.csv_row());
+    let a = GenerationStats {
+        first_solved: Some(1),
+        solved: 2,
+        ..stats(1, 11800.5, 0.07)
+    };
+    let text = format!(
+        "{}\n{}\n{}\n",
+        crate::stats::GENERATIONS_CSV_HEADER,
+        stats(0, 9.0, 0.1).csv_row(),
+        a.csv_row()
+    );
     let rows = parse_generations_csv(&text).unwrap();
     assert_eq!(rows, vec![stats(0, 9.0, 0.1), a]);
     let err = parse_generations_csv("h\n1,2,3\n").unwrap_err().to_string();
@@ -131,5 +192,9 @@ fn curves_average_over_repeats() {
     assert!((c[1].1.se() - 50.0).abs() < 1e-9);
     let csv = curves_csv(&runs, &[Task::Phototaxis], &[SynapseType::Constant]);
     assert_eq!(csv.lines().count(), 3);
-    assert!(csv.lines().nth(2).unwrap().starts_with("phototaxis,constant,1,2,150,50"));
+    assert!(csv
+        .lines()
+        .nth(2)
+        .unwrap()
+        .starts_with("phototaxis,constant,1,2,150,50"));
 }

@@ -5,8 +5,8 @@
 
 use graph_runtime::GraphOptions;
 
-pub use graph_runtime::snn_msgs::{Trigger, TriggerRequest, TriggerResponse, Twist, Vector3};
 use graph_runtime::snn_msgs::{Qos, ServiceName, Topic};
+pub use graph_runtime::snn_msgs::{Trigger, TriggerRequest, TriggerResponse, Twist, Vector3};
 
 /// Spike-only topic: pong sends every `cmd_vel` Twist back here.
 pub const CMD_VEL_ECHO: Topic<Twist> = Topic::new("cmd_vel_echo", Qos::RELIABLE_10);
@@ -16,9 +16,17 @@ pub const PONG_TRIGGER: ServiceName<Trigger> = ServiceName::new("pong/trigger");
 pub use graph_runtime::cli::GraphArgs;
 
 /// Parses the process' arguments the way every node binary will: `graph_runtime::cli`.
-pub fn parse_cli<C: clap::Parser>(default_node_name: &str, graph: impl Fn(&C) -> &GraphArgs) -> anyhow::Result<(C, GraphOptions)> {
+pub fn parse_cli<C: clap::Parser>(
+    default_node_name: &str,
+    graph: impl Fn(&C) -> &GraphArgs,
+) -> anyhow::Result<(C, GraphOptions)> {
     let env = graph_runtime::EnvSettings::from_process()?;
-    match graph_runtime::cli::parse_node_cli::<C, _, _>(std::env::args(), default_node_name, &env, graph) {
+    match graph_runtime::cli::parse_node_cli::<C, _, _>(
+        std::env::args(),
+        default_node_name,
+        &env,
+        graph,
+    ) {
         Ok((cli, opts, _ros)) => Ok((cli, opts)),
         Err(graph_runtime::cli::NodeCliError::Clap(e)) => e.exit(),
         Err(e) => Err(e.into()),
@@ -27,8 +35,12 @@ pub fn parse_cli<C: clap::Parser>(default_node_name: &str, graph: impl Fn(&C) ->
 
 /// Logs to stderr (stdout carries the examples' JSON lines), filtered by RUST_LOG (default `graph_runtime::DEFAULT_LOG_FILTER`).
 pub fn init_logging() {
-    let filter = tracing_subscriber::EnvFilter::try_from_default_env().unwrap_or_else(|_| graph_runtime::DEFAULT_LOG_FILTER.into());
-    tracing_subscriber::fmt().with_env_filter(filter).with_writer(std::io::stderr).init();
+    let filter = tracing_subscriber::EnvFilter::try_from_default_env()
+        .unwrap_or_else(|_| graph_runtime::DEFAULT_LOG_FILTER.into());
+    tracing_subscriber::fmt()
+        .with_env_filter(filter)
+        .with_writer(std::io::stderr)
+        .init();
 }
 
 /// Nearest-rank percentile of sorted samples.

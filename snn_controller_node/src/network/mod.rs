@@ -165,7 +165,9 @@ impl Network {
 
     /// Current weight of the synapse `from → to`, `None` if there is none.
     pub fn weight(&self, from: NodeRef, to: NodeRef) -> Option<f64> {
-        self.topo.find(from, to).map(|s| self.state.weight(&self.topo, s))
+        self.topo
+            .find(from, to)
+            .map(|s| self.state.weight(&self.topo, s))
     }
 
     /// Unipolar coincidence counter S_c of `from → to` (0 for the other types).

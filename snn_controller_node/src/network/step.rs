@@ -219,7 +219,11 @@ impl State {
         let words = if W == 0 { topo.words } else { W };
         let (pre, pre_prev) = (&self.ring[now..now + words], &self.ring[prev..prev + words]);
         let (post, post_prev) = (&self.post_now[..words], &self.post_prev[..words]);
-        let (c0, c1, lrs) = (&mut self.c0[..words], &mut self.c1[..words], &mut self.lrs[..words]);
+        let (c0, c1, lrs) = (
+            &mut self.c0[..words],
+            &mut self.c1[..words],
+            &mut self.lrs[..words],
+        );
         let mut changes = 0;
         for w in 0..words {
             let c = (pre[w] | pre_prev[w]) & (post[w] | post_prev[w]) & (pre[w] | post[w]);

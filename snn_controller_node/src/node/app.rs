@@ -47,24 +47,42 @@ pub fn split_args() -> anyhow::Result<(Vec<String>, RosArgs)> {
 pub fn run(args: &RunArgs, ros: &RosArgs) -> anyhow::Result<()> {
     init_logging(ros.log_level.as_deref());
     let env = EnvSettings::from_process()?;
-    let opts = args.graph.apply(GraphOptions::new("snn_controller").with_env(&env).with_ros_args(ros));
+    let opts = args.graph.apply(
+        GraphOptions::new("snn_controller")
+            .with_env(&env)
+            .with_ros_args(ros),
+    );
     let shutdown = Shutdown::on_signals()?;
     let mut controller = Controller::default();
     if let Some(path) = &args.genome {
-        let text = std::fs::read_to_string(path).with_context(|| format!("reading genome {}", path.display()))?;
-        let genome = Genome::from_json(&text).with_context(|| format!("genome {}", path.display()))?;
-        let req = SetGenomeRequest { genome_json: text, synapse_type: genome.synapse.as_str().to_owned() };
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("reading genome {}", path.display()))?;
+        let genome =
+            Genome::from_json(&text).with_context(|| format!("genome {}", path.display()))?;
+        let req = SetGenomeRequest {
+            genome_json: text,
+            synapse_type: genome.synapse.as_str().to_owned(),
+        };
         let resp = controller.set_genome(&req);
         anyhow::ensure!(resp.accepted, "genome {}: {}", path.display(), resp.message);
     }
-    super::run(&opts, args.input, args.topics, Duration::from_millis(args.period_ms.max(1)), controller, &shutdown)
+    super::run(
+        &opts,
+        args.input,
+        args.topics,
+        Duration::from_millis(args.period_ms.max(1)),
+        controller,
+        &shutdown,
+    )
 }
 
 fn init_logging(ros_level: Option<&str>) {
-    let filter = std::env::var("RUST_LOG").ok().unwrap_or_else(|| match ros_level {
-        Some(level) => format!("{level},rustdds=off,ros2_client=error"),
-        None => DEFAULT_LOG_FILTER.to_owned(),
-    });
+    let filter = std::env::var("RUST_LOG")
+        .ok()
+        .unwrap_or_else(|| match ros_level {
+            Some(level) => format!("{level},rustdds=off,ros2_client=error"),
+            None => DEFAULT_LOG_FILTER.to_owned(),
+        });
     let _ = tracing_subscriber::fmt()
         .with_env_filter(tracing_subscriber::EnvFilter::new(filter))
         .with_writer(std::io::stderr)

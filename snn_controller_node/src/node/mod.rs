@@ -25,7 +25,8 @@ use graph_runtime::{GraphNode, GraphOptions, Shutdown};
 use ros2_client::service::RmwRequestId;
 use ros2_client::{Publisher, Server};
 use snn_msgs::{
-    topics, NetworkActivity, SensorFrame, SetGenomeRequest, SetGenomeResponse, TriggerRequest, TriggerResponse, Twist, WheelCommand,
+    topics, NetworkActivity, SensorFrame, SetGenomeRequest, SetGenomeResponse, TriggerRequest,
+    TriggerResponse, Twist, WheelCommand,
 };
 
 use snn_controller_node::messages::StandardInput;
@@ -91,7 +92,10 @@ fn publish<M: serde::Serialize>(p: &Publisher<M>, m: M, topic: &str) -> anyhow::
     match p.publish(m) {
         Ok(()) => Ok(()),
         Err(ros2_client::WriteError::WouldBlock { .. }) => {
-            tracing::warn!(topic, "publish would block (a matched reader stopped acknowledging): message dropped");
+            tracing::warn!(
+                topic,
+                "publish would block (a matched reader stopped acknowledging): message dropped"
+            );
             Ok(())
         }
         Err(e) => Err(anyhow!("publishing {topic}: {e}")),
@@ -130,11 +134,20 @@ pub fn run(
         activity: node.publish_to(&topics::NETWORK_ACTIVITY)?,
         set,
     };
-    let set_genome: Server<SetGenomeRequest, SetGenomeResponse> = node.serve(&topics::SET_GENOME)?;
+    let set_genome: Server<SetGenomeRequest, SetGenomeResponse> =
+        node.serve(&topics::SET_GENOME)?;
     let reset: Server<TriggerRequest, TriggerResponse> = node.serve(&topics::RESET)?;
     let frames = node.subscribe_to(&topics::SENSOR_FRAME)?;
-    let lights = [node.subscribe_to(&topics::LS0)?, node.subscribe_to(&topics::LS2)?, node.subscribe_to(&topics::LS5)?];
-    let ranges = [node.subscribe_to(&topics::PS0)?, node.subscribe_to(&topics::PS2)?, node.subscribe_to(&topics::PS5)?];
+    let lights = [
+        node.subscribe_to(&topics::LS0)?,
+        node.subscribe_to(&topics::LS2)?,
+        node.subscribe_to(&topics::LS5)?,
+    ];
+    let ranges = [
+        node.subscribe_to(&topics::PS0)?,
+        node.subscribe_to(&topics::PS2)?,
+        node.subscribe_to(&topics::PS5)?,
+    ];
     println!(
         "{}",
         serde_json::json!({"ready": node.node().fully_qualified_name(), "domain_id": node.context().domain_id(),
@@ -145,10 +158,14 @@ pub fn run(
     smol::block_on(async {
         // Each standard reading becomes (input index in §1 order, physical value).
         let light_streams = lights.iter().enumerate().map(|(k, s)| {
-            s.async_stream().map(move |r| r.map(|(m, _)| (k, m.illuminance))).boxed()
+            s.async_stream()
+                .map(move |r| r.map(|(m, _)| (k, m.illuminance)))
+                .boxed()
         });
         let range_streams = ranges.iter().enumerate().map(|(k, s)| {
-            s.async_stream().map(move |r| r.map(|(m, _)| (3 + k, f64::from(m.range)))).boxed()
+            s.async_stream()
+                .map(move |r| r.map(|(m, _)| (3 + k, f64::from(m.range))))
+                .boxed()
         });
         let mut readings = stream::select_all(light_streams.chain(range_streams));
         let mut frames = Box::pin(frames.async_stream());
@@ -182,11 +199,16 @@ pub fn run(
                 Event::Shutdown => break,
                 Event::Frame(frame) if !standard => match controller.on_frame(&frame) {
                     Some((answer, clamped)) => {
-                        clamped.iter().for_each(|name| warned.clamped(name, &"reading NaN or outside [0, 1]: clamped"));
+                        clamped.iter().for_each(|name| {
+                            warned.clamped(name, &"reading NaN or outside [0, 1]: clamped")
+                        });
                         out.send(answer, true)?;
                         answered += 1;
                     }
-                    None => tracing::warn!(step = frame.step, "sensor_frame before any genome: not answered"),
+                    None => tracing::warn!(
+                        step = frame.step,
+                        "sensor_frame before any genome: not answered"
+                    ),
                 },
                 Event::Frame(_) => {}
                 Event::Reading(k, v) if standard => controller.on_reading(k, v),
@@ -206,20 +228,35 @@ pub fn run(
                     if !response.accepted {
                         tracing::warn!(message = %response.message, "set_genome refused");
                     }
-                    set_genome.async_send_response(id, response).await.map_err(|e| anyhow!("set_genome reply: {e:?}"))?;
+                    set_genome
+                        .async_send_response(id, response)
+                        .await
+                        .map_err(|e| anyhow!("set_genome reply: {e:?}"))?;
                 }
                 Event::Reset(id) => {
                     let response = match controller.reset() {
-                        Ok(message) => TriggerResponse { success: true, message },
-                        Err(message) => TriggerResponse { success: false, message },
+                        Ok(message) => TriggerResponse {
+                            success: true,
+                            message,
+                        },
+                        Err(message) => TriggerResponse {
+                            success: false,
+                            message,
+                        },
                     };
-                    reset.async_send_response(id, response).await.map_err(|e| anyhow!("reset reply: {e:?}"))?;
+                    reset
+                        .async_send_response(id, response)
+                        .await
+                        .map_err(|e| anyhow!("reset reply: {e:?}"))?;
                 }
             }
         }
         anyhow::Ok(())
     })?;
-    println!("{}", serde_json::json!({"summary": {"frames_answered": answered, "ticks": ticks, "genome_id": controller.genome_id(), "rss_kib": rss_kib()}}));
+    println!(
+        "{}",
+        serde_json::json!({"summary": {"frames_answered": answered, "ticks": ticks, "genome_id": controller.genome_id(), "rss_kib": rss_kib()}})
+    );
     drop((frames, lights, ranges, set_genome, reset, out));
     drop(node);
     Ok(())
@@ -234,12 +271,19 @@ fn input_name(input: StandardInput) -> &'static str {
 
 /// Wall-clock time for standard-mode headers (a real robot's stamps are wall time), ns.
 fn now_ns() -> u64 {
-    let since = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).unwrap_or_default();
+    let since = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .unwrap_or_default();
     u64::try_from(since.as_nanos()).unwrap_or(u64::MAX)
 }
 
 /// VmRSS of this process in KiB (Linux).
 fn rss_kib() -> Option<u64> {
     let text = std::fs::read_to_string("/proc/self/status").ok()?;
-    text.lines().find(|l| l.starts_with("VmRSS:"))?.split_whitespace().nth(1)?.parse().ok()
+    text.lines()
+        .find(|l| l.starts_with("VmRSS:"))?
+        .split_whitespace()
+        .nth(1)?
+        .parse()
+        .ok()
 }

@@ -4,7 +4,9 @@
 
 use snn_controller_node::action::WHEEL_SPEED_MAX;
 use snn_controller_node::genome::{Genome, SynapseType};
-use snn_controller_node::messages::{controller_messages, inputs_from_standard, ControllerMessages, InputWarning};
+use snn_controller_node::messages::{
+    controller_messages, inputs_from_standard, ControllerMessages, InputWarning,
+};
 use snn_controller_node::network::{Network, StepReport};
 use snn_msgs::units::Clamped;
 use snn_msgs::{SensorFrame, SetGenomeRequest, SetGenomeResponse};
@@ -49,13 +51,24 @@ pub fn genome_id(genome: &Genome) -> String {
 /// A scaled input from the wire: NaN → 0, clamped to [0, 1]; says whether it had to.
 pub fn clamp_scaled(v: f64) -> Clamped {
     if v.is_nan() {
-        return Clamped { value: 0.0, clamped: true };
+        return Clamped {
+            value: 0.0,
+            clamped: true,
+        };
     }
-    Clamped { value: v.clamp(0.0, 1.0), clamped: !(0.0..=1.0).contains(&v) }
+    Clamped {
+        value: v.clamp(0.0, 1.0),
+        clamped: !(0.0..=1.0).contains(&v),
+    }
 }
 
 fn answer(report: &StepReport, step: u64, stamp_ns: u64) -> Answer {
-    controller_messages(report, step, report.action.wheel_speeds(WHEEL_SPEED_MAX), stamp_ns)
+    controller_messages(
+        report,
+        step,
+        report.action.wheel_speeds(WHEEL_SPEED_MAX),
+        stamp_ns,
+    )
 }
 
 impl Controller {
@@ -68,7 +81,11 @@ impl Controller {
     /// weights) and that its synapse type is the one requested. Accepted → the network is
     /// replaced in its trial-start state; refused → the old genome stays, the message says why.
     pub fn set_genome(&mut self, req: &SetGenomeRequest) -> SetGenomeResponse {
-        let refuse = |message: String| SetGenomeResponse { accepted: false, message, genome_id: String::new() };
+        let refuse = |message: String| SetGenomeResponse {
+            accepted: false,
+            message,
+            genome_id: String::new(),
+        };
         let wanted: SynapseType = match req.synapse_type.parse() {
             Ok(t) => t,
             Err(e) => return refuse(format!("synapse_type: {e}")),
@@ -86,15 +103,30 @@ impl Controller {
         }
         let id = genome_id(&genome);
         let network = Network::new(&genome);
-        let message = format!("accepted: {} hidden, {} synapses, {}", genome.hidden_count(), network.synapse_count(), wanted.as_str());
-        self.loaded = Some(Loaded { network, id: id.clone() });
+        let message = format!(
+            "accepted: {} hidden, {} synapses, {}",
+            genome.hidden_count(),
+            network.synapse_count(),
+            wanted.as_str()
+        );
+        self.loaded = Some(Loaded {
+            network,
+            id: id.clone(),
+        });
         self.after_reset();
-        SetGenomeResponse { accepted: true, message, genome_id: id }
+        SetGenomeResponse {
+            accepted: true,
+            message,
+            genome_id: id,
+        }
     }
 
     /// `reset`: the network back to its trial-start state. Err when no genome is loaded.
     pub fn reset(&mut self) -> Result<String, String> {
-        let loaded = self.loaded.as_mut().ok_or_else(|| "no genome loaded: call set_genome first".to_owned())?;
+        let loaded = self
+            .loaded
+            .as_mut()
+            .ok_or_else(|| "no genome loaded: call set_genome first".to_owned())?;
         loaded.network.reset();
         let id = loaded.id.clone();
         self.after_reset();
@@ -171,11 +203,19 @@ mod tests {
     }
 
     fn req(json: &str, synapse: &str) -> SetGenomeRequest {
-        SetGenomeRequest { genome_json: json.to_owned(), synapse_type: synapse.to_owned() }
+        SetGenomeRequest {
+            genome_json: json.to_owned(),
+            synapse_type: synapse.to_owned(),
+        }
     }
 
     fn frame(step: u64, light0: f64) -> SensorFrame {
-        SensorFrame { step, trial_id: 1, light: [light0, 0.0, 0.0], ..SensorFrame::default() }
+        SensorFrame {
+            step,
+            trial_id: 1,
+            light: [light0, 0.0, 0.0],
+            ..SensorFrame::default()
+        }
     }
 
     /// The network doc example of MODEL.md §3–§4: light0 = 1 drives o0 high, o1 has no
@@ -184,10 +224,16 @@ mod tests {
     fn a_frame_is_answered_with_wheels_twist_and_activity_of_that_step() {
         let mut c = Controller::default();
         assert!(c.on_frame(&frame(0, 1.0)).is_none(), "no genome yet");
-        assert!(c.set_genome(&req(&genome_json("unipolar"), "unipolar")).accepted);
+        assert!(
+            c.set_genome(&req(&genome_json("unipolar"), "unipolar"))
+                .accepted
+        );
         let (a, clamped) = c.on_frame(&frame(0, 1.0)).unwrap();
         assert!(clamped.is_empty());
-        assert_eq!((a.wheel_cmd.step, a.wheel_cmd.left, a.wheel_cmd.right), (0, 1.425, 2.85));
+        assert_eq!(
+            (a.wheel_cmd.step, a.wheel_cmd.left, a.wheel_cmd.right),
+            (0, 1.425, 2.85)
+        );
         assert_eq!(a.wheel_cmd.action, "left");
         // v = 0.0205 (1.425 + 2.85)/2, ω = 0.0205 (2.85 − 1.425)/0.052
         assert_eq!(a.cmd_vel.linear.x, 0.0205 * (1.425 + 2.85) / 2.0);
@@ -207,7 +253,10 @@ mod tests {
         fresh.set_genome(&req(&genome_json("bipolar"), "bipolar"));
         fresh.on_frame(&frame(0, 1.0));
         // step 1 after a duplicate equals step 1 of a controller that never saw the duplicate
-        assert_eq!(c.on_frame(&frame(1, 0.5)).unwrap().0, fresh.on_frame(&frame(1, 0.5)).unwrap().0);
+        assert_eq!(
+            c.on_frame(&frame(1, 0.5)).unwrap().0,
+            fresh.on_frame(&frame(1, 0.5)).unwrap().0
+        );
     }
 
     #[test]
@@ -219,7 +268,10 @@ mod tests {
             req("{not json", "unipolar"),
             req(&genome_json("unipolar"), "bipolar"),
             req(&genome_json("unipolar"), "memristor"),
-            req(&genome_json("unipolar").replace("0.5}", "1e999}"), "unipolar"),
+            req(
+                &genome_json("unipolar").replace("0.5}", "1e999}"),
+                "unipolar",
+            ),
             req(&" ".repeat(10 << 20), "unipolar"),
         ];
         for r in &cases {
@@ -227,7 +279,10 @@ mod tests {
             assert!(!resp.accepted && !resp.message.is_empty(), "{resp:?}");
             assert_eq!(c.genome_id(), Some(id.as_str()));
         }
-        assert!(c.set_genome(&cases[1]).message.contains("synapse type is unipolar"));
+        assert!(c
+            .set_genome(&cases[1])
+            .message
+            .contains("synapse type is unipolar"));
         assert!(c.set_genome(&cases[4]).message.contains("bytes"));
     }
 
@@ -244,7 +299,10 @@ mod tests {
         }
         let (_, warnings) = c.on_tick(0).unwrap();
         assert_eq!(warnings.len(), 1);
-        assert_eq!(warnings[0].to_string(), "ls0 reading NaN lux is out of range; using scaled 0");
+        assert_eq!(
+            warnings[0].to_string(),
+            "ls0 reading NaN lux is out of range; using scaled 0"
+        );
     }
 
     #[test]
