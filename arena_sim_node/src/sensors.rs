@@ -22,19 +22,9 @@ pub const LIGHT_FAR: f64 = 2.9;
 /// Distance whose irradiance maps to light 1 (about the closest a sensor gets), m.
 pub const LIGHT_NEAR: f64 = 0.05;
 
-/// The Webots-e-puck-shaped IR table: (distance from the shell in m, raw reading).
-pub const IR_TABLE: [(f64, f64); 10] = [
-    (0.0, 4095.0),
-    (0.005, 2133.33),
-    (0.01, 1465.73),
-    (0.015, 601.46),
-    (0.02, 383.84),
-    (0.03, 234.93),
-    (0.04, 158.03),
-    (0.05, 120.0),
-    (0.06, 104.09),
-    (0.07, 67.19),
-];
+/// The Webots-e-puck-shaped IR table: (distance from the shell in m, raw reading). Defined once
+/// in `snn_msgs::units`, which the controller's standard mode also inverts.
+pub use snn_msgs::units::IR_TABLE;
 
 /// Where a sensor sits: robot frame (x forward, y left) and its axis from the heading.
 #[derive(Debug, Clone, Copy, PartialEq)]
