@@ -13,6 +13,8 @@ echo "== python environment"
 scripts/python-env.sh
 
 echo "== build"
+# One build, never rebuilt: incremental caches would only cost disk (over 1 GB here).
+export CARGO_INCREMENTAL=0
 cargo build --workspace --all-targets --locked
 cargo build --workspace --bins --release --locked
 
