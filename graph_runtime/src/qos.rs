@@ -1,5 +1,6 @@
 //! The QoS profiles INTERFACES.md asks for, in one place so both sides of a topic use the same:
-//! sensor, command and status topics reliable + volatile + keep-last 10; `clock` best-effort;
+//! sensor, command, status and clock topics reliable + volatile + keep-last 10 (INTERFACES.md
+//! allows a best-effort clock; see `snn_msgs::topics::Qos::CLOCK`); best-effort for peers that need it;
 //! services reliable + volatile + keep-last 10 for request and reply.
 //!
 //! (The per-topic choice lives in `snn_msgs`' topic table; these are the building blocks.)
@@ -31,7 +32,7 @@ pub fn latched(depth: usize) -> QosProfile {
     reliable(depth).durability(Durability::TransientLocal)
 }
 
-/// Best-effort, volatile, keep-last `depth` (the `clock` topic). A best-effort *writer* does not
+/// Best-effort, volatile, keep-last `depth` (e.g. rclcpp's `ClockQoS`). A best-effort *writer* does not
 /// match a reliable *reader*: subscribe to such a topic with this profile too.
 pub fn best_effort(depth: usize) -> QosProfile {
     QosProfile::subscription_default()

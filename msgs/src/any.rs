@@ -64,8 +64,47 @@ macro_rules! any_message {
                     AnyMessage::$variant(m)
                 }
             }
+
+            impl TryFrom<AnyMessage> for $variant {
+                /// The message, when it is of another type.
+                type Error = AnyMessage;
+                fn try_from(m: AnyMessage) -> Result<$variant, AnyMessage> {
+                    match m {
+                        AnyMessage::$variant(v) => Ok(v),
+                        other => Err(other),
+                    }
+                }
+            }
         )*
     };
+}
+
+impl AnyMessage {
+    /// The time the message belongs to, ns: its `header.stamp`, or `clock` of a Clock;
+    /// `None` for types without either (Twist, the geometry parts).
+    ///
+    /// ```
+    /// use snn_msgs::{AnyMessage, Clock, Time, Twist};
+    /// let clock = AnyMessage::Clock(Clock { clock: Time { sec: 1, nanosec: 64_000_000 } });
+    /// assert_eq!(clock.stamp_ns(), Some(1_064_000_000));
+    /// assert_eq!(AnyMessage::Twist(Twist::default()).stamp_ns(), None);
+    /// ```
+    pub fn stamp_ns(&self) -> Option<u64> {
+        let header = match self {
+            AnyMessage::Header(h) => h,
+            AnyMessage::Odometry(m) => &m.header,
+            AnyMessage::Illuminance(m) => &m.header,
+            AnyMessage::Range(m) => &m.header,
+            AnyMessage::SensorFrame(m) => &m.header,
+            AnyMessage::WheelCommand(m) => &m.header,
+            AnyMessage::Bumper(m) => &m.header,
+            AnyMessage::TrialStatus(m) => &m.header,
+            AnyMessage::NetworkActivity(m) => &m.header,
+            AnyMessage::Clock(m) => return Some(m.clock.to_nanos()),
+            _ => return None,
+        };
+        Some(header.stamp.to_nanos())
+    }
 }
 
 any_message!(

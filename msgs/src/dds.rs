@@ -112,7 +112,7 @@ mod tests {
     use super::*;
     use crate::topics;
 
-    /// INTERFACES.md QoS: reliable, volatile, keep-last 10; clock best-effort.
+    /// INTERFACES.md QoS: reliable, volatile, keep-last 10 (clock too: see `Qos::CLOCK`).
     #[test]
     fn qos_data_converts_to_ros2_client_profiles() {
         use ros2_client::qos;
@@ -121,8 +121,8 @@ mod tests {
         assert_eq!(p.durability, qos::Durability::Volatile);
         assert_eq!(p.history, qos::History::KeepLast { depth: 10 });
         let c = ros2_client::QosProfile::from(topics::CLOCK.qos());
-        assert_eq!(c.reliability, qos::Reliability::BestEffort);
-        assert_eq!(c.history, qos::History::KeepLast { depth: 1 });
+        assert!(matches!(c.reliability, qos::Reliability::Reliable { .. }));
+        assert_eq!(c.history, qos::History::KeepLast { depth: 10 });
     }
 
     #[test]

@@ -54,12 +54,12 @@ impl Qos {
         durability: Durability::Volatile,
         history: History::KeepLast(10),
     };
-    /// `clock`: best-effort, volatile, keep-last 1 (rclcpp's `ClockQoS`).
-    pub const CLOCK: Qos = Qos {
-        reliability: Reliability::BestEffort,
-        durability: Durability::Volatile,
-        history: History::KeepLast(1),
-    };
+    /// `clock`: reliable, volatile, keep-last 10, like the sensor topics. INTERFACES.md allows
+    /// best-effort; reliable is chosen so that a recorder (`ros2 bag record`, the evolver's
+    /// graph recorder) gets every tick: with best-effort a recorder lost up to 40 % of the
+    /// lock-step ticks here. rclcpp's best-effort `ClockQoS` subscribers still match a
+    /// reliable writer (a reader may ask for less than the writer offers).
+    pub const CLOCK: Qos = Qos::RELIABLE_10;
     /// Services: reliable, volatile, keep-last 10 (`rmw_qos_profile_services_default`).
     pub const SERVICES: Qos = Qos::RELIABLE_10;
 }

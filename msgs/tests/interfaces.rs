@@ -189,7 +189,8 @@ fn cmake_lists_every_interface_file() {
     }
 }
 
-/// INTERFACES.md: names, types, and QoS (reliable keep-last 10; clock best-effort).
+/// INTERFACES.md: names, types, and QoS (reliable keep-last 10 everywhere; INTERFACES allows a
+/// best-effort clock, the table makes it reliable so that recorders get every tick).
 #[test]
 fn topic_table_matches_interfaces_md() {
     let expected = [
@@ -214,12 +215,9 @@ fn topic_table_matches_interfaces_md() {
         .collect();
     assert_eq!(table, expected);
     for entry in topics::TOPIC_TABLE {
-        if entry.name == "clock" {
-            assert_eq!(entry.qos.reliability, Reliability::BestEffort);
-        } else {
-            assert_eq!(entry.qos, Qos::RELIABLE_10, "{}", entry.name);
-            assert_eq!(entry.qos.history, History::KeepLast(10));
-        }
+        assert_eq!(entry.qos, Qos::RELIABLE_10, "{}", entry.name);
+        assert_eq!(entry.qos.reliability, Reliability::Reliable);
+        assert_eq!(entry.qos.history, History::KeepLast(10));
     }
     assert_eq!(topics::SET_GENOME.name(), "snn_controller/set_genome");
     assert_eq!(topics::RESET.ros_type(), "std_srvs/srv/Trigger");

@@ -82,7 +82,7 @@ fn metadata_yaml_describes_the_mcap_file() {
         "  starting_time:\n    nanoseconds_since_epoch: 64000000\n",
         "  message_count: 4\n",
         "        name: \"/w0/clock\"\n        type: \"rosgraph_msgs/msg/Clock\"\n        serialization_format: cdr\n",
-        "        offered_qos_profiles: \"- history: 1\\n  depth: 1\\n  reliability: 2\\n  durability: 2\\n",
+        "        offered_qos_profiles: \"- history: 1\\n  depth: 10\\n  reliability: 1\\n  durability: 2\\n",
         "      message_count: 3\n",
         "        name: \"/w0/cmd_vel\"\n",
         "      message_count: 1\n",
