@@ -13,11 +13,15 @@
 //!   ([`TrialInfo`], MCAP metadata records `trial` and `runs`) and the genome as the
 //!   attachment `genome.json`, so the bag is self-contained.
 //!
-//! Timing (CONTRACT.md "Message encoding"): observation k of a run is published at
-//! `run_start_ns + k·64 ms` and the controller's answer to it carries the same stamp; the
-//! final observation (trial done) is published too and never answered. The sim clock runs
-//! on across the runs of one evaluation: run r+1 starts one tick after run r's final
-//! observation. `trial_id` = run index.
+//! Timing (CONTRACT.md "Message encoding"): each run is one `start_trial` of the lock-step
+//! `arena_sim` node, so the messages of a run are stamped as that node stamps them: observation
+//! k carries `header.stamp` (and `clock`) = k·64 ms from the run's start, the controller's
+//! answer to it the same stamp, and `trial_id` = the run index (the graph recorder starts each
+//! run with that id). The final observation (trial done) is odom, clock and the final status
+//! only, as the node publishes it: no sensors, so nothing answers it.
+//! The bag's *log time* runs on across the runs of one evaluation, so a bag plays in order:
+//! run r's messages are logged at `run_start_ns(r) + stamp`, and run r+1 starts one tick after
+//! run r's final observation.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -66,34 +70,82 @@ impl MessageSink for VecSink {
     }
 }
 
-/// Writes the simulator's messages of one observation in a fixed order.
-pub fn emit_sim(sink: &mut dyn MessageSink, m: SimMessages, t: u64) -> Result<(), EvolverError> {
-    for (k, r) in m.ps.into_iter().enumerate() {
-        sink.message(topics::IR_TOPICS[k].name(), t, r.into())?;
+/// The simulator's topics of one observation, in the order [`emit_sim`] writes them. The
+/// final observation of a run (`done`) has no sensor topics: the lock-step node publishes
+/// only odom, clock and the final status then (nothing is left to answer).
+pub fn sim_topics(done: bool) -> &'static [&'static str] {
+    const ALL: [&str; 11] = [
+        topics::IR_TOPICS[0].name(),
+        topics::IR_TOPICS[1].name(),
+        topics::IR_TOPICS[2].name(),
+        topics::LIGHT_TOPICS[0].name(),
+        topics::LIGHT_TOPICS[1].name(),
+        topics::LIGHT_TOPICS[2].name(),
+        topics::BUMPER.name(),
+        topics::SENSOR_FRAME.name(),
+        topics::ODOM.name(),
+        topics::CLOCK.name(),
+        topics::TRIAL_STATUS.name(),
+    ];
+    if done {
+        &ALL[8..]
+    } else {
+        &ALL
     }
-    for (k, l) in m.ls.into_iter().enumerate() {
-        sink.message(topics::LIGHT_TOPICS[k].name(), t, l.into())?;
-    }
-    sink.message(topics::BUMPER.name(), t, m.bumper.into())?;
-    sink.message(topics::SENSOR_FRAME.name(), t, m.sensor_frame.into())?;
-    sink.message(topics::ODOM.name(), t, m.odom.into())?;
-    sink.message(topics::CLOCK.name(), t, m.clock.into())?;
-    sink.message(topics::TRIAL_STATUS.name(), t, m.trial_status.into())
 }
 
-/// Writes the controller's messages of one answer in a fixed order.
+/// The controller's topics of one answer, in the order [`emit_controller`] writes them.
+pub const CONTROLLER_TOPICS: [&str; 3] = [
+    topics::WHEEL_CMD.name(),
+    topics::CMD_VEL.name(),
+    topics::NETWORK_ACTIVITY.name(),
+];
+
+/// Writes the simulator's messages of one observation in [`sim_topics`] order (`done`: the
+/// run's final observation, without sensor topics).
+pub fn emit_sim(
+    sink: &mut dyn MessageSink,
+    m: SimMessages,
+    t: u64,
+    done: bool,
+) -> Result<(), EvolverError> {
+    let [ps0, ps2, ps5] = m.ps;
+    let [ls0, ls2, ls5] = m.ls;
+    let all: [AnyMessage; 11] = [
+        ps0.into(),
+        ps2.into(),
+        ps5.into(),
+        ls0.into(),
+        ls2.into(),
+        ls5.into(),
+        m.bumper.into(),
+        m.sensor_frame.into(),
+        m.odom.into(),
+        m.clock.into(),
+        m.trial_status.into(),
+    ];
+    let names = sim_topics(done);
+    for (name, msg) in names.iter().zip(all.into_iter().skip(11 - names.len())) {
+        sink.message(name, t, msg)?;
+    }
+    Ok(())
+}
+
+/// Writes the controller's messages of one answer in [`CONTROLLER_TOPICS`] order.
 pub fn emit_controller(
     sink: &mut dyn MessageSink,
     m: ControllerMessages,
     t: u64,
 ) -> Result<(), EvolverError> {
-    sink.message(topics::WHEEL_CMD.name(), t, m.wheel_cmd.into())?;
-    sink.message(topics::CMD_VEL.name(), t, m.cmd_vel.into())?;
-    sink.message(
-        topics::NETWORK_ACTIVITY.name(),
-        t,
+    let all: [AnyMessage; 3] = [
+        m.wheel_cmd.into(),
+        m.cmd_vel.into(),
         m.network_activity.into(),
-    )
+    ];
+    for (name, msg) in CONTROLLER_TOPICS.iter().zip(all) {
+        sink.message(name, t, msg)?;
+    }
+    Ok(())
 }
 
 fn mismatch(what: String) -> EvolverError {
@@ -165,9 +217,9 @@ impl<S: MessageSink> TrialMessages<S> {
             return Err(mismatch("a step came before run_start".into()));
         };
         let obs = trial.observation();
-        let t = self.start_ns + obs.step * ROBOT_STEP_NS;
-        let m = sensor_messages(obs, &trial.status(), *id, t);
-        emit_sim(&mut self.sink, m, t)
+        let stamp = obs.step * ROBOT_STEP_NS;
+        let m = sensor_messages(obs, &trial.status(), *id, stamp);
+        emit_sim(&mut self.sink, m, self.start_ns + stamp, trial.is_done())
     }
 }
 
@@ -195,12 +247,12 @@ impl<S: MessageSink> Recorder for TrialMessages<S> {
                 r.run, r.step
             )));
         }
-        let t = self.start_ns + r.step * ROBOT_STEP_NS;
+        let stamp = r.step * ROBOT_STEP_NS;
         let wheels = (r.wheels.left, r.wheels.right);
         emit_controller(
             &mut self.sink,
-            controller_messages(&r.report, r.step, wheels, t),
-            t,
+            controller_messages(&r.report, r.step, wheels, stamp),
+            self.start_ns + stamp,
         )?;
         if trial.step(r.wheels).pose != r.pose {
             return Err(mismatch(format!(
@@ -496,6 +548,27 @@ pub fn metadata_records(
     [("trial", trial), ("runs", per_run)]
 }
 
+/// Makes `bag` self-contained and finishes it: the metadata records of
+/// [`metadata_records`] and the genome as the attachment [`GENOME_ATTACHMENT`]. Every
+/// recorder (in process, from the graph) ends its bag here.
+pub fn finish_bag(
+    mut bag: TrialBag,
+    info: &TrialInfo,
+    runs: &[RunSpan],
+    unrecorded: &[RunResult],
+    completion: &Completion,
+) -> Result<BagSummary, EvolverError> {
+    for (name, map) in metadata_records(info, runs, unrecorded, completion) {
+        bag.add_metadata(name, map)?;
+    }
+    bag.add_attachment(
+        GENOME_ATTACHMENT,
+        "application/json",
+        info.genome.to_json().as_bytes(),
+    )?;
+    bag.finish()
+}
+
 /// Records one evaluation into one bag (see module docs). Call [`BagRecorder::finish`] after
 /// the evaluation; a recorder dropped unfinished leaves only `<dir>.partial/`.
 ///
@@ -575,16 +648,8 @@ impl BagRecorder {
     }
 
     fn finish_as(self, completion: Completion) -> Result<BagSummary, EvolverError> {
-        let (mut bag, runs) = self.inner.into_parts();
-        for (name, map) in metadata_records(&self.info, &runs, &self.unrecorded, &completion) {
-            bag.add_metadata(name, map)?;
-        }
-        bag.add_attachment(
-            GENOME_ATTACHMENT,
-            "application/json",
-            self.info.genome.to_json().as_bytes(),
-        )?;
-        bag.finish()
+        let (bag, runs) = self.inner.into_parts();
+        finish_bag(bag, &self.info, &runs, &self.unrecorded, &completion)
     }
 }
 

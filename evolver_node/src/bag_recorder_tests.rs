@@ -61,13 +61,16 @@ fn bag_holds_every_step_record_and_is_self_contained() {
     let reader = snn_bag::BagReader::open(&summary.dir).unwrap();
     assert_eq!(reader.topics().len(), 14);
     let n = eval.runs[0].steps;
-    assert_eq!(reader.message_count(), 11 * (n + 1) + 3 * n);
+    // 11 simulator topics per answered observation, odom + clock + status on the final
+    // one (no sensors once the trial is over, as the node publishes), 3 per answer.
+    assert_eq!(reader.message_count(), 11 * n + 3 + 3 * n);
     let all: Vec<_> = reader.messages().unwrap().map(|m| m.unwrap()).collect();
     let of = |topic: &str| all.iter().filter(|m| m.topic == topic).collect::<Vec<_>>();
     let frames = of("/sensor_frame");
     let odoms = of("/odom");
     let cmds = of("/wheel_cmd");
-    assert_eq!((frames.len(), cmds.len()), (n as usize + 1, n as usize));
+    assert_eq!((frames.len(), cmds.len()), (n as usize, n as usize));
+    assert_eq!(odoms.len(), n as usize + 1);
     for (k, r) in vec.steps.iter().enumerate() {
         let f: snn_msgs::SensorFrame = frames[k].decode().unwrap();
         assert_eq!(

@@ -108,7 +108,9 @@ fn trial_bag_reads_back_in_rosbags_and_mcap_ros2_as_the_trial_ran() {
 
     for reader in ["rosbags", "mcap_ros2"] {
         let v = &report[reader];
-        let count = (11 * (n + 1) + 3 * n) as u64;
+        // 11 simulator topics per answered observation, 3 (odom, clock, status) on the
+        // final one, 3 controller topics per answer.
+        let count = (11 * n + 3 + 3 * n) as u64;
         assert_eq!(
             (v["count"].as_u64(), v["message_count"].as_u64()),
             (Some(count), Some(count)),

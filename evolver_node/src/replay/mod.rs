@@ -308,7 +308,7 @@ pub fn drive(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
             &report,
             frame.step,
             report.action.wheel_speeds(WHEEL_SPEED_MAX),
-            *t,
+            frame.header.stamp.to_nanos(),
         );
         driven.push(("wheel_cmd".to_string(), *t, c.wheel_cmd.into()));
         driven.push(("cmd_vel".to_string(), *t, c.cmd_vel.into()));
