@@ -15,6 +15,27 @@ pub fn bin(name: &str) -> Result<PathBuf, ProcError> {
     built_binary(name, false, name)
 }
 
+/// Runs `evolver_node args…` to the end and returns its stdout; panics (the test fails) with
+/// its stderr when it fails.
+pub fn evolver(args: &[&str]) -> String {
+    let exe = bin("evolver_node").unwrap_or_else(|e| panic!("{e}"));
+    let out = std::process::Command::new(exe)
+        .args(args)
+        .output()
+        .expect("run evolver_node");
+    assert!(
+        out.status.success(),
+        "evolver_node {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// The workspace's root folder (where `bags/` and `Cargo.toml` are).
+pub fn workspace() -> PathBuf {
+    PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))
+}
+
 /// Owned strings of `list`.
 pub fn strings(list: &[&str]) -> Vec<String> {
     list.iter().map(|s| s.to_string()).collect()

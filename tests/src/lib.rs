@@ -43,4 +43,8 @@ pub mod domains {
     pub const KILLED: u16 = 63;
     /// The Python robot peer against standard mode.
     pub const ROBOT_PEER: u16 = 64;
+    /// Recording a trial from the graph.
+    pub const RECORD: u16 = 65;
+    /// `replay --publish` into a live controller.
+    pub const PUBLISH: u16 = 66;
 }

@@ -7,35 +7,16 @@
 //! Real processes, inside a loopback-only namespace (scripts/in-netns.sh); needs the workspace
 //! binaries built (`cargo build --workspace --bins`; the release ones are used when present).
 
-use std::process::Command;
-
-use graph_tests::graph::{bin as built, line_with, pair, STARTUP};
+use graph_tests::graph::{evolver, line_with, pair, STARTUP};
 use graph_tests::{domains, require_loopback_netns};
 
 const DOMAIN: u16 = domains::LOCKSTEP;
-
-fn bin(name: &str) -> std::path::PathBuf {
-    built(name).unwrap_or_else(|e| panic!("{e}"))
-}
 
 fn vector(name: &str) -> String {
     format!(
         "{}/../snn_controller_node/tests/vectors/{name}",
         env!("CARGO_MANIFEST_DIR")
     )
-}
-
-fn evolver(args: &[&str]) -> String {
-    let out = Command::new(bin("evolver_node"))
-        .args(args)
-        .output()
-        .expect("run evolver_node");
-    assert!(
-        out.status.success(),
-        "evolver_node {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8(out.stdout).unwrap()
 }
 
 /// (x, y, heading) of the last path row of each run.

@@ -46,27 +46,35 @@ pub enum Backend {
 }
 
 impl BackendArgs {
+    /// The graph options and worker timeouts of `--backend graph` (logging to stderr set up).
+    fn graph_setup(
+        &self,
+    ) -> anyhow::Result<(graph_runtime::GraphOptions, evolver_node::graph::Timeouts)> {
+        let filter = std::env::var("RUST_LOG")
+            .unwrap_or_else(|_| graph_runtime::DEFAULT_LOG_FILTER.to_owned());
+        let _ = tracing_subscriber::fmt()
+            .with_env_filter(tracing_subscriber::EnvFilter::new(filter))
+            .with_writer(std::io::stderr)
+            .try_init();
+        let env = graph_runtime::EnvSettings::from_process()?;
+        let opts = self
+            .graph
+            .apply(graph_runtime::GraphOptions::new("evolver").with_env(&env));
+        let secs = |s: f64| std::time::Duration::from_secs_f64(s.max(0.01));
+        let timeouts = evolver_node::graph::Timeouts {
+            stall: secs(self.stall_s),
+            reachable: secs(self.reachable_s),
+            ..evolver_node::graph::Timeouts::default()
+        };
+        Ok((opts, timeouts))
+    }
+
     /// The chosen evaluator (graph: connected to every worker pair).
     pub fn evaluator(&self) -> anyhow::Result<Box<dyn Evaluator>> {
         match self.backend {
             Backend::Inprocess => Ok(Box::new(InProcess)),
             Backend::Graph => {
-                let filter = std::env::var("RUST_LOG")
-                    .unwrap_or_else(|_| graph_runtime::DEFAULT_LOG_FILTER.to_owned());
-                let _ = tracing_subscriber::fmt()
-                    .with_env_filter(tracing_subscriber::EnvFilter::new(filter))
-                    .with_writer(std::io::stderr)
-                    .try_init();
-                let env = graph_runtime::EnvSettings::from_process()?;
-                let opts = self
-                    .graph
-                    .apply(graph_runtime::GraphOptions::new("evolver").with_env(&env));
-                let secs = |s: f64| std::time::Duration::from_secs_f64(s.max(0.01));
-                let timeouts = evolver_node::graph::Timeouts {
-                    stall: secs(self.stall_s),
-                    reachable: secs(self.reachable_s),
-                    ..evolver_node::graph::Timeouts::default()
-                };
+                let (opts, timeouts) = self.graph_setup()?;
                 Ok(Box::new(evolver_node::graph::GraphEvaluator::connect(
                     &opts,
                     &self.workers,
@@ -74,6 +82,13 @@ impl BackendArgs {
                 )?))
             }
         }
+    }
+
+    /// The first worker pair of `--workers`, connected (graph recording uses one pair).
+    pub fn first_worker(&self) -> anyhow::Result<evolver_node::graph::Worker> {
+        let (opts, timeouts) = self.graph_setup()?;
+        let ns = self.workers.first().map_or("/", String::as_str);
+        evolver_node::graph::Worker::connect(&opts, ns, timeouts).map_err(anyhow::Error::msg)
     }
 }
 

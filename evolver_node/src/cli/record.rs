@@ -163,6 +163,52 @@ pub fn evaluate_recorded_with(
     }
 }
 
+/// `trial --backend graph --record DIR`: records the evaluation from `worker`'s pair (see
+/// `evolver_node::graph::record`), SIGINT / SIGTERM finishing the bag (incomplete) after
+/// the run under way. Prints where the bag went; returns the evaluation.
+pub fn record_from_graph(
+    worker: &mut evolver_node::graph::Worker,
+    genome: &Genome,
+    task: Task,
+    experiment_seed: u64,
+    individual: u64,
+    dir: &Path,
+) -> anyhow::Result<Evaluation> {
+    let signals = SignalStop::install()?;
+    let _recording = signals.guard();
+    let info = TrialInfo {
+        task,
+        genome: genome.clone(),
+        experiment_seed,
+        individual,
+        source: format!(
+            "evolver_node trial --backend graph --record (from the graph, {})",
+            worker.namespace()
+        ),
+    };
+    let reason = || signals.caught().unwrap_or("signal").to_string();
+    let recording =
+        evolver_node::graph::record_bag(worker, dir, &info, Some(&signals.stop), reason)
+            .with_context(|| format!("while recording bag {} from the graph", dir.display()))?;
+    let summary = recording.summary;
+    match recording.evaluation {
+        Some(eval) => {
+            eprintln!(
+                "recorded {} messages from the graph to {}",
+                summary.message_count,
+                summary.dir.display()
+            );
+            Ok(eval)
+        }
+        None => bail!(
+            "stopped by {}: bag {} finished with {} messages, marked incomplete",
+            reason(),
+            summary.dir.display(),
+            summary.message_count
+        ),
+    }
+}
+
 /// Which runs of an evaluation a bag holds the messages of.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
 pub enum RecordRuns {

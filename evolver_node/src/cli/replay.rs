@@ -1,16 +1,17 @@
 //! `evolver_node replay BAG`: check a recorded trial by re-running it (`--check`), drive a
-//! fresh controller with its recorded sensor frames (`--drive`), or draw its paths
-//! (`--plot OUT.png|svg`). Without an action, `--check` is done.
-//!
-//! `--publish` (playing the bag onto a ROS 2 graph) is not offered: use `ros2 bag play BAG`
-//! on a machine with ROS 2 (the bag is a standard rosbag2 folder).
+//! fresh controller with its recorded sensor frames (`--drive`), draw its paths
+//! (`--plot OUT.png|svg`), or play it onto the ROS 2 graph at its recorded timing
+//! (`--publish [--rate X] [--topics a,b]`, as `ros2 bag play` does; `evolver_node::graph::play`).
+//! Without an action, `--check` is done.
 
 use std::path::PathBuf;
+use std::time::Duration;
 
 use anyhow::bail;
 use clap::Args;
 use evolver_node::plot::plot_trial;
 use evolver_node::replay::{check, drive, Outcome, RecordedTrial};
+use indicatif::{ProgressBar, ProgressStyle};
 
 /// Arguments of `replay`.
 #[derive(Debug, Args)]
@@ -26,12 +27,35 @@ pub struct ReplayArgs {
     /// Draw the arena and the path of each run and phase to this .png or .svg file.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Publish the bag's messages onto the ROS 2 graph at their recorded timing (topics
+    /// under --namespace; domain from --domain-id or ROS_DOMAIN_ID; loopback only unless
+    /// the discovery options say otherwise).
+    #[arg(long)]
+    pub publish: bool,
+    /// With --publish: play faster (2 = twice the recorded speed) or slower (0.5).
+    #[arg(long, default_value_t = 1.0, requires = "publish")]
+    pub rate: f64,
+    /// With --publish: only these topics, comma separated (e.g. `sensor_frame` to drive a
+    /// live controller in frame mode, `ps0,ps2,ps5,ls0,ls2,ls5` in standard mode).
+    #[arg(long, value_delimiter = ',', requires = "publish")]
+    pub topics: Option<Vec<String>>,
+    /// With --publish: seconds to wait after the publishers start, so that subscribers are
+    /// discovered before the first message (volatile topics drop what nobody has matched).
+    #[arg(long, default_value_t = 1.0, requires = "publish")]
+    pub delay: f64,
+    /// Graph options of --publish (domain id, discovery, service mapping).
+    #[command(flatten)]
+    pub graph: graph_runtime::cli::GraphArgs,
+    /// With --publish: the namespace the topics are published under (`/w0` gives
+    /// `/w0/sensor_frame`); the bag's own namespace is not used.
+    #[arg(long, default_value = "/", requires = "publish")]
+    pub namespace: String,
 }
 
 /// Runs the requested actions; fails (exit code 1) when a comparison differs.
 pub fn run(args: ReplayArgs) -> anyhow::Result<()> {
     let bag = RecordedTrial::load(&args.bag)?;
-    let check_it = args.check || (!args.drive && args.plot.is_none());
+    let check_it = args.check || (!args.drive && args.plot.is_none() && !args.publish);
     let mut failed = false;
     let mut show = |what: &str, outcome: Outcome| {
         failed |= !matches!(outcome, Outcome::Identical { .. });
@@ -50,5 +74,54 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<()> {
     if failed {
         bail!("the bag differs from its replay");
     }
+    if args.publish {
+        publish(&args, &bag)?;
+    }
+    Ok(())
+}
+
+/// `--publish`: plays the bag onto the graph with a progress bar; prints what went out.
+fn publish(args: &ReplayArgs, bag: &RecordedTrial) -> anyhow::Result<()> {
+    let env = graph_runtime::EnvSettings::from_process()?;
+    let opts = args.graph.apply(
+        graph_runtime::GraphOptions::new("bag_player")
+            .with_env(&env)
+            .with_namespace(&args.namespace),
+    );
+    let mut node = graph_runtime::GraphNode::start(&opts)?;
+    let bar = ProgressBar::new(0).with_style(
+        ProgressStyle::with_template(
+            "{prefix} [{bar:30}] {pos}/{len} messages, {elapsed} elapsed, ETA {eta}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
+    );
+    bar.set_prefix("publish");
+    let delay = Duration::from_secs_f64(args.delay.max(0.0));
+    let report = evolver_node::graph::play::play(
+        &mut node,
+        &bag.messages,
+        args.topics.as_deref(),
+        args.rate,
+        delay,
+        |done, total| {
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+        },
+    )?;
+    bar.finish_and_clear();
+    let total: u64 = report.published.values().sum();
+    println!(
+        "publish: {total} messages in {:.1} s on {} topics under {} ({})",
+        report.seconds,
+        report.published.len(),
+        node.node().namespace(),
+        report
+            .published
+            .iter()
+            .map(|(t, n)| format!("{t} {n}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     Ok(())
 }

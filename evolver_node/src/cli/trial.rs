@@ -33,7 +33,8 @@ pub struct TrialArgs {
     #[arg(long)]
     pub path: Option<PathBuf>,
     /// Record the evaluation as a rosbag2 bag folder DIR (every topic; genome, seeds and
-    /// fitness as metadata); in process only, not together with --path.
+    /// fitness as metadata); not together with --path. In process by default; with
+    /// `--backend graph`, from the graph (the first of --workers; arena_sim with --topics all).
     #[arg(long, value_name = "DIR")]
     pub record: Option<PathBuf>,
     /// Evaluation backend (graph: over the ROS 2 graph; same JSON).
@@ -92,6 +93,19 @@ pub fn report(config: &TrialConfig, eval: &Evaluation) -> serde_json::Value {
 /// Runs the trial and prints its JSON on stdout.
 pub fn run(config: TrialConfig) -> anyhow::Result<()> {
     if let Some(dir) = &config.record {
+        if config.backend.backend == Backend::Graph {
+            let mut worker = config.backend.first_worker()?;
+            let eval = super::record::record_from_graph(
+                &mut worker,
+                &config.genome,
+                config.task,
+                config.seed,
+                config.individual,
+                dir,
+            )?;
+            println!("{}", serde_json::to_string_pretty(&report(&config, &eval))?);
+            return Ok(());
+        }
         let source = "evolver_node trial --record (in process)";
         let (eval, messages) = super::record::evaluate_recorded(
             &config.genome,

@@ -11,6 +11,8 @@
 //! This module is the library's one part that is not pure: it talks DDS through
 //! `graph_runtime`.
 
+pub mod play;
+pub mod record;
 pub mod worker;
 
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -23,6 +25,7 @@ use snn_controller_node::genome::Genome;
 use crate::evaluator::{Evaluator, Job};
 use crate::runner::{evaluate_with, Evaluation};
 use crate::EvolverError;
+pub use record::{record_bag, GraphRecording, RecordStop, Tap};
 pub use worker::{Timeouts, Worker};
 
 const BACKEND: &str = "graph";

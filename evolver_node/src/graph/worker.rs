@@ -64,6 +64,12 @@ pub enum AttemptError {
         /// The node's reason.
         message: String,
     },
+    /// A recorded run's messages were not all there (see `record`): made again.
+    #[error("the recorded run is incomplete: {what}")]
+    Incomplete {
+        /// What is missing or wrong.
+        what: String,
+    },
     /// DDS reported an error.
     #[error("{what}: {reason}")]
     Dds {
@@ -95,7 +101,7 @@ pub struct Worker {
     node: GraphNode,
 }
 
-async fn within<T>(
+pub(crate) async fn within<T>(
     limit: Duration,
     what: &'static str,
     fut: impl std::future::Future<Output = T>,
@@ -117,7 +123,7 @@ const RECHECK: Duration = Duration::from_millis(250);
 /// thread is not scheduled, the one event that mattered can be dropped and the wait never
 /// ends, although the match exists: that was the 60 s "worker pair" flake of the lock-step
 /// test. A fresh wait reads the table again, so a missed event costs at most [`RECHECK`].
-async fn settle<F: std::future::Future<Output = ()>>(
+pub(crate) async fn settle<F: std::future::Future<Output = ()>>(
     deadline: Instant,
     limit: Duration,
     what: &'static str,
@@ -198,6 +204,19 @@ impl Worker {
         &self.namespace
     }
 
+    /// The worker's timeouts.
+    pub fn timeouts(&self) -> Timeouts {
+        self.timeouts
+    }
+
+    pub(crate) fn graph_node(&self) -> &GraphNode {
+        &self.node
+    }
+
+    pub(crate) fn graph_node_mut(&mut self) -> &mut GraphNode {
+        &mut self.node
+    }
+
     async fn reachable(&self) -> Result<(), AttemptError> {
         let (node, limit) = (self.node.node(), self.timeouts.reachable);
         let deadline = Instant::now() + limit;
@@ -250,12 +269,15 @@ impl Worker {
         }
     }
 
-    async fn attempt(
-        &mut self,
+    /// Starts run `start` of `genome` as trial `trial_id`: set_genome (which also resets the
+    /// network), then start_trial in lock-step.
+    pub(crate) async fn begin(
+        &self,
         genome_json: &str,
         genome: &Genome,
         start: &RunStart,
-    ) -> Result<RunResult, AttemptError> {
+        trial_id: u32,
+    ) -> Result<(), AttemptError> {
         let call = self.timeouts.call;
         let req = SetGenomeRequest {
             genome_json: genome_json.to_owned(),
@@ -273,15 +295,12 @@ impl Worker {
                 message: resp.message,
             });
         }
-        self.next_trial_id = self.next_trial_id.wrapping_add(1);
-        let trial_id = self.next_trial_id;
         let req = StartTrialRequest {
             task: start.task.as_str().into(),
             seed: start.seed,
             trial_id,
             mode: "lockstep".into(),
         };
-        let mut statuses = Box::pin(self.status.async_stream());
         let resp = within(
             call,
             "start_trial",
@@ -298,6 +317,19 @@ impl Worker {
                 message: resp.message,
             });
         }
+        Ok(())
+    }
+
+    async fn attempt(
+        &mut self,
+        genome_json: &str,
+        genome: &Genome,
+        start: &RunStart,
+    ) -> Result<RunResult, AttemptError> {
+        self.next_trial_id = self.next_trial_id.wrapping_add(1);
+        let trial_id = self.next_trial_id;
+        let mut statuses = Box::pin(self.status.async_stream());
+        self.begin(genome_json, genome, start, trial_id).await?;
         let mut phase2_from = None;
         let mut last_seen = Instant::now();
         loop {

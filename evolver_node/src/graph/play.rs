@@ -1,0 +1,166 @@
+//! Playing a recorded trial onto the graph (`evolver_node replay BAG --publish`), as
+//! `ros2 bag play` does: every message of the chosen topics is published, in file order, on
+//! its topic (the name relative to the player's namespace, the type and QoS of the topic
+//! table), at its log time from the first message, divided by the rate. A live controller
+//! (frame or standard input) or any ROS 2 tool on the same domain receives them.
+//!
+//! The publishers are volatile, like `ros2 bag play`'s: what is published before a
+//! subscriber has matched is not delivered to it. `delay` waits before the first message so
+//! that discovery can finish (on loopback it takes well under a second here).
+
+use std::collections::BTreeMap;
+use std::time::{Duration, Instant};
+
+use graph_runtime::{GraphError, GraphNode};
+use ros2_client::{Message, Publisher};
+use snn_msgs::{topics, AnyMessage, RosMessage, Topic};
+
+/// One topic's publisher, whatever its type.
+trait Playable {
+    fn publish(&self, m: AnyMessage) -> Result<(), String>;
+}
+
+struct PlayTopic<T: Message> {
+    publisher: Publisher<T>,
+}
+
+impl<T> Playable for PlayTopic<T>
+where
+    T: RosMessage + Message + TryFrom<AnyMessage, Error = AnyMessage>,
+{
+    fn publish(&self, m: AnyMessage) -> Result<(), String> {
+        let m = T::try_from(m).map_err(|other| {
+            format!("a {} message on a {} topic", other.ros_type(), T::ROS_TYPE)
+        })?;
+        self.publisher.publish(m).map_err(|e| format!("{e:?}"))
+    }
+}
+
+type Make = fn(&mut GraphNode) -> Result<Box<dyn Playable>, GraphError>;
+
+fn make<T>(node: &mut GraphNode, topic: &Topic<T>) -> Result<Box<dyn Playable>, GraphError>
+where
+    T: RosMessage + Message + TryFrom<AnyMessage, Error = AnyMessage> + 'static,
+{
+    Ok(Box::new(PlayTopic {
+        publisher: node.publish_to(topic)?,
+    }))
+}
+
+/// Every topic of the table a trial bag holds: relative name → publisher maker.
+fn table() -> [(&'static str, Make); 14] {
+    [
+        (topics::PS0.name(), |n| make(n, &topics::PS0)),
+        (topics::PS2.name(), |n| make(n, &topics::PS2)),
+        (topics::PS5.name(), |n| make(n, &topics::PS5)),
+        (topics::LS0.name(), |n| make(n, &topics::LS0)),
+        (topics::LS2.name(), |n| make(n, &topics::LS2)),
+        (topics::LS5.name(), |n| make(n, &topics::LS5)),
+        (topics::BUMPER.name(), |n| make(n, &topics::BUMPER)),
+        (topics::SENSOR_FRAME.name(), |n| {
+            make(n, &topics::SENSOR_FRAME)
+        }),
+        (topics::ODOM.name(), |n| make(n, &topics::ODOM)),
+        (topics::CLOCK.name(), |n| make(n, &topics::CLOCK)),
+        (topics::TRIAL_STATUS.name(), |n| {
+            make(n, &topics::TRIAL_STATUS)
+        }),
+        (topics::WHEEL_CMD.name(), |n| make(n, &topics::WHEEL_CMD)),
+        (topics::CMD_VEL.name(), |n| make(n, &topics::CMD_VEL)),
+        (topics::NETWORK_ACTIVITY.name(), |n| {
+            make(n, &topics::NETWORK_ACTIVITY)
+        }),
+    ]
+}
+
+/// The relative names of every topic a player can publish.
+pub fn playable_topics() -> Vec<&'static str> {
+    table().iter().map(|(name, _)| *name).collect()
+}
+
+/// What a play did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PlayReport {
+    /// Messages published, by topic.
+    pub published: BTreeMap<String, u64>,
+    /// Wall time from the first message to the last, s.
+    pub seconds: f64,
+}
+
+/// Why a play failed.
+#[derive(Debug, thiserror::Error)]
+pub enum PlayError {
+    /// A topic asked for is not one the player knows.
+    #[error("unknown topic {0:?} (the topics are: {1})")]
+    UnknownTopic(String, String),
+    /// The rate is not a positive finite number.
+    #[error("--rate must be a positive number, not {0}")]
+    BadRate(f64),
+    /// Starting a publisher failed.
+    #[error(transparent)]
+    Graph(#[from] GraphError),
+    /// Publishing a message failed.
+    #[error("publishing on {topic}: {reason}")]
+    Publish {
+        /// The topic.
+        topic: String,
+        /// What went wrong.
+        reason: String,
+    },
+}
+
+/// Publishes `messages` (`(relative topic, log time ns, message)`, in file order) from
+/// `node`: only those on `only` when given, each at `(log time − first log time) / rate`
+/// after `delay`. `progress` is called after each message with (done, total).
+pub fn play(
+    node: &mut GraphNode,
+    messages: &[(String, u64, AnyMessage)],
+    only: Option<&[String]>,
+    rate: f64,
+    delay: Duration,
+    mut progress: impl FnMut(usize, usize),
+) -> Result<PlayReport, PlayError> {
+    if !(rate.is_finite() && rate > 0.0) {
+        return Err(PlayError::BadRate(rate));
+    }
+    let known = playable_topics();
+    if let Some(only) = only {
+        if let Some(bad) = only.iter().find(|t| !known.contains(&t.as_str())) {
+            return Err(PlayError::UnknownTopic(bad.clone(), known.join(", ")));
+        }
+    }
+    let wanted = |topic: &str| only.is_none_or(|o| o.iter().any(|t| t == topic));
+    let chosen: Vec<&(String, u64, AnyMessage)> =
+        messages.iter().filter(|(t, _, _)| wanted(t)).collect();
+    let mut publishers: BTreeMap<&'static str, Box<dyn Playable>> = BTreeMap::new();
+    for (name, make) in table() {
+        if chosen.iter().any(|(t, _, _)| t == name) {
+            publishers.insert(name, make(node)?);
+        }
+    }
+    std::thread::sleep(delay);
+    let t0 = chosen.first().map_or(0, |(_, t, _)| *t);
+    let start = Instant::now();
+    let mut published: BTreeMap<String, u64> = BTreeMap::new();
+    for (k, (topic, log_time, msg)) in chosen.iter().enumerate() {
+        let at = Duration::from_secs_f64(log_time.saturating_sub(t0) as f64 / 1e9 / rate);
+        if let Some(wait) = at.checked_sub(start.elapsed()) {
+            std::thread::sleep(wait);
+        }
+        let Some(publisher) = publishers.get(topic.as_str()) else {
+            continue;
+        };
+        publisher
+            .publish(msg.clone())
+            .map_err(|reason| PlayError::Publish {
+                topic: topic.clone(),
+                reason,
+            })?;
+        *published.entry(topic.clone()).or_default() += 1;
+        progress(k + 1, chosen.len());
+    }
+    Ok(PlayReport {
+        published,
+        seconds: start.elapsed().as_secs_f64(),
+    })
+}

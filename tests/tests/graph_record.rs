@@ -1,0 +1,110 @@
+//! Issue 4, recording from the graph: `evolver_node trial --backend graph --record DIR` (the
+//! evolver subscribes to every topic of a lock-step worker pair, as `ros2 bag record` would)
+//! writes a bag that holds the same messages — topic, log time and CDR bytes, in the same
+//! order — as `evolver_node trial --record DIR` in process, for the shipped T-maze genome's
+//! whole evaluation (run 0 reaches R1 then R2, so five retests follow: six `start_trial`s).
+//! The graph bag then replays identically (`replay --check --drive`).
+//!
+//! Real processes inside a loopback-only namespace; needs the workspace binaries built.
+
+use std::path::Path;
+
+use graph_tests::graph::{evolver, pair, workspace};
+use graph_tests::{domains, require_loopback_netns};
+
+const DOMAIN: u16 = domains::RECORD;
+
+/// `(relative topic, log time, CDR bytes)` of every message, in file order.
+fn messages(bag: &Path) -> Vec<(String, u64, Vec<u8>)> {
+    let reader = snn_bag::BagReader::open(bag).expect("open the bag");
+    reader
+        .messages()
+        .expect("read the messages")
+        .map(|m| {
+            let m = m.expect("a message");
+            let topic = m.topic.rsplit('/').next().unwrap_or("").to_string();
+            (topic, m.log_time, m.data)
+        })
+        .collect()
+}
+
+#[test]
+fn a_graph_recorded_trial_holds_the_same_messages_as_the_in_process_recording() {
+    if let Err(e) = require_loopback_netns() {
+        panic!("{e}");
+    }
+    let genome = workspace().join("bags/tmaze_unipolar_genome.json");
+    let genome = genome.to_str().unwrap();
+    let trial = [
+        "trial",
+        "--task",
+        "tmaze",
+        "--genome",
+        genome,
+        "--seed",
+        "1",
+        "--individual",
+        "324",
+    ];
+    let dir = std::env::temp_dir().join(format!("graph-record-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let (local, graph) = (dir.join("local"), dir.join("graph"));
+
+    let mut args = trial.to_vec();
+    args.extend(["--record", local.to_str().unwrap()]);
+    let local_json = evolver(&args);
+
+    let _pair = pair(DOMAIN, "/rec", &["--topics", "all"], &["--topics", "all"]).unwrap();
+    let d = DOMAIN.to_string();
+    let mut args = trial.to_vec();
+    args.extend(["--record", graph.to_str().unwrap()]);
+    args.extend(["--backend", "graph", "--workers", "/rec", "--domain-id", &d]);
+    let graph_json = evolver(&args);
+    assert_eq!(
+        graph_json, local_json,
+        "the same evaluation (fitness, runs)"
+    );
+
+    let (a, b) = (messages(&local), messages(&graph));
+    assert_eq!(
+        a.len(),
+        11 * 24_430 + 3 * 6 + 3 * 24_430,
+        "six runs of 24 430 steps in all: 11 topics per observation but 3 on each final one, 3 per answer"
+    );
+    assert_eq!(b.len(), a.len(), "as many messages from the graph");
+    if let Some(k) = (0..a.len()).find(|&k| a[k] != b[k]) {
+        panic!(
+            "message {k} differs: in process {} at {} ns ({} bytes), from the graph {} at {} ns ({} bytes)",
+            a[k].0, a[k].1, a[k].2.len(), b[k].0, b[k].1, b[k].2.len()
+        );
+    }
+
+    // The trial's records (the `rosbag2` record holds metadata.yaml, whose topic and file
+    // names differ by design).
+    let meta = |bag: &Path| {
+        let mut m = snn_bag::BagReader::open(bag).unwrap().metadata().unwrap();
+        m.retain(|name, _| name == "trial" || name == "runs");
+        let source = m.get_mut("trial").and_then(|t| t.remove("source"));
+        (m, source.unwrap_or_default())
+    };
+    let ((ma, sa), (mb, sb)) = (meta(&local), meta(&graph));
+    assert_eq!(mb, ma, "the same trial and runs metadata");
+    assert!(
+        sa.contains("in process") && sb.contains("from the graph"),
+        "{sa} / {sb}"
+    );
+    let topics = snn_bag::BagReader::open(&graph).unwrap().topics();
+    assert!(
+        topics.iter().all(|t| t.name.starts_with("/rec/")),
+        "recorded under the pair's namespace: {topics:?}"
+    );
+
+    let replay = evolver(&["replay", graph.to_str().unwrap(), "--check", "--drive"]);
+    assert_eq!(
+        replay.matches("identical").count(),
+        2,
+        "check and drive say identical: {replay}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

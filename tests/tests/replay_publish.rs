@@ -1,0 +1,106 @@
+//! Issue 4, `evolver_node replay BAG --publish`: the shipped T-maze bag's sensor frames,
+//! played onto the graph at 20× their recorded timing, drive a live `snn_controller` (frame
+//! input, the bag's genome loaded at start) to the same wheel commands as the bag holds,
+//! message for message — what `ros2 bag play` into a live controller does on a ROS machine.
+//!
+//! Real processes inside a loopback-only namespace; needs the workspace binaries built.
+
+use std::process::Command;
+use std::time::{Duration, Instant};
+
+use graph_runtime::{GraphNode, GraphOptions};
+use graph_tests::graph::{bin as built, controller, workspace};
+use graph_tests::{domains, require_loopback_netns};
+use ros2_client::QosProfile;
+use snn_msgs::{topics, AnyMessage, RosMessage, WheelCommand};
+
+const DOMAIN: u16 = domains::PUBLISH;
+const NS: &str = "/play";
+
+#[test]
+fn published_frames_drive_a_live_controller_to_the_recorded_commands() {
+    if let Err(e) = require_loopback_netns() {
+        panic!("{e}");
+    }
+    let root = workspace();
+    let bag_dir = root.join("bags/tmaze_unipolar");
+    let genome = root.join("bags/tmaze_unipolar_genome.json");
+    let recorded: Vec<WheelCommand> = evolver_node::replay::RecordedTrial::load(&bag_dir)
+        .expect("the shipped bag")
+        .messages
+        .into_iter()
+        .filter_map(|(topic, _, m)| match m {
+            AnyMessage::WheelCommand(w) if topic == "wheel_cmd" => Some(w),
+            _ => None,
+        })
+        .collect();
+    assert!(
+        recorded.len() > 2000,
+        "run 0 has {} answers",
+        recorded.len()
+    );
+
+    let _ctl = controller(DOMAIN, NS, &["--genome", genome.to_str().unwrap()]).unwrap();
+    let opts = GraphOptions::new("publish_test")
+        .with_domain_id(Some(DOMAIN))
+        .with_namespace(NS);
+    let mut node = GraphNode::start(&opts).unwrap();
+    let deep = QosProfile::from(topics::WHEEL_CMD.qos())
+        .history(ros2_client::qos::History::KeepLast { depth: 8192 });
+    let answers = node
+        .subscription::<WheelCommand>(
+            topics::WHEEL_CMD.name(),
+            WheelCommand::PACKAGE,
+            WheelCommand::NAME,
+            &deep,
+        )
+        .unwrap();
+    smol::block_on(answers.wait_for_publisher(node.node()));
+
+    let d = DOMAIN.to_string();
+    let bin = built("evolver_node").unwrap_or_else(|e| panic!("{e}"));
+    let out = Command::new(bin)
+        .args([
+            "replay",
+            bag_dir.to_str().unwrap(),
+            "--publish",
+            "--topics",
+            "sensor_frame",
+            "--rate",
+            "20",
+            "--delay",
+            "2",
+            "--namespace",
+            NS,
+            "--domain-id",
+            &d,
+        ])
+        .output()
+        .expect("run evolver_node replay --publish");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "replay --publish failed: {stdout}{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains(&format!("sensor_frame {}", recorded.len())),
+        "every answered frame published: {stdout}"
+    );
+
+    let mut got = Vec::new();
+    let deadline = Instant::now() + Duration::from_secs(20);
+    while got.len() < recorded.len() && Instant::now() < deadline {
+        match answers.take() {
+            Ok(Some((w, _))) => got.push(w),
+            _ => std::thread::sleep(Duration::from_millis(20)),
+        }
+    }
+    assert_eq!(got.len(), recorded.len(), "one answer per published frame");
+    if let Some(k) = (0..got.len()).find(|&k| got[k] != recorded[k]) {
+        panic!(
+            "answer {k} differs: live {:?}, recorded {:?}",
+            got[k], recorded[k]
+        );
+    }
+}
