@@ -8,7 +8,10 @@
 //!   `best_genome.json`, `population.json`, `summary.json`) plus `timing.json` (wall time
 //!   and robot steps). `summary.json` is written last, atomically: a run is complete when it
 //!   exists. On resume complete runs are skipped and incomplete directories redone;
-//! - `sessions.jsonl`: one line per invocation (runs done, wall seconds, robot steps).
+//! - `sessions.jsonl`: per invocation (`session` = its start time and pid), a line after each
+//!   run it finishes and a final one (`final: true`), each with the runs done, the wall
+//!   seconds so far and the robot steps: a session that is killed still counts up to its
+//!   last finished run (`report` takes each session's last line).
 
 use std::fs;
 use std::io::Write;
@@ -244,6 +247,26 @@ pub fn run(config: ReplicateConfig) -> anyhow::Result<()> {
         })
         .collect();
     drop(tx);
+    let session_id = format!(
+        "{}-{}",
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_secs()),
+        std::process::id()
+    );
+    let log_session = |done: usize, steps: u64, last: bool| -> anyhow::Result<()> {
+        let line = serde_json::json!({
+            "session": session_id, "final": last,
+            "runs_total": total, "runs_complete_before": already, "runs_complete_after": done,
+            "jobs": config.jobs, "wall_seconds": started.elapsed().as_secs_f64(), "robot_steps": steps,
+        });
+        let mut log = fs::OpenOptions::new()
+            .create(true)
+            .append(true)
+            .open(out.join("sessions.jsonl"))?;
+        writeln!(log, "{line}")?;
+        Ok(())
+    };
     let bar = ProgressBar::new(total_cost.max(1));
     let style = ProgressStyle::with_template(
         "{elapsed_precise} [{bar:30}] {percent}% ETA {eta_precise} {msg}",
@@ -280,6 +303,7 @@ pub fn run(config: ReplicateConfig) -> anyhow::Result<()> {
                 bar.suspend(|| {
                     eprintln!("[{elapsed:>7.0} s] {done}/{total} done, {running} running, ETA {eta:.0} s: {name} {line}")
                 });
+                log_session(done, steps, false)?;
             }
             Event::Failed { name, error } => {
                 running -= 1;
@@ -295,15 +319,7 @@ pub fn run(config: ReplicateConfig) -> anyhow::Result<()> {
     }
     bar.finish_and_clear();
     let wall = started.elapsed().as_secs_f64();
-    let session = serde_json::json!({
-        "runs_total": total, "runs_complete_before": already, "runs_complete_after": done,
-        "jobs": config.jobs, "wall_seconds": wall, "robot_steps": steps,
-    });
-    let mut log = fs::OpenOptions::new()
-        .create(true)
-        .append(true)
-        .open(out.join("sessions.jsonl"))?;
-    writeln!(log, "{session}")?;
+    log_session(done, steps, true)?;
     eprintln!("replicate: {done}/{total} runs complete in {}; this session {wall:.1} s, {steps} robot steps", out.display());
     if !failed.is_empty() {
         bail!("{} runs failed: {}", failed.len(), failed.join(", "));

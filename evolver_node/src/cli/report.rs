@@ -3,6 +3,7 @@
 //! `curves.csv`, `summary.json` and `figures/` (Figures 5–10 as PNG and SVG). Figures 9 and
 //! 10 re-run the best T-maze controllers in process with a `VecRecorder`.
 
+use std::collections::BTreeMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -106,11 +107,7 @@ pub fn load(dir: &Path) -> anyhow::Result<Inputs> {
         bail!("{} holds no complete run yet", dir.display());
     }
     let sessions = fs::read_to_string(dir.join("sessions.jsonl")).unwrap_or_default();
-    let wall_seconds = sessions
-        .lines()
-        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
-        .filter_map(|v| v["wall_seconds"].as_f64())
-        .sum();
+    let wall_seconds = session_wall_seconds(&sessions);
     let robot_steps = runs.iter().filter_map(|r| r.robot_steps).sum();
     let run_seconds = runs.iter().filter_map(|r| r.wall_seconds).sum();
     Ok(Inputs {
@@ -121,6 +118,26 @@ pub fn load(dir: &Path) -> anyhow::Result<Inputs> {
         robot_steps,
         run_seconds,
     })
+}
+
+/// The wall time of every `replicate` session in `sessions.jsonl`: each session's last line
+/// (sessions log after every finished run, so a killed one counts up to its last run; a
+/// line without a `session` id, from before ids were logged, is a session of its own).
+fn session_wall_seconds(sessions: &str) -> f64 {
+    let mut last: BTreeMap<String, f64> = BTreeMap::new();
+    for (k, v) in sessions
+        .lines()
+        .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
+        .enumerate()
+    {
+        let id = v["session"]
+            .as_str()
+            .map_or_else(|| format!("line {k}"), str::to_owned);
+        if let Some(w) = v["wall_seconds"].as_f64() {
+            last.insert(id, w);
+        }
+    }
+    last.values().sum()
 }
 
 /// Re-runs the final best controller of the best T-maze repeat of each synapse type.

@@ -155,9 +155,13 @@ pub fn report_markdown(
         }
     };
     if inputs.wall_seconds <= 0.0 {
-        md.push_str("- Wall time: no `replicate` session has finished yet (the replication is still running; each session appends its wall time to sessions.jsonl when it ends).\n");
-    }
-    md.push_str(&format!(
+        md.push_str(&format!(
+            "- Wall time: not logged (no `replicate` session has logged a finished run). Robot steps of the complete runs: {}; {} steps/s per run-thread.\n\n",
+            inputs.robot_steps,
+            rate(inputs.robot_steps, inputs.run_seconds)
+        ));
+    } else {
+        md.push_str(&format!(
         "- Wall time (all finished `replicate` sessions): {:.0} s ({:.1} min). Robot steps of the complete runs: {}; {} steps/s over the replication's wall time, {} steps/s per run-thread.\n\n",
         inputs.wall_seconds,
         inputs.wall_seconds / 60.0,
@@ -165,6 +169,7 @@ pub fn report_markdown(
         rate(inputs.robot_steps, inputs.wall_seconds),
         rate(inputs.robot_steps, inputs.run_seconds)
     ));
+    }
     md.push_str("## Headline\n\n");
     md.push_str(&headline(inputs, tasks, synapses));
     md.push('\n');
