@@ -30,7 +30,8 @@ fi
 
 echo "== evolve over the graph: $task, $synapse, population $population, $generations generations, seed $seed"
 start=$(date +%s)
-scripts/run_graph.sh --workers "$workers" -- --task "$task" --synapse "$synapse" \
+# --topics all: every INTERFACES.md topic, so that the best trial is recorded from the graph.
+scripts/run_graph.sh --workers "$workers" --topics all -- --task "$task" --synapse "$synapse" \
   --population "$population" --generations "$generations" --seed "$seed" --out "$out" --force "${record[@]}"
 echo "== evolved in $(( $(date +%s) - start )) s"
 

@@ -108,3 +108,74 @@ fn a_graph_recorded_trial_holds_the_same_messages_as_the_in_process_recording() 
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// `evolve --backend graph --record best` records the final best from the graph (a second
+/// client of the first pair, between batches): the same generations.csv and the same bag,
+/// message for message, as `evolve --record best` in process.
+#[test]
+fn evolve_over_the_graph_records_the_best_from_the_graph() {
+    if let Err(e) = require_loopback_netns() {
+        panic!("{e}");
+    }
+    let dir = std::env::temp_dir().join(format!("graph-evolve-record-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let (local, graph) = (dir.join("local"), dir.join("graph"));
+    let evolve = |out: &Path, extra: &[&str]| {
+        let o = out.to_str().unwrap().to_owned();
+        let mut args = vec![
+            "evolve",
+            "--task",
+            "tmaze",
+            "--synapse",
+            "bipolar",
+            "--population",
+            "10",
+            "--generations",
+            "3",
+            "--seed",
+            "8",
+            "--record",
+            "best",
+            "--out",
+            &o,
+        ];
+        args.extend(extra);
+        evolver(&args);
+    };
+    evolve(&local, &[]);
+    let _pair = pair(DOMAIN, "/rec2", &["--topics", "all"], &["--topics", "all"]).unwrap();
+    let d = DOMAIN.to_string();
+    evolve(
+        &graph,
+        &[
+            "--backend",
+            "graph",
+            "--workers",
+            "/rec2",
+            "--domain-id",
+            &d,
+        ],
+    );
+    let csv = |out: &Path| std::fs::read_to_string(out.join("generations.csv")).unwrap();
+    assert_eq!(csv(&graph), csv(&local));
+    let bag = |out: &Path| {
+        let bags: Vec<_> = std::fs::read_dir(out.join("bags"))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .collect();
+        assert_eq!(bags.len(), 1, "one bag, of the best: {bags:?}");
+        bags[0].clone()
+    };
+    let (a, b) = (bag(&local), bag(&graph));
+    assert_eq!(a.file_name(), b.file_name(), "the same best individual");
+    let (ma, mb) = (messages(&a), messages(&b));
+    assert!(!ma.is_empty());
+    assert!(
+        ma == mb,
+        "the graph's bag holds other messages than the in-process one"
+    );
+    let source =
+        snn_bag::BagReader::open(&b).unwrap().metadata().unwrap()["trial"]["source"].clone();
+    assert!(source.contains("from the graph, /rec2"), "{source}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -13,7 +13,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use snn_controller_node::genome::SynapseType;
 
 use super::files::{prepare_out_dir, write_atomic};
-use super::record::{EvolveRecording, RecordMode};
+use super::record::{EvolveRecording, RecordMode, Rerun};
 
 /// Where evaluations run: `--backend inprocess` (default) or `--backend graph` over the ROS 2
 /// graph's worker pairs (`--workers /w0,/w1`, graph options as every node takes them).
@@ -84,9 +84,11 @@ impl BackendArgs {
         }
     }
 
-    /// The first worker pair of `--workers`, connected (graph recording uses one pair).
-    pub fn first_worker(&self) -> anyhow::Result<evolver_node::graph::Worker> {
-        let (opts, timeouts) = self.graph_setup()?;
+    /// The first worker pair of `--workers`, connected as node `node_name` (graph recording
+    /// uses one pair).
+    pub fn first_worker(&self, node_name: &str) -> anyhow::Result<evolver_node::graph::Worker> {
+        let (mut opts, timeouts) = self.graph_setup()?;
+        opts.name = node_name.to_owned();
         let ns = self.workers.first().map_or("/", String::as_str);
         evolver_node::graph::Worker::connect(&opts, ns, timeouts).map_err(anyhow::Error::msg)
     }
@@ -203,7 +205,12 @@ fn run_with<E: Evaluator>(config: EvolveConfig, evaluator: E) -> anyhow::Result<
     let out = &config.out;
     let bar = progress(config.ga.generations);
     bar.set_message("evaluating generation 0");
-    let mut recording = EvolveRecording::new(config.record, out, &config.ga)?;
+    let rerun = if config.backend.backend == Backend::Graph && config.record != RecordMode::None {
+        Rerun::Graph(Box::new(config.backend.first_worker("evolver_recorder")?))
+    } else {
+        Rerun::InProcess
+    };
+    let mut recording = EvolveRecording::new(config.record, out, &config.ga, rerun)?;
     let mut ga = Ga::new(config.ga.clone(), recording.evaluator(evaluator))?;
     recording.after_generation(&ga)?;
     let mut rows = vec![ga.stats().csv_row()];

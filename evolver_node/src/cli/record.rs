@@ -163,9 +163,11 @@ pub fn evaluate_recorded_with(
     }
 }
 
-/// `trial --backend graph --record DIR`: records the evaluation from `worker`'s pair (see
-/// `evolver_node::graph::record`), SIGINT / SIGTERM finishing the bag (incomplete) after
-/// the run under way. Prints where the bag went; returns the evaluation.
+/// Records the evaluation of `genome` from `worker`'s pair into the bag folder `dir` (see
+/// `evolver_node::graph::record`). A SIGINT / SIGTERM caught by `signals` (inside a
+/// [`SignalStop::guard`]) finishes the bag, incomplete, after the run under way, and
+/// returns an error naming the signal. Returns the evaluation and the bag's message count.
+#[allow(clippy::too_many_arguments)]
 pub fn record_from_graph(
     worker: &mut evolver_node::graph::Worker,
     genome: &Genome,
@@ -173,18 +175,15 @@ pub fn record_from_graph(
     experiment_seed: u64,
     individual: u64,
     dir: &Path,
-) -> anyhow::Result<Evaluation> {
-    let signals = SignalStop::install()?;
-    let _recording = signals.guard();
+    source: &str,
+    signals: &SignalStop,
+) -> anyhow::Result<(Evaluation, u64)> {
     let info = TrialInfo {
         task,
         genome: genome.clone(),
         experiment_seed,
         individual,
-        source: format!(
-            "evolver_node trial --backend graph --record (from the graph, {})",
-            worker.namespace()
-        ),
+        source: format!("{source} (from the graph, {})", worker.namespace()),
     };
     let reason = || signals.caught().unwrap_or("signal").to_string();
     let recording =
@@ -192,20 +191,71 @@ pub fn record_from_graph(
             .with_context(|| format!("while recording bag {} from the graph", dir.display()))?;
     let summary = recording.summary;
     match recording.evaluation {
-        Some(eval) => {
-            eprintln!(
-                "recorded {} messages from the graph to {}",
-                summary.message_count,
-                summary.dir.display()
-            );
-            Ok(eval)
-        }
+        Some(eval) => Ok((eval, summary.message_count)),
         None => bail!(
             "stopped by {}: bag {} finished with {} messages, marked incomplete",
             reason(),
             summary.dir.display(),
             summary.message_count
         ),
+    }
+}
+
+/// Where `evolve --record` re-runs an evaluation into a bag: in process, or over the graph
+/// (`--backend graph`: the first worker pair, recorded from its topics between batches, when
+/// the pair is idle).
+pub enum Rerun {
+    /// Re-run in process ([`evaluate_recorded_with`]).
+    InProcess,
+    /// Re-run on this pair and record what it publishes ([`record_from_graph`]).
+    Graph(Box<evolver_node::graph::Worker>),
+}
+
+impl std::fmt::Debug for Rerun {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Rerun::InProcess => f.write_str("InProcess"),
+            Rerun::Graph(w) => write!(f, "Graph({})", w.namespace()),
+        }
+    }
+}
+
+impl Rerun {
+    /// Records evaluation (`genome`, `task`, `seed`, `individual`) into `dir`.
+    #[allow(clippy::too_many_arguments)]
+    fn record(
+        &mut self,
+        genome: &Genome,
+        task: Task,
+        seed: u64,
+        individual: u64,
+        dir: &Path,
+        mode: RecordMode,
+        signals: Option<&SignalStop>,
+    ) -> anyhow::Result<()> {
+        let mode = format!("{mode:?}").to_lowercase();
+        match (self, signals) {
+            (Rerun::Graph(worker), Some(signals)) => {
+                let source = format!("evolver_node evolve --backend graph --record {mode}");
+                record_from_graph(
+                    worker, genome, task, seed, individual, dir, &source, signals,
+                )?;
+            }
+            _ => {
+                let source = format!("evolver_node evolve --record {mode} (in process, re-run)");
+                evaluate_recorded_with(
+                    genome,
+                    task,
+                    seed,
+                    individual,
+                    dir,
+                    &source,
+                    signals,
+                    RecordRuns::All,
+                )?;
+            }
+        }
+        Ok(())
     }
 }
 
@@ -292,11 +342,18 @@ pub struct EvolveRecording {
     seed: u64,
     best_so_far: Option<f64>,
     signals: Option<SignalStop>,
+    rerun: Rerun,
 }
 
 impl EvolveRecording {
-    /// Prepares `out/bags/` (unless `mode` is none) and the signal flags.
-    pub fn new(mode: RecordMode, out: &Path, ga: &GaConfig) -> anyhow::Result<EvolveRecording> {
+    /// Prepares `out/bags/` (unless `mode` is none) and the signal flags; bags are re-run as
+    /// `rerun` says.
+    pub fn new(
+        mode: RecordMode,
+        out: &Path,
+        ga: &GaConfig,
+        rerun: Rerun,
+    ) -> anyhow::Result<EvolveRecording> {
         let dir = out.join("bags");
         let signals = if mode == RecordMode::None {
             None
@@ -315,32 +372,30 @@ impl EvolveRecording {
             seed: ga.seed,
             best_so_far: None,
             signals,
+            rerun,
         })
     }
 
-    fn record(&self, genome: &Genome, individual: u64, name: &str) -> anyhow::Result<()> {
-        let source = format!(
-            "evolver_node evolve --record {:?} (in process, re-run)",
-            self.mode
-        )
-        .to_lowercase();
+    fn record(&mut self, genome: &Genome, individual: u64, name: &str) -> anyhow::Result<()> {
         let _recording = self.signals.as_ref().map(SignalStop::guard);
-        evaluate_recorded_with(
+        self.rerun.record(
             genome,
             self.task,
             self.seed,
             individual,
             &self.dir.join(name),
-            &source,
+            self.mode,
             self.signals.as_ref(),
-            RecordRuns::All,
-        )?;
-        Ok(())
+        )
     }
 
-    /// Wraps the GA's evaluator so that `--record all` records every evaluation.
-    pub fn evaluator<E: Evaluator>(&self, inner: E) -> RecordingEvaluator<E> {
-        let all = (self.mode == RecordMode::All).then(|| (self.dir.clone(), self.signals.clone()));
+    /// Wraps the GA's evaluator so that `--record all` records every evaluation (the graph
+    /// re-run, if any, moves into the wrapper).
+    pub fn evaluator<E: Evaluator>(&mut self, inner: E) -> RecordingEvaluator<E> {
+        let all = (self.mode == RecordMode::All).then(|| {
+            let rerun = std::mem::replace(&mut self.rerun, Rerun::InProcess);
+            (self.dir.clone(), self.signals.clone(), rerun)
+        });
         RecordingEvaluator { inner, all }
     }
 
@@ -364,7 +419,7 @@ impl EvolveRecording {
     }
 
     /// Call after the GA ends: `--record best` records the final best.
-    pub fn finish<E: Evaluator>(&self, ga: &Ga<E>) -> anyhow::Result<()> {
+    pub fn finish<E: Evaluator>(&mut self, ga: &Ga<E>) -> anyhow::Result<()> {
         if self.mode == RecordMode::Best {
             let best = ga.best();
             self.record(&best.genome, best.id, &format!("best_ind{}", best.id))?;
@@ -374,33 +429,49 @@ impl EvolveRecording {
 }
 
 /// An [`Evaluator`] that passes every batch to `inner` and, for `--record all`, then
-/// re-runs each job in process into its own bag (in parallel).
+/// re-runs each job into its own bag: in process in parallel, or one after another on the
+/// graph pair.
 pub struct RecordingEvaluator<E> {
     inner: E,
-    all: Option<(PathBuf, Option<SignalStop>)>,
+    all: Option<(PathBuf, Option<SignalStop>, Rerun)>,
 }
 
 impl<E: Evaluator> RecordingEvaluator<E> {
-    fn record(&self, jobs: &[Job<'_>], task: Task, seed: u64) -> Result<(), EvolverError> {
-        let Some((dir, signals)) = &self.all else {
+    fn record(&mut self, jobs: &[Job<'_>], task: Task, seed: u64) -> Result<(), EvolverError> {
+        let Some((dir, signals, rerun)) = &mut self.all else {
             return Ok(());
         };
         let _recording = signals.as_ref().map(SignalStop::guard);
-        let failed = jobs.par_iter().find_map_any(|j| {
-            let name = format!("ind{:06}", j.individual);
-            let source = "evolver_node evolve --record all (in process, re-run)";
-            evaluate_recorded_with(
-                j.genome,
-                task,
-                seed,
-                j.individual,
-                &dir.join(&name),
-                source,
-                signals.as_ref(),
-                RecordRuns::All,
-            )
-            .err()
-        });
+        let bag = |j: &Job<'_>| dir.join(format!("ind{:06}", j.individual));
+        let failed = match rerun {
+            Rerun::InProcess => jobs.par_iter().find_map_any(|j| {
+                let source = "evolver_node evolve --record all (in process, re-run)";
+                evaluate_recorded_with(
+                    j.genome,
+                    task,
+                    seed,
+                    j.individual,
+                    &bag(j),
+                    source,
+                    signals.as_ref(),
+                    RecordRuns::All,
+                )
+                .err()
+            }),
+            graph => jobs.iter().find_map(|j| {
+                graph
+                    .record(
+                        j.genome,
+                        task,
+                        seed,
+                        j.individual,
+                        &bag(j),
+                        RecordMode::All,
+                        signals.as_ref(),
+                    )
+                    .err()
+            }),
+        };
         match failed {
             None => Ok(()),
             Some(e) => Err(EvolverError::Record {

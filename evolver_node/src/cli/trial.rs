@@ -94,15 +94,23 @@ pub fn report(config: &TrialConfig, eval: &Evaluation) -> serde_json::Value {
 pub fn run(config: TrialConfig) -> anyhow::Result<()> {
     if let Some(dir) = &config.record {
         if config.backend.backend == Backend::Graph {
-            let mut worker = config.backend.first_worker()?;
-            let eval = super::record::record_from_graph(
+            let mut worker = config.backend.first_worker("evolver")?;
+            let signals = super::record::SignalStop::install()?;
+            let _recording = signals.guard();
+            let (eval, messages) = super::record::record_from_graph(
                 &mut worker,
                 &config.genome,
                 config.task,
                 config.seed,
                 config.individual,
                 dir,
+                "evolver_node trial --backend graph --record",
+                &signals,
             )?;
+            eprintln!(
+                "recorded {messages} messages from the graph to {}",
+                dir.display()
+            );
             println!("{}", serde_json::to_string_pretty(&report(&config, &eval))?);
             return Ok(());
         }
