@@ -226,13 +226,21 @@ fn run_with<E: Evaluator>(config: EvolveConfig, evaluator: E) -> anyhow::Result<
         }
     }
     bar.finish();
-    write_results(out, &ga, &rows)?;
+    write_results(out, &ga, &rows, &[])?;
     recording.finish(&ga)
 }
 
-fn write_results<E: Evaluator>(out: &Path, ga: &Ga<E>, rows: &[String]) -> anyhow::Result<()> {
+/// Writes what a finished run leaves in `out`: `generations.csv` (`rows` under the header),
+/// `best_genome.json`, `population.json`, then each of `extra` (file name, JSON), and
+/// `summary.json` last, so that its presence marks the run complete (`replicate` resumes by
+/// it). Every file is written atomically.
+pub fn write_results<E: Evaluator>(
+    out: &Path,
+    ga: &Ga<E>,
+    rows: &[String],
+    extra: &[(&str, serde_json::Value)],
+) -> anyhow::Result<()> {
     let best = ga.best();
-    let stats = ga.stats();
     let summary = serde_json::json!({
         "config": ga.config(),
         "backend": ga.backend(),
@@ -240,8 +248,11 @@ fn write_results<E: Evaluator>(out: &Path, ga: &Ga<E>, rows: &[String]) -> anyho
         "evaluations": ga.evaluations(),
         "first_solved": ga.first_solved(),
         "best": { "id": best.id, "born": best.born, "fitness": best.evaluation.fitness, "solved": best.evaluation.solved },
-        "final": stats,
+        "final": ga.stats(),
     });
+    let json = |v: &serde_json::Value| -> anyhow::Result<Vec<u8>> {
+        Ok((serde_json::to_string_pretty(v)? + "\n").into_bytes())
+    };
     write_atomic(&out.join("generations.csv"), csv(rows).as_bytes())?;
     write_atomic(
         &out.join("best_genome.json"),
@@ -251,10 +262,10 @@ fn write_results<E: Evaluator>(out: &Path, ga: &Ga<E>, rows: &[String]) -> anyho
         &out.join("population.json"),
         (serde_json::to_string_pretty(ga.population())? + "\n").as_bytes(),
     )?;
-    write_atomic(
-        &out.join("summary.json"),
-        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
-    )?;
+    for (name, value) in extra {
+        write_atomic(&out.join(name), &json(value)?)?;
+    }
+    write_atomic(&out.join("summary.json"), &json(&summary)?)?;
     Ok(())
 }
 

@@ -26,10 +26,10 @@ use clap::Args;
 use evolver_node::ga::Ga;
 use evolver_node::mutation::NodeRule;
 use evolver_node::replicate::{CountingEvaluator, ReplicationConfig, RunSpec, SerialEvaluator};
-use evolver_node::stats::GENERATIONS_CSV_HEADER;
 use indicatif::{ProgressBar, ProgressStyle};
 use snn_controller_node::genome::SynapseType;
 
+use super::evolve::write_results;
 use super::files::write_atomic;
 
 /// The manifest's file name.
@@ -347,45 +347,11 @@ fn run_one(out: &Path, run: &RunSpec, tx: &mpsc::Sender<Event>) -> anyhow::Resul
             cost: 2 * per_evaluation,
         });
     }
-    let best = ga.best();
     let stats = ga.stats();
-    let summary = serde_json::json!({
-        "config": ga.config(),
-        "backend": ga.backend(),
-        "generations_run": ga.generation(),
-        "evaluations": ga.evaluations(),
-        "first_solved": ga.first_solved(),
-        "best": { "id": best.id, "born": best.born, "fitness": best.evaluation.fitness, "solved": best.evaluation.solved },
-        "final": stats,
-    });
-    let mut csv = String::with_capacity(rows.len() * 120);
-    csv.push_str(GENERATIONS_CSV_HEADER);
-    csv.push('\n');
-    for row in &rows {
-        csv.push_str(row);
-        csv.push('\n');
-    }
-    // The order matters: summary.json last marks the run complete.
-    write_atomic(&dir.join("generations.csv"), csv.as_bytes())?;
-    write_atomic(
-        &dir.join("best_genome.json"),
-        (best.genome.to_json() + "\n").as_bytes(),
-    )?;
-    write_atomic(
-        &dir.join("population.json"),
-        (serde_json::to_string_pretty(ga.population())? + "\n").as_bytes(),
-    )?;
     let steps = counts.robot_steps();
     let wall = started.elapsed().as_secs_f64();
     let timing = serde_json::json!({ "wall_seconds": wall, "robot_steps": steps, "steps_per_second": steps as f64 / wall.max(1e-9) });
-    write_atomic(
-        &dir.join("timing.json"),
-        (serde_json::to_string_pretty(&timing)? + "\n").as_bytes(),
-    )?;
-    write_atomic(
-        &dir.join("summary.json"),
-        (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
-    )?;
+    write_results(&dir, &ga, &rows, &[("timing.json", timing)])?;
     let first = ga
         .first_solved()
         .map(|g| g.to_string())
