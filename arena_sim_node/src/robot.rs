@@ -7,10 +7,9 @@ use parry2d_f64::na::{Isometry2, Point2, Vector2};
 
 /// Body disc radius, m (§5).
 pub const BODY_RADIUS: f64 = 0.037;
-/// Wheel radius, m (§5).
-pub const WHEEL_RADIUS: f64 = 0.0205;
-/// Distance between the wheels, m (§5).
-pub const AXLE_LENGTH: f64 = 0.052;
+/// Wheel radius and distance between the wheels, m (§5): one definition, in `snn_msgs::units`,
+/// which also turns wheel speeds into `cmd_vel` and `odom` twists.
+pub use snn_msgs::units::{AXLE_LENGTH, WHEEL_RADIUS};
 /// One robot step of simulated time, s (§5).
 pub const ROBOT_STEP_SECONDS: f64 = 0.064;
 /// Sub-steps per robot step for collision checks. At [`WHEEL_SPEED_LIMIT`] one sub-step

@@ -104,14 +104,26 @@ const PHOTOTAXIS_DIFFERENCE: &str = "\
   generous goal (§6: x + y > 1.6 within 8000 steps) adds to it.
 ";
 
-const TMAZE_DIFFERENCE: &str = "\
-- **The T-maze is never solved** (the paper: 12.47 / 47.93 / 27.73). The best controllers reach
-  R1 in all 6 runs but R2 in only some of them. The decision most likely responsible is **§7's
+/// Why the T-maze is solved so much later here than in the paper (when some repeats never
+/// solve): the §7 retest rule.
+fn tmaze_difference(solved: usize, n: usize) -> String {
+    let how_often = if solved == 0 {
+        "**The T-maze is never solved**".to_string()
+    } else {
+        format!(
+            "**The T-maze is solved in only {solved} of {n} repeats** within the generations run"
+        )
+    };
+    format!(
+        "- {how_often} (the paper: a mean of 12.47 / 47.93 / 27.73 generations). The best controllers
+  reach R1 in all 6 runs but R2 in only some of them. The decision most likely responsible is **§7's
   retest rule**: \"solved\" = all 6 runs (the first and 5 retests, each from a fresh random start
   with a reset network) reach R2. The paper only says a controller reaching R1 is retested 5 times
   \"to ensure that the pathfinding is stable\"; if its \"success\" counted a controller whose first
   run reached R2, or averaged the retests, it would be reached far sooner.
-";
+"
+    )
+}
 
 /// REPORT.md.
 pub fn report_markdown(
@@ -191,9 +203,9 @@ pub fn report_markdown(
     } else if tasks.contains(&Task::Phototaxis) {
         md.push_str(&format!("- Phototaxis: {solved}/{n} repeats solved, mean {} generations over those (at this size; with population 100 random networks solve at generation 0, see below).\n", num(mean)));
     }
-    let (_, solved, _) = solved_share(Task::TMaze);
-    if tasks.contains(&Task::TMaze) && solved == 0 {
-        md.push_str(TMAZE_DIFFERENCE);
+    let (n, solved, _) = solved_share(Task::TMaze);
+    if tasks.contains(&Task::TMaze) && solved < n {
+        md.push_str(&tmaze_difference(solved, n));
     }
     md.push('\n');
     let verdicts = claim_verdicts(runs, synapses);
