@@ -137,21 +137,11 @@ pub fn inputs_from_standard(ranges: [f64; 3], lux: [f64; 3]) -> ([f64; 6], Vec<I
             });
         }
     };
-    for k in 0..3 {
-        take(
-            k,
-            StandardInput::Light(k as u8),
-            lux[k],
-            light_from_lux(lux[k]),
-        );
+    for (k, &l) in lux.iter().enumerate() {
+        take(k, StandardInput::Light(k as u8), l, light_from_lux(l));
     }
-    for k in 0..3 {
-        take(
-            3 + k,
-            StandardInput::Ir(k as u8),
-            ranges[k],
-            ir_from_range(ranges[k]),
-        );
+    for (k, &r) in ranges.iter().enumerate() {
+        take(3 + k, StandardInput::Ir(k as u8), r, ir_from_range(r));
     }
     (inputs, warnings)
 }
