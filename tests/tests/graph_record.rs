@@ -179,3 +179,55 @@ fn evolve_over_the_graph_records_the_best_from_the_graph() {
     assert!(source.contains("from the graph, /rec2"), "{source}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Recording from a pair that publishes only the lock-step frame topics fails after one run,
+/// naming the silent topics and the fix, and leaves no finished bag.
+#[test]
+fn recording_from_a_frame_only_pair_says_what_is_missing() {
+    if let Err(e) = require_loopback_netns() {
+        panic!("{e}");
+    }
+    let _pair = pair(
+        DOMAIN,
+        "/rec3",
+        &["--topics", "frame"],
+        &["--topics", "frame"],
+    )
+    .unwrap();
+    let dir = std::env::temp_dir().join(format!("graph-record-frame-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let bag = dir.join("bag");
+    let genome = workspace().join("bags/tmaze_unipolar_genome.json");
+    let d = DOMAIN.to_string();
+    let exe = graph_tests::graph::bin("evolver_node").unwrap_or_else(|e| panic!("{e}"));
+    let out = std::process::Command::new(exe)
+        .args(["trial", "--task", "tmaze", "--seed", "1", "--genome"])
+        .arg(&genome)
+        .arg("--record")
+        .arg(&bag)
+        .args([
+            "--backend",
+            "graph",
+            "--workers",
+            "/rec3",
+            "--domain-id",
+            &d,
+        ])
+        .output()
+        .expect("run evolver_node");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !out.status.success(),
+        "a recording without the sensor topics must fail"
+    );
+    assert!(
+        stderr.contains("nothing was published on ps0, ps2, ps5")
+            && stderr.contains("cmd_vel")
+            && stderr.contains("--topics all")
+            && !stderr.contains("making it again"),
+        "{stderr}"
+    );
+    assert!(!bag.exists(), "no finished bag");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -47,6 +47,9 @@ use snn_bag::BagSummary;
 /// reads them, so it must not overflow while the recorder is not scheduled.
 const TAP_DEPTH: usize = 4096;
 
+/// How long a new tap waits for a publisher of every topic of a reachable pair.
+const TAP_MATCH: Duration = Duration::from_secs(15);
+
 /// One tapped topic, whatever its type.
 trait Tapped {
     fn name(&self) -> &'static str;
@@ -132,13 +135,12 @@ impl Tap {
     pub async fn matched(&self, node: &Node, limit: Duration) -> Result<(), AttemptError> {
         let deadline = Instant::now() + limit;
         for t in &self.topics {
-            settle(
-                deadline,
-                limit,
-                "a publisher of every tapped topic (is arena_sim running with --topics all?)",
-                || t.matched(node),
-            )
-            .await?;
+            settle(deadline, limit, "a publisher", || t.matched(node))
+                .await
+                .map_err(|_| AttemptError::NoPublisher {
+                    topic: t.name(),
+                    seconds: limit.as_secs_f64(),
+                })?;
         }
         Ok(())
     }
@@ -198,6 +200,17 @@ struct RunMessages {
 impl Capture {
     fn push(&mut self, topic: &'static str, m: AnyMessage) {
         self.by_topic.entry(topic).or_default().push(m);
+    }
+
+    /// Topics of a lock-step trial that sent nothing at all this run (a node started with
+    /// `--topics frame` has their publishers but never publishes on them).
+    fn silent_topics(&self) -> Vec<&'static str> {
+        sim_topics(false)
+            .iter()
+            .chain(CONTROLLER_TOPICS.iter())
+            .copied()
+            .filter(|name| self.topic(name).is_empty())
+            .collect()
     }
 
     fn topic(&self, name: &str) -> &[AnyMessage] {
@@ -301,11 +314,20 @@ impl Worker {
             let (topic, msg) = match next {
                 Ok(Some(m)) => m,
                 Ok(None) | Err(_) => {
-                    let why = match &last {
-                        Some(s) => capture.assemble(s.step, trial_id).err().unwrap_or_default(),
-                        None => "no final status".into(),
+                    let Some(s) = &last else {
+                        return Err(AttemptError::Incomplete {
+                            what: "no final status".into(),
+                        });
                     };
-                    return Err(AttemptError::Incomplete { what: why });
+                    let silent = capture.silent_topics();
+                    if !silent.is_empty() {
+                        return Err(AttemptError::Silent {
+                            topics: silent.join(", "),
+                        });
+                    }
+                    return Err(AttemptError::Incomplete {
+                        what: capture.assemble(s.step, trial_id).err().unwrap_or_default(),
+                    });
                 }
             };
             last_seen = Instant::now();
@@ -359,7 +381,10 @@ impl Worker {
             runs: Vec::new(),
         })?;
         let reachable = self.timeouts().reachable;
-        smol::block_on(tap.matched(self.graph_node().node(), reachable)).map_err(|e| {
+        // The pair is reachable (its services answered), so its publishers are known within
+        // a second or two; a topic without one is a sim started with `--topics frame`.
+        let publishers = reachable.min(TAP_MATCH);
+        smol::block_on(tap.matched(self.graph_node().node(), publishers)).map_err(|e| {
             RecordStop::Failed {
                 error: backend(e.to_string()),
                 runs: Vec::new(),

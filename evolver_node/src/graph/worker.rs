@@ -70,6 +70,21 @@ pub enum AttemptError {
         /// What is missing or wrong.
         what: String,
     },
+    /// A whole run went by without a message on these topics (not retried: the pair does
+    /// not publish them).
+    #[error("nothing was published on {topics} during the run: record from a pair whose arena_sim and snn_controller run with --topics all")]
+    Silent {
+        /// The topics, comma separated.
+        topics: String,
+    },
+    /// A topic a recording needs has no publisher in the pair's namespace.
+    #[error("no publisher of {topic} in {seconds} s: record from a pair whose arena_sim and snn_controller run with --topics all")]
+    NoPublisher {
+        /// The topic's relative name.
+        topic: &'static str,
+        /// How long it was awaited.
+        seconds: f64,
+    },
     /// DDS reported an error.
     #[error("{what}: {reason}")]
     Dds {
@@ -83,7 +98,12 @@ pub enum AttemptError {
 impl AttemptError {
     /// Whether trying the same run again can help.
     pub fn retryable(&self) -> bool {
-        !matches!(self, AttemptError::Refused { .. })
+        !matches!(
+            self,
+            AttemptError::Refused { .. }
+                | AttemptError::Silent { .. }
+                | AttemptError::NoPublisher { .. }
+        )
     }
 }
 
