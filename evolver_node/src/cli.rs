@@ -48,3 +48,18 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Report(args) => report::run(args),
     }
 }
+
+/// Prints `text` and a newline on stdout. A closed stdout (`evolver_node trial … | head -1`)
+/// ends the process quietly with status 0, as Unix tools do, instead of panicking as
+/// `println!` does; any other write error ends it with status 1.
+pub fn say(text: impl std::fmt::Display) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = writeln!(out, "{text}").and_then(|()| out.flush()) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("evolver_node: error: cannot write to stdout: {e}");
+        std::process::exit(1);
+    }
+}

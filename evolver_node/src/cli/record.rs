@@ -314,7 +314,7 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
         "individual": args.individual, "fitness": eval.fitness, "solved": eval.solved,
         "steps": eval.steps(), "runs": eval.runs,
     });
-    println!("{}", serde_json::to_string_pretty(&report)?);
+    super::say(format_args!("{}", serde_json::to_string_pretty(&report)?));
     Ok(())
 }
 

@@ -59,7 +59,7 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<()> {
     let mut failed = false;
     let mut show = |what: &str, outcome: Outcome| {
         failed |= !matches!(outcome, Outcome::Identical { .. });
-        println!("{what}: {outcome}");
+        super::say(format_args!("{what}: {outcome}"));
     };
     if check_it {
         show("check", check(&bag)?);
@@ -69,7 +69,7 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<()> {
     }
     if let Some(out) = &args.plot {
         plot_trial(&bag, out)?;
-        println!("plot: wrote {}", out.display());
+        super::say(format_args!("plot: wrote {}", out.display()));
     }
     if failed {
         bail!("the bag differs from its replay");
@@ -111,7 +111,7 @@ fn publish(args: &ReplayArgs, bag: &RecordedTrial) -> anyhow::Result<()> {
     )?;
     bar.finish_and_clear();
     let total: u64 = report.published.values().sum();
-    println!(
+    super::say(format_args!(
         "publish: {total} messages in {:.1} s on {} topics under {} ({})",
         report.seconds,
         report.published.len(),
@@ -122,6 +122,6 @@ fn publish(args: &ReplayArgs, bag: &RecordedTrial) -> anyhow::Result<()> {
             .map(|(t, n)| format!("{t} {n}"))
             .collect::<Vec<_>>()
             .join(", ")
-    );
+    ));
     Ok(())
 }

@@ -111,7 +111,10 @@ pub fn run(config: TrialConfig) -> anyhow::Result<()> {
                 "recorded {messages} messages from the graph to {}",
                 dir.display()
             );
-            println!("{}", serde_json::to_string_pretty(&report(&config, &eval))?);
+            super::say(format_args!(
+                "{}",
+                serde_json::to_string_pretty(&report(&config, &eval))?
+            ));
             return Ok(());
         }
         let source = "evolver_node trial --record (in process)";
@@ -124,7 +127,10 @@ pub fn run(config: TrialConfig) -> anyhow::Result<()> {
             source,
         )?;
         eprintln!("recorded {messages} messages to {}", dir.display());
-        println!("{}", serde_json::to_string_pretty(&report(&config, &eval))?);
+        super::say(format_args!(
+            "{}",
+            serde_json::to_string_pretty(&report(&config, &eval))?
+        ));
         return Ok(());
     }
     let eval =
@@ -158,7 +164,10 @@ pub fn run(config: TrialConfig) -> anyhow::Result<()> {
                 eval
             }
         };
-    println!("{}", serde_json::to_string_pretty(&report(&config, &eval))?);
+    super::say(format_args!(
+        "{}",
+        serde_json::to_string_pretty(&report(&config, &eval))?
+    ));
     Ok(())
 }
 
