@@ -92,17 +92,22 @@ fn headline(inputs: &Inputs, tasks: &[Task], synapses: &[SynapseType]) -> String
     out
 }
 
-const PHOTOTAXIS_DIFFERENCE: &str = "\
-- **Phototaxis solves at generation 0 for every synapse type** (the paper: 0.26 / 14.7 / 77.6
-  generations). With population 100, 3–4 % of *random* networks of each type already reach the
-  goal (docs/model-notes/evolver.md), so the first population nearly always holds a solver and
-  \"generations to solve\" is 0 with no variance to test. The decision most likely responsible is
-  **§4's (low, low) → forward**: a network whose outputs rarely spike drives straight ahead at
-  v_max, and with §5's bump-and-reverse rule a straight-driving robot from the lower-left start
-  zone can slide along walls into the goal corner; the paper leaves that output pair unmapped
-  (a \"stop\" or \"keep the previous action\" reading would make random networks much weaker). The
-  generous goal (§6: x + y > 1.6 within 8000 steps) adds to it.
-";
+/// Why phototaxis solves so much sooner here than in the paper: `at_zero` of `n` repeats
+/// already held a solver in generation 0.
+fn phototaxis_difference(at_zero: usize, n: usize) -> String {
+    format!(
+        "- **Phototaxis is solved at generation 0 in {at_zero} of {n} repeats** (the paper: a mean of 0.26 /
+  14.7 / 77.6 generations). With population 100, 3–4 % of *random* networks of each type already
+  reach the goal (docs/model-notes/evolver.md), so the first population nearly always holds a
+  solver and \"generations to solve\" is mostly 0, with little variance to test. The decision most
+  likely responsible is **§4's (low, low) → forward**: a network whose outputs rarely spike drives
+  straight ahead at v_max, and with §5's bump-and-reverse rule a straight-driving robot from the
+  lower-left start zone can slide along walls into the goal corner; the paper leaves that output
+  pair unmapped (a \"stop\" or \"keep the previous action\" reading would make random networks much
+  weaker). The generous goal (§6: x + y > 1.6 within 8000 steps) adds to it.
+"
+    )
+}
 
 /// Why the T-maze is solved so much later here than in the paper (when some repeats never
 /// solve): the §7 retest rule.
@@ -195,15 +200,19 @@ pub fn report_markdown(
             .iter()
             .flat_map(|&s| values(runs, task, s, Metric::GensToSolve))
             .collect();
-        (n, n - never, Sample::of(&gens).mean)
+        let at_zero = gens.iter().filter(|&&g| g == 0.0).count();
+        (n, n - never, Sample::of(&gens).mean, at_zero)
     };
-    let (n, solved, mean) = solved_share(Task::Phototaxis);
-    if tasks.contains(&Task::Phototaxis) && solved == n && mean < 1.0 {
-        md.push_str(PHOTOTAXIS_DIFFERENCE);
+    let (n, solved, mean, at_zero) = solved_share(Task::Phototaxis);
+    if tasks.contains(&Task::Phototaxis) && n > 0 && 2 * at_zero >= n {
+        md.push_str(&phototaxis_difference(at_zero, n));
     } else if tasks.contains(&Task::Phototaxis) {
-        md.push_str(&format!("- Phototaxis: {solved}/{n} repeats solved, mean {} generations over those (at this size; with population 100 random networks solve at generation 0, see below).\n", num(mean)));
+        md.push_str(&format!(
+            "- Phototaxis: {solved}/{n} repeats solved, mean {} generations over those.\n",
+            num(mean)
+        ));
     }
-    let (n, solved, _) = solved_share(Task::TMaze);
+    let (n, solved, _, _) = solved_share(Task::TMaze);
     if tasks.contains(&Task::TMaze) && solved < n {
         md.push_str(&tmaze_difference(solved, n));
     }
