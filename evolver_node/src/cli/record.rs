@@ -164,9 +164,9 @@ pub fn evaluate_recorded_with(
 }
 
 /// Records the evaluation of `genome` from `worker`'s pair into the bag folder `dir` (see
-/// `evolver_node::graph::record`). A SIGINT / SIGTERM caught by `signals` (inside a
-/// [`SignalStop::guard`]) finishes the bag, incomplete, after the run under way, and
-/// returns an error naming the signal. Returns the evaluation and the bag's message count.
+/// `evolver_node::graph::record`). With `signals` (inside a [`SignalStop::guard`]), a SIGINT
+/// or SIGTERM finishes the bag, incomplete, after the run under way, and returns an error
+/// naming the signal. Returns the evaluation and the bag's message count.
 #[allow(clippy::too_many_arguments)]
 pub fn record_from_graph(
     worker: &mut evolver_node::graph::Worker,
@@ -176,7 +176,7 @@ pub fn record_from_graph(
     individual: u64,
     dir: &Path,
     source: &str,
-    signals: &SignalStop,
+    signals: Option<&SignalStop>,
 ) -> anyhow::Result<(Evaluation, u64)> {
     let info = TrialInfo {
         task,
@@ -185,10 +185,15 @@ pub fn record_from_graph(
         individual,
         source: format!("{source} (from the graph, {})", worker.namespace()),
     };
-    let reason = || signals.caught().unwrap_or("signal").to_string();
-    let recording =
-        evolver_node::graph::record_bag(worker, dir, &info, Some(&signals.stop), reason)
-            .with_context(|| format!("while recording bag {} from the graph", dir.display()))?;
+    let reason = || {
+        signals
+            .and_then(SignalStop::caught)
+            .unwrap_or("signal")
+            .to_string()
+    };
+    let stop = signals.map(|s| s.stop.as_ref());
+    let recording = evolver_node::graph::record_bag(worker, dir, &info, stop, reason)
+        .with_context(|| format!("while recording bag {} from the graph", dir.display()))?;
     let summary = recording.summary;
     match recording.evaluation {
         Some(eval) => Ok((eval, summary.message_count)),
@@ -233,30 +238,45 @@ impl Rerun {
         mode: RecordMode,
         signals: Option<&SignalStop>,
     ) -> anyhow::Result<()> {
-        let mode = format!("{mode:?}").to_lowercase();
-        match (self, signals) {
-            (Rerun::Graph(worker), Some(signals)) => {
+        match self {
+            Rerun::Graph(worker) => {
+                let mode = format!("{mode:?}").to_lowercase();
                 let source = format!("evolver_node evolve --backend graph --record {mode}");
                 record_from_graph(
                     worker, genome, task, seed, individual, dir, &source, signals,
                 )?;
             }
-            _ => {
-                let source = format!("evolver_node evolve --record {mode} (in process, re-run)");
-                evaluate_recorded_with(
-                    genome,
-                    task,
-                    seed,
-                    individual,
-                    dir,
-                    &source,
-                    signals,
-                    RecordRuns::All,
-                )?;
+            Rerun::InProcess => {
+                record_in_process(genome, task, seed, individual, dir, mode, signals)?;
             }
         }
         Ok(())
     }
+}
+
+/// `evolve --record MODE`'s in-process re-run of one evaluation into the bag `dir`.
+fn record_in_process(
+    genome: &Genome,
+    task: Task,
+    seed: u64,
+    individual: u64,
+    dir: &Path,
+    mode: RecordMode,
+    signals: Option<&SignalStop>,
+) -> anyhow::Result<()> {
+    let mode = format!("{mode:?}").to_lowercase();
+    let source = format!("evolver_node evolve --record {mode} (in process, re-run)");
+    evaluate_recorded_with(
+        genome,
+        task,
+        seed,
+        individual,
+        dir,
+        &source,
+        signals,
+        RecordRuns::All,
+    )?;
+    Ok(())
 }
 
 /// Which runs of an evaluation a bag holds the messages of.
@@ -445,16 +465,14 @@ impl<E: Evaluator> RecordingEvaluator<E> {
         let bag = |j: &Job<'_>| dir.join(format!("ind{:06}", j.individual));
         let failed = match rerun {
             Rerun::InProcess => jobs.par_iter().find_map_any(|j| {
-                let source = "evolver_node evolve --record all (in process, re-run)";
-                evaluate_recorded_with(
+                record_in_process(
                     j.genome,
                     task,
                     seed,
                     j.individual,
                     &bag(j),
-                    source,
+                    RecordMode::All,
                     signals.as_ref(),
-                    RecordRuns::All,
                 )
                 .err()
             }),

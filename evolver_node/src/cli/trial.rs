@@ -105,7 +105,7 @@ pub fn run(config: TrialConfig) -> anyhow::Result<()> {
                 config.individual,
                 dir,
                 "evolver_node trial --backend graph --record",
-                &signals,
+                Some(&signals),
             )?;
             eprintln!(
                 "recorded {messages} messages from the graph to {}",

@@ -217,6 +217,21 @@ impl Capture {
         self.by_topic.get(name).map(Vec::as_slice).unwrap_or(&[])
     }
 
+    /// Whether every topic has at least as many messages as a complete run of `steps`
+    /// steps needs (cheap: [`Capture::assemble`] is only worth trying then).
+    fn may_be_complete(&self, steps: u64) -> bool {
+        let n = steps as usize;
+        sim_topics(false)
+            .iter()
+            .all(|name| self.topic(name).len() >= n)
+            && sim_topics(true)
+                .iter()
+                .all(|name| self.topic(name).len() > n)
+            && CONTROLLER_TOPICS
+                .iter()
+                .all(|name| self.topic(name).len() >= n)
+    }
+
     /// The run's messages when every topic is complete for a run of `steps` steps with
     /// trial id `trial_id`; `Err` says what is missing or wrong.
     fn assemble(&self, steps: u64, trial_id: u32) -> Result<RunMessages, String> {
@@ -340,7 +355,7 @@ impl Worker {
                 }
             }
             capture.push(topic, msg);
-            if let Some(s) = &last {
+            if let Some(s) = last.as_ref().filter(|s| capture.may_be_complete(s.step)) {
                 if let Ok(messages) = capture.assemble(s.step, trial_id) {
                     let result =
                         run_result(start, s, phase2_from).ok_or(AttemptError::Incomplete {
