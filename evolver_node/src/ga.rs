@@ -169,6 +169,20 @@ pub fn worst(task: Task, population: &[Individual], count: usize) -> Vec<usize> 
     chosen
 }
 
+/// The `population` random genomes of generation 0 of the run with experiment seed `seed`
+/// (§9, ids 0..population in order), and the run's generator after drawing them.
+pub fn initial_genomes(
+    synapse: SynapseType,
+    population: usize,
+    seed: u64,
+) -> (Vec<Genome>, ExperimentRng) {
+    let mut rng = experiment_rng(seed);
+    let genomes = (0..population)
+        .map(|_| random_genome(synapse, &mut rng))
+        .collect();
+    (genomes, rng)
+}
+
 /// A running GA.
 #[derive(Debug)]
 pub struct Ga<E> {
@@ -186,10 +200,7 @@ impl<E: Evaluator> Ga<E> {
     /// Creates and evaluates generation 0.
     pub fn new(config: GaConfig, mut evaluator: E) -> Result<Self, EvolverError> {
         config.validate()?;
-        let mut rng = experiment_rng(config.seed);
-        let genomes: Vec<Genome> = (0..config.population)
-            .map(|_| random_genome(config.synapse, &mut rng))
-            .collect();
+        let (genomes, rng) = initial_genomes(config.synapse, config.population, config.seed);
         let jobs: Vec<Job<'_>> = genomes
             .iter()
             .enumerate()

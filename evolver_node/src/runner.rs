@@ -201,4 +201,4 @@ pub fn evaluate_with(
 
 #[cfg(test)]
 #[path = "runner_tests.rs"]
-mod tests;
+pub(crate) mod tests;

@@ -6,7 +6,8 @@ use crate::recorder::VecRecorder;
 use crate::seeds::experiment_rng;
 use snn_controller_node::genome::SynapseType;
 
-fn run(run: u32, fitness: f64, reached_r1: bool, reached_goal: bool) -> RunResult {
+/// A run result with these outcomes (zero steps and seed).
+pub(crate) fn run(run: u32, fitness: f64, reached_r1: bool, reached_goal: bool) -> RunResult {
     RunResult {
         run,
         seed: 0,

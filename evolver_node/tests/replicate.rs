@@ -131,10 +131,44 @@ fn killed_replication_resumes_to_identical_results() {
         "## Table 2",
         "## Table 3",
         "## Table 4",
+        "## Generation 0",
+        "## How phase 2 was solved",
     ] {
         assert!(md.contains(heading), "{heading} missing");
     }
     assert!(killed.join("figures/fig9_tmaze_paths.png").exists());
+
+    // The analyses re-ran what the replication made: each T-maze repeat's best controller,
+    // and generation 0 (6 random networks) of each phototaxis repeat, per synapse type.
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(killed.join("summary.json")).unwrap()).unwrap();
+    for synapse in ["unipolar", "bipolar", "constant"] {
+        let routes = &summary["tmaze_routes"][synapse];
+        assert_eq!(routes["controllers"], 2, "{summary}");
+        let runs: u64 = ["no_r1", "direct", "via_r1", "back_to_r1", "neither"]
+            .iter()
+            .map(|k| routes[k].as_u64().unwrap())
+            .sum();
+        assert_eq!(Some(runs), routes["runs"].as_u64());
+        assert!(runs >= 2);
+        let gen0 = &summary["phototaxis_gen0"][synapse];
+        assert_eq!(
+            (gen0["repeats"].as_u64(), gen0["networks"].as_u64()),
+            (Some(2), Some(12))
+        );
+        let steps = |group: &str| -> u64 {
+            gen0[group]
+                .as_object()
+                .unwrap()
+                .values()
+                .map(|v| v.as_u64().unwrap())
+                .sum()
+        };
+        // 12 networks: a solver takes under 8000 steps, the others exactly 8000.
+        let others = 12 - gen0["solvers"].as_u64().unwrap();
+        assert_eq!(steps("other_steps"), others * 8000);
+        assert!(steps("solver_steps") < gen0["solvers"].as_u64().unwrap() * 8000 + 1);
+    }
 
     // Another config into the same directory is refused.
     let other = Command::new(BIN)

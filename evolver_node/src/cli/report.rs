@@ -1,7 +1,9 @@
 //! `evolver_node report DIR [--out OUT]`: reads a replication (complete runs only), writes
 //! `REPORT.md` (Tables 1–4 beside the paper's, claim verdicts, the headline), `runs.csv`,
 //! `curves.csv`, `summary.json` and `figures/` (Figures 5–10 as PNG and SVG). Figures 9 and
-//! 10 re-run the best T-maze controllers in process with a `VecRecorder`.
+//! 10 re-run the best T-maze controllers in process with a `VecRecorder`; the phase-2 route
+//! table re-runs every T-maze repeat's final best controller with a `RouteRecorder`, and the
+//! generation-0 table re-creates the first phototaxis repeats' random networks.
 
 use std::collections::BTreeMap;
 use std::fs;
@@ -10,14 +12,18 @@ use std::path::{Path, PathBuf};
 use anyhow::{bail, Context};
 use arena_sim_node::Task;
 use clap::Args;
-use evolver_node::recorder::VecRecorder;
+use evolver_node::ga::initial_genomes;
+use evolver_node::recorder::{Recorder, VecRecorder};
 use evolver_node::replicate::ReplicationConfig;
 use evolver_node::report::figures::{self, DrawResult, Trace};
+use evolver_node::report::gen0::{Gen0Sample, OutputMix, OutputMixRecorder};
+use evolver_node::report::routes::{Phase2Route, RouteCounts, RouteRecorder};
 use evolver_node::report::{parse_generations_csv, RunData};
 use evolver_node::runner::{evaluate, Evaluation};
 use evolver_node::stats::GenerationStats;
 use plotters::prelude::*;
-use snn_controller_node::genome::SynapseType;
+use rayon::prelude::*;
+use snn_controller_node::genome::{Genome, SynapseType};
 
 use super::files::{load_genome, write_atomic};
 use super::replicate::MANIFEST;
@@ -140,6 +146,27 @@ fn session_wall_seconds(sessions: &str) -> f64 {
     last.values().sum()
 }
 
+/// Re-runs the final best controller of `run` with its own trial seeds into `recorder`,
+/// and checks that the re-run gives the fitness the GA recorded.
+fn rerun_best(
+    dir: &Path,
+    run: &RunData,
+    recorder: &mut dyn Recorder,
+) -> anyhow::Result<(Evaluation, Genome)> {
+    let name = format!("{}-{}-{:02}", run.task, run.synapse, run.repeat);
+    let path = dir.join("runs").join(&name).join("best_genome.json");
+    let genome = load_genome(&path)?;
+    let evaluation = evaluate(&genome, run.task, run.seed, run.best_id, recorder)?;
+    if evaluation.fitness != run.final_stats.best {
+        bail!(
+            "{name}: re-running the best controller gave fitness {} but the run recorded {}",
+            evaluation.fitness,
+            run.final_stats.best
+        );
+    }
+    Ok((evaluation, genome))
+}
+
 /// Re-runs the final best controller of the best T-maze repeat of each synapse type.
 fn replay_best(
     dir: &Path,
@@ -154,24 +181,98 @@ fn replay_best(
             .filter(|r| r.task == Task::TMaze && r.synapse == s)
             .min_by(|a, b| a.final_stats.best.total_cmp(&b.final_stats.best));
         let Some(run) = best else { continue };
-        let name = format!("tmaze-{s}-{:02}", run.repeat);
-        let path = dir.join("runs").join(&name).join("best_genome.json");
-        let genome = load_genome(&path)?;
         let mut recorder = VecRecorder::default();
-        let evaluation = evaluate(&genome, Task::TMaze, run.seed, run.best_id, &mut recorder)?;
-        if evaluation.fitness != run.final_stats.best {
-            bail!(
-                "{name}: re-running the best controller gave fitness {} but the run recorded {}",
-                evaluation.fitness,
-                run.final_stats.best
-            );
-        }
+        let (evaluation, genome) = rerun_best(dir, run, &mut recorder)?;
         out.push(Replayed {
             run: run.clone(),
             evaluation,
             recorder,
             genome_json: genome.to_json(),
         });
+    }
+    Ok(out)
+}
+
+/// The phase-2 routes of the final best controller of every T-maze repeat, per synapse
+/// type (re-run in parallel, each with its own trial seeds).
+fn tmaze_routes(
+    dir: &Path,
+    inputs: &Inputs,
+    synapses: &[SynapseType],
+) -> anyhow::Result<Vec<(SynapseType, RouteCounts)>> {
+    let cells: Vec<&RunData> = inputs
+        .runs
+        .iter()
+        .filter(|r| r.task == Task::TMaze)
+        .collect();
+    let routes: Vec<(SynapseType, Vec<Phase2Route>)> = cells
+        .par_iter()
+        .map(|run| {
+            let mut recorder = RouteRecorder::default();
+            rerun_best(dir, run, &mut recorder)?;
+            Ok((run.synapse, recorder.routes))
+        })
+        .collect::<anyhow::Result<_>>()?;
+    Ok(synapses
+        .iter()
+        .map(|&s| {
+            let mut counts = RouteCounts::default();
+            for (_, r) in routes.iter().filter(|(t, _)| *t == s) {
+                counts.add(r);
+            }
+            (s, counts)
+        })
+        .collect())
+}
+
+/// Phototaxis repeats per synapse type whose generation 0 the report re-creates.
+const GEN0_REPEATS: usize = 3;
+
+/// Generation 0 of the first [`GEN0_REPEATS`] phototaxis repeats of each type, re-created
+/// (same genomes, same trial seeds) and re-run in parallel, with the output pairs of every
+/// step. Checks that a repeat's generation 0 holds a solver exactly when its run says it
+/// was solved at generation 0.
+fn phototaxis_gen0(
+    inputs: &Inputs,
+    synapses: &[SynapseType],
+) -> anyhow::Result<Vec<(SynapseType, Gen0Sample)>> {
+    let population = inputs.config.population;
+    let mut out = Vec::new();
+    for &s in synapses {
+        let mut sample = Gen0Sample::default();
+        let repeats = inputs
+            .runs
+            .iter()
+            .filter(|r| r.task == Task::Phototaxis && r.synapse == s)
+            .take(GEN0_REPEATS);
+        for run in repeats {
+            let (genomes, _) = initial_genomes(s, population, run.seed);
+            let results: Vec<(Evaluation, OutputMix)> = genomes
+                .par_iter()
+                .enumerate()
+                .map(|(k, genome)| {
+                    let mut recorder = OutputMixRecorder::default();
+                    let e = evaluate(genome, Task::Phototaxis, run.seed, k as u64, &mut recorder)?;
+                    Ok((e, recorder.mix))
+                })
+                .collect::<anyhow::Result<_>>()?;
+            let solved = results.iter().any(|(e, _)| e.solved);
+            if solved != (run.first_solved == Some(0)) {
+                bail!(
+                    "phototaxis-{s}-{:02}: its re-created generation 0 {} a solver, but the run recorded first solved {:?}",
+                    run.repeat,
+                    if solved { "holds" } else { "holds no" },
+                    run.first_solved
+                );
+            }
+            sample.repeats += 1;
+            for (e, mix) in &results {
+                sample.add(e, mix);
+            }
+        }
+        if sample.repeats > 0 {
+            out.push((s, sample));
+        }
     }
     Ok(out)
 }
@@ -344,7 +445,23 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
             )?;
         }
     }
-    let report = text::report_markdown(&inputs, &tasks, &synapses, &replayed, &run0);
+    let routes = if tasks.contains(&Task::TMaze) {
+        tmaze_routes(dir, &inputs, &synapses)?
+    } else {
+        Vec::new()
+    };
+    let gen0 = if tasks.contains(&Task::Phototaxis) {
+        phototaxis_gen0(&inputs, &synapses)?
+    } else {
+        Vec::new()
+    };
+    let analyses = text::Analyses {
+        replayed: &replayed,
+        run0: &run0,
+        routes: &routes,
+        gen0: &gen0,
+    };
+    let report = text::report_markdown(&inputs, &tasks, &synapses, &analyses);
     write_atomic(&out.join("REPORT.md"), report.as_bytes())?;
     write_atomic(
         &out.join("runs.csv"),
@@ -354,7 +471,7 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
         &out.join("curves.csv"),
         evolver_node::report::curves_csv(runs, &tasks, &synapses).as_bytes(),
     )?;
-    let summary = text::summary_json(&inputs, &synapses, &replayed);
+    let summary = text::summary_json(&inputs, &synapses, &analyses);
     write_atomic(
         &out.join("summary.json"),
         (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),

@@ -2,6 +2,8 @@
 
 use arena_sim_node::Task;
 use evolver_node::recorder::StepRecord;
+use evolver_node::report::gen0::{Gen0Sample, OutputMix, OutputPair};
+use evolver_node::report::routes::{Phase2Route, RouteCounts};
 use evolver_node::report::tables::{num, pval, test};
 use evolver_node::report::{
     claim_verdicts, counts, render_table, tables_json, values, Metric, Sample,
@@ -92,26 +94,150 @@ fn headline(inputs: &Inputs, tasks: &[Task], synapses: &[SynapseType]) -> String
     out
 }
 
+fn percent(x: f64) -> String {
+    format!("{:.0} %", 100.0 * x)
+}
+
 /// Why phototaxis solves so much sooner here than in the paper: `at_zero` of `n` repeats
-/// already held a solver in generation 0.
-fn phototaxis_difference(at_zero: usize, n: usize) -> String {
-    format!(
+/// already held a solver in generation 0; `gen0` is how those random solvers drive.
+fn phototaxis_difference(at_zero: usize, n: usize, gen0: &[(SynapseType, Gen0Sample)]) -> String {
+    let mut all = Gen0Sample::default();
+    for (_, g) in gen0 {
+        all.repeats += g.repeats;
+        all.networks += g.networks;
+        all.solvers += g.solvers;
+        all.solver_mix.merge(&g.solver_mix);
+        all.other_mix.merge(&g.other_mix);
+    }
+    let per_type: Vec<String> = gen0
+        .iter()
+        .map(|(s, g)| format!("{s} {}/{}", g.solvers, g.networks))
+        .collect();
+    let mut out = format!(
         "- **Phototaxis is solved at generation 0 in {at_zero} of {n} repeats** (the paper: a mean of 0.26 /
-  14.7 / 77.6 generations). With population 100, 3–4 % of *random* networks of each type already
-  reach the goal (docs/model-notes/evolver.md), so the first population nearly always holds a
-  solver and \"generations to solve\" is mostly 0, with little variance to test. The decision most
-  likely responsible is **§4's (low, low) → forward**: a network whose outputs rarely spike drives
-  straight ahead at v_max, and with §5's bump-and-reverse rule a straight-driving robot from the
-  lower-left start zone can slide along walls into the goal corner; the paper leaves that output
-  pair unmapped (a \"stop\" or \"keep the previous action\" reading would make random networks much
-  weaker). The generous goal (§6: x + y > 1.6 within 8000 steps) adds to it.
+  14.7 / 77.6 generations), so \"generations to solve\" is mostly 0, with little variance to test.
 "
-    )
+    );
+    if all.networks == 0 {
+        return out;
+    }
+    let low_low = all.solver_mix.share(OutputPair::LowLow);
+    let forward = low_low + all.solver_mix.share(OutputPair::HighHigh);
+    out.push_str(&format!(
+        "  Re-created with the GA's own genomes and trial seeds, generation 0 of {} repeats holds {} solvers
+  among {} random networks ({}): the first population nearly always holds one. Those solvers
+  drive forward in {} of their robot steps, **with both outputs low, (low, low), in {}** ({} for
+  the random networks that do not solve; section \"Generation 0\" below).
+",
+        all.repeats,
+        all.solvers,
+        all.networks,
+        per_type.join(", "),
+        percent(forward),
+        percent(low_low),
+        percent(all.other_mix.share(OutputPair::LowLow)),
+    ));
+    if all.solvers > 0 && low_low >= 0.5 {
+        out.push_str(
+            "  So a robot that mostly drives straight ahead, with §5's bump-and-reverse, reaches the goal
+  from the lower-left start zone, and the decision most likely responsible is **§4's (low, low) →
+  forward**, the case the paper leaves unmapped: it makes straight ahead at v_max what a network
+  whose outputs rarely spike does. Under a \"stop\" or \"keep the previous action\" reading those
+  steps would not carry the robot forward. The generous goal (§6: x + y > 1.6 within 8000 steps)
+  adds to it.
+",
+        );
+    }
+    out
+}
+
+/// The section on generation 0's random networks.
+fn gen0_section(gen0: &[(SynapseType, Gen0Sample)]) -> String {
+    let mut md = String::from(
+        "## Generation 0: what drives the random phototaxis solvers
+
+",
+    );
+    md.push_str("Generation 0 of the first phototaxis repeats of each type, re-created from the run's seed (the GA's own random genomes and trial seeds; the re-run agrees with each run's record of whether generation 0 solved). Robot steps of each output pair (§4: high = at least 11 of the 21 processing steps spiked), for the networks that reach the goal and for the others.\n\n");
+    md.push_str("| type | repeats | random networks | solvers |");
+    for p in OutputPair::ALL {
+        md.push_str(&format!(" solvers: {} |", p.label()));
+    }
+    md.push_str(" others: (low, low) |\n|---|---|---|---|");
+    for _ in OutputPair::ALL {
+        md.push_str("---|");
+    }
+    md.push_str("---|\n");
+    for (s, g) in gen0 {
+        md.push_str(&format!(
+            "| {s} | {} | {} | {} |",
+            g.repeats, g.networks, g.solvers
+        ));
+        for p in OutputPair::ALL {
+            let cell = if g.solver_mix.total() == 0 {
+                "—".to_string()
+            } else {
+                percent(g.solver_mix.share(p))
+            };
+            md.push_str(&format!(" {cell} |"));
+        }
+        md.push_str(&format!(
+            " {} |\n",
+            percent(g.other_mix.share(OutputPair::LowLow))
+        ));
+    }
+    md.push('\n');
+    md
+}
+
+/// summary.json's `phototaxis_gen0`.
+fn gen0_json(gen0: &[(SynapseType, Gen0Sample)]) -> serde_json::Value {
+    let mix = |m: &OutputMix| {
+        OutputPair::ALL
+            .iter()
+            .map(|&p| (p.key().to_string(), serde_json::Value::from(m.of(p))))
+            .collect::<serde_json::Map<_, _>>()
+    };
+    gen0.iter()
+        .map(|(s, g)| {
+            (
+                s.as_str().to_string(),
+                serde_json::json!({
+                    "repeats": g.repeats, "networks": g.networks, "solvers": g.solvers,
+                    "solver_steps": mix(&g.solver_mix), "other_steps": mix(&g.other_mix),
+                }),
+            )
+        })
+        .collect::<serde_json::Map<_, _>>()
+        .into()
+}
+
+/// Per synapse type, the phase-2 routes of the final best T-maze controllers.
+pub type Routes = [(SynapseType, RouteCounts)];
+
+/// What the report re-ran to explain its results.
+pub struct Analyses<'a> {
+    /// The best T-maze controller of each type (Figures 9 and 10).
+    pub replayed: &'a [Replayed],
+    /// Their run 0 steps.
+    pub run0: &'a [Vec<StepRecord>],
+    /// Phase-2 routes of every T-maze repeat's final best controller.
+    pub routes: &'a Routes,
+    /// The re-created generation 0 of the first phototaxis repeats.
+    pub gen0: &'a [(SynapseType, Gen0Sample)],
+}
+
+fn share(part: usize, whole: usize) -> String {
+    if whole == 0 {
+        "—".into()
+    } else {
+        format!("{:.0} %", 100.0 * part as f64 / whole as f64)
+    }
 }
 
 /// Why the T-maze is solved so much later here than in the paper (when some repeats never
-/// solve): the §7 retest rule.
-fn tmaze_difference(solved: usize, n: usize) -> String {
+/// solve), from how the final best controllers reach R2 in phase 2.
+fn tmaze_difference(solved: usize, n: usize, routes: &Routes) -> String {
     let how_often = if solved == 0 {
         "**The T-maze is never solved**".to_string()
     } else {
@@ -119,15 +245,115 @@ fn tmaze_difference(solved: usize, n: usize) -> String {
             "**The T-maze is solved in only {solved} of {n} repeats** within the generations run"
         )
     };
-    format!(
-        "- {how_often} (the paper: a mean of 12.47 / 47.93 / 27.73 generations). The best controllers
-  reach R1 in all 6 runs but R2 in only some of them. The decision most likely responsible is **§7's
-  retest rule**: \"solved\" = all 6 runs (the first and 5 retests, each from a fresh random start
-  with a reset network) reach R2. The paper only says a controller reaching R1 is retested 5 times
-  \"to ensure that the pathfinding is stable\"; if its \"success\" counted a controller whose first
-  run reached R2, or averaged the retests, it would be reached far sooner.
-"
-    )
+    let mut all = RouteCounts::default();
+    for (_, c) in routes {
+        all.merge(c);
+    }
+    let direct = all.of(Phase2Route::Direct);
+    let via = all.of(Phase2Route::ViaR1);
+    let per_type: Vec<String> = routes
+        .iter()
+        .map(|(s, c)| {
+            format!(
+                "{s} {} ({} straight)",
+                share(c.reached_r2(), c.reached_r1()),
+                c.of(Phase2Route::Direct)
+            )
+        })
+        .collect();
+    let mut out = format!(
+        "- {how_often} (the paper: a mean of 12.47 / 47.93 / 27.73 generations). Re-run with their own
+  trial seeds, the final best controllers of the {n} repeats made {} runs: {} reached R1, and {} of
+  those went on to reach R2 in phase 2 — **{via} by going back into R1 first** and then along the
+  cross-bar, {direct} straight to R2 (section \"How phase 2 was solved\" below). Phase-2 runs
+  reaching R2: {}.
+",
+        all.runs(),
+        all.reached_r1(),
+        all.reached_r2(),
+        per_type.join(", ")
+    );
+    if via > direct {
+        out.push_str(
+            "  So the controllers that reach R2 mostly do it without adapting: their phase-2 path is
+  their phase-1 path, continued after a bump against R1's end wall. The decision most likely
+  responsible is **§7 letting phase 2 run on when the robot re-enters R1**. The paper does not say
+  what happens then; in the dynamic T-maze it cites, a trip ends at the arm end the agent chooses,
+  and under that reading only a changed behaviour could reach R2. Here a fixed, reactive route
+  scores, so online plasticity brings no advantage, and the networks whose weights the GA tunes
+  directly (constant) find and polish that route most often. §7's retest rule then makes
+  \"solved\" strict: all 6 runs, each from a fresh start with a reset network, must reach R2, so a
+  controller that reaches R2 in a share q of its runs is solved with a chance of about q⁶.
+",
+        );
+    } else {
+        out.push_str(
+            "  The decision most likely responsible is **§7's retest rule**: \"solved\" = all 6 runs
+  (the first and 5 retests, each from a fresh random start with a reset network) reach R2. The
+  paper only says a controller reaching R1 is retested 5 times \"to ensure that the pathfinding
+  is stable\"; if its \"success\" counted a controller whose first run reached R2, or averaged the
+  retests, it would be reached far sooner.
+",
+        );
+    }
+    out
+}
+
+/// The section on how the final best T-maze controllers reach R2.
+fn routes_section(routes: &Routes) -> String {
+    let mut md = String::from(
+        "## How phase 2 was solved (the final best T-maze controllers, re-run)
+
+",
+    );
+    md.push_str("Every repeat's final best T-maze controller, re-run in process with its own trial seeds (each re-run reproduced the GA's fitness exactly). Each of its runs (1, or 6 with the retests) is counted by what it did after phase 1: whether it reached R2, and whether it first went back into R1 (§7 lets phase 2 go on there).
+
+");
+    md.push_str("| type | controllers | runs |");
+    for r in Phase2Route::ALL {
+        md.push_str(&format!(" {} |", r.label()));
+    }
+    md.push_str(
+        " R2 per phase-2 run |
+|---|---|---|",
+    );
+    for _ in Phase2Route::ALL {
+        md.push_str("---|");
+    }
+    md.push_str(
+        "---|
+",
+    );
+    for (s, c) in routes {
+        md.push_str(&format!("| {s} | {} | {} |", c.controllers, c.runs()));
+        for r in Phase2Route::ALL {
+            md.push_str(&format!(" {} |", c.of(r)));
+        }
+        md.push_str(&format!(
+            " {} |
+",
+            share(c.reached_r2(), c.reached_r1())
+        ));
+    }
+    md.push('\n');
+    md
+}
+
+/// summary.json's `tmaze_routes`.
+fn routes_json(routes: &Routes) -> serde_json::Value {
+    routes
+        .iter()
+        .map(|(s, c)| {
+            let mut m = serde_json::Map::new();
+            m.insert("controllers".into(), c.controllers.into());
+            m.insert("runs".into(), c.runs().into());
+            for r in Phase2Route::ALL {
+                m.insert(r.key().into(), c.of(r).into());
+            }
+            (s.as_str().to_string(), serde_json::Value::Object(m))
+        })
+        .collect::<serde_json::Map<_, _>>()
+        .into()
 }
 
 /// REPORT.md.
@@ -135,9 +361,14 @@ pub fn report_markdown(
     inputs: &Inputs,
     tasks: &[Task],
     synapses: &[SynapseType],
-    replayed: &[Replayed],
-    run0: &[Vec<StepRecord>],
+    analyses: &Analyses<'_>,
 ) -> String {
+    let &Analyses {
+        replayed,
+        run0,
+        routes,
+        gen0,
+    } = analyses;
     let runs = &inputs.runs;
     let c = &inputs.config;
     let mut md = String::from(
@@ -205,7 +436,7 @@ pub fn report_markdown(
     };
     let (n, solved, mean, at_zero) = solved_share(Task::Phototaxis);
     if tasks.contains(&Task::Phototaxis) && n > 0 && 2 * at_zero >= n {
-        md.push_str(&phototaxis_difference(at_zero, n));
+        md.push_str(&phototaxis_difference(at_zero, n, gen0));
     } else if tasks.contains(&Task::Phototaxis) {
         md.push_str(&format!(
             "- Phototaxis: {solved}/{n} repeats solved, mean {} generations over those.\n",
@@ -214,7 +445,7 @@ pub fn report_markdown(
     }
     let (n, solved, _, _) = solved_share(Task::TMaze);
     if tasks.contains(&Task::TMaze) && solved < n {
-        md.push_str(&tmaze_difference(solved, n));
+        md.push_str(&tmaze_difference(solved, n, routes));
     }
     md.push('\n');
     let verdicts = claim_verdicts(runs, synapses);
@@ -250,6 +481,12 @@ pub fn report_markdown(
             md.push_str(&format!("- {}\n", v.text));
         }
         md.push('\n');
+    }
+    if !gen0.is_empty() {
+        md.push_str(&gen0_section(gen0));
+    }
+    if !routes.is_empty() {
+        md.push_str(&routes_section(routes));
     }
     md.push_str("## Figures\n\n");
     for &task in tasks {
@@ -299,8 +536,9 @@ pub fn report_markdown(
 pub fn summary_json(
     inputs: &Inputs,
     synapses: &[SynapseType],
-    replayed: &[Replayed],
+    analyses: &Analyses<'_>,
 ) -> serde_json::Value {
+    let replayed = analyses.replayed;
     let verdicts: Vec<serde_json::Value> = claim_verdicts(&inputs.runs, synapses)
         .into_iter()
         .map(|v| {
@@ -322,6 +560,8 @@ pub fn summary_json(
         "run_seconds": inputs.run_seconds,
         "tables": tables_json(&inputs.runs, synapses),
         "claims": verdicts,
+        "tmaze_routes": routes_json(analyses.routes),
+        "phototaxis_gen0": gen0_json(analyses.gen0),
         "best_tmaze": replayed.iter().map(|r| serde_json::json!({
             "synapse": r.run.synapse, "repeat": r.run.repeat, "seed": r.run.seed, "id": r.run.best_id,
             "fitness": r.evaluation.fitness, "runs": r.evaluation.runs,

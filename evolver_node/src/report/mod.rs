@@ -14,7 +14,9 @@
 //! ```
 
 pub mod figures;
+pub mod gen0;
 pub mod paper;
+pub mod routes;
 pub mod tables;
 
 use arena_sim_node::Task;
