@@ -5,7 +5,8 @@
 # 2. builds every crate and test once (one shared target dir; debug, except what needs speed),
 # 3. runs all tests inside a network namespace that holds only loopback, so no DDS packet
 #    can leave this machine, even by mistake (needs root, as CI has),
-# 4. runs a short evolve of each task as a smoke test of the main tool.
+# 4. runs a short evolve of each task as a smoke test of the main tool,
+# 5. checks formatting and clippy (warnings are errors).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -29,4 +30,8 @@ for task in phototaxis tmaze; do
   test -s "$out/$task/generations.csv"
 done
 rm -rf "$out"
+
+echo "== lint (rustfmt, clippy with warnings as errors)"
+cargo fmt --all --check
+cargo clippy --workspace --all-targets --locked --offline -- -D warnings
 echo "== all tests passed"

@@ -252,3 +252,25 @@ fn a_stopped_recording_is_a_valid_bag_marked_incomplete() {
         }
     );
 }
+
+/// A trial bag declares every topic of the table (INTERFACES.md), with its type, each once:
+/// `TrialBag::create` lists its channels by hand, so this holds it to the table.
+#[test]
+fn a_trial_bag_holds_every_topic_of_the_table() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("bag");
+    TrialBag::create(&dir, "/robot").unwrap().finish().unwrap();
+    let mut found: Vec<(String, String)> = snn_bag::BagReader::open(&dir)
+        .unwrap()
+        .topics()
+        .into_iter()
+        .map(|t| (t.name, t.ros_type))
+        .collect();
+    let mut table: Vec<(String, String)> = snn_msgs::topics::TOPIC_TABLE
+        .iter()
+        .map(|e| (format!("/robot/{}", e.name), e.ros_type.to_string()))
+        .collect();
+    found.sort();
+    table.sort();
+    assert_eq!(found, table);
+}

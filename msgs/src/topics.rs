@@ -3,6 +3,7 @@
 
 use std::marker::PhantomData;
 
+use crate::any::AnyMessage;
 use crate::message::{RosMessage, RosService};
 use crate::project::{
     Bumper, NetworkActivity, SensorFrame, SetGenome, StartTrial, TrialStatus, WheelCommand,
@@ -240,6 +241,84 @@ pub const TOPIC_TABLE: [TopicEntry; 14] = [
     TRIAL_STATUS.entry(),
     NETWORK_ACTIVITY.entry(),
 ];
+
+/// A message type of [`TOPIC_TABLE`]: it converts to and from [`AnyMessage`], and with
+/// the `dds` feature it is a `ros2_client::Message`, so one generic function can
+/// subscribe to, publish or record any topic of the table.
+#[cfg(feature = "dds")]
+pub trait TableMessage:
+    RosMessage
+    + ros2_client::Message
+    + Into<AnyMessage>
+    + TryFrom<AnyMessage, Error = AnyMessage>
+    + 'static
+{
+}
+#[cfg(feature = "dds")]
+impl<T> TableMessage for T where
+    T: RosMessage
+        + ros2_client::Message
+        + Into<AnyMessage>
+        + TryFrom<AnyMessage, Error = AnyMessage>
+        + 'static
+{
+}
+
+/// A message type of [`TOPIC_TABLE`]: it converts to and from [`AnyMessage`] (and with
+/// the `dds` feature it is a `ros2_client::Message`).
+#[cfg(not(feature = "dds"))]
+pub trait TableMessage:
+    RosMessage + Into<AnyMessage> + TryFrom<AnyMessage, Error = AnyMessage> + 'static
+{
+}
+#[cfg(not(feature = "dds"))]
+impl<T> TableMessage for T where
+    T: RosMessage + Into<AnyMessage> + TryFrom<AnyMessage, Error = AnyMessage> + 'static
+{
+}
+
+/// Something done for each topic of [`TOPIC_TABLE`], with the topic's message type.
+pub trait TopicVisitor {
+    /// What stops the visit.
+    type Error;
+    /// Called once per topic, in the table's order.
+    fn visit<T: TableMessage>(&mut self, topic: Topic<T>) -> Result<(), Self::Error>;
+}
+
+/// Calls `visitor` for every topic of [`TOPIC_TABLE`], in its order, and stops at the
+/// first error.
+///
+/// ```
+/// use snn_msgs::topics::{visit_topics, TableMessage, Topic, TopicEntry, TopicVisitor, TOPIC_TABLE};
+/// struct Entries(Vec<TopicEntry>);
+/// impl TopicVisitor for Entries {
+///     type Error = ();
+///     fn visit<T: TableMessage>(&mut self, topic: Topic<T>) -> Result<(), ()> {
+///         self.0.push(topic.entry());
+///         Ok(())
+///     }
+/// }
+/// let mut entries = Entries(Vec::new());
+/// visit_topics(&mut entries).unwrap();
+/// // The typed visit and the table are the same topics, types and QoS, in the same order.
+/// assert_eq!(entries.0, TOPIC_TABLE);
+/// ```
+pub fn visit_topics<V: TopicVisitor>(visitor: &mut V) -> Result<(), V::Error> {
+    for t in IR_TOPICS {
+        visitor.visit(t)?;
+    }
+    for t in LIGHT_TOPICS {
+        visitor.visit(t)?;
+    }
+    visitor.visit(BUMPER)?;
+    visitor.visit(SENSOR_FRAME)?;
+    visitor.visit(CMD_VEL)?;
+    visitor.visit(WHEEL_CMD)?;
+    visitor.visit(ODOM)?;
+    visitor.visit(CLOCK)?;
+    visitor.visit(TRIAL_STATUS)?;
+    visitor.visit(NETWORK_ACTIVITY)
+}
 
 /// Swap the controller's genome.
 pub const SET_GENOME: ServiceName<SetGenome> = ServiceName::new("snn_controller/set_genome");

@@ -13,7 +13,8 @@ use std::time::{Duration, Instant};
 
 use graph_runtime::{GraphError, GraphNode};
 use ros2_client::{Message, Publisher};
-use snn_msgs::{topics, AnyMessage, RosMessage, Topic};
+use snn_msgs::topics::{self, TableMessage, TopicVisitor};
+use snn_msgs::{AnyMessage, Topic};
 
 /// One topic's publisher, whatever its type.
 trait Playable {
@@ -24,10 +25,7 @@ struct PlayTopic<T: Message> {
     publisher: Publisher<T>,
 }
 
-impl<T> Playable for PlayTopic<T>
-where
-    T: RosMessage + Message + TryFrom<AnyMessage, Error = AnyMessage>,
-{
+impl<T: TableMessage> Playable for PlayTopic<T> {
     fn publish(&self, m: AnyMessage) -> Result<(), String> {
         let m = T::try_from(m).map_err(|other| {
             format!("a {} message on a {} topic", other.ros_type(), T::ROS_TYPE)
@@ -36,46 +34,35 @@ where
     }
 }
 
-type Make = fn(&mut GraphNode) -> Result<Box<dyn Playable>, GraphError>;
-
-fn make<T>(node: &mut GraphNode, topic: &Topic<T>) -> Result<Box<dyn Playable>, GraphError>
-where
-    T: RosMessage + Message + TryFrom<AnyMessage, Error = AnyMessage> + 'static,
-{
+fn make<T: TableMessage>(
+    node: &mut GraphNode,
+    topic: &Topic<T>,
+) -> Result<Box<dyn Playable>, GraphError> {
     Ok(Box::new(PlayTopic {
         publisher: node.publish_to(topic)?,
     }))
 }
 
-/// Every topic of the table a trial bag holds: relative name → publisher maker.
-fn table() -> [(&'static str, Make); 14] {
-    [
-        (topics::PS0.name(), |n| make(n, &topics::PS0)),
-        (topics::PS2.name(), |n| make(n, &topics::PS2)),
-        (topics::PS5.name(), |n| make(n, &topics::PS5)),
-        (topics::LS0.name(), |n| make(n, &topics::LS0)),
-        (topics::LS2.name(), |n| make(n, &topics::LS2)),
-        (topics::LS5.name(), |n| make(n, &topics::LS5)),
-        (topics::BUMPER.name(), |n| make(n, &topics::BUMPER)),
-        (topics::SENSOR_FRAME.name(), |n| {
-            make(n, &topics::SENSOR_FRAME)
-        }),
-        (topics::ODOM.name(), |n| make(n, &topics::ODOM)),
-        (topics::CLOCK.name(), |n| make(n, &topics::CLOCK)),
-        (topics::TRIAL_STATUS.name(), |n| {
-            make(n, &topics::TRIAL_STATUS)
-        }),
-        (topics::WHEEL_CMD.name(), |n| make(n, &topics::WHEEL_CMD)),
-        (topics::CMD_VEL.name(), |n| make(n, &topics::CMD_VEL)),
-        (topics::NETWORK_ACTIVITY.name(), |n| {
-            make(n, &topics::NETWORK_ACTIVITY)
-        }),
-    ]
+/// Publishers for the topics of the table that `wanted` names.
+struct Publishers<'a, F> {
+    node: &'a mut GraphNode,
+    wanted: F,
+    made: BTreeMap<&'static str, Box<dyn Playable>>,
+}
+
+impl<F: Fn(&str) -> bool> TopicVisitor for Publishers<'_, F> {
+    type Error = GraphError;
+    fn visit<T: TableMessage>(&mut self, topic: Topic<T>) -> Result<(), GraphError> {
+        if (self.wanted)(topic.name()) {
+            self.made.insert(topic.name(), make(self.node, &topic)?);
+        }
+        Ok(())
+    }
 }
 
 /// The relative names of every topic a player can publish.
 pub fn playable_topics() -> Vec<&'static str> {
-    table().iter().map(|(name, _)| *name).collect()
+    topics::TOPIC_TABLE.iter().map(|e| e.name).collect()
 }
 
 /// What a play did.
@@ -132,12 +119,13 @@ pub fn play(
     let wanted = |topic: &str| only.is_none_or(|o| o.iter().any(|t| t == topic));
     let chosen: Vec<&(String, u64, AnyMessage)> =
         messages.iter().filter(|(t, _, _)| wanted(t)).collect();
-    let mut publishers: BTreeMap<&'static str, Box<dyn Playable>> = BTreeMap::new();
-    for (name, make) in table() {
-        if chosen.iter().any(|(t, _, _)| t == name) {
-            publishers.insert(name, make(node)?);
-        }
-    }
+    let mut visit = Publishers {
+        node,
+        wanted: |name: &str| chosen.iter().any(|(t, _, _)| t == name),
+        made: BTreeMap::new(),
+    };
+    topics::visit_topics(&mut visit)?;
+    let publishers = visit.made;
     std::thread::sleep(delay);
     let t0 = chosen.first().map_or(0, |(_, t, _)| *t);
     let start = Instant::now();

@@ -31,7 +31,8 @@ use futures::{FutureExt, StreamExt};
 use graph_runtime::{GraphError, GraphNode};
 use ros2_client::{Message, Node, QosProfile, Subscription};
 use snn_controller_node::genome::Genome;
-use snn_msgs::{topics, AnyMessage, RosMessage, Topic, TrialStatus};
+use snn_msgs::topics::{self, TableMessage, TopicVisitor};
+use snn_msgs::{AnyMessage, Topic, TrialStatus};
 
 use super::worker::{run_result, settle, within, AttemptError, Worker};
 use crate::bag_recorder::{
@@ -63,18 +64,14 @@ struct TapTopic<T: Message> {
     sub: Subscription<T>,
 }
 
-impl<T> Tapped for TapTopic<T>
-where
-    T: RosMessage + Message + 'static,
-    AnyMessage: From<T>,
-{
+impl<T: TableMessage> Tapped for TapTopic<T> {
     fn name(&self) -> &'static str {
         self.name
     }
     fn messages(&self) -> LocalBoxStream<'_, AnyMessage> {
         self.sub
             .async_stream()
-            .filter_map(|r| futures::future::ready(r.ok().map(|(m, _)| AnyMessage::from(m))))
+            .filter_map(|r| futures::future::ready(r.ok().map(|(m, _)| m.into())))
             .boxed_local()
     }
     fn drain(&self) -> usize {
@@ -89,14 +86,13 @@ where
     }
 }
 
-fn tap<T>(node: &mut GraphNode, topic: &Topic<T>) -> Result<Box<dyn Tapped>, GraphError>
-where
-    T: RosMessage + Message + 'static,
-    AnyMessage: From<T>,
-{
+fn tap<T: TableMessage>(
+    node: &mut GraphNode,
+    topic: &Topic<T>,
+) -> Result<Box<dyn Tapped>, GraphError> {
     let qos = QosProfile::from(topic.qos())
         .history(ros2_client::qos::History::KeepLast { depth: TAP_DEPTH });
-    let sub = node.subscription(topic.name(), T::PACKAGE, T::NAME, &qos)?;
+    let sub = node.subscription::<T>(topic.name(), T::PACKAGE, T::NAME, &qos)?;
     Ok(Box::new(TapTopic {
         name: topic.name(),
         sub,
@@ -112,22 +108,25 @@ pub struct Tap {
 impl Tap {
     /// Subscribes `node` to every topic of the table.
     pub fn subscribe(node: &mut GraphNode) -> Result<Tap, GraphError> {
-        let mut topics: Vec<Box<dyn Tapped>> = Vec::new();
-        for t in &topics::IR_TOPICS {
-            topics.push(tap(node, t)?);
+        struct Subscribe<'a> {
+            node: &'a mut GraphNode,
+            topics: Vec<Box<dyn Tapped>>,
         }
-        for t in &topics::LIGHT_TOPICS {
-            topics.push(tap(node, t)?);
+        impl TopicVisitor for Subscribe<'_> {
+            type Error = GraphError;
+            fn visit<T: TableMessage>(&mut self, topic: Topic<T>) -> Result<(), GraphError> {
+                self.topics.push(tap(self.node, &topic)?);
+                Ok(())
+            }
         }
-        topics.push(tap(node, &topics::BUMPER)?);
-        topics.push(tap(node, &topics::SENSOR_FRAME)?);
-        topics.push(tap(node, &topics::ODOM)?);
-        topics.push(tap(node, &topics::CLOCK)?);
-        topics.push(tap(node, &topics::TRIAL_STATUS)?);
-        topics.push(tap(node, &topics::WHEEL_CMD)?);
-        topics.push(tap(node, &topics::CMD_VEL)?);
-        topics.push(tap(node, &topics::NETWORK_ACTIVITY)?);
-        Ok(Tap { topics })
+        let mut visit = Subscribe {
+            node,
+            topics: Vec::new(),
+        };
+        topics::visit_topics(&mut visit)?;
+        Ok(Tap {
+            topics: visit.topics,
+        })
     }
 
     /// Waits until every topic has a matched publisher (the sim with `--topics all` and
