@@ -22,7 +22,7 @@ use arena_sim_node::{Task, Trial, WheelSpeeds, ROBOT_STEP_SECONDS};
 use serde::{Deserialize, Serialize};
 use snn_controller_node::action::WHEEL_SPEED_MAX;
 use snn_controller_node::genome::Genome;
-use snn_controller_node::network::Network;
+use snn_controller_node::network::{Network, StepReport};
 
 use crate::recorder::{Recorder, RunStart, StepRecord};
 use crate::seeds::trial_seed;
@@ -97,6 +97,21 @@ pub fn run_trial(
     start: &RunStart,
     recorder: &mut dyn Recorder,
 ) -> Result<RunResult, EvolverError> {
+    run_trial_driven(network, start, recorder, |report| {
+        let (left, right) = report.action.wheel_speeds(WHEEL_SPEED_MAX);
+        WheelSpeeds { left, right }
+    })
+}
+
+/// [`run_trial`] with the wheel speeds of each robot step chosen by `drive` from the
+/// network's report instead of by §4's mapping: for analyses that ask what another reading
+/// of the model would have done (the report's generation-0 counterfactuals).
+pub fn run_trial_driven(
+    network: &mut Network,
+    start: &RunStart,
+    recorder: &mut dyn Recorder,
+    mut drive: impl FnMut(&StepReport) -> WheelSpeeds,
+) -> Result<RunResult, EvolverError> {
     recorder.run_start(start)?;
     let mut trial = Trial::new(start.task, start.seed);
     let wants_steps = recorder.wants_steps();
@@ -106,8 +121,7 @@ pub fn run_trial(
         let (phase, sensors) = (before.phase, before.sensors);
         let inputs = sensors.network_inputs();
         let report = network.robot_step(&inputs);
-        let (left, right) = report.action.wheel_speeds(WHEEL_SPEED_MAX);
-        let wheels = WheelSpeeds { left, right };
+        let wheels = drive(&report);
         let after = trial.step(wheels);
         if wants_steps {
             let record = StepRecord {

@@ -168,6 +168,11 @@ fn killed_replication_resumes_to_identical_results() {
         let others = 12 - gen0["solvers"].as_u64().unwrap();
         assert_eq!(steps("other_steps"), others * 8000);
         assert!(steps("solver_steps") < gen0["solvers"].as_u64().unwrap() * 8000 + 1);
+        for reading in ["stop", "keep_previous"] {
+            let still = gen0["solvers_still_solving"][reading].as_u64().unwrap();
+            assert!(still <= gen0["solvers"].as_u64().unwrap());
+            assert!(still <= gen0["solving_under"][reading].as_u64().unwrap());
+        }
     }
 
     // Another config into the same directory is refused.

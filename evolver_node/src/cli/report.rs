@@ -16,7 +16,7 @@ use evolver_node::ga::initial_genomes;
 use evolver_node::recorder::{Recorder, VecRecorder};
 use evolver_node::replicate::ReplicationConfig;
 use evolver_node::report::figures::{self, DrawResult, Trace};
-use evolver_node::report::gen0::{Gen0Sample, OutputMix, OutputMixRecorder};
+use evolver_node::report::gen0::{Gen0Sample, LowLowReading, OutputMix, OutputMixRecorder};
 use evolver_node::report::routes::{Phase2Route, RouteCounts, RouteRecorder};
 use evolver_node::report::{parse_generations_csv, RunData};
 use evolver_node::runner::{evaluate, Evaluation};
@@ -230,7 +230,7 @@ const GEN0_REPEATS: usize = 3;
 
 /// Generation 0 of the first [`GEN0_REPEATS`] phototaxis repeats of each type, re-created
 /// (same genomes, same trial seeds) and re-run in parallel, with the output pairs of every
-/// step. Checks that a repeat's generation 0 holds a solver exactly when its run says it
+/// step, and re-run again under each other reading of (low, low). Checks that a repeat's generation 0 holds a solver exactly when its run says it
 /// was solved at generation 0.
 fn phototaxis_gen0(
     inputs: &Inputs,
@@ -247,16 +247,22 @@ fn phototaxis_gen0(
             .take(GEN0_REPEATS);
         for run in repeats {
             let (genomes, _) = initial_genomes(s, population, run.seed);
-            let results: Vec<(Evaluation, OutputMix)> = genomes
+            type Result0 = (Evaluation, OutputMix, [bool; 2]);
+            let results: Vec<Result0> = genomes
                 .par_iter()
                 .enumerate()
                 .map(|(k, genome)| {
+                    let k = k as u64;
                     let mut recorder = OutputMixRecorder::default();
-                    let e = evaluate(genome, Task::Phototaxis, run.seed, k as u64, &mut recorder)?;
-                    Ok((e, recorder.mix))
+                    let e = evaluate(genome, Task::Phototaxis, run.seed, k, &mut recorder)?;
+                    let mut under = [false; 2];
+                    for (s, reading) in under.iter_mut().zip(LowLowReading::ALL) {
+                        *s = reading.evaluate(genome, run.seed, k)?.solved;
+                    }
+                    Ok((e, recorder.mix, under))
                 })
                 .collect::<anyhow::Result<_>>()?;
-            let solved = results.iter().any(|(e, _)| e.solved);
+            let solved = results.iter().any(|(e, _, _)| e.solved);
             if solved != (run.first_solved == Some(0)) {
                 bail!(
                     "phototaxis-{s}-{:02}: its re-created generation 0 {} a solver, but the run recorded first solved {:?}",
@@ -266,8 +272,8 @@ fn phototaxis_gen0(
                 );
             }
             sample.repeats += 1;
-            for (e, mix) in &results {
-                sample.add(e, mix);
+            for (e, mix, under) in &results {
+                sample.add(e, mix, *under);
             }
         }
         if sample.repeats > 0 {

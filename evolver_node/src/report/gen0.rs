@@ -17,10 +17,13 @@
 //! assert_eq!(mix.share(OutputPair::LowLow), 0.5);
 //! ```
 
-use snn_controller_node::network::HIGH_SPIKES;
+use arena_sim_node::{Task, WheelSpeeds};
+use snn_controller_node::action::{Action, WHEEL_SPEED_MAX};
+use snn_controller_node::genome::Genome;
+use snn_controller_node::network::{Network, StepReport, HIGH_SPIKES};
 
-use crate::recorder::{Recorder, RunStart, StepRecord};
-use crate::runner::{Evaluation, RunResult};
+use crate::recorder::{NullRecorder, Recorder, RunStart, StepRecord};
+use crate::runner::{evaluate_with, run_trial_driven, Evaluation, RunResult};
 use crate::EvolverError;
 
 /// The states of the two outputs in one robot step (high = at least
@@ -142,6 +145,75 @@ impl Recorder for OutputMixRecorder {
     }
 }
 
+/// Readings of (low, low) other than §4's "forward", for counterfactual re-runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum LowLowReading {
+    /// Both wheels stop.
+    Stop,
+    /// The previous robot step's wheel speeds again (stopped before the first action).
+    KeepPrevious,
+}
+
+impl LowLowReading {
+    /// Both readings, in the report's column order.
+    pub const ALL: [LowLowReading; 2] = [LowLowReading::Stop, LowLowReading::KeepPrevious];
+
+    /// The report's column heading.
+    pub fn label(self) -> &'static str {
+        match self {
+            LowLowReading::Stop => "(low, low) → stop",
+            LowLowReading::KeepPrevious => "(low, low) → keep the previous action",
+        }
+    }
+
+    /// The key in summary.json.
+    pub fn key(self) -> &'static str {
+        match self {
+            LowLowReading::Stop => "stop",
+            LowLowReading::KeepPrevious => "keep_previous",
+        }
+    }
+
+    fn index(self) -> usize {
+        self as usize
+    }
+
+    /// Evaluates `genome` on phototaxis exactly as the GA does (same trial seeds, §6),
+    /// except that a robot step whose outputs are both low is driven by this reading.
+    pub fn evaluate(
+        self,
+        genome: &Genome,
+        experiment_seed: u64,
+        individual: u64,
+    ) -> Result<Evaluation, EvolverError> {
+        let mut network = Network::new(genome);
+        evaluate_with(Task::Phototaxis, experiment_seed, individual, |start| {
+            network.reset();
+            let stopped = WheelSpeeds {
+                left: 0.0,
+                right: 0.0,
+            };
+            let mut previous = stopped;
+            run_trial_driven(&mut network, start, &mut NullRecorder, |report| {
+                let wheels = match (OutputPair::of(report.output_spikes), self) {
+                    (OutputPair::LowLow, LowLowReading::Stop) => stopped,
+                    (OutputPair::LowLow, LowLowReading::KeepPrevious) => previous,
+                    _ => section4_wheels(report),
+                };
+                previous = wheels;
+                wheels
+            })
+        })
+    }
+}
+
+/// §4's wheel speeds of a step's action.
+fn section4_wheels(report: &StepReport) -> WheelSpeeds {
+    let action: Action = report.action;
+    let (left, right) = action.wheel_speeds(WHEEL_SPEED_MAX);
+    WheelSpeeds { left, right }
+}
+
 /// Random networks of generation 0, their solvers and the output pairs they drove with.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
 pub struct Gen0Sample {
@@ -155,17 +227,52 @@ pub struct Gen0Sample {
     pub solver_mix: OutputMix,
     /// Steps of the others.
     pub other_mix: OutputMix,
+    /// Per [`LowLowReading`]: the solvers that still solve when re-run with it.
+    pub still_solved: [usize; 2],
+    /// Per [`LowLowReading`]: the networks (solvers or not) that solve when re-run with it.
+    pub solved_under: [usize; 2],
 }
 
 impl Gen0Sample {
-    /// Adds one network's evaluation and its steps.
-    pub fn add(&mut self, evaluation: &Evaluation, mix: &OutputMix) {
+    /// Adds one network's evaluation and its steps; `under` says per [`LowLowReading`]
+    /// whether its counterfactual re-run solved.
+    pub fn add(&mut self, evaluation: &Evaluation, mix: &OutputMix, under: [bool; 2]) {
         self.networks += 1;
+        for reading in LowLowReading::ALL {
+            let solved = usize::from(under[reading.index()]);
+            self.solved_under[reading.index()] += solved;
+            if evaluation.solved {
+                self.still_solved[reading.index()] += solved;
+            }
+        }
         if evaluation.solved {
             self.solvers += 1;
             self.solver_mix.merge(mix);
         } else {
             self.other_mix.merge(mix);
+        }
+    }
+
+    /// Networks that solve under `reading`.
+    pub fn solved_under(&self, reading: LowLowReading) -> usize {
+        self.solved_under[reading.index()]
+    }
+
+    /// Solvers that still solve under `reading`.
+    pub fn still_solved(&self, reading: LowLowReading) -> usize {
+        self.still_solved[reading.index()]
+    }
+
+    /// Adds another sample.
+    pub fn merge(&mut self, other: &Gen0Sample) {
+        self.repeats += other.repeats;
+        self.networks += other.networks;
+        self.solvers += other.solvers;
+        self.solver_mix.merge(&other.solver_mix);
+        self.other_mix.merge(&other.other_mix);
+        for k in 0..LowLowReading::ALL.len() {
+            self.still_solved[k] += other.still_solved[k];
+            self.solved_under[k] += other.solved_under[k];
         }
     }
 }
@@ -187,6 +294,27 @@ mod tests {
         assert_eq!(OutputPair::of([0, 11]), OutputPair::LowHigh);
     }
 
+    /// A network without connections never has a high output (an unconnected neuron
+    /// spikes every third step, 7 of 21): §4 drives it forward, "stop" and "keep the
+    /// previous action" (stopped at the start) leave it where it started for all 8000 steps.
+    #[test]
+    fn a_silent_network_moves_only_under_section_4() {
+        let genome = Genome::from_json(
+            r#"{"version":1,"synapse":"constant","hidden":[{"excitatory":true}],
+            "connections":[],"rates":{"mu":0,"tau":0,"omega":0,"psi":0}}"#,
+        )
+        .unwrap();
+        let mut mix = OutputMixRecorder::default();
+        let forward = evaluate(&genome, Task::Phototaxis, 3, 0, &mut mix).unwrap();
+        assert_eq!(mix.mix.share(OutputPair::LowLow), 1.0);
+        let stop = LowLowReading::Stop.evaluate(&genome, 3, 0).unwrap();
+        let keep = LowLowReading::KeepPrevious.evaluate(&genome, 3, 0).unwrap();
+        assert_eq!(stop, keep);
+        assert!(!stop.solved);
+        assert_eq!(stop.runs[0].steps, 8000);
+        assert_ne!(stop.fitness, forward.fitness);
+    }
+
     #[test]
     fn a_recorded_evaluation_counts_every_step_once() {
         let (genomes, _) = initial_genomes(SynapseType::Constant, 2, 7);
@@ -197,7 +325,7 @@ mod tests {
             let e = evaluate(g, Task::Phototaxis, 7, k as u64, &mut rec).unwrap();
             assert_eq!(rec.mix.total(), e.steps());
             steps += e.steps();
-            sample.add(&e, &rec.mix);
+            sample.add(&e, &rec.mix, [e.solved, e.solved]);
         }
         assert_eq!(sample.networks, 2);
         assert_eq!(sample.solver_mix.total() + sample.other_mix.total(), steps);
