@@ -97,10 +97,13 @@ pub fn run_trial(
     start: &RunStart,
     recorder: &mut dyn Recorder,
 ) -> Result<RunResult, EvolverError> {
-    run_trial_driven(network, start, recorder, |report| {
-        let (left, right) = report.action.wheel_speeds(WHEEL_SPEED_MAX);
-        WheelSpeeds { left, right }
-    })
+    run_trial_driven(network, start, recorder, section4_wheels)
+}
+
+/// §4's wheel speeds for a robot step: those of the action its outputs chose.
+pub fn section4_wheels(report: &StepReport) -> WheelSpeeds {
+    let (left, right) = report.action.wheel_speeds(WHEEL_SPEED_MAX);
+    WheelSpeeds { left, right }
 }
 
 /// [`run_trial`] with the wheel speeds of each robot step chosen by `drive` from the

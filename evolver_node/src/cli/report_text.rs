@@ -293,11 +293,12 @@ pub struct Analyses<'a> {
     pub gen0: &'a [(SynapseType, Gen0Sample)],
 }
 
+/// `part` of `whole` as a percentage ("—" of nothing).
 fn share(part: usize, whole: usize) -> String {
     if whole == 0 {
         "—".into()
     } else {
-        format!("{:.0} %", 100.0 * part as f64 / whole as f64)
+        percent(part as f64 / whole as f64)
     }
 }
 

@@ -18,12 +18,11 @@
 //! ```
 
 use arena_sim_node::{Task, WheelSpeeds};
-use snn_controller_node::action::{Action, WHEEL_SPEED_MAX};
 use snn_controller_node::genome::Genome;
-use snn_controller_node::network::{Network, StepReport, HIGH_SPIKES};
+use snn_controller_node::network::{Network, HIGH_SPIKES};
 
 use crate::recorder::{NullRecorder, Recorder, RunStart, StepRecord};
-use crate::runner::{evaluate_with, run_trial_driven, Evaluation, RunResult};
+use crate::runner::{evaluate_with, run_trial_driven, section4_wheels, Evaluation, RunResult};
 use crate::EvolverError;
 
 /// The states of the two outputs in one robot step (high = at least
@@ -205,13 +204,6 @@ impl LowLowReading {
             })
         })
     }
-}
-
-/// §4's wheel speeds of a step's action.
-fn section4_wheels(report: &StepReport) -> WheelSpeeds {
-    let action: Action = report.action;
-    let (left, right) = action.wheel_speeds(WHEEL_SPEED_MAX);
-    WheelSpeeds { left, right }
 }
 
 /// Random networks of generation 0, their solvers and the output pairs they drove with.
