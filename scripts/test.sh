@@ -7,6 +7,7 @@
 #    can leave this machine, even by mistake (needs root, as CI has),
 # 4. runs a short evolve of each task as a smoke test of the main tool,
 # 5. checks formatting and clippy (warnings are errors).
+# Every step runs even when one before it failed; the script then exits 1 and names them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -19,19 +20,37 @@ export CARGO_INCREMENTAL=0
 cargo build --workspace --all-targets --locked
 cargo build --workspace --bins --release --locked
 
+# A failed step does not stop the ones after it (each failure would hide the next); the
+# script fails at the end, naming them.
+failed=()
+step() {
+  local name="$1"
+  shift
+  if ! "$@"; then
+    failed+=("$name")
+    echo "== FAILED: $name" >&2
+  fi
+}
+
 echo "== tests (loopback-only network namespace)"
-scripts/in-netns.sh cargo test --workspace --offline --locked
+# --no-fail-fast: every test binary runs even when an earlier one failed.
+step "tests" scripts/in-netns.sh cargo test --workspace --offline --locked --no-fail-fast
 
 echo "== short evolve of each task"
 out="$(mktemp -d)"
 for task in phototaxis tmaze; do
-  "${CARGO_TARGET_DIR:-target}"/release/evolver_node evolve --task "$task" --synapse unipolar \
-    --population 10 --generations 5 --seed 1 --out "$out/$task"
-  test -s "$out/$task/generations.csv"
+  step "evolve $task" "${CARGO_TARGET_DIR:-target}"/release/evolver_node evolve --task "$task" \
+    --synapse unipolar --population 10 --generations 5 --seed 1 --out "$out/$task"
+  step "evolve $task wrote generations.csv" test -s "$out/$task/generations.csv"
 done
 rm -rf "$out"
 
 echo "== lint (rustfmt, clippy with warnings as errors)"
-cargo fmt --all --check
-cargo clippy --workspace --all-targets --locked --offline -- -D warnings
+step "rustfmt" cargo fmt --all --check
+step "clippy" cargo clippy --workspace --all-targets --locked --offline -- -D warnings
+
+if ((${#failed[@]})); then
+  echo "== FAILED steps: ${failed[*]}" >&2
+  exit 1
+fi
 echo "== all tests passed"

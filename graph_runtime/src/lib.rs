@@ -8,6 +8,8 @@
 //!   spinner running, and helpers that create publishers, subscriptions, servers and clients
 //!   with names relative to the node's namespace;
 //! - [`qos`]: the profiles of INTERFACES.md;
+//! - [`service`]: idempotent calls sent again until answered, and replies that never stop a
+//!   node;
 //! - [`Shutdown`]: a flag and future raised by SIGINT or SIGTERM;
 //! - `cli` (feature `cli`, default): the clap options every node accepts, and one call that
 //!   turns argv + environment into `GraphOptions`.
@@ -22,6 +24,7 @@ mod node;
 mod options;
 pub mod qos;
 mod ros_args;
+pub mod service;
 mod shutdown;
 mod typed;
 

@@ -1,8 +1,10 @@
 //! Bad input over the wire (INTERFACES.md `set_genome`, `sensor_frame`): a running
 //! `snn_controller` refuses malformed JSON, a synapse type other than the one requested, a
-//! 10 MB genome and a non-finite weight (`1e999`), each with a message, and keeps its old
+//! 1.5 MB genome and a non-finite weight (`1e999`), each with a message, and keeps its old
 //! genome — a lock-step T-maze run made after the refusals equals the in-process run of the old
-//! genome (MODEL.md §7: steps, fitness, final pose bit for bit). A sensor frame with NaN and
+//! genome (MODEL.md §7: steps, fitness, final pose bit for bit). A 10 MB request sent by another
+//! participant just before holds none of this up (reliable delivery waits in order per writer
+//! only), and is never acted on (refused by size if it arrived before its sender left). A sensor frame with NaN and
 //! out-of-range readings is answered (inputs clamped to [0, 1], §1) with what the in-process
 //! network computes from the clamped inputs, and the node keeps running.
 //!
@@ -14,6 +16,7 @@ use arena_sim_node::Task;
 use evolver_node::recorder::{RunStart, VecRecorder};
 use evolver_node::runner::run_trial;
 use futures::{FutureExt, StreamExt};
+use graph_runtime::service::{call_idempotent, Resend};
 use graph_runtime::{GraphNode, GraphOptions};
 use graph_tests::graph::{line_with, pair, STARTUP};
 use graph_tests::{domains, require_loopback_netns};
@@ -23,10 +26,8 @@ use snn_controller_node::network::Network;
 use snn_msgs::{topics, SensorFrame, SetGenomeRequest, StartTrialRequest};
 
 const NS: &str = "/w0";
-/// A service call's limit (the 10 MB request takes a while on a loaded machine).
+/// A service call's limit, copies sent again included (graph_runtime::service::Resend).
 const CALL: Duration = Duration::from_secs(10);
-/// Requests sent before a call counts as unanswered.
-const TRIES: usize = 6;
 
 fn vector(name: &str) -> String {
     let path = format!(
@@ -75,6 +76,14 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
     let start_trial = node.client_of(&topics::START_TRIAL).unwrap();
     let frames = node.publish_to(&topics::SENSOR_FRAME).unwrap();
     let answers = node.subscribe_to(&topics::WHEEL_CMD).unwrap();
+    // Anyone else on the graph: the oversized request comes from its own participant.
+    let mut intruder = GraphNode::start(
+        &GraphOptions::new("intruder")
+            .with_domain_id(Some(domains::BAD_INPUT))
+            .with_namespace(NS),
+    )
+    .unwrap();
+    let intruder_set_genome = intruder.client_of(&topics::SET_GENOME).unwrap();
 
     let old = vector("1-unipolar.genome.json");
     let genome = Genome::from_json(&old).unwrap();
@@ -82,74 +91,100 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
         genome_json: json.to_owned(),
         synapse_type: synapse.to_owned(),
     };
+    // Every call below is idempotent (a refusal, or the same genome again): sent again while
+    // unanswered, as the evolver does (graph_runtime::service).
+    let call = |client, req: SetGenomeRequest| {
+        let n = req.genome_json.len();
+        let t = Instant::now();
+        let resp = smol::block_on(call_idempotent(
+            client,
+            "set_genome",
+            &req,
+            Resend::within(CALL),
+        ))
+        .unwrap_or_else(|e| panic!("{n} bytes: {e}"));
+        eprintln!("set_genome of {n} bytes answered in {:?}", t.elapsed());
+        resp
+    };
     smol::block_on(async {
-        let n = node.node();
-        settle("set_genome", || set_genome.wait_for_service(n)).await;
-        settle("start_trial", || start_trial.wait_for_service(n)).await;
-        // Sent again when no answer comes: a 10 MB request travels as ~170 DATA_FRAG
-        // submessages, and rustdds' fragment repair can lose one under load (and, in a debug
-        // build, keep the reliable reader busy for a while after it); a refusal is
-        // idempotent, so asking again is safe.
-        let client = &set_genome;
-        let try_call = |req: SetGenomeRequest| async move {
-            for _ in 0..TRIES {
-                if let Some(r) = within(CALL, client.async_call_service(req.clone())).await {
-                    return Some(r.unwrap());
-                }
-            }
-            None
-        };
-        let call = |req: SetGenomeRequest| async move {
-            let n = req.genome_json.len();
-            try_call(req).await.unwrap_or_else(|| {
-                panic!("set_genome gave no answer to {TRIES} requests of {n} bytes")
-            })
-        };
-        let accepted = call(request(&old, "unipolar")).await;
-        assert!(accepted.accepted, "{accepted:?}");
+        settle("set_genome", || set_genome.wait_for_service(node.node())).await;
+        settle("start_trial", || start_trial.wait_for_service(node.node())).await;
+        settle("the intruder's set_genome", || {
+            intruder_set_genome.wait_for_service(intruder.node())
+        })
+        .await;
+    });
+    let accepted = call(&set_genome, request(&old, "unipolar"));
+    assert!(accepted.accepted, "{accepted:?}");
 
-        // 1e999 overflows f64 (a parser would make it +inf: refused as out of range); 10 MB is ten times MAX_GENOME_JSON_BYTES.
-        let first_weight = format!("\"weight\": {}", genome.connections[0].weight);
+    // 10 MB, ten times MAX_GENOME_JSON_BYTES, sent once by the intruder and not awaited. It is
+    // larger than the socket holds at once, so rustdds repairs its fragments for tens of seconds
+    // (graph_runtime::service); that must hold back nobody else's requests. The node refuses
+    // it by size when it arrives (checked at the end if it has by then).
+    let huge = format!("{}{}", old, " ".repeat(10 << 20));
+    let huge_id =
+        smol::block_on(intruder_set_genome.async_send_request(request(&huge, "unipolar")))
+            .expect("the 10 MB request is written");
+    let huge_sent = Instant::now();
+
+    // 1e999 overflows f64 (a parser would make it +inf: refused as out of range). 1.5 MB, over
+    // the 1 MiB limit too but within one socket buffer, arrives at once and is refused by size.
+    let first_weight = format!("\"weight\": {}", genome.connections[0].weight);
+    assert!(
+        old.contains(&first_weight),
+        "the vector's first weight is written as {first_weight}"
+    );
+    let big = format!("{}{}", old, " ".repeat(3 << 19));
+    let bad = [
+        (
+            request("{\"version\": 1, \"synapse\": ", "unipolar"),
+            "not valid JSON",
+        ),
+        (request(&old, "bipolar"), "synapse type is unipolar"),
+        (request(&big, "unipolar"), "bytes"),
+        (
+            request(
+                &old.replacen(&first_weight, "\"weight\": 1e999", 1),
+                "unipolar",
+            ),
+            "out of range",
+        ),
+    ];
+    for (req, says) in bad {
+        let resp = call(&set_genome, req);
+        assert!(!resp.accepted, "{says}: accepted");
         assert!(
-            old.contains(&first_weight),
-            "the vector's first weight is written as {first_weight}"
+            resp.message.contains(says),
+            "refused with {:?}, expected it to say {says:?}",
+            resp.message
         );
-        // rustdds (release build) does not always deliver a 10 MB sample at all (its fragment
-        // repair gives up): then the transport refused it, the node never saw it. 1.5 MB, over
-        // the 1 MiB limit too, does arrive and must be refused by the node.
-        let huge = format!("{}{}", old, " ".repeat(10 << 20));
-        if let Some(resp) = try_call(request(&huge, "unipolar")).await {
+    }
+    // The intruder gives up and leaves the graph, its 10 MB request maybe still in repair (the
+    // repair traffic would slow the lock-step run below). Refused if it arrived, never acted on
+    // either way: the run below is the old genome's.
+    match smol::block_on(within(
+        Duration::from_millis(100),
+        intruder_set_genome.async_receive_response(huge_id),
+    )) {
+        Some(Ok(resp)) => {
             assert!(
                 !resp.accepted && resp.message.contains("bytes"),
                 "10 MB: {resp:?}"
             );
-        }
-        let big = format!("{}{}", old, " ".repeat(3 << 19));
-        let bad = [
-            (
-                request("{\"version\": 1, \"synapse\": ", "unipolar"),
-                "not valid JSON",
-            ),
-            (request(&old, "bipolar"), "synapse type is unipolar"),
-            (request(&big, "unipolar"), "bytes"),
-            (
-                request(
-                    &old.replacen(&first_weight, "\"weight\": 1e999", 1),
-                    "unipolar",
-                ),
-                "out of range",
-            ),
-        ];
-        for (req, says) in bad {
-            let resp = call(req).await;
-            assert!(!resp.accepted, "{says}: accepted");
-            assert!(
-                resp.message.contains(says),
-                "refused with {:?}, expected it to say {says:?}",
-                resp.message
+            eprintln!(
+                "the 10 MB request was refused within {:?}",
+                huge_sent.elapsed()
             );
         }
-
+        Some(Err(e)) => panic!("reading the answer to the 10 MB request: {e:?}"),
+        None => eprintln!(
+            "the 10 MB request had no answer {:?} after it was sent",
+            huge_sent.elapsed()
+        ),
+    }
+    drop(intruder_set_genome);
+    drop(intruder);
+    smol::block_on(async {
         // The old genome still runs: one lock-step run through the sim equals the in-process run.
         let seed = 77;
         let req = StartTrialRequest {
@@ -211,15 +246,9 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
     let mut fresh = Network::new(&genome);
     let report = fresh.robot_step(&[0.0, 1.0, 0.25, 0.0, 1.0, 0.5]);
     let (left, right) = report.action.wheel_speeds(WHEEL_SPEED_MAX);
+    let resp = call(&set_genome, request(&old, "unipolar"));
+    assert!(resp.accepted, "{resp:?}");
     smol::block_on(async {
-        let resp = within(
-            CALL,
-            set_genome.async_call_service(request(&old, "unipolar")),
-        )
-        .await
-        .expect("set_genome answered")
-        .unwrap();
-        assert!(resp.accepted, "{resp:?}");
         let n = node.node();
         settle("sensor_frame subscriber", || {
             frames.wait_for_subscription(n)

@@ -23,9 +23,9 @@ mod stats;
 use std::str::FromStr;
 use std::time::{Duration, Instant};
 
-use anyhow::anyhow;
 use arena_sim_node::{Task, Trial, WheelSpeeds};
 use futures::{FutureExt, StreamExt};
+use graph_runtime::service::reply;
 use graph_runtime::{GraphNode, GraphOptions, Shutdown};
 use ros2_client::service::RmwRequestId;
 use ros2_client::Server;
@@ -156,10 +156,7 @@ pub fn run(opts: &GraphOptions, settings: SimSettings, shutdown: &Shutdown) -> a
                 Event::Shutdown => break,
                 Event::StartTrial(id, req) => {
                     let response = sim.start(&req);
-                    server
-                        .async_send_response(id, response)
-                        .await
-                        .map_err(|e| anyhow!("start_trial reply: {e:?}"))?;
+                    reply(&server, "start_trial", id, response).await;
                     sim.publish_first_step()?;
                 }
                 other => sim.handle(other)?,

@@ -11,9 +11,10 @@ use std::time::{Duration, Instant};
 
 use arena_sim_node::Task;
 use futures::{FutureExt, StreamExt};
+use graph_runtime::service::{call_idempotent, CallError, Resend};
 use graph_runtime::{GraphNode, GraphOptions};
 use ros2_client::{Client, Subscription};
-use snn_controller_node::genome::Genome;
+use snn_controller_node::genome::{Genome, MAX_GENOME_JSON_BYTES};
 use snn_msgs::{
     topics, SetGenomeRequest, SetGenomeResponse, StartTrialRequest, StartTrialResponse, TrialStatus,
 };
@@ -303,11 +304,29 @@ impl Worker {
             genome_json: genome_json.to_owned(),
             synapse_type: genome.synapse.as_str().to_owned(),
         };
-        let resp = within(call, "set_genome", self.set_genome.async_call_service(req))
-            .await?
-            .map_err(|e| AttemptError::Dds {
-                what: "set_genome",
-                reason: format!("{e:?}"),
+        if req.genome_json.len() > MAX_GENOME_JSON_BYTES {
+            return Err(AttemptError::Refused {
+                service: "set_genome",
+                message: format!(
+                    "the genome JSON is {} bytes, over the {MAX_GENOME_JSON_BYTES} the controller accepts: not sent",
+                    req.genome_json.len()
+                ),
+            });
+        }
+        // Sent again while unanswered: a reply written before the controller matched this
+        // client's reply reader is lost for good (graph_runtime::service), and set_genome with
+        // the same genome means the same twice.
+        let resp = call_idempotent(&self.set_genome, "set_genome", &req, Resend::within(call))
+            .await
+            .map_err(|e| match e {
+                CallError::Unanswered { .. } => AttemptError::Timeout {
+                    what: "set_genome",
+                    seconds: call.as_secs_f64(),
+                },
+                CallError::Dds { reason, .. } => AttemptError::Dds {
+                    what: "set_genome",
+                    reason,
+                },
             })?;
         if !resp.accepted {
             return Err(AttemptError::Refused {

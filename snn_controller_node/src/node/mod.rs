@@ -21,6 +21,7 @@ use std::time::Duration;
 use anyhow::anyhow;
 use futures::stream::{self, StreamExt};
 use futures::FutureExt;
+use graph_runtime::service::reply;
 use graph_runtime::{GraphNode, GraphOptions, Shutdown};
 use ros2_client::service::RmwRequestId;
 use ros2_client::{Publisher, Server};
@@ -228,10 +229,7 @@ pub fn run(
                     if !response.accepted {
                         tracing::warn!(message = %response.message, "set_genome refused");
                     }
-                    set_genome
-                        .async_send_response(id, response)
-                        .await
-                        .map_err(|e| anyhow!("set_genome reply: {e:?}"))?;
+                    reply(&set_genome, "set_genome", id, response).await;
                 }
                 Event::Reset(id) => {
                     let response = match controller.reset() {
@@ -244,10 +242,7 @@ pub fn run(
                             message,
                         },
                     };
-                    reset
-                        .async_send_response(id, response)
-                        .await
-                        .map_err(|e| anyhow!("reset reply: {e:?}"))?;
+                    reply(&reset, "reset", id, response).await;
                 }
             }
         }
