@@ -165,7 +165,8 @@ impl GraphNode {
             .map_err(create_err(format!("topic {relative}")))
     }
 
-    /// A service server for `relative` of type `package/srv/type_name`, with this node's mapping.
+    /// A service server for `relative` of type `package/srv/type_name`, with this node's mapping;
+    /// its replies are transient-local ([`crate::qos::service_reply`]).
     pub fn server<Req, Resp>(
         &mut self,
         relative: &str,
@@ -177,14 +178,14 @@ impl GraphNode {
         Resp: Message + 'static,
     {
         let name = self.name(relative)?;
-        let (qos, mapping) = (crate::qos::service(), self.service_mapping);
+        let mapping = self.service_mapping;
         self.node_mut()
             .create_server(
                 mapping,
                 &name,
                 &ServiceTypeName::new(package, type_name),
-                qos.clone(),
-                qos,
+                crate::qos::service(),
+                crate::qos::service_reply(),
             )
             .map_err(create_err(format!("service server {relative}")))
     }

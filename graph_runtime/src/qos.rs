@@ -41,7 +41,22 @@ pub fn best_effort(depth: usize) -> QosProfile {
         .history(History::KeepLast { depth })
 }
 
-/// Request and reply QoS of every service (reliable, volatile, keep-last 10).
+/// Request QoS of every service, and reply QoS of every client: reliable, volatile, keep-last
+/// 10 (rclcpp's services default).
 pub fn service() -> QosProfile {
     reliable(DEFAULT_DEPTH)
+}
+
+/// Reply QoS of every *server*: as [`service`] but transient-local.
+///
+/// A volatile writer never sends what it wrote before a reader matched (rustdds marks it as a
+/// GAP), and a server can answer a client before it has matched that client's reply reader:
+/// the client found the server first, sent, and the server's discovery of the client's reply
+/// reader is still on its way. The answer would then be lost for good. A transient-local reply
+/// writer sends its last 10 replies to a reader that matches late, so the answer arrives; the
+/// client takes the one to its own request and drops the others (ros2-client matches replies by
+/// request id). A transient-local writer matches volatile readers (rclpy's, ours), so this
+/// changes nothing for them.
+pub fn service_reply() -> QosProfile {
+    latched(DEFAULT_DEPTH)
 }

@@ -47,4 +47,6 @@ pub mod domains {
     pub const RECORD: u16 = 65;
     /// `replay --publish` into a live controller.
     pub const PUBLISH: u16 = 66;
+    /// A service reply written before the client's reply reader matched.
+    pub const REPLY_RACE: u16 = 67;
 }
