@@ -12,7 +12,6 @@
 
 use std::time::{Duration, Instant};
 
-use graph_runtime::ros2_client::QosProfile;
 use graph_runtime::rustdds::dds::statusevents::{DataWriterStatus, StatusEvented};
 use graph_runtime::rustdds::no_key::{DataReader, DataWriter};
 use graph_runtime::rustdds::{
@@ -43,7 +42,7 @@ fn a_reply_written_before_the_client_reply_reader_matched_still_arrives() {
         participant(&GraphOptions::new("raw_client").with_domain_id(Some(domains::REPLY_RACE)))
             .unwrap();
     // The client side of rclcpp's services default: reliable, volatile, keep-last 10.
-    let client_qos: QosPolicies = (&QosProfile::from(qos::service())).into();
+    let client_qos: QosPolicies = (&qos::service()).into();
     let request_topic = dp
         .create_topic(
             format!("rq{NS}/snn_controller/set_genomeRequest"),
