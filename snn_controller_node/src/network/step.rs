@@ -16,10 +16,6 @@ const CONSTANT: u8 = 0;
 const BIPOLAR: u8 = 1;
 const UNIPOLAR: u8 = 2;
 
-/// Remembered (mean weight, LRS count) results of unipolar networks, keyed by the LRS
-/// plane (the weights are a function of it).
-const STATS_CACHE: usize = 4;
-
 /// §3 state. Bitsets are over synapses in storage order, `words` words each.
 #[derive(Debug, Clone)]
 pub(super) struct State {
@@ -46,11 +42,8 @@ pub(super) struct State {
     c0: Vec<u64>,
     c1: Vec<u64>,
     lrs: Vec<u64>,
-    /// (mean weight, LRS count): valid until a weight changes (bipolar, constant);
-    /// unipolar: recent results keyed by the LRS plane.
+    /// (mean weight, LRS count): valid until a weight changes.
     stats: Option<(f64, u32)>,
-    stats_cache: Vec<(Vec<u64>, (f64, u32))>,
-    stats_next: usize,
 }
 
 impl State {
@@ -83,8 +76,6 @@ impl State {
             c1: vec![0; words],
             lrs,
             stats: None,
-            stats_cache: Vec::new(),
-            stats_next: 0,
         }
     }
 
@@ -274,24 +265,14 @@ impl State {
         }
     }
 
-    /// (mean weight, synapses with w > 0.5) after the step.
+    /// (mean weight, synapses with w > 0.5) after the step; recomputed (without
+    /// allocating) only after a weight changed.
     pub fn weight_stats(&mut self, topo: &Topology) -> (f64, u32) {
-        if topo.synapse != SynapseType::Unipolar {
-            return *self.stats.get_or_insert_with(|| sum_stats(&self.weight));
+        if let Some(stats) = self.stats {
+            return stats;
         }
-        let lrs = &self.lrs[..topo.words];
-        if let Some((_, stats)) = self.stats_cache.iter().find(|(key, _)| key == lrs) {
-            return *stats;
-        }
-        let n = topo.synapses();
-        let weights: Vec<f64> = (0..n).map(|s| self.weight(topo, s)).collect();
-        let stats = sum_stats(&weights);
-        if self.stats_cache.len() < STATS_CACHE {
-            self.stats_cache.push((lrs.to_vec(), stats));
-        } else {
-            self.stats_cache[self.stats_next] = (lrs.to_vec(), stats);
-            self.stats_next = (self.stats_next + 1) % STATS_CACHE;
-        }
+        let stats = sum_stats((0..topo.synapses()).map(|s| self.weight(topo, s)));
+        self.stats = Some(stats);
         stats
     }
 
@@ -330,11 +311,15 @@ fn update(n: &mut Neuron, current: f64, t: u64) -> u64 {
 }
 
 /// (Σ w in storage order / count, count of w > 0.5); (0, 0) without synapses.
-fn sum_stats(weights: &[f64]) -> (f64, u32) {
-    if weights.is_empty() {
+fn sum_stats(weights: impl Iterator<Item = f64>) -> (f64, u32) {
+    let (mut sum, mut count, mut lrs) = (0.0, 0u32, 0u32);
+    for w in weights {
+        sum += w;
+        count += 1;
+        lrs += u32::from(w > 0.5);
+    }
+    if count == 0 {
         return (0.0, 0);
     }
-    let sum = weights.iter().fold(0.0, |acc, w| acc + w);
-    let lrs = weights.iter().filter(|&&w| w > 0.5).count() as u32;
-    (sum / weights.len() as f64, lrs)
+    (sum / f64::from(count), lrs)
 }

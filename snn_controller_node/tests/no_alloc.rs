@@ -1,0 +1,77 @@
+//! `Network::robot_step` allocates nothing (issue 10: nothing allocates per robot step on
+//! the hot path). A counting global allocator (`stats_alloc`) wraps the system one; after
+//! a network is built, thousands of robot steps of every synapse type, in input regimes
+//! that make weights change (unipolar toggles, bipolar steps), must make no allocation.
+//!
+//! One test function only: the allocator counts every thread of the process, so no other
+//! test may run beside it.
+
+use std::alloc::System;
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use snn_controller_node::genome::{sites, Connection, Genome, HiddenNeuron, Rates, SynapseType};
+use snn_controller_node::network::Network;
+use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
+
+#[global_allocator]
+static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
+
+/// H hidden neurons, every site occupied with P = 0.5 (the GA's random genome).
+fn genome(synapse: SynapseType, hidden: usize, seed: u64) -> Genome {
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let hidden_neurons = (0..hidden)
+        .map(|_| HiddenNeuron {
+            excitatory: rng.random_bool(0.5),
+        })
+        .collect();
+    let mut connections = Vec::new();
+    for (from, to) in sites(hidden) {
+        if rng.random_bool(0.5) {
+            let weight = rng.random();
+            connections.push(Connection { from, to, weight });
+        }
+    }
+    Genome {
+        synapse,
+        hidden: hidden_neurons,
+        connections,
+        rates: Rates {
+            mu: 0.1,
+            tau: 0.1,
+            omega: 0.1,
+            psi: 0.1,
+        },
+    }
+}
+
+#[test]
+fn robot_step_makes_no_allocation() {
+    // 9 hidden (2 bitset words), 3 (1 word) and 16 (a wide network: 5 words, the
+    // generic kernel), dark to bright inputs.
+    for synapse in SynapseType::ALL {
+        for (hidden, seed) in [(9, 1), (3, 2), (16, 3)] {
+            let g = genome(synapse, hidden, seed);
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            let rows: Vec<[f64; 6]> = (0..64)
+                .map(|_| std::array::from_fn(|_| rng.random::<f64>()))
+                .collect();
+            let mut net = Network::new(&g);
+            let region = Region::new(GLOBAL);
+            let mut changes = 0u64;
+            for k in 0..4000 {
+                let report = net.robot_step(&rows[k % rows.len()]);
+                changes += u64::from(report.weight_changes);
+            }
+            let stats = region.change();
+            assert_eq!(
+                (stats.allocations, stats.reallocations),
+                (0, 0),
+                "{synapse}, {hidden} hidden: robot steps allocated ({changes} weight changes)"
+            );
+            if synapse != SynapseType::Constant {
+                assert!(changes > 0, "{synapse}, {hidden} hidden: no weight changed");
+            }
+        }
+    }
+}
