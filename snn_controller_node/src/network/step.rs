@@ -6,7 +6,7 @@
 //! word operations without loops or bounds checks, and the spike/no-spike choice of a
 //! neuron is a mask rather than a branch.
 
-use super::sum::{bit, Inputs, Neuron};
+use super::sum::{bit, Inputs, Neuron, WINDOW};
 use super::topology::Topology;
 use super::{A, B, BIPOLAR_START, C, DELTA_W, M_THETA, UNIPOLAR_HRS, UNIPOLAR_LRS};
 use crate::genome::{SynapseType, INPUTS, OUTPUTS};
@@ -25,7 +25,8 @@ pub(super) struct State {
     inputs: [f64; INPUTS],
     neurons: Vec<Neuron>,
     /// Bipolar and constant: weight per synapse, and weight × (−1 if the presynaptic
-    /// neuron is inhibitory). Unipolar weights are read from `lrs`.
+    /// neuron is inhibitory), the latter padded by `WINDOW` zeros. Unipolar weights are
+    /// read from `lrs`.
     weight: Vec<f64>,
     signed: Vec<f64>,
     /// `ring[slot·words..]`: synapses whose presynaptic neuron spiked at step
@@ -66,7 +67,9 @@ impl State {
             t: 0,
             inputs: [0.0; INPUTS],
             neurons: vec![Neuron::START; topo.neurons],
-            signed: weight.iter().zip(&topo.sign).map(|(w, s)| s * w).collect(),
+            signed: (weight.iter().zip(&topo.sign).map(|(w, s)| s * w))
+                .chain([0.0; WINDOW])
+                .collect(),
             weight,
             ring: vec![0; topo.ring * words],
             post_now: vec![0; words],

@@ -13,7 +13,12 @@
 use super::topology::InSpan;
 
 /// Entries of a neuron's input-sum cache (a power of two).
-const CACHE: usize = 16;
+const CACHE: usize = 64;
+
+/// Entries of padding after the last synapse in the per-synapse weight arrays that
+/// [`Inputs`] reads, so that every neuron's window of 64 synapses from its first one is
+/// in bounds and the miss loop indexes a fixed-size array (no bounds check per arrival).
+pub(super) const WINDOW: usize = 64;
 
 /// One cached input sum: key (arrival bits over a neuron's incoming synapses, and the
 /// LRS bits of those (unipolar) or the neuron's weight version (bipolar)) and its sum. Key (0, _) never enters: it means empty.
@@ -61,6 +66,14 @@ fn extract(bits: &[u64], span: &InSpan) -> u64 {
     (pair >> (span.offset & 63)) as u64 & span.mask
 }
 
+/// The [`WINDOW`] entries of a padded per-synapse array from synapse `lo` on.
+#[inline(always)]
+fn window<T>(padded: &[T], lo: usize) -> &[T; WINDOW] {
+    padded[lo..lo + WINDOW]
+        .try_into()
+        .expect("per-synapse arrays are padded by WINDOW entries")
+}
+
 /// Bit `s` of a bitset.
 pub(super) fn bit(bits: &[u64], s: usize) -> bool {
     bits[s / 64] >> (s % 64) & 1 == 1
@@ -69,7 +82,7 @@ pub(super) fn bit(bits: &[u64], s: usize) -> bool {
 /// Where a neuron's inputs come from: `arrivals` (synapses with a spike arriving now)
 /// and, for unipolar networks, `lrs` (synapses in the LRS), both padded by one word;
 /// `signed` the signed weights (bipolar, constant) or `states` the signed HRS and LRS
-/// weights (unipolar), all in storage order.
+/// weights (unipolar), all in storage order and padded by [`WINDOW`] entries.
 pub(super) struct Inputs<'a> {
     pub arrivals: &'a [u64],
     pub lrs: &'a [u64],
@@ -104,16 +117,16 @@ impl Inputs<'_> {
         let mut current = 0.0;
         let mut arrived = bits;
         if unipolar {
-            let states = &self.states[lo..lo + len];
+            let states: &[[f64; 2]; WINDOW] = window(self.states, lo);
             while arrived != 0 {
-                let i = arrived.trailing_zeros() as usize;
+                let i = arrived.trailing_zeros() as usize % WINDOW;
                 current += states[i][(lrs >> i & 1) as usize];
                 arrived &= arrived - 1;
             }
         } else {
-            let signed = &self.signed[lo..lo + len];
+            let signed: &[f64; WINDOW] = window(self.signed, lo);
             while arrived != 0 {
-                current += signed[arrived.trailing_zeros() as usize];
+                current += signed[arrived.trailing_zeros() as usize % WINDOW];
                 arrived &= arrived - 1;
             }
         }

@@ -8,6 +8,7 @@
 //! of the synapses with that delay: every bitset operation of a step is a fixed number
 //! of whole-word operations.
 
+use super::sum::WINDOW;
 use crate::genome::{is_legal_site, Genome, NodeRef, SynapseType, INPUTS, OUTPUTS};
 
 /// Where neuron k's incoming synapses are in storage order: `lo..lo + len`; for
@@ -35,7 +36,8 @@ pub(super) struct Topology {
     pub post: Vec<u32>,
     pub sign: Vec<f64>,
     pub genome_weight: Vec<f64>,
-    /// Unipolar: per synapse, sign × (0.1, 0.9), the signed weight in HRS and LRS.
+    /// Unipolar: per synapse, sign × (0.1, 0.9), the signed weight in HRS and LRS;
+    /// padded by `WINDOW` entries (see `sum`).
     pub signed_states: Vec<[f64; 2]>,
     /// Per neuron, its incoming synapses.
     pub spans: Vec<InSpan>,
@@ -146,9 +148,9 @@ impl Topology {
             words,
             pre: syn.iter().map(|s| s.1 as u32).collect(),
             post: syn.iter().map(|s| s.0 as u32).collect(),
-            signed_states: sign
-                .iter()
+            signed_states: (sign.iter())
                 .map(|s| [s * super::UNIPOLAR_HRS, s * super::UNIPOLAR_LRS])
+                .chain([[0.0; 2]; WINDOW])
                 .collect(),
             sign,
             genome_weight: syn.iter().map(|s| s.3).collect(),
