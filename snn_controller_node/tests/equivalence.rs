@@ -92,6 +92,10 @@ fn check_same(genome: &Genome, rows: &[[f64; 6]]) -> Result<(), TestCaseError> {
             .collect();
         let slow_m: Vec<u64> = slow.membranes().iter().map(|m| m.to_bits()).collect();
         prop_assert_eq!(fast_m, slow_m, "membranes after robot step {}", step);
+        let fast_ls: Vec<u8> = nodes(genome.hidden.len())
+            .map(|n| fast.ls(n).unwrap())
+            .collect();
+        prop_assert_eq!(&fast_ls[..], slow.ls(), "LS after robot step {}", step);
         let fast_w: Vec<u64> = fast.weights().map(|(_, _, w)| w.to_bits()).collect();
         let slow_w: Vec<u64> = slow.weights().iter().map(|w| w.to_bits()).collect();
         prop_assert_eq!(fast_w, slow_w, "weights after robot step {}", step);

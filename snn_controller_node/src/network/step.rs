@@ -11,6 +11,10 @@ use super::topology::Topology;
 use super::{A, B, BIPOLAR_START, C, DELTA_W, M_THETA, UNIPOLAR_HRS, UNIPOLAR_LRS};
 use crate::genome::{SynapseType, INPUTS, OUTPUTS};
 
+/// Processing steps whose input-neuron spikes are computed ahead in one go (at most;
+/// a robot step is 21).
+const INPUT_TRAIN: usize = 32;
+
 /// Synapse kinds as const-generic parameters.
 const CONSTANT: u8 = 0;
 const BIPOLAR: u8 = 1;
@@ -113,11 +117,17 @@ impl State {
         steps: u32,
     ) -> ([u32; 2], u32) {
         let (mut spikes, mut changes) = ([0u32; 2], 0);
-        for _ in 0..steps {
-            let (s, c) = self.step::<W, K>(topo);
-            spikes[0] += u32::from(s[0]);
-            spikes[1] += u32::from(s[1]);
-            changes += c;
+        let mut done = 0;
+        while done < steps {
+            let chunk = (steps - done).min(INPUT_TRAIN as u32) as usize;
+            let trains = self.input_trains(chunk);
+            for &input_spikes in &trains[..chunk] {
+                let (s, c) = self.step::<W, K>(topo, input_spikes);
+                spikes[0] += u32::from(s[0]);
+                spikes[1] += u32::from(s[1]);
+                changes += c;
+            }
+            done += chunk as u32;
         }
         if changes > 0 {
             self.stats = None;
@@ -125,10 +135,68 @@ impl State {
         (spikes, changes)
     }
 
-    /// One processing step, §3.1–§3.6 in order. Returns whether o0, o1 spiked and
-    /// the number of weight changes.
+    /// §3.1–§3.3 of the input neurons for the next `steps` (≤ [`INPUT_TRAIN`]) processing
+    /// steps, ahead of the others: their input is s_k and nothing else, so their
+    /// membranes and spikes do not depend on the rest of the network. Element r holds
+    /// the inputs that spike at step t + r (bit k: input k).
+    ///
+    /// A spike resets m to exactly C, so from one spike on the membrane repeats the same
+    /// values with the same input: once an input neuron has spiked twice, at f and f + p,
+    /// it spikes every p steps, and its membrane r steps after f is the one simulated
+    /// (r mod p) steps after f. So each input neuron is simulated only until its second
+    /// spike (about 6 of 21 steps); the rest is read off, bit for bit the same.
+    fn input_trains(&mut self, steps: usize) -> [u8; INPUT_TRAIN] {
+        let mut trains = [0u8; INPUT_TRAIN];
+        let t = self.t;
+        for (k, (n, &s_k)) in self.neurons[..INPUTS]
+            .iter_mut()
+            .zip(&self.inputs)
+            .enumerate()
+        {
+            let bit = 1u8 << k;
+            // Membranes after the first spike at `first`: since_first[j] at first + j.
+            let mut since_first = [0.0f64; INPUT_TRAIN];
+            let mut first = None;
+            let mut r = 0;
+            while r < steps {
+                let spiked = update(n, s_k, t + r as u64) != 0;
+                match (spiked, first) {
+                    (true, Some(f)) => {
+                        // Second spike: period p = r − f from here on.
+                        let p = r - f;
+                        for train in trains[r..steps].iter_mut().step_by(p) {
+                            *train |= bit;
+                        }
+                        let after_last = (steps - 1 - r) % p;
+                        let last = steps - 1 - after_last;
+                        n.m = since_first[after_last];
+                        n.last_spike = t + last as u64;
+                        break;
+                    }
+                    (true, None) => {
+                        first = Some(r);
+                        trains[r] |= bit;
+                    }
+                    (false, _) => {}
+                }
+                if let Some(f) = first {
+                    since_first[r - f] = n.m;
+                }
+                r += 1;
+            }
+        }
+        trains
+    }
+
+    /// One processing step, §3.1–§3.6 in order, with the input neurons already
+    /// updated (`input_spikes`: those that spike now, see [`State::input_trains`]).
+    /// Returns whether o0, o1 spiked and the number of weight changes.
     #[inline(always)]
-    fn step<const W: usize, const K: u8>(&mut self, topo: &Topology) -> ([bool; 2], u32) {
+    fn step<const W: usize, const K: u8>(
+        &mut self,
+        topo: &Topology,
+        input_spikes: u8,
+    ) -> ([bool; 2], u32) {
         let words = if W == 0 { topo.words } else { W };
         let ring_mask = topo.ring - 1;
         let t = self.t;
@@ -146,21 +214,14 @@ impl State {
             }
         }
 
-        // §3.1–§3.4 per neuron: input, membrane, spike, send.
+        // §3.1–§3.4 per neuron: input, membrane, spike, send. The input neurons are
+        // done: their spikes are sent by one table row.
         let slot = &mut self.ring[now..now + words];
-        slot.fill(0);
+        let sent_by_inputs = usize::from(input_spikes) * words;
+        slot.copy_from_slice(&topo.input_out[sent_by_inputs..sent_by_inputs + words]);
         let post_now = &mut self.post_now[..words];
-        let (input_neurons, neurons) = self.neurons.split_at_mut(INPUTS);
-        let (input_out, out) = topo.out.split_at(INPUTS * words);
-        for (n, (&s_k, out)) in input_neurons
-            .iter_mut()
-            .zip(self.inputs.iter().zip(input_out.chunks_exact(words)))
-        {
-            let spiked = update(n, s_k, t);
-            for w in 0..words {
-                slot[w] |= out[w] & spiked;
-            }
-        }
+        let neurons = &mut self.neurons[INPUTS..];
+        let out = &topo.out[INPUTS * words..];
         let inputs = Inputs {
             arrivals: &self.arrivals,
             lrs: &self.lrs,

@@ -43,6 +43,9 @@ pub(super) struct Topology {
     pub spans: Vec<InSpan>,
     /// `out[k·words..]`: the synapses whose presynaptic neuron is k.
     pub out: Vec<u64>,
+    /// `input_out[mask·words..]` for each of the 64 sets `mask` of input neurons (bit
+    /// k: input k): the synapses whose presynaptic neuron is in the set.
+    pub input_out: Vec<u64>,
     /// `inc[k·words..]`: the synapses whose postsynaptic neuron is k.
     pub inc: Vec<u64>,
     /// The delays that occur, ascending, and `delay_masks[i·words..]`: the synapses of
@@ -130,6 +133,14 @@ impl Topology {
                 _ => u64::MAX,
             };
         }
+        let mut input_out = vec![0u64; (1 << INPUTS) * words];
+        for (mask, row) in input_out.chunks_exact_mut(words).enumerate() {
+            for k in (0..INPUTS).filter(|k| mask >> k & 1 == 1) {
+                for (w, &o) in row.iter_mut().zip(&out[k * words..(k + 1) * words]) {
+                    *w |= o;
+                }
+            }
+        }
         let (mut delays, mut delay_masks) = (Vec::new(), Vec::new());
         for (d, mask) in by_delay.chunks_exact(words).enumerate() {
             if mask.iter().any(|&m| m != 0) {
@@ -156,6 +167,7 @@ impl Topology {
             genome_weight: syn.iter().map(|s| s.3).collect(),
             spans,
             out,
+            input_out,
             inc,
             delays,
             delay_masks,

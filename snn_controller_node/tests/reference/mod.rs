@@ -177,6 +177,11 @@ impl Reference {
         &self.m
     }
 
+    /// LS after the last step's decay, neuron order inputs, hidden, outputs.
+    pub fn ls(&self) -> &[u8] {
+        &self.ls
+    }
+
     /// Weights in (post, pre) order.
     pub fn weights(&self) -> Vec<f64> {
         self.synapses.iter().map(|s| s.w).collect()
