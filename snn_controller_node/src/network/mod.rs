@@ -15,6 +15,8 @@
 //! unipolar weights are read from the LRS plane, so a toggle is a bit flip. The step
 //! is monomorphised for 1–4 bitset words and per synapse type (`step`), and each
 //! neuron's input sum comes from a small cache keyed by its arrival pattern (`sum`).
+//! The input neurons, which see s_k alone, are stepped ahead for the whole robot step
+//! and only until their spikes become periodic (`step::State::input_trains`).
 //! `tests/reference/` holds a plain implementation; a property test checks both agree
 //! bit for bit.
 
