@@ -8,6 +8,7 @@
 //! of the synapses with that delay: every bitset operation of a step is a fixed number
 //! of whole-word operations.
 
+use super::sum::WINDOW;
 use crate::genome::{is_legal_site, Genome, NodeRef, SynapseType, INPUTS, OUTPUTS};
 
 /// Where neuron k's incoming synapses are in storage order: `lo..lo + len`; for
@@ -35,12 +36,16 @@ pub(super) struct Topology {
     pub post: Vec<u32>,
     pub sign: Vec<f64>,
     pub genome_weight: Vec<f64>,
-    /// Unipolar: per synapse, sign × (0.1, 0.9), the signed weight in HRS and LRS.
+    /// Unipolar: per synapse, sign × (0.1, 0.9), the signed weight in HRS and LRS;
+    /// padded by `WINDOW` entries (see `sum`).
     pub signed_states: Vec<[f64; 2]>,
     /// Per neuron, its incoming synapses.
     pub spans: Vec<InSpan>,
     /// `out[k·words..]`: the synapses whose presynaptic neuron is k.
     pub out: Vec<u64>,
+    /// `input_out[mask·words..]` for each of the 64 sets `mask` of input neurons (bit
+    /// k: input k): the synapses whose presynaptic neuron is in the set.
+    pub input_out: Vec<u64>,
     /// `inc[k·words..]`: the synapses whose postsynaptic neuron is k.
     pub inc: Vec<u64>,
     /// The delays that occur, ascending, and `delay_masks[i·words..]`: the synapses of
@@ -128,6 +133,14 @@ impl Topology {
                 _ => u64::MAX,
             };
         }
+        let mut input_out = vec![0u64; (1 << INPUTS) * words];
+        for (mask, row) in input_out.chunks_exact_mut(words).enumerate() {
+            for k in (0..INPUTS).filter(|k| mask >> k & 1 == 1) {
+                for (w, &o) in row.iter_mut().zip(&out[k * words..(k + 1) * words]) {
+                    *w |= o;
+                }
+            }
+        }
         let (mut delays, mut delay_masks) = (Vec::new(), Vec::new());
         for (d, mask) in by_delay.chunks_exact(words).enumerate() {
             if mask.iter().any(|&m| m != 0) {
@@ -146,14 +159,15 @@ impl Topology {
             words,
             pre: syn.iter().map(|s| s.1 as u32).collect(),
             post: syn.iter().map(|s| s.0 as u32).collect(),
-            signed_states: sign
-                .iter()
+            signed_states: (sign.iter())
                 .map(|s| [s * super::UNIPOLAR_HRS, s * super::UNIPOLAR_LRS])
+                .chain([[0.0; 2]; WINDOW])
                 .collect(),
             sign,
             genome_weight: syn.iter().map(|s| s.3).collect(),
             spans,
             out,
+            input_out,
             inc,
             delays,
             delay_masks,
