@@ -12,6 +12,7 @@ use parry2d_f64::na::{Isometry2, Point2, Vector2};
 use parry2d_f64::query::{Ray, RayCast};
 use parry2d_f64::shape::{Cuboid, Polyline};
 
+use crate::reading::ArenaReading;
 use crate::task::Task;
 
 /// One straight wall edge, `a` to `b`.
@@ -107,9 +108,14 @@ fn cuboid_walls(iso: &Isometry2<f64>, cuboid: &Cuboid) -> [Wall; 4] {
 impl Arena {
     /// The arena of `task`.
     pub fn for_task(task: Task) -> Arena {
+        Arena::for_reading(task, &ArenaReading::spec())
+    }
+
+    /// The arena of `task` under `reading` (its T-maze bulb and cross-bar width).
+    pub fn for_reading(task: Task, reading: &ArenaReading) -> Arena {
         match task {
             Task::Phototaxis => Arena::phototaxis(),
-            Task::TMaze => Arena::tmaze(),
+            Task::TMaze => Arena::tmaze_with(reading.crossbar_floor(), reading.tmaze_bulb_x()),
         }
     }
 
@@ -123,17 +129,24 @@ impl Arena {
     /// §7: a T, stem x ∈ [−0.4, 0.4], y ∈ [−1, 0.2]; cross-bar x ∈ [−1, 1], y ∈ [0.2, 1];
     /// everything else solid. Bulb at (0.5, 1).
     pub fn tmaze() -> Arena {
+        let spec = ArenaReading::spec();
+        Arena::tmaze_with(spec.crossbar_floor(), spec.tmaze_bulb_x())
+    }
+
+    /// The T of §7 with the cross-bar's lower edge at `crossbar_floor` (MODEL.md: 0.2) and
+    /// the bulb at (`bulb_x`, 1) (MODEL.md: 0.5).
+    pub fn tmaze_with(crossbar_floor: f64, bulb_x: f64) -> Arena {
         let outer = closed_polyline(&[
             (-0.4, -1.0),
             (0.4, -1.0),
-            (0.4, 0.2),
-            (1.0, 0.2),
+            (0.4, crossbar_floor),
+            (1.0, crossbar_floor),
             (1.0, 1.0),
             (-1.0, 1.0),
-            (-1.0, 0.2),
-            (-0.4, 0.2),
+            (-1.0, crossbar_floor),
+            (-0.4, crossbar_floor),
         ]);
-        Arena::build(outer, Vec::new(), Point2::new(0.5, 1.0))
+        Arena::build(outer, Vec::new(), Point2::new(bulb_x, 1.0))
     }
 
     /// Any arena: a closed outer boundary, solid box obstacles placed by isometries, and

@@ -21,6 +21,7 @@
 pub mod error;
 pub mod geometry;
 pub mod messages;
+pub mod reading;
 pub mod reference;
 pub mod robot;
 pub mod sensors;
@@ -29,6 +30,7 @@ pub mod trial;
 pub mod world;
 
 pub use error::ArenaError;
+pub use reading::ArenaReading;
 pub use robot::{Pose, WheelSpeeds, ROBOT_STEP_SECONDS};
 pub use sensors::SensorReadings;
 pub use task::Task;

@@ -7,10 +7,13 @@ use parry2d_f64::na::Vector2;
 use rand::Rng;
 
 use crate::geometry::Arena;
+use crate::reading::{ArenaReading, IrRange, NoiseModel, Occlusion};
 use crate::robot::{Pose, BODY_RADIUS};
 
 /// IR range along the sensor axis, measured from the body shell, m (§5).
 pub const IR_RANGE: f64 = 0.07;
+/// IR range under the reading `ir=4cm`, m.
+pub const IR_RANGE_SHORT: f64 = 0.04;
 /// Uniform IR noise half-width on the scaled value (§5).
 pub const IR_NOISE: f64 = 0.02;
 /// Uniform light noise half-width on the scaled value (§5).
@@ -117,6 +120,29 @@ pub fn ir_scaled(distance: Option<f64>) -> f64 {
     (ir_raw(distance) - floor) / (top - floor)
 }
 
+/// The IR range of a reading, m: [`IR_RANGE`] or [`IR_RANGE_SHORT`].
+pub fn ir_range(range: IrRange) -> f64 {
+    match range {
+        IrRange::Cm7 => IR_RANGE,
+        IrRange::Cm4 => IR_RANGE_SHORT,
+    }
+}
+
+/// IR scaled to [0, 1] before noise under an IR-range reading: [`ir_scaled`] for 7 cm; for
+/// 4 cm the same table rescaled so that 4 cm (and anything farther) reads 0.
+pub fn ir_scaled_in(range: IrRange, distance: Option<f64>) -> f64 {
+    match range {
+        IrRange::Cm7 => ir_scaled(distance),
+        IrRange::Cm4 => {
+            let (floor, top) = (ir_raw(Some(IR_RANGE_SHORT)), IR_TABLE[0].1);
+            match distance {
+                Some(d) if d < IR_RANGE_SHORT => (ir_raw(Some(d)) - floor) / (top - floor),
+                _ => 0.0,
+            }
+        }
+    }
+}
+
 /// Irradiance of the bulb, W/m²: E = P·max(0, cos φ)/(4π d²).
 pub fn irradiance(distance: f64, cos_phi: f64) -> f64 {
     BULB_WATTS * cos_phi.max(0.0) / (4.0 * PI * distance * distance)
@@ -138,8 +164,27 @@ fn noise<R: Rng>(rng: &mut R, amp: f64) -> f64 {
     amp * (2.0 * rng.random::<f64>() - 1.0)
 }
 
-/// Noise-free light and IR values at `pose`: `(light, ir)` in network order.
+/// `value` with one noise draw of half-width `amp` under `model`, clamped to [0, 1]:
+/// `value + u` (additive) or `value · (1 + u)` (relative), u uniform in [−amp, amp).
+pub fn noisy<R: Rng>(model: NoiseModel, value: f64, amp: f64, rng: &mut R) -> f64 {
+    let u = noise(rng, amp);
+    match model {
+        NoiseModel::Additive => (value + u).clamp(0.0, 1.0),
+        NoiseModel::Relative => (value + value * u).clamp(0.0, 1.0),
+    }
+}
+
+/// Noise-free light and IR values at `pose` (MODEL.md's reading): `(light, ir)` in network
+/// order.
 pub fn sense_clean(arena: &Arena, pose: &Pose) -> ([f64; 3], [f64; 3]) {
+    sense_clean_in(arena, pose, &ArenaReading::spec())
+}
+
+/// Noise-free light and IR values at `pose` under `reading` (its light occlusion and IR
+/// range): `(light, ir)` in network order.
+pub fn sense_clean_in(arena: &Arena, pose: &Pose, reading: &ArenaReading) -> ([f64; 3], [f64; 3]) {
+    let occluded = reading.light == Occlusion::Occluded;
+    let range = ir_range(reading.ir_range);
     let (s, c) = pose.heading.sin_cos();
     let bulb = arena.bulb();
     let mut light = [0.0; 3];
@@ -151,12 +196,12 @@ pub fn sense_clean(arena: &Arena, pose: &Pose) -> ([f64; 3], [f64; 3]) {
         let to_bulb = bulb - p;
         let d = to_bulb.norm();
         let cos_phi = if d > 0.0 { u.dot(&to_bulb) / d } else { 1.0 };
-        if cos_phi > 0.0 && !arena.line_blocked(p, bulb) {
+        if cos_phi > 0.0 && !(occluded && arena.line_blocked(p, bulb)) {
             light[k] = light_scaled(irradiance(d, cos_phi));
         }
         let shell = m.shell_offset();
-        let hit = arena.ray_distance(p + u * shell, u, IR_RANGE);
-        ir[k] = ir_scaled(hit);
+        let hit = arena.ray_distance(p + u * shell, u, range);
+        ir[k] = ir_scaled_in(reading.ir_range, hit);
     }
     (light, ir)
 }
@@ -164,12 +209,23 @@ pub fn sense_clean(arena: &Arena, pose: &Pose) -> ([f64; 3], [f64; 3]) {
 /// Full sensing at `pose` with noise: six draws from `rng` in the fixed order light 0, 2,
 /// 5, IR 0, 2, 5; each noisy value is clamped to [0, 1]. Bump flags are left false.
 pub fn sense<R: Rng>(arena: &Arena, pose: &Pose, rng: &mut R) -> SensorReadings {
-    let (mut light, mut ir) = sense_clean(arena, pose);
+    sense_in(arena, pose, &ArenaReading::spec(), rng)
+}
+
+/// [`sense`] under `reading` (light occlusion, IR range, noise model); the same six draws
+/// in the same order under every reading.
+pub fn sense_in<R: Rng>(
+    arena: &Arena,
+    pose: &Pose,
+    reading: &ArenaReading,
+    rng: &mut R,
+) -> SensorReadings {
+    let (mut light, mut ir) = sense_clean_in(arena, pose, reading);
     for v in &mut light {
-        *v = (*v + noise(rng, LIGHT_NOISE)).clamp(0.0, 1.0);
+        *v = noisy(reading.noise, *v, LIGHT_NOISE, rng);
     }
     for v in &mut ir {
-        *v = (*v + noise(rng, IR_NOISE)).clamp(0.0, 1.0);
+        *v = noisy(reading.noise, *v, IR_NOISE, rng);
     }
     SensorReadings {
         light,

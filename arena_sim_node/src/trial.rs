@@ -6,6 +6,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::geometry::Arena;
+use crate::reading::{ArenaReading, R1InPhase2};
 use crate::robot::{Pose, WheelSpeeds};
 use crate::sensors::SensorReadings;
 use crate::task::{
@@ -84,10 +85,16 @@ pub struct Trial {
 impl Trial {
     /// A new run of `task` from a start drawn with the RNG seeded by `seed`.
     pub fn new(task: Task, seed: u64) -> Trial {
+        Trial::with_reading(task, seed, ArenaReading::spec())
+    }
+
+    /// [`Trial::new`] under `reading` (arena, sensing, bump rule, phase-2 rule); the RNG
+    /// draws are the same in number and order under every reading.
+    pub fn with_reading(task: Task, seed: u64, reading: ArenaReading) -> Trial {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let arena = Arena::for_task(task);
+        let arena = Arena::for_reading(task, &reading);
         let pose = sample_start(task, &arena, &mut rng);
-        let mut world = World::new(arena, pose, rng);
+        let mut world = World::with_reading(arena, pose, rng, reading);
         let sensors = world.sense();
         let obs = Observation {
             step: 0,
@@ -157,7 +164,10 @@ impl Trial {
             (Task::TMaze, _) => {
                 self.steps_phase2 += 1;
                 self.reached_goal = in_r2(&pose);
-                self.done = self.reached_goal || self.steps_phase2 >= TMAZE_PHASE_STEPS;
+                let ends_in_r1 =
+                    self.world.reading().r1_in_phase2 == R1InPhase2::EndsRun && in_r1(&pose);
+                self.done =
+                    self.reached_goal || ends_in_r1 || self.steps_phase2 >= TMAZE_PHASE_STEPS;
             }
         }
         let mut sensors = self.world.sense();

@@ -5,11 +5,12 @@ use parry2d_f64::na::Point2;
 use rand_chacha::ChaCha8Rng;
 
 use crate::geometry::Arena;
+use crate::reading::{ArenaReading, BumpRule};
 use crate::robot::{
     integrate, wrap_angle, Pose, WheelSpeeds, BODY_RADIUS, REVERSE_PER_STEP, REVERSE_STEPS,
     ROBOT_STEP_SECONDS, SUB_STEPS,
 };
-use crate::sensors::{sense, SensorReadings};
+use crate::sensors::{sense_in, SensorReadings};
 use crate::task::{sample_start, Task};
 
 /// Contacts within this angle of dead ahead fire both bump sensors, rad.
@@ -49,18 +50,30 @@ pub struct World {
     reverse_left: u8,
     reverse_blocked: bool,
     rng: ChaCha8Rng,
+    reading: ArenaReading,
 }
 
 impl World {
     /// A world with the robot at `pose` (the caller makes sure the body is clear).
     pub fn new(arena: Arena, pose: Pose, rng: ChaCha8Rng) -> World {
+        World::with_reading(arena, pose, rng, ArenaReading::spec())
+    }
+
+    /// [`World::new`] whose sensing and bump rule follow `reading`.
+    pub fn with_reading(arena: Arena, pose: Pose, rng: ChaCha8Rng, reading: ArenaReading) -> World {
         World {
             arena,
             pose,
             reverse_left: 0,
             reverse_blocked: false,
             rng,
+            reading,
         }
+    }
+
+    /// The reading the world follows.
+    pub fn reading(&self) -> &ArenaReading {
+        &self.reading
     }
 
     /// The arena.
@@ -106,7 +119,7 @@ impl World {
 
     /// Senses at the current pose (six noise draws, §5).
     pub fn sense(&mut self) -> SensorReadings {
-        sense(&self.arena, &self.pose, &mut self.rng)
+        sense_in(&self.arena, &self.pose, &self.reading, &mut self.rng)
     }
 
     /// Moves one robot step (64 ms in [`SUB_STEPS`] sub-steps), applying the bump rule.
@@ -143,32 +156,53 @@ impl World {
         }
         report.bump_left = bearing >= -HEAD_ON_TOLERANCE;
         report.bump_right = bearing <= HEAD_ON_TOLERANCE;
-        self.reverse_left = REVERSE_STEPS;
-        self.reverse_blocked = false;
+        match self.reading.bump {
+            BumpRule::Reverse => {
+                self.reverse_left = REVERSE_STEPS;
+                self.reverse_blocked = false;
+            }
+            BumpRule::ReverseAtOnce => {
+                let moved = self.back_off(u32::from(REVERSE_STEPS) * SUB_STEPS);
+                self.reverse_blocked = false;
+                report.velocity = (-moved / ROBOT_STEP_SECONDS, 0.0);
+                report.reversing = true;
+            }
+            BumpRule::Refuse => {}
+        }
         report
+    }
+
+    /// Straight back by up to `sub_steps` sub-steps of `REVERSE_PER_STEP / SUB_STEPS`,
+    /// stopping for good at the first that would overlap a wall; returns the distance
+    /// moved, m.
+    fn back_off(&mut self, sub_steps: u32) -> f64 {
+        let mut moved = 0.0;
+        let back = -self.pose.forward() * (REVERSE_PER_STEP / f64::from(SUB_STEPS));
+        for _ in 0..sub_steps {
+            let next = Pose {
+                x: self.pose.x + back.x,
+                y: self.pose.y + back.y,
+                ..self.pose
+            };
+            if self.overlaps(&next) {
+                self.reverse_blocked = true;
+                break;
+            }
+            self.pose = next;
+            moved += REVERSE_PER_STEP / f64::from(SUB_STEPS);
+        }
+        moved
     }
 
     /// One reversing step: straight back 0.01 m, stopping at the last clear sub-step if
     /// the body would overlap; once stopped the robot stays put for the remaining steps.
     fn reverse_step(&mut self) -> MoveReport {
         self.reverse_left -= 1;
-        let mut moved = 0.0;
-        if !self.reverse_blocked {
-            let back = -self.pose.forward() * (REVERSE_PER_STEP / f64::from(SUB_STEPS));
-            for _ in 0..SUB_STEPS {
-                let next = Pose {
-                    x: self.pose.x + back.x,
-                    y: self.pose.y + back.y,
-                    ..self.pose
-                };
-                if self.overlaps(&next) {
-                    self.reverse_blocked = true;
-                    break;
-                }
-                self.pose = next;
-                moved += REVERSE_PER_STEP / f64::from(SUB_STEPS);
-            }
-        }
+        let moved = if self.reverse_blocked {
+            0.0
+        } else {
+            self.back_off(SUB_STEPS)
+        };
         if self.reverse_left == 0 {
             self.reverse_blocked = false;
         }

@@ -1,0 +1,196 @@
+//! The arena's *readings*: the choices MODEL.md §5–§7 had to make where the paper is
+//! silent, each as a typed option whose default is MODEL.md's choice (the reading `spec`).
+//!
+//! [`ArenaReading`] combines them; [`crate::Trial::with_reading`] runs a trial under one.
+//! Under `ArenaReading::default()` every trial is bit for bit the trial of MODEL.md. What
+//! each option reads in the paper is in docs/model-notes/readings.md; the text names
+//! (`occluded`, `unoccluded`, …) are what `evolver_node --reading` accepts.
+//!
+//! ```
+//! use arena_sim_node::reading::{ArenaReading, Occlusion};
+//! let spec = ArenaReading::default();
+//! assert_eq!(spec.light, Occlusion::Occluded);
+//! let other = ArenaReading { light: Occlusion::Unoccluded, ..spec };
+//! assert_ne!(other, spec);
+//! ```
+
+/// One option of a reading: its values in a fixed order (MODEL.md's first) and their
+/// text names.
+pub trait Choice: Copy + PartialEq + Default + 'static {
+    /// Every value, MODEL.md's (the default) first.
+    const ALL: &'static [Self];
+    /// The value's text name.
+    fn name(self) -> &'static str;
+}
+
+/// Declares a reading option: an enum with its names, [`Choice`] and `Default` (the first
+/// variant, MODEL.md's choice).
+#[macro_export]
+macro_rules! reading_choice {
+    ($(#[$meta:meta])* $name:ident { $($(#[$vmeta:meta])* $variant:ident = $text:literal),+ $(,)? }) => {
+        $(#[$meta])*
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+        pub enum $name {
+            $($(#[$vmeta])* $variant),+
+        }
+
+        impl $crate::reading::Choice for $name {
+            const ALL: &'static [Self] = &[$($name::$variant),+];
+            fn name(self) -> &'static str {
+                match self {
+                    $($name::$variant => $text),+
+                }
+            }
+        }
+
+        impl Default for $name {
+            fn default() -> Self {
+                <Self as $crate::reading::Choice>::ALL[0]
+            }
+        }
+
+        impl std::fmt::Display for $name {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str($crate::reading::Choice::name(*self))
+            }
+        }
+    };
+}
+
+reading_choice! {
+    /// §5: whether the box and the walls block the bulb's direct light.
+    Occlusion {
+        /// MODEL.md: 0 direct light when a wall or the box lies between sensor and bulb.
+        Occluded = "occluded",
+        /// Nothing blocks the light (a simulator light sensor's default).
+        Unoccluded = "unoccluded",
+    }
+}
+
+reading_choice! {
+    /// §5: how the sensor noise's ±2 % (IR) / ±10 % (light) is read.
+    NoiseModel {
+        /// MODEL.md: uniform ±0.02 / ±0.10 added to the scaled value.
+        Additive = "additive",
+        /// Uniform ±2 % / ±10 % of the scaled value (v · (1 + u)).
+        Relative = "relative",
+    }
+}
+
+reading_choice! {
+    /// §5: how far the IR sensors see.
+    IrRange {
+        /// MODEL.md: 0.07 m, the e-puck table's end.
+        Cm7 = "7cm",
+        /// 0.04 m: the table up to 4 cm, rescaled so that 4 cm reads 0.
+        Cm4 = "4cm",
+    }
+}
+
+reading_choice! {
+    /// §5: what a bump does ("immediately reverse 10cm (an effective penalty of 10 robot
+    /// steps spent reversing)").
+    BumpRule {
+        /// MODEL.md: 10 robot steps reversing 0.01 m each, commands ignored.
+        Reverse = "reverse",
+        /// The 10 cm reversal made within the bumping step; the network drives again from
+        /// the next step.
+        ReverseAtOnce = "reverse-at-once",
+        /// No reversal: the move is just refused (the bump sensor still fires).
+        Refuse = "refuse",
+    }
+}
+
+reading_choice! {
+    /// §7: where the T-maze bulb is (the text says "top-centre of the arena (x=0.5, y=1)").
+    TMazeBulb {
+        /// MODEL.md: (0.5, 1), the coordinates the paper gives.
+        Offset = "x0.5",
+        /// (0, 1), the paper's words "top-centre".
+        TopCentre = "top-centre",
+    }
+}
+
+reading_choice! {
+    /// §7: the T-maze cross-bar's width.
+    CrossBar {
+        /// MODEL.md: y ∈ [0.2, 1].
+        Wide = "wide",
+        /// y ∈ [0.6, 1]: arms as wide as half the stem.
+        Narrow = "narrow",
+    }
+}
+
+reading_choice! {
+    /// §7: what happens when the robot enters R1 again in phase 2.
+    R1InPhase2 {
+        /// MODEL.md: nothing, the run goes on (R2 may still be reached after).
+        GoesOn = "goes-on",
+        /// The run ends there, with fitness 4000 + st₁ (as a trip ends at the chosen arm
+        /// end in the dynamic T-maze).
+        EndsRun = "ends-run",
+    }
+}
+
+/// The arena's part of a reading: every §5–§7 option a trial depends on.
+///
+/// `Default` is MODEL.md (the reading `spec`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub struct ArenaReading {
+    /// §5 light occlusion.
+    pub light: Occlusion,
+    /// §5 sensor noise.
+    pub noise: NoiseModel,
+    /// §5 IR range.
+    pub ir_range: IrRange,
+    /// §5 bump rule.
+    pub bump: BumpRule,
+    /// §7 bulb position.
+    pub bulb: TMazeBulb,
+    /// §7 cross-bar width.
+    pub crossbar: CrossBar,
+    /// §7 R1 entered in phase 2.
+    pub r1_in_phase2: R1InPhase2,
+}
+
+impl ArenaReading {
+    /// MODEL.md's reading.
+    pub fn spec() -> ArenaReading {
+        ArenaReading::default()
+    }
+
+    /// The T-maze's cross-bar lower edge, m: 0.2 (MODEL.md) or 0.6 (narrow).
+    pub fn crossbar_floor(&self) -> f64 {
+        match self.crossbar {
+            CrossBar::Wide => 0.2,
+            CrossBar::Narrow => 0.6,
+        }
+    }
+
+    /// The T-maze bulb's x, m: 0.5 (MODEL.md) or 0 (top-centre).
+    pub fn tmaze_bulb_x(&self) -> f64 {
+        match self.bulb {
+            TMazeBulb::Offset => 0.5,
+            TMazeBulb::TopCentre => 0.0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_of_every_option_is_model_md() {
+        let spec = ArenaReading::spec();
+        assert_eq!(spec.light, Occlusion::Occluded);
+        assert_eq!(spec.noise, NoiseModel::Additive);
+        assert_eq!(spec.ir_range, IrRange::Cm7);
+        assert_eq!(spec.bump, BumpRule::Reverse);
+        assert_eq!(spec.bulb, TMazeBulb::Offset);
+        assert_eq!(spec.crossbar, CrossBar::Wide);
+        assert_eq!(spec.r1_in_phase2, R1InPhase2::GoesOn);
+        assert_eq!(BumpRule::ALL.len(), 3);
+        assert_eq!(BumpRule::ReverseAtOnce.to_string(), "reverse-at-once");
+    }
+}
