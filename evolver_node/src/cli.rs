@@ -7,9 +7,22 @@ mod record;
 mod replay;
 mod replicate;
 mod report;
+mod screen;
 mod trial;
 
 use clap::{Parser, Subcommand};
+use evolver_node::reading::Reading;
+
+/// `--reading`: the paper's open choices (docs/model-notes/readings.md).
+#[derive(Debug, Clone, clap::Args)]
+pub struct ReadingArgs {
+    /// The reading of the paper's open choices: `spec` (MODEL.md) or comma-separated
+    /// key=value changes from it, e.g. `lowlow=stop,light=unoccluded`. Keys: lowlow, light,
+    /// noise, ir, bump, bulb, crossbar, r1-in-phase2, retests, solved, gens-to-solve
+    /// (docs/model-notes/readings.md).
+    #[arg(long, default_value = "spec")]
+    pub reading: Reading,
+}
 
 /// Evolve spiking controllers for the e-puck tasks, or run one trial.
 #[derive(Debug, Parser)]
@@ -35,6 +48,8 @@ pub enum Command {
     Replicate(replicate::ReplicateArgs),
     /// Write REPORT.md, CSVs and Figures 5–10 of a replication directory.
     Report(report::ReportArgs),
+    /// Re-create generation 0 under readings and compare it with the paper's figures.
+    Screen(screen::ScreenArgs),
 }
 
 /// Validates the arguments of the chosen subcommand and runs it.
@@ -46,6 +61,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Record(args) => record::run(args),
         Command::Replicate(args) => replicate::run(args.validate()?),
         Command::Report(args) => report::run(args),
+        Command::Screen(args) => screen::run(args.validate()?),
     }
 }
 

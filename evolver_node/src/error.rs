@@ -15,6 +15,24 @@ pub enum EvolverError {
         /// The accepted values.
         expected: &'static str,
     },
+    /// A reading's text (`--reading`, a manifest, a bag) is not a valid reading.
+    #[error("`{text}` is not a valid reading: {problem}")]
+    Reading {
+        /// The text given.
+        text: String,
+        /// What is wrong with it, and what is accepted.
+        problem: String,
+    },
+    /// Something made under one reading met another (a resume, a node, a bag).
+    #[error("reading mismatch: asked for `{wanted}`, but {what} is under `{found}`")]
+    ReadingMismatch {
+        /// The reading asked for.
+        wanted: String,
+        /// The reading found.
+        found: String,
+        /// Where `found` comes from.
+        what: String,
+    },
     /// A genome handed to the runner or the GA failed validation.
     #[error("invalid genome for individual {individual}: {source}")]
     Genome {

@@ -9,8 +9,9 @@ use arena_sim_node::Task;
 use rayon::prelude::*;
 use snn_controller_node::genome::Genome;
 
+use crate::reading::Reading;
 use crate::recorder::NullRecorder;
-use crate::runner::{evaluate, Evaluation};
+use crate::runner::{evaluate_in, Evaluation};
 use crate::EvolverError;
 
 /// One evaluation to make.
@@ -50,17 +51,30 @@ pub trait Evaluator {
     }
 }
 
-/// Evaluates in this process, batches in parallel on rayon's global pool
+/// Evaluates in this process under a reading, batches in parallel on rayon's global pool
 /// (`RAYON_NUM_THREADS` sets its size).
 ///
 /// ```no_run
 /// use evolver_node::evaluator::{Evaluator, InProcess};
+/// use evolver_node::reading::Reading;
 /// # let genome: snn_controller_node::genome::Genome = unimplemented!();
-/// let eval = InProcess.evaluate(&genome, arena_sim_node::Task::TMaze, 1, 0).unwrap();
+/// let eval = InProcess::new(Reading::spec())
+///     .evaluate(&genome, arena_sim_node::Task::TMaze, 1, 0)
+///     .unwrap();
 /// assert!(eval.runs.len() == 1 || eval.runs.len() == 6);
 /// ```
-#[derive(Debug, Clone, Copy, Default)]
-pub struct InProcess;
+#[derive(Debug, Clone, Copy)]
+pub struct InProcess {
+    /// The reading every evaluation follows.
+    pub reading: Reading,
+}
+
+impl InProcess {
+    /// The in-process backend under `reading`.
+    pub fn new(reading: Reading) -> InProcess {
+        InProcess { reading }
+    }
+}
 
 impl Evaluator for InProcess {
     fn name(&self) -> &'static str {
@@ -74,7 +88,14 @@ impl Evaluator for InProcess {
         experiment_seed: u64,
         individual: u64,
     ) -> Result<Evaluation, EvolverError> {
-        evaluate(genome, task, experiment_seed, individual, &mut NullRecorder)
+        evaluate_in(
+            genome,
+            task,
+            experiment_seed,
+            individual,
+            &self.reading,
+            &mut NullRecorder,
+        )
     }
 
     fn evaluate_batch(
@@ -85,11 +106,12 @@ impl Evaluator for InProcess {
     ) -> Result<Vec<Evaluation>, EvolverError> {
         jobs.par_iter()
             .map(|j| {
-                evaluate(
+                evaluate_in(
                     j.genome,
                     task,
                     experiment_seed,
                     j.individual,
+                    &self.reading,
                     &mut NullRecorder,
                 )
             })

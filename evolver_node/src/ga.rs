@@ -12,11 +12,11 @@
 //! thread count.
 //!
 //! ```no_run
-//! use evolver_node::{evaluator::InProcess, ga::{Ga, GaConfig}};
+//! use evolver_node::{evaluator::InProcess, ga::{Ga, GaConfig}, reading::Reading};
 //! use arena_sim_node::Task;
 //! use snn_controller_node::genome::SynapseType;
 //! let config = GaConfig { generations: 10, ..GaConfig::new(Task::Phototaxis, SynapseType::Unipolar) };
-//! let mut ga = Ga::new(config, InProcess).unwrap();
+//! let mut ga = Ga::new(config, InProcess::new(Reading::spec())).unwrap();
 //! while ga.generation() < 10 {
 //!     let stats = ga.step().unwrap();
 //!     println!("{} best {}", stats.generation, stats.best);
@@ -30,6 +30,7 @@ use snn_controller_node::genome::{Genome, SynapseType};
 
 use crate::evaluator::{Evaluator, Job};
 use crate::mutation::{mutate, random_genome, NodeRule};
+use crate::reading::{GensToSolve, Reading};
 use crate::runner::Evaluation;
 use crate::seeds::{experiment_rng, ExperimentRng};
 use crate::stats::GenerationStats;
@@ -59,6 +60,11 @@ pub struct GaConfig {
     pub seed: u64,
     /// Node event rule (§8a).
     pub node_rule: NodeRule,
+    /// The reading of the paper's open choices (the evaluator must follow the same one;
+    /// here it sets how "gens to solve" is counted). Not written when `spec`, so MODEL.md
+    /// runs' files stay as they were before readings existed.
+    #[serde(skip_serializing_if = "Reading::is_spec")]
+    pub reading: Reading,
 }
 
 pub(crate) fn serialize_display<S: serde::Serializer>(t: &Task, s: S) -> Result<S::Ok, S::Error> {
@@ -83,6 +89,7 @@ impl GaConfig {
             generations: default_generations(task),
             seed: 0,
             node_rule: NodeRule::Text,
+            reading: Reading::spec(),
         }
     }
 
@@ -169,6 +176,33 @@ pub fn worst(task: Task, population: &[Individual], count: usize) -> Vec<usize> 
     chosen
 }
 
+/// Whether an individual's first run reached R1 (the T-maze's first goal).
+fn holds_r1(individual: &Individual) -> bool {
+    individual
+        .evaluation
+        .runs
+        .first()
+        .is_some_and(|r| r.reached_r1)
+}
+
+/// §9 "gens to solve" from the first generations that held a solved controller and a
+/// controller that reached R1: the first (MODEL.md, and always in phototaxis), or in the
+/// T-maze under [`GensToSolve::FromFirstR1`] the generations between them (a solved
+/// controller has reached R1, so the difference is never negative).
+pub fn gens_to_solve(
+    task: Task,
+    rule: GensToSolve,
+    first_solved: Option<u64>,
+    first_reached_r1: Option<u64>,
+) -> Option<u64> {
+    match (task, rule) {
+        (Task::Phototaxis, _) | (Task::TMaze, GensToSolve::FromGen0) => first_solved,
+        (Task::TMaze, GensToSolve::FromFirstR1) => {
+            first_solved.map(|s| s.saturating_sub(first_reached_r1.unwrap_or(s)))
+        }
+    }
+}
+
 /// The `population` random genomes of generation 0 of the run with experiment seed `seed`
 /// (§9, ids 0..population in order), and the run's generator after drawing them.
 pub fn initial_genomes(
@@ -193,6 +227,7 @@ pub struct Ga<E> {
     generation: u64,
     next_id: u64,
     first_solved: Option<u64>,
+    first_reached_r1: Option<u64>,
     evaluations: u64,
 }
 
@@ -222,6 +257,7 @@ impl<E: Evaluator> Ga<E> {
             })
             .collect();
         let first_solved = population.iter().any(|i| i.evaluation.solved).then_some(0);
+        let first_reached_r1 = population.iter().any(holds_r1).then_some(0);
         let next_id = population.len() as u64;
         Ok(Ga {
             evaluations: next_id,
@@ -232,6 +268,7 @@ impl<E: Evaluator> Ga<E> {
             generation: 0,
             next_id,
             first_solved,
+            first_reached_r1,
         })
     }
 
@@ -282,6 +319,9 @@ impl<E: Evaluator> Ga<E> {
         if self.first_solved.is_none() && self.population.iter().any(|i| i.evaluation.solved) {
             self.first_solved = Some(self.generation);
         }
+        if self.first_reached_r1.is_none() && self.population.iter().any(holds_r1) {
+            self.first_reached_r1 = Some(self.generation);
+        }
         Ok(self.stats())
     }
 
@@ -310,6 +350,24 @@ impl<E: Evaluator> Ga<E> {
     /// The first generation with a solved controller, if any.
     pub fn first_solved(&self) -> Option<u64> {
         self.first_solved
+    }
+
+    /// The first generation whose population held a controller whose first run reached
+    /// R1 (T-maze; phototaxis: never).
+    pub fn first_reached_r1(&self) -> Option<u64> {
+        self.first_reached_r1
+    }
+
+    /// §9 "gens to solve" under the reading's rule: [`Ga::first_solved`] (MODEL.md), or
+    /// in the T-maze under `gens-to-solve=from-first-r1` the generations from
+    /// [`Ga::first_reached_r1`] to it. `None` while unsolved.
+    pub fn gens_to_solve(&self) -> Option<u64> {
+        gens_to_solve(
+            self.config.task,
+            self.config.reading.evaluation.gens_to_solve,
+            self.first_solved,
+            self.first_reached_r1,
+        )
     }
     /// Evaluations made so far.
     pub fn evaluations(&self) -> u64 {

@@ -2,6 +2,7 @@
 
 use super::*;
 use crate::evaluator::InProcess;
+use crate::reading::Reading;
 use crate::runner::RunResult;
 
 fn individual(id: u64, fitness: f64) -> Individual {
@@ -114,7 +115,7 @@ fn population_below_two_is_refused() {
         ..GaConfig::new(Task::TMaze, SynapseType::Bipolar)
     };
     assert!(matches!(
-        Ga::new(config, InProcess),
+        Ga::new(config, InProcess::new(Reading::spec())),
         Err(EvolverError::Config {
             field: "population",
             ..
@@ -141,7 +142,7 @@ fn short_run(threads: usize) -> (Vec<String>, Vec<u64>) {
             seed: 3,
             ..GaConfig::new(Task::TMaze, SynapseType::Unipolar)
         };
-        let mut ga = Ga::new(config, InProcess).unwrap();
+        let mut ga = Ga::new(config, InProcess::new(Reading::spec())).unwrap();
         let mut rows = vec![ga.stats().csv_row()];
         for g in 1..=3 {
             let s = ga.step().unwrap();
@@ -167,4 +168,30 @@ fn ga_is_deterministic_across_thread_counts() {
     sorted.dedup();
     assert_eq!(sorted.len(), 4);
     assert!(ids1.iter().all(|&id| id < 10));
+}
+
+/// §9 "gens to solve" under `gens-to-solve=from-first-r1`: a T-maze run whose population
+/// first held an R1 controller at generation 10 and a solved one at 40 took 30; MODEL.md
+/// counts 40 (from generation 0); phototaxis always counts from generation 0.
+#[test]
+fn gens_to_solve_can_count_from_the_first_r1_controller() {
+    use crate::ga::gens_to_solve;
+    use crate::reading::GensToSolve;
+    let (solved, r1) = (Some(40), Some(10));
+    assert_eq!(
+        gens_to_solve(Task::TMaze, GensToSolve::FromGen0, solved, r1),
+        Some(40)
+    );
+    assert_eq!(
+        gens_to_solve(Task::TMaze, GensToSolve::FromFirstR1, solved, r1),
+        Some(30)
+    );
+    assert_eq!(
+        gens_to_solve(Task::TMaze, GensToSolve::FromFirstR1, None, r1),
+        None
+    );
+    assert_eq!(
+        gens_to_solve(Task::Phototaxis, GensToSolve::FromFirstR1, solved, None),
+        Some(40)
+    );
 }

@@ -10,6 +10,9 @@
 //!   two phases of one run (the `Trial` moves the robot back; the network never notices).
 //!   Fitness = mean of the run fitnesses (1 or 6 runs); solved = all 6 runs reached R2.
 //!
+//! Every function has a `_in` twin that takes a [`Reading`] (the paper's open choices); the
+//! plain ones are MODEL.md's reading, `spec`.
+//!
 //! ```no_run
 //! use evolver_node::{recorder::NullRecorder, runner::evaluate};
 //! use arena_sim_node::Task;
@@ -20,10 +23,11 @@
 
 use arena_sim_node::{Task, Trial, WheelSpeeds, ROBOT_STEP_SECONDS};
 use serde::{Deserialize, Serialize};
-use snn_controller_node::action::WHEEL_SPEED_MAX;
+use snn_controller_node::action::{Drive, WHEEL_SPEED_MAX};
 use snn_controller_node::genome::Genome;
-use snn_controller_node::network::{Network, StepReport};
+use snn_controller_node::network::Network;
 
+use crate::reading::{Reading, RetestState, SolvedRule};
 use crate::recorder::{Recorder, RunStart, StepRecord};
 use crate::seeds::trial_seed;
 use crate::EvolverError;
@@ -77,13 +81,19 @@ impl Evaluation {
 /// fitnesses (summed in run order); phototaxis is solved if its run reached the goal,
 /// the T-maze if 1 + 5 runs were made and every one reached R2. No runs → (0, false).
 pub fn combine_runs(task: Task, runs: &[RunResult]) -> (f64, bool) {
+    combine_runs_in(task, runs, SolvedRule::AllRuns)
+}
+
+/// [`combine_runs`] with the T-maze's "solved" read by `solved`: all 6 runs reach R2
+/// (MODEL.md) or the first run does.
+pub fn combine_runs_in(task: Task, runs: &[RunResult], solved: SolvedRule) -> (f64, bool) {
     if runs.is_empty() {
         return (0.0, false);
     }
     let fitness = runs.iter().map(|r| r.fitness).sum::<f64>() / runs.len() as f64;
-    let solved = match task {
-        Task::Phototaxis => runs[0].reached_goal,
-        Task::TMaze => {
+    let solved = match (task, solved) {
+        (Task::Phototaxis, _) | (Task::TMaze, SolvedRule::FirstRun) => runs[0].reached_goal,
+        (Task::TMaze, SolvedRule::AllRuns) => {
             runs.len() == 1 + TMAZE_RETESTS as usize && runs.iter().all(|r| r.reached_goal)
         }
     };
@@ -91,32 +101,26 @@ pub fn combine_runs(task: Task, runs: &[RunResult]) -> (f64, bool) {
 }
 
 /// Runs one trial to its end with `network` in whatever state it is (callers reset it),
-/// reporting to `recorder`.
+/// reporting to `recorder`; MODEL.md's reading.
 pub fn run_trial(
     network: &mut Network,
     start: &RunStart,
     recorder: &mut dyn Recorder,
 ) -> Result<RunResult, EvolverError> {
-    run_trial_driven(network, start, recorder, section4_wheels)
+    run_trial_in(network, start, &Reading::spec(), recorder)
 }
 
-/// §4's wheel speeds for a robot step: those of the action its outputs chose.
-pub fn section4_wheels(report: &StepReport) -> WheelSpeeds {
-    let (left, right) = report.action.wheel_speeds(WHEEL_SPEED_MAX);
-    WheelSpeeds { left, right }
-}
-
-/// [`run_trial`] with the wheel speeds of each robot step chosen by `drive` from the
-/// network's report instead of by §4's mapping: for analyses that ask what another reading
-/// of the model would have done (the report's generation-0 counterfactuals).
-pub fn run_trial_driven(
+/// [`run_trial`] under `reading`: its arena options in the trial, its (low, low) mapping
+/// in the wheel speeds.
+pub fn run_trial_in(
     network: &mut Network,
     start: &RunStart,
+    reading: &Reading,
     recorder: &mut dyn Recorder,
-    mut drive: impl FnMut(&StepReport) -> WheelSpeeds,
 ) -> Result<RunResult, EvolverError> {
+    let mut drive = Drive::new(reading.low_low, WHEEL_SPEED_MAX);
     recorder.run_start(start)?;
-    let mut trial = Trial::new(start.task, start.seed);
+    let mut trial = Trial::with_reading(start.task, start.seed, reading.arena);
     let wants_steps = recorder.wants_steps();
     let mut step = 0u64;
     while !trial.is_done() {
@@ -124,7 +128,8 @@ pub fn run_trial_driven(
         let (phase, sensors) = (before.phase, before.sensors);
         let inputs = sensors.network_inputs();
         let report = network.robot_step(&inputs);
-        let wheels = drive(&report);
+        let (left, right) = drive.wheels(report.action, report.output_spikes);
+        let wheels = WheelSpeeds { left, right };
         let after = trial.step(wheels);
         if wants_steps {
             let record = StepRecord {
@@ -171,14 +176,44 @@ pub fn evaluate(
     individual: u64,
     recorder: &mut dyn Recorder,
 ) -> Result<Evaluation, EvolverError> {
+    evaluate_in(
+        genome,
+        task,
+        experiment_seed,
+        individual,
+        &Reading::spec(),
+        recorder,
+    )
+}
+
+/// [`evaluate`] under `reading`: its trials, its wheel mapping, its retest state (a
+/// retest under `retests=kept-state` goes on with the network as the previous run left it)
+/// and its "solved".
+pub fn evaluate_in(
+    genome: &Genome,
+    task: Task,
+    experiment_seed: u64,
+    individual: u64,
+    reading: &Reading,
+    recorder: &mut dyn Recorder,
+) -> Result<Evaluation, EvolverError> {
     genome
         .validate()
         .map_err(|source| EvolverError::Genome { individual, source })?;
     let mut network = Network::new(genome);
-    evaluate_with(task, experiment_seed, individual, |start| {
-        network.reset();
-        run_trial(&mut network, start, recorder)
-    })
+    let keep_state = reading.evaluation.retests == RetestState::KeptState;
+    evaluate_with_in(
+        task,
+        experiment_seed,
+        individual,
+        reading.evaluation.solved,
+        |start| {
+            if start.run == 0 || !keep_state {
+                network.reset();
+            }
+            run_trial_in(&mut network, start, reading, recorder)
+        },
+    )
 }
 
 /// The §6/§7 evaluation with the runs made by `run_one` (in process by [`evaluate`], over
@@ -189,6 +224,23 @@ pub fn evaluate_with(
     task: Task,
     experiment_seed: u64,
     individual: u64,
+    run_one: impl FnMut(&RunStart) -> Result<RunResult, EvolverError>,
+) -> Result<Evaluation, EvolverError> {
+    evaluate_with_in(
+        task,
+        experiment_seed,
+        individual,
+        SolvedRule::AllRuns,
+        run_one,
+    )
+}
+
+/// [`evaluate_with`] with the T-maze's "solved" read by `solved` ([`combine_runs_in`]).
+pub fn evaluate_with_in(
+    task: Task,
+    experiment_seed: u64,
+    individual: u64,
+    solved: SolvedRule,
     mut run_one: impl FnMut(&RunStart) -> Result<RunResult, EvolverError>,
 ) -> Result<Evaluation, EvolverError> {
     let mut runs = Vec::new();
@@ -208,7 +260,7 @@ pub fn evaluate_with(
         }
         run += 1;
     }
-    let (fitness, solved) = combine_runs(task, &runs);
+    let (fitness, solved) = combine_runs_in(task, &runs, solved);
     Ok(Evaluation {
         fitness,
         solved,

@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::mutation::random_genome;
-use crate::recorder::VecRecorder;
+use crate::recorder::{NullRecorder, VecRecorder};
 use crate::seeds::experiment_rng;
 use snn_controller_node::genome::SynapseType;
 
@@ -163,4 +163,103 @@ fn tmaze_retests_follow_a_run_that_reached_r1() {
         with_retests >= 1 && without >= 1,
         "retests {with_retests}, single runs {without}"
     );
+}
+
+/// A constant network without connections: no output is ever high (an unconnected neuron
+/// spikes every third step, 7 of 21), so every robot step is (low, low).
+fn silent_genome() -> Genome {
+    Genome::from_json(
+        r#"{"version":1,"synapse":"constant","hidden":[{"excitatory":true}],
+        "connections":[],"rates":{"mu":0,"tau":0,"omega":0,"psi":0}}"#,
+    )
+    .unwrap()
+}
+
+/// The poses after every step of a phototaxis evaluation under `reading`.
+fn poses(genome: &Genome, reading: &str) -> Vec<arena_sim_node::Pose> {
+    let reading: Reading = reading.parse().unwrap();
+    let mut rec = VecRecorder::default();
+    evaluate_in(genome, Task::Phototaxis, 3, 0, &reading, &mut rec).unwrap();
+    rec.steps.iter().map(|s| s.pose).collect()
+}
+
+/// §4 (low, low) readings on a silent network: "forward" (MODEL.md) drives it straight
+/// ahead; "stop" and "keep" (stopped before the first action) leave it where it started for
+/// all 8000 steps; "left" and "right" turn it counter-clockwise / clockwise.
+#[test]
+fn low_low_readings_move_a_silent_network_as_they_say() {
+    let genome = silent_genome();
+    let forward = poses(&genome, "spec");
+    let start = Trial::new(Task::Phototaxis, trial_seed(3, 0, 0))
+        .observation()
+        .pose;
+    assert!(forward[0].y > start.y && forward[0].heading == start.heading);
+    for still in ["lowlow=stop", "lowlow=keep"] {
+        let p = poses(&genome, still);
+        assert_eq!(p.len(), 8000, "{still}");
+        assert!(p.iter().all(|q| *q == start), "{still}");
+    }
+    assert!(poses(&genome, "lowlow=left")[0].heading > start.heading);
+    assert!(poses(&genome, "lowlow=right")[0].heading < start.heading);
+}
+
+/// §7 retests under `retests=kept-state`: run 0 is MODEL.md's; each retest goes on with the
+/// network as the previous run left it (so equals runs made one after the other on one
+/// network never reset), and differs from MODEL.md's fresh retests.
+#[test]
+fn kept_state_retests_continue_the_network() {
+    let kept: Reading = "retests=kept-state".parse().unwrap();
+    let mut rng = experiment_rng(1);
+    for individual in 0..40u64 {
+        let genome = random_genome(SynapseType::Unipolar, &mut rng);
+        let fresh = evaluate(&genome, Task::TMaze, 1, individual, &mut NullRecorder).unwrap();
+        if fresh.runs.len() < 6 {
+            continue;
+        }
+        let e = evaluate_in(
+            &genome,
+            Task::TMaze,
+            1,
+            individual,
+            &kept,
+            &mut NullRecorder,
+        )
+        .unwrap();
+        assert_eq!(e.runs[0], fresh.runs[0]);
+        let mut network = Network::new(&genome);
+        for (k, r) in e.runs.iter().enumerate() {
+            let start = RunStart {
+                task: Task::TMaze,
+                experiment_seed: 1,
+                individual,
+                run: k as u32,
+                seed: trial_seed(1, individual, k as u32),
+            };
+            assert_eq!(
+                &run_trial(&mut network, &start, &mut NullRecorder).unwrap(),
+                r
+            );
+        }
+        assert_ne!(e.runs, fresh.runs);
+        return;
+    }
+    panic!("no random network reached R1");
+}
+
+/// §7/§9 "solved" under `solved=first-run`: the first run reaching R2 is enough; MODEL.md
+/// wants all 6.
+#[test]
+fn first_run_solved_needs_only_the_evaluated_run() {
+    let runs = [
+        run(0, 1500.0, true, true),
+        run(1, 1200.0, true, true),
+        run(2, 8000.0, false, false),
+        run(3, 4600.0, true, false),
+        run(4, 1000.0, true, true),
+        run(5, 1300.0, true, true),
+    ];
+    assert!(!combine_runs_in(Task::TMaze, &runs, SolvedRule::AllRuns).1);
+    assert!(combine_runs_in(Task::TMaze, &runs, SolvedRule::FirstRun).1);
+    let missed = [run(0, 4600.0, true, false)];
+    assert!(!combine_runs_in(Task::TMaze, &missed, SolvedRule::FirstRun).1);
 }

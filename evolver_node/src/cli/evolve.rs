@@ -14,6 +14,8 @@ use snn_controller_node::genome::SynapseType;
 
 use super::files::{prepare_out_dir, write_atomic};
 use super::record::{EvolveRecording, RecordMode, Rerun};
+use super::ReadingArgs;
+use evolver_node::reading::Reading;
 
 /// Where evaluations run: `--backend inprocess` (default) or `--backend graph` over the ROS 2
 /// graph's worker pairs (`--workers /w0,/w1`, graph options as every node takes them).
@@ -69,11 +71,12 @@ impl BackendArgs {
         Ok((opts, timeouts))
     }
 
-    /// The chosen evaluator (graph: connected to every worker pair).
-    pub fn evaluator(&self) -> anyhow::Result<Box<dyn Evaluator>> {
+    /// The chosen evaluator under `reading` (graph: connected to every worker pair).
+    pub fn evaluator(&self, reading: &Reading) -> anyhow::Result<Box<dyn Evaluator>> {
         match self.backend {
-            Backend::Inprocess => Ok(Box::new(InProcess)),
+            Backend::Inprocess => Ok(Box::new(InProcess::new(*reading))),
             Backend::Graph => {
+                refuse_graph_reading(reading)?;
                 let (opts, timeouts) = self.graph_setup()?;
                 Ok(Box::new(evolver_node::graph::GraphEvaluator::connect(
                     &opts,
@@ -92,6 +95,18 @@ impl BackendArgs {
         let ns = self.workers.first().map_or("/", String::as_str);
         evolver_node::graph::Worker::connect(&opts, ns, timeouts).map_err(anyhow::Error::msg)
     }
+}
+
+/// The graph backend runs MODEL.md's reading only: the nodes do not take a reading yet, and
+/// a graph trial must equal the in-process one, so any other reading is refused.
+pub fn refuse_graph_reading(reading: &Reading) -> anyhow::Result<()> {
+    if !reading.is_spec() {
+        anyhow::bail!(
+            "--backend graph runs --reading spec only (the nodes do not take a reading yet); \
+             asked for `{reading}`: use --backend inprocess"
+        );
+    }
+    Ok(())
 }
 
 /// `generations.csv` is also rewritten (atomically) every this many generations, so a long
@@ -132,6 +147,9 @@ pub struct EvolveArgs {
     /// best), improvements (each new best-so-far), all (every evaluation: big).
     #[arg(long, value_enum, default_value_t = RecordMode::None)]
     pub record: RecordMode,
+    /// The reading of the paper's open choices.
+    #[command(flatten)]
+    pub reading: ReadingArgs,
 }
 
 /// A validated `evolve`.
@@ -155,8 +173,12 @@ impl EvolveArgs {
                 .unwrap_or_else(|| default_generations(self.task)),
             seed: self.seed,
             node_rule: self.node_rule,
+            reading: self.reading.reading,
         };
         ga.validate()?;
+        if !ga.reading.is_spec() && self.record != RecordMode::None {
+            anyhow::bail!("--record re-runs and records under MODEL.md's reading only; drop it with --reading {}", ga.reading);
+        }
         prepare_out_dir(&self.out, self.force)?;
         Ok(EvolveConfig {
             ga,
@@ -197,7 +219,7 @@ fn csv(rows: &[String]) -> String {
 
 /// Runs the experiment with the chosen evaluator.
 pub fn run(config: EvolveConfig) -> anyhow::Result<()> {
-    let evaluator = config.backend.evaluator()?;
+    let evaluator = config.backend.evaluator(&config.ga.reading)?;
     run_with(config, evaluator)
 }
 
@@ -250,6 +272,13 @@ pub fn write_results<E: Evaluator>(
         "best": { "id": best.id, "born": best.born, "fitness": best.evaluation.fitness, "solved": best.evaluation.solved },
         "final": ga.stats(),
     });
+    let mut summary = summary;
+    if !ga.config().reading.is_spec() {
+        // Under MODEL.md's reading the summary stays as it was before readings existed.
+        summary["reading"] = serde_json::json!(ga.config().reading);
+        summary["first_reached_r1"] = serde_json::json!(ga.first_reached_r1());
+        summary["gens_to_solve"] = serde_json::json!(ga.gens_to_solve());
+    }
     let json = |v: &serde_json::Value| -> anyhow::Result<Vec<u8>> {
         Ok((serde_json::to_string_pretty(v)? + "\n").into_bytes())
     };

@@ -31,6 +31,7 @@ use snn_controller_node::genome::SynapseType;
 
 use super::evolve::write_results;
 use super::files::write_atomic;
+use super::ReadingArgs;
 
 /// The manifest's file name.
 pub const MANIFEST: &str = "replication.json";
@@ -71,6 +72,9 @@ pub struct ReplicateArgs {
     /// Output directory (new, empty, or a replication of the same config to resume).
     #[arg(long)]
     pub out: PathBuf,
+    /// The reading of the paper's open choices (a resume under another one is refused).
+    #[command(flatten)]
+    pub reading: ReadingArgs,
 }
 
 /// A validated `replicate`.
@@ -99,6 +103,7 @@ impl ReplicateArgs {
                 .unwrap_or(base.phototaxis_generations),
             tmaze_generations: self.tmaze_generations.unwrap_or(base.tmaze_generations),
             node_rule: self.node_rule,
+            reading: self.reading.reading,
             ..base
         };
         config.validate()?;
@@ -125,6 +130,16 @@ fn open_replication(out: &Path, config: &ReplicationConfig) -> anyhow::Result<()
             .with_context(|| format!("cannot read {}", manifest.display()))?;
         let existing: ReplicationConfig = serde_json::from_str(&text)
             .with_context(|| format!("{} is not a replication manifest", manifest.display()))?;
+        if existing.reading != config.reading {
+            bail!(
+                "{} holds a replication under the reading `{}`; asked for `{}`: resume it with \
+                 --reading {}, or choose another --out",
+                out.display(),
+                existing.reading,
+                config.reading,
+                existing.reading
+            );
+        }
         if &existing != config {
             bail!(
                 "{} holds a replication with a different config; resume it with the command that \
@@ -334,7 +349,7 @@ fn run_one(out: &Path, run: &RunSpec, tx: &mpsc::Sender<Event>) -> anyhow::Resul
     let dir = out.join("runs").join(run.name());
     fs::create_dir_all(&dir).with_context(|| format!("cannot create {}", dir.display()))?;
     let per_evaluation = cost(run) / run.evaluations().max(1);
-    let evaluator = CountingEvaluator::new(SerialEvaluator);
+    let evaluator = CountingEvaluator::new(SerialEvaluator::new(run.ga.reading));
     let counts = evaluator.counts();
     let mut ga = Ga::new(run.ga.clone(), evaluator)?;
     let _ = tx.send(Event::Generation {
@@ -427,6 +442,26 @@ mod tests {
         };
         let err = open_replication(&out, &other).unwrap_err().to_string();
         assert!(err.contains("different config"), "{err}");
+        let stop = ReplicationConfig {
+            reading: "lowlow=stop".parse().unwrap(),
+            ..quick.clone()
+        };
+        let err = open_replication(&out, &stop).unwrap_err().to_string();
+        assert!(
+            err.contains("reading `spec`") && err.contains("lowlow=stop"),
+            "{err}"
+        );
+        let text = fs::read_to_string(out.join(MANIFEST)).unwrap();
+        assert!(
+            !text.contains("reading"),
+            "a spec manifest is written as before"
+        );
+        let dir_stop = dir.path().join("stop");
+        open_replication(&dir_stop, &stop).unwrap();
+        let text = fs::read_to_string(dir_stop.join(MANIFEST)).unwrap();
+        assert!(text.contains("\"reading\": \"lowlow=stop\""), "{text}");
+        let err = open_replication(&dir_stop, &quick).unwrap_err().to_string();
+        assert!(err.contains("reading `lowlow=stop`"), "{err}");
         let stranger = dir.path().join("stranger");
         fs::create_dir_all(&stranger).unwrap();
         fs::write(stranger.join("a.txt"), "x").unwrap();

@@ -7,12 +7,14 @@ use std::path::PathBuf;
 use anyhow::Context;
 use arena_sim_node::Task;
 use clap::Args;
+use evolver_node::reading::Reading;
 use evolver_node::recorder::{CsvPathRecorder, NullRecorder};
-use evolver_node::runner::{evaluate, Evaluation};
+use evolver_node::runner::{evaluate_in, Evaluation};
 use snn_controller_node::genome::Genome;
 
 use super::evolve::{Backend, BackendArgs};
 use super::files::load_genome;
+use super::ReadingArgs;
 
 /// Arguments of `trial`.
 #[derive(Debug, Args)]
@@ -40,6 +42,9 @@ pub struct TrialArgs {
     /// Evaluation backend (graph: over the ROS 2 graph; same JSON).
     #[command(flatten)]
     pub backend: BackendArgs,
+    /// The reading of the paper's open choices.
+    #[command(flatten)]
+    pub reading: ReadingArgs,
 }
 
 /// A validated `trial`: the genome is loaded and valid.
@@ -52,6 +57,7 @@ pub struct TrialConfig {
     path: Option<PathBuf>,
     record: Option<PathBuf>,
     backend: BackendArgs,
+    reading: Reading,
 }
 
 impl TrialArgs {
@@ -60,6 +66,15 @@ impl TrialArgs {
         let genome = load_genome(&self.genome)?;
         if self.record.is_some() && self.path.is_some() {
             anyhow::bail!("--record and --path both record the trial: choose one");
+        }
+        let reading = self.reading.reading;
+        if self.record.is_some() && !reading.is_spec() {
+            anyhow::bail!(
+                "--record records MODEL.md's reading only; drop it with --reading {reading}"
+            );
+        }
+        if self.backend.backend == Backend::Graph {
+            super::evolve::refuse_graph_reading(&reading)?;
         }
         if self.backend.backend == Backend::Graph && self.path.is_some() {
             anyhow::bail!("--path records in process only: drop it with --backend graph (record the graph with a bag instead)");
@@ -72,13 +87,14 @@ impl TrialArgs {
             path: self.path,
             backend: self.backend,
             record: self.record,
+            reading,
         })
     }
 }
 
 /// The JSON printed by `trial`.
 pub fn report(config: &TrialConfig, eval: &Evaluation) -> serde_json::Value {
-    serde_json::json!({
+    let mut json = serde_json::json!({
         "task": config.task.as_str(),
         "synapse": config.genome.synapse.as_str(),
         "seed": config.seed,
@@ -87,7 +103,12 @@ pub fn report(config: &TrialConfig, eval: &Evaluation) -> serde_json::Value {
         "solved": eval.solved,
         "steps": eval.steps(),
         "runs": eval.runs,
-    })
+    });
+    if !config.reading.is_spec() {
+        // Under MODEL.md's reading the JSON stays as it was before readings existed.
+        json["reading"] = serde_json::json!(config.reading);
+    }
+    json
 }
 
 /// Runs the trial and prints its JSON on stdout.
@@ -133,37 +154,38 @@ pub fn run(config: TrialConfig) -> anyhow::Result<()> {
         ));
         return Ok(());
     }
-    let eval =
-        match &config.path {
-            None if config.backend.backend == Backend::Graph => config
-                .backend
-                .evaluator()?
-                .evaluate(&config.genome, config.task, config.seed, config.individual)?,
-            None => evaluate(
+    let eval = match &config.path {
+        None if config.backend.backend == Backend::Graph => config
+            .backend
+            .evaluator(&config.reading)?
+            .evaluate(&config.genome, config.task, config.seed, config.individual)?,
+        None => evaluate_in(
+            &config.genome,
+            config.task,
+            config.seed,
+            config.individual,
+            &config.reading,
+            &mut NullRecorder,
+        )?,
+        Some(path) => {
+            let file = File::create(path)
+                .with_context(|| format!("cannot create --path {}", path.display()))?;
+            let mut recorder = CsvPathRecorder::new(BufWriter::new(file))?;
+            let eval = evaluate_in(
                 &config.genome,
                 config.task,
                 config.seed,
                 config.individual,
-                &mut NullRecorder,
-            )?,
-            Some(path) => {
-                let file = File::create(path)
-                    .with_context(|| format!("cannot create --path {}", path.display()))?;
-                let mut recorder = CsvPathRecorder::new(BufWriter::new(file))?;
-                let eval = evaluate(
-                    &config.genome,
-                    config.task,
-                    config.seed,
-                    config.individual,
-                    &mut recorder,
-                )
-                .with_context(|| format!("while writing --path {}", path.display()))?;
-                recorder
-                    .finish()
-                    .with_context(|| format!("cannot finish --path {}", path.display()))?;
-                eval
-            }
-        };
+                &config.reading,
+                &mut recorder,
+            )
+            .with_context(|| format!("while writing --path {}", path.display()))?;
+            recorder
+                .finish()
+                .with_context(|| format!("cannot finish --path {}", path.display()))?;
+            eval
+        }
+    };
     super::say(format_args!(
         "{}",
         serde_json::to_string_pretty(&report(&config, &eval))?

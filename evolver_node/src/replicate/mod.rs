@@ -27,6 +27,7 @@ use snn_controller_node::genome::SynapseType;
 
 use crate::ga::{default_generations, GaConfig};
 use crate::mutation::NodeRule;
+use crate::reading::Reading;
 use crate::seeds::splitmix64;
 use crate::EvolverError;
 
@@ -60,6 +61,11 @@ pub struct ReplicationConfig {
     pub node_rule: NodeRule,
     /// Whether this is the `--quick` preset (a label only; the numbers above are what count).
     pub quick: bool,
+    /// The reading every run follows. A manifest without it is `spec`: manifests written
+    /// before readings existed are MODEL.md runs, and a `spec` manifest is written as
+    /// before, so their files stay byte for byte the same.
+    #[serde(default, skip_serializing_if = "Reading::is_spec")]
+    pub reading: Reading,
 }
 
 impl ReplicationConfig {
@@ -77,6 +83,7 @@ impl ReplicationConfig {
             tmaze_generations: default_generations(Task::TMaze),
             node_rule: NodeRule::Text,
             quick: false,
+            reading: Reading::spec(),
         }
     }
 
@@ -167,6 +174,7 @@ impl ReplicationConfig {
                         generations: self.generations(task),
                         seed: run_seed(self.seed, task, synapse, repeat),
                         node_rule: self.node_rule,
+                        reading: self.reading,
                     };
                     plan.push(RunSpec {
                         task,

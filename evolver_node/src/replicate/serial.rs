@@ -8,8 +8,9 @@ use arena_sim_node::Task;
 use snn_controller_node::genome::Genome;
 
 use crate::evaluator::Evaluator;
+use crate::reading::Reading;
 use crate::recorder::NullRecorder;
-use crate::runner::{evaluate, Evaluation};
+use crate::runner::{evaluate_in, Evaluation};
 use crate::EvolverError;
 
 /// Evaluates in this thread, one job after the other. Same results as
@@ -18,11 +19,22 @@ use crate::EvolverError;
 ///
 /// ```
 /// use evolver_node::evaluator::Evaluator;
+/// use evolver_node::reading::Reading;
 /// use evolver_node::replicate::SerialEvaluator;
-/// assert_eq!(SerialEvaluator.name(), "in-process");
+/// assert_eq!(SerialEvaluator::new(Reading::spec()).name(), "in-process");
 /// ```
-#[derive(Debug, Clone, Copy, Default)]
-pub struct SerialEvaluator;
+#[derive(Debug, Clone, Copy)]
+pub struct SerialEvaluator {
+    /// The reading every evaluation follows.
+    pub reading: Reading,
+}
+
+impl SerialEvaluator {
+    /// The serial backend under `reading`.
+    pub fn new(reading: Reading) -> SerialEvaluator {
+        SerialEvaluator { reading }
+    }
+}
 
 impl Evaluator for SerialEvaluator {
     /// The same name as the in-process backend: it is the same computation.
@@ -37,7 +49,14 @@ impl Evaluator for SerialEvaluator {
         experiment_seed: u64,
         individual: u64,
     ) -> Result<Evaluation, EvolverError> {
-        evaluate(genome, task, experiment_seed, individual, &mut NullRecorder)
+        evaluate_in(
+            genome,
+            task,
+            experiment_seed,
+            individual,
+            &self.reading,
+            &mut NullRecorder,
+        )
     }
 }
 

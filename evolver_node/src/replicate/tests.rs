@@ -3,6 +3,7 @@
 use super::*;
 use crate::evaluator::{Evaluator, InProcess, Job};
 use crate::mutation::random_genome;
+use crate::reading::Reading;
 use crate::seeds::experiment_rng;
 
 /// §9: the paper's design is 30 repeats × 3 synapse types × 2 tasks = 180 runs, with
@@ -151,10 +152,10 @@ fn serial_and_counting_evaluators_agree_with_in_process() {
             individual: k as u64,
         })
         .collect();
-    let a = InProcess
+    let a = InProcess::new(Reading::spec())
         .evaluate_batch(&jobs, Task::Phototaxis, 9)
         .unwrap();
-    let mut counting = CountingEvaluator::new(SerialEvaluator);
+    let mut counting = CountingEvaluator::new(SerialEvaluator::new(Reading::spec()));
     let counts = counting.counts();
     let b = counting.evaluate_batch(&jobs, Task::Phototaxis, 9).unwrap();
     assert_eq!(a, b);

@@ -17,12 +17,14 @@
 //! assert_eq!(mix.share(OutputPair::LowLow), 0.5);
 //! ```
 
-use arena_sim_node::{Task, WheelSpeeds};
+use arena_sim_node::Task;
+use snn_controller_node::action::LowLow;
 use snn_controller_node::genome::Genome;
-use snn_controller_node::network::{Network, HIGH_SPIKES};
+use snn_controller_node::network::HIGH_SPIKES;
 
+use crate::reading::Reading;
 use crate::recorder::{NullRecorder, Recorder, RunStart, StepRecord};
-use crate::runner::{evaluate_with, run_trial_driven, section4_wheels, Evaluation, RunResult};
+use crate::runner::{evaluate_in, Evaluation, RunResult};
 use crate::EvolverError;
 
 /// The states of the two outputs in one robot step (high = at least
@@ -177,6 +179,18 @@ impl LowLowReading {
         self as usize
     }
 
+    /// The reading this is: `lowlow=stop` or `lowlow=keep` ([`LowLow`]).
+    pub fn reading(self) -> Reading {
+        let low_low = match self {
+            LowLowReading::Stop => LowLow::Stop,
+            LowLowReading::KeepPrevious => LowLow::Keep,
+        };
+        Reading {
+            low_low,
+            ..Reading::spec()
+        }
+    }
+
     /// Evaluates `genome` on phototaxis exactly as the GA does (same trial seeds, §6),
     /// except that a robot step whose outputs are both low is driven by this reading.
     pub fn evaluate(
@@ -185,24 +199,14 @@ impl LowLowReading {
         experiment_seed: u64,
         individual: u64,
     ) -> Result<Evaluation, EvolverError> {
-        let mut network = Network::new(genome);
-        evaluate_with(Task::Phototaxis, experiment_seed, individual, |start| {
-            network.reset();
-            let stopped = WheelSpeeds {
-                left: 0.0,
-                right: 0.0,
-            };
-            let mut previous = stopped;
-            run_trial_driven(&mut network, start, &mut NullRecorder, |report| {
-                let wheels = match (OutputPair::of(report.output_spikes), self) {
-                    (OutputPair::LowLow, LowLowReading::Stop) => stopped,
-                    (OutputPair::LowLow, LowLowReading::KeepPrevious) => previous,
-                    _ => section4_wheels(report),
-                };
-                previous = wheels;
-                wheels
-            })
-        })
+        evaluate_in(
+            genome,
+            Task::Phototaxis,
+            experiment_seed,
+            individual,
+            &self.reading(),
+            &mut NullRecorder,
+        )
     }
 }
 
