@@ -10,8 +10,11 @@ use std::time::Duration;
 use anyhow::bail;
 use clap::Args;
 use evolver_node::plot::plot_trial;
+use evolver_node::reading::Reading;
 use evolver_node::replay::{check, drive, Outcome, RecordedTrial};
 use indicatif::{ProgressBar, ProgressStyle};
+
+use super::ReadingArgs;
 
 /// Arguments of `replay`.
 #[derive(Debug, Args)]
@@ -50,11 +53,22 @@ pub struct ReplayArgs {
     /// `/w0/sensor_frame`); the bag's own namespace is not used.
     #[arg(long, default_value = "/", requires = "publish")]
     pub namespace: String,
+    /// The reading the bag must have been recorded under. Bags are recorded under `spec`
+    /// only (their metadata carries no reading), so another reading is refused.
+    #[command(flatten)]
+    pub reading: ReadingArgs,
 }
 
 /// Runs the requested actions; fails (exit code 1) when a comparison differs.
 pub fn run(args: ReplayArgs) -> anyhow::Result<()> {
     let bag = RecordedTrial::load(&args.bag)?;
+    args.reading.reading.check_same(
+        &Reading::spec(),
+        &format!(
+            "the bag {} (bags are recorded under spec only)",
+            args.bag.display()
+        ),
+    )?;
     let check_it = args.check || (!args.drive && args.plot.is_none() && !args.publish);
     let mut failed = false;
     let mut show = |what: &str, outcome: Outcome| {

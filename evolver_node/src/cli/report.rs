@@ -13,13 +13,14 @@ use anyhow::{bail, Context};
 use arena_sim_node::Task;
 use clap::Args;
 use evolver_node::ga::initial_genomes;
+use evolver_node::reading::{GensToSolve, Reading};
 use evolver_node::recorder::{Recorder, VecRecorder};
 use evolver_node::replicate::ReplicationConfig;
 use evolver_node::report::figures::{self, DrawResult, Trace};
 use evolver_node::report::gen0::{Gen0Sample, LowLowReading, OutputMix, OutputMixRecorder};
 use evolver_node::report::routes::{Phase2Route, RouteCounts, RouteRecorder};
 use evolver_node::report::{parse_generations_csv, RunData};
-use evolver_node::runner::{evaluate, Evaluation};
+use evolver_node::runner::{evaluate_in, Evaluation};
 use evolver_node::stats::GenerationStats;
 use plotters::prelude::*;
 use rayon::prelude::*;
@@ -39,6 +40,10 @@ pub struct ReportArgs {
     /// Where to write the report (default: DIR).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// The reading the replication must have been run under (its manifest says which; a
+    /// different one is refused). Default: the manifest's.
+    #[arg(long)]
+    pub reading: Option<Reading>,
 }
 
 /// A best T-maze controller re-run for Figures 9 and 10.
@@ -99,7 +104,12 @@ pub fn load(dir: &Path) -> anyhow::Result<Inputs> {
             synapse: spec.synapse,
             repeat: spec.repeat,
             seed: spec.ga.seed,
-            first_solved: summary["first_solved"].as_u64(),
+            // §9 "gens to solve" as the reading counts it (MODEL.md: the first solved
+            // generation; `gens-to-solve=from-first-r1` runs record theirs).
+            first_solved: match config.reading.evaluation.gens_to_solve {
+                GensToSolve::FromGen0 => summary["first_solved"].as_u64(),
+                GensToSolve::FromFirstR1 => summary["gens_to_solve"].as_u64(),
+            },
             final_stats,
             curve,
             best_id: summary["best"]["id"]
@@ -151,12 +161,13 @@ fn session_wall_seconds(sessions: &str) -> f64 {
 fn rerun_best(
     dir: &Path,
     run: &RunData,
+    reading: &Reading,
     recorder: &mut dyn Recorder,
 ) -> anyhow::Result<(Evaluation, Genome)> {
     let name = format!("{}-{}-{:02}", run.task, run.synapse, run.repeat);
     let path = dir.join("runs").join(&name).join("best_genome.json");
     let genome = load_genome(&path)?;
-    let evaluation = evaluate(&genome, run.task, run.seed, run.best_id, recorder)?;
+    let evaluation = evaluate_in(&genome, run.task, run.seed, run.best_id, reading, recorder)?;
     if evaluation.fitness != run.final_stats.best {
         bail!(
             "{name}: re-running the best controller gave fitness {} but the run recorded {}",
@@ -182,7 +193,7 @@ fn replay_best(
             .min_by(|a, b| a.final_stats.best.total_cmp(&b.final_stats.best));
         let Some(run) = best else { continue };
         let mut recorder = VecRecorder::default();
-        let (evaluation, genome) = rerun_best(dir, run, &mut recorder)?;
+        let (evaluation, genome) = rerun_best(dir, run, &inputs.config.reading, &mut recorder)?;
         out.push(Replayed {
             run: run.clone(),
             evaluation,
@@ -209,7 +220,7 @@ fn tmaze_routes(
         .par_iter()
         .map(|run| {
             let mut recorder = RouteRecorder::default();
-            rerun_best(dir, run, &mut recorder)?;
+            rerun_best(dir, run, &inputs.config.reading, &mut recorder)?;
             Ok((run.synapse, recorder.routes))
         })
         .collect::<anyhow::Result<_>>()?;
@@ -254,7 +265,14 @@ fn phototaxis_gen0(
                 .map(|(k, genome)| {
                     let k = k as u64;
                     let mut recorder = OutputMixRecorder::default();
-                    let e = evaluate(genome, Task::Phototaxis, run.seed, k, &mut recorder)?;
+                    let e = evaluate_in(
+                        genome,
+                        Task::Phototaxis,
+                        run.seed,
+                        k,
+                        &inputs.config.reading,
+                        &mut recorder,
+                    )?;
                     let mut under = [false; 2];
                     for (s, reading) in under.iter_mut().zip(LowLowReading::ALL) {
                         *s = reading.evaluate(genome, run.seed, k)?.solved;
@@ -359,6 +377,12 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
     let dir = &args.dir;
     let out = args.out.clone().unwrap_or_else(|| dir.clone());
     let inputs = load(dir)?;
+    if let Some(asked) = &args.reading {
+        asked.check_same(
+            &inputs.config.reading,
+            &format!("the replication in {}", dir.display()),
+        )?;
+    }
     let synapses = inputs.config.synapses.clone();
     let tasks = inputs.config.parsed_tasks()?;
     let figures_dir = out.join("figures");

@@ -16,8 +16,13 @@ use super::{Inputs, Replayed};
 pub fn command(inputs: &Inputs) -> String {
     let c = &inputs.config;
     let synapses: Vec<&str> = c.synapses.iter().map(|s| s.as_str()).collect();
+    let reading = if c.reading.is_spec() {
+        String::new()
+    } else {
+        format!(" --reading {}", c.reading)
+    };
     format!(
-        "evolver_node replicate --tasks {} --synapses {} --repeats {} --population {} --phototaxis-generations {} --tmaze-generations {} --node-rule {} --seed {} --out DIR",
+        "evolver_node replicate --tasks {} --synapses {} --repeats {} --population {} --phototaxis-generations {} --tmaze-generations {} --node-rule {} --seed {}{reading} --out DIR",
         c.tasks.join(","),
         synapses.join(","),
         c.repeats,
@@ -445,6 +450,12 @@ pub fn report_markdown(
         "Written by `evolver_node report DIR` from the runs of `evolver_node replicate`.\n\n",
     );
     md.push_str(&format!("- Command: `{}`\n", command(inputs)));
+    if !c.reading.is_spec() {
+        md.push_str(&format!(
+            "- Reading: `{}` (docs/model-notes/readings.md; every re-run below is under it too).\n",
+            c.reading
+        ));
+    }
     let paper_size = c.repeats == 30
         && c.population == 100
         && c.phototaxis_generations == 1000
