@@ -46,6 +46,10 @@ pub struct ReplayArgs {
     /// discovered before the first message (volatile topics drop what nobody has matched).
     #[arg(long, default_value_t = 1.0, requires = "publish")]
     pub delay: f64,
+    /// With --publish: also wait, at most this many seconds, until every topic played has a
+    /// matched subscriber (else fail, naming the topics nobody subscribes to).
+    #[arg(long, value_name = "SECONDS", requires = "publish")]
+    pub wait_for_subscribers: Option<f64>,
     /// Graph options of --publish (domain id, discovery, service mapping).
     #[command(flatten)]
     pub graph: graph_runtime::cli::GraphArgs,
@@ -111,13 +115,24 @@ fn publish(args: &ReplayArgs, bag: &RecordedTrial) -> anyhow::Result<()> {
         .progress_chars("=> "),
     );
     bar.set_prefix("publish");
-    let delay = Duration::from_secs_f64(args.delay.max(0.0));
+    anyhow::ensure!(
+        args.delay.is_finite() && args.delay >= 0.0,
+        "--delay must be a number of seconds >= 0, not {}",
+        args.delay
+    );
+    let delay = Duration::from_secs_f64(args.delay);
+    let wait = match args.wait_for_subscribers {
+        Some(s) if s.is_finite() && s > 0.0 => Some(Duration::from_secs_f64(s)),
+        Some(s) => anyhow::bail!("--wait-for-subscribers must be a number of seconds > 0, not {s}"),
+        None => None,
+    };
     let report = evolver_node::graph::play::play(
         &mut node,
         &bag.messages,
         args.topics.as_deref(),
         args.rate,
         delay,
+        wait,
         |done, total| {
             bar.set_length(total as u64);
             bar.set_position(done as u64);

@@ -6,7 +6,9 @@
 //!
 //! The publishers are volatile, like `ros2 bag play`'s: what is published before a
 //! subscriber has matched is not delivered to it. `delay` waits before the first message so
-//! that discovery can finish (on loopback it takes well under a second here).
+//! that discovery can finish (on loopback it takes well under a second here, but more on a
+//! loaded machine); `wait_for_subscribers` also waits until every topic played has a matched
+//! subscriber (what a test that must see every message needs).
 
 use std::collections::BTreeMap;
 use std::time::{Duration, Instant};
@@ -19,6 +21,7 @@ use snn_msgs::{AnyMessage, Topic};
 /// One topic's publisher, whatever its type.
 trait Playable {
     fn publish(&self, m: AnyMessage) -> Result<(), String>;
+    fn subscribers(&self, node: &ros2_client::Node) -> usize;
 }
 
 struct PlayTopic<T: Message> {
@@ -31,6 +34,9 @@ impl<T: TableMessage> Playable for PlayTopic<T> {
             format!("a {} message on a {} topic", other.ros_type(), T::ROS_TYPE)
         })?;
         self.publisher.publish(m).map_err(|e| format!("{e:?}"))
+    }
+    fn subscribers(&self, node: &ros2_client::Node) -> usize {
+        self.publisher.get_subscription_count(node)
     }
 }
 
@@ -86,6 +92,14 @@ pub enum PlayError {
     /// Starting a publisher failed.
     #[error(transparent)]
     Graph(#[from] GraphError),
+    /// `wait_for_subscribers` ran out with topics nobody subscribes to.
+    #[error("no subscriber matched {topics} within {seconds} s")]
+    NoSubscriber {
+        /// The topics, comma separated.
+        topics: String,
+        /// The limit.
+        seconds: f64,
+    },
     /// Publishing a message failed.
     #[error("publishing on {topic}: {reason}")]
     Publish {
@@ -98,13 +112,15 @@ pub enum PlayError {
 
 /// Publishes `messages` (`(relative topic, log time ns, message)`, in file order) from
 /// `node`: only those on `only` when given, each at `(log time − first log time) / rate`
-/// after `delay`. `progress` is called after each message with (done, total).
+/// after `delay` and, with `wait_for_subscribers`, after every played topic has a matched
+/// subscriber (at most that long). `progress` is called after each message with (done, total).
 pub fn play(
     node: &mut GraphNode,
     messages: &[(String, u64, AnyMessage)],
     only: Option<&[String]>,
     rate: f64,
     delay: Duration,
+    wait_for_subscribers: Option<Duration>,
     mut progress: impl FnMut(usize, usize),
 ) -> Result<PlayReport, PlayError> {
     if !(rate.is_finite() && rate > 0.0) {
@@ -126,6 +142,26 @@ pub fn play(
     };
     topics::visit_topics(&mut visit)?;
     let publishers = visit.made;
+    if let Some(limit) = wait_for_subscribers {
+        let deadline = Instant::now() + limit;
+        loop {
+            let alone: Vec<&str> = publishers
+                .iter()
+                .filter(|(_, p)| p.subscribers(node.node()) == 0)
+                .map(|(t, _)| *t)
+                .collect();
+            if alone.is_empty() {
+                break;
+            }
+            if Instant::now() >= deadline {
+                return Err(PlayError::NoSubscriber {
+                    topics: alone.join(", "),
+                    seconds: limit.as_secs_f64(),
+                });
+            }
+            std::thread::sleep(Duration::from_millis(20));
+        }
+    }
     std::thread::sleep(delay);
     let t0 = chosen.first().map_or(0, |(_, t, _)| *t);
     let start = Instant::now();
