@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Creates or updates the project's Python virtualenv at <repo>/.venv with the pinned packages
-# the cross-check tests use (rosbags, mcap, mcap-ros2-support; cyclonedds for DDS interop).
+# the cross-check tests use (rosbags, mcap, mcap-ros2-support; cyclonedds for DDS interop)
+# and the peer benchmark scripts/bench/peers.py uses (numpy, brian2, Cython).
 # Idempotent: when the venv already holds exactly these pins it returns at once.
 # Usage: scripts/python-env.sh        (prints the venv's python on success)
 set -euo pipefail
@@ -18,8 +19,12 @@ pins=(
   "lz4==4.4.*"
   "backports.zstd==1.8.*"
   "cyclonedds==11.0.*"
-  "numpy<3"
+  # brian2 2.9 (the newest) uses ndarray.ptp, which numpy 2.4 removed
+  "numpy<2.4"
   "scipy<2"
+  # scripts/bench/peers.py: Brian2 as a peer simulator (its cython target needs Cython and g++)
+  "brian2==2.9.*"
+  "Cython==3.*"
 )
 stamp="$venv/.snn-pins"
 wanted="$(printf '%s\n' "${pins[@]}")"
@@ -34,6 +39,6 @@ if [[ ! -x "$venv/bin/python" ]]; then
 fi
 "$venv/bin/python" -m pip install --quiet --disable-pip-version-check "${pins[@]}"
 # Fail here, not later in a test, if an import is broken.
-"$venv/bin/python" -c 'import rosbags, mcap, mcap_ros2, cyclonedds, numpy, scipy, zstandard, lz4.frame'
+"$venv/bin/python" -c 'import rosbags, mcap, mcap_ros2, cyclonedds, numpy, scipy, zstandard, lz4.frame, brian2, Cython'
 printf '%s\n' "$wanted" > "$stamp"
 echo "python env ready: $venv/bin/python"
