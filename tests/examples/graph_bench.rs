@@ -1,7 +1,10 @@
 //! Figures of the graph (release build, inside a loopback-only namespace):
 //!
 //! - lock-step robot steps per second through an `arena_sim` + `snn_controller` pair
-//!   (start_trial → the sim's `trial_end` line, steps ÷ wall time), with `--topics frame`
+//!   (start_trial → the sim's `trial_end` line, steps ÷ wall time), and per CPU second of the
+//!   three processes together (a figure that a loaded machine distorts much less than the wall
+//!   rate: a lock-step round trip is sequential, so on an idle machine the wall rate is at most
+//!   about this), with `--topics frame`
 //!   (sensor_frame / wheel_cmd / trial_status only) or `all` (every INTERFACES.md topic);
 //! - realtime mode: the controller's answer latency (sensor frame out → its wheel_cmd in, p50 /
 //!   p99) and the 64 ms step period's spread, as the sim measures them;
@@ -68,6 +71,17 @@ fn rss_kib() -> Option<u64> {
         .nth(1)?
         .parse()
         .ok()
+}
+
+/// CPU time (user + system, all threads) a process has used so far, in seconds, from
+/// `/proc/<pid>/stat` (fields 14 and 15, in USER_HZ = 100 ticks per second).
+fn cpu_s(pid: &str) -> Option<f64> {
+    let text = std::fs::read_to_string(format!("/proc/{pid}/stat")).ok()?;
+    // The command name (field 2) is in parentheses and may hold spaces: count after it.
+    let rest = &text[text.rfind(')')? + 2..];
+    let fields: Vec<&str> = rest.split_whitespace().collect();
+    let ticks = fields.get(11)?.parse::<u64>().ok()? + fields.get(12)?.parse::<u64>().ok()?;
+    Some(ticks as f64 / 100.0)
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -142,6 +156,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     // Lock-step: steps per second, each trial from its start_trial call to its trial_end line.
     let (mut steps, mut seconds) = (0u64, 0.0f64);
+    let pids = [
+        sim.pid().to_string(),
+        ctl.pid().to_string(),
+        "self".to_string(),
+    ];
+    let cpu = || pids.iter().map(|p| cpu_s(p)).collect::<Option<Vec<f64>>>();
+    let cpu0 = cpu();
     for k in 0..args.trials {
         let t0 = Instant::now();
         start(u64::from(k) + 1, k + 1, "lockstep")?;
@@ -149,6 +170,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         seconds += t0.elapsed().as_secs_f64();
         steps += end["steps"].as_u64().unwrap_or(0);
     }
+    let cpu_used: Option<Vec<f64>> = cpu0
+        .zip(cpu())
+        .map(|(a, b)| a.iter().zip(&b).map(|(x, y)| y - x).collect());
 
     // Realtime: let one trial run for the given number of 64 ms steps.
     start(99, 1000, "realtime")?;
@@ -169,7 +193,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?;
     let report = serde_json::json!({
         "topics": t,
-        "lockstep": {"trials": args.trials, "steps": steps, "seconds": seconds, "steps_per_s": steps as f64 / seconds},
+        "lockstep": {
+            "trials": args.trials, "steps": steps, "seconds": seconds,
+            "steps_per_s": steps as f64 / seconds,
+            "cpu_s": cpu_used.as_ref().map(|c| serde_json::json!({"arena_sim": c[0], "snn_controller": c[1], "client": c[2]})),
+            "steps_per_cpu_s": cpu_used.as_ref().map(|c| steps as f64 / c.iter().sum::<f64>()),
+        },
         "realtime": sim_summary["realtime"],
         "rss_kib": {"arena_sim": sim_summary["rss_kib"], "snn_controller": ctl_summary["rss_kib"], "client": rss_kib()},
     });
