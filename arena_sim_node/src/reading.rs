@@ -176,9 +176,201 @@ impl ArenaReading {
     }
 }
 
+/// One option of [`ArenaReading`] seen through its text names (any [`Choice`]).
+trait Slot {
+    fn value(&self) -> &'static str;
+    fn values(&self) -> Vec<&'static str>;
+    fn set(&mut self, text: &str) -> bool;
+}
+
+impl<C: Choice> Slot for C {
+    fn value(&self) -> &'static str {
+        self.name()
+    }
+    fn values(&self) -> Vec<&'static str> {
+        C::ALL.iter().map(|c| c.name()).collect()
+    }
+    fn set(&mut self, text: &str) -> bool {
+        match C::ALL.iter().find(|c| c.name() == text) {
+            Some(c) => {
+                *self = *c;
+                true
+            }
+            None => false,
+        }
+    }
+}
+
+/// A reading's text that cannot be read: the text, and what is wrong with it.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("reading `{text}`: {problem}")]
+pub struct ReadingTextError {
+    /// The text that was given.
+    pub text: String,
+    /// What is wrong, with the valid keys or values.
+    pub problem: String,
+}
+
+/// Splits a reading's text form into its `key=value` parts: `""` and `"spec"` have none;
+/// otherwise comma-separated parts, each key one of `keys` and at most once. The values are
+/// not checked here (the caller knows them). The one parser of the text form: the arena's,
+/// the controller's and the evolver's readings all go through it.
+///
+/// ```
+/// use arena_sim_node::reading::split_reading_text;
+/// let keys = ["light", "noise"];
+/// assert_eq!(split_reading_text("spec", &keys).unwrap(), vec![]);
+/// assert_eq!(split_reading_text(" noise=relative ", &keys).unwrap(), vec![("noise", "relative")]);
+/// assert!(split_reading_text("bulb=top-centre", &keys).unwrap_err().problem.contains("light, noise"));
+/// ```
+pub fn split_reading_text<'a>(
+    text: &'a str,
+    keys: &[&str],
+) -> Result<Vec<(&'a str, &'a str)>, ReadingTextError> {
+    let text = text.trim();
+    if text.is_empty() || text == "spec" {
+        return Ok(Vec::new());
+    }
+    let refuse = |problem: String| ReadingTextError {
+        text: text.to_owned(),
+        problem,
+    };
+    let mut parts: Vec<(&str, &str)> = Vec::new();
+    for part in text.split(',').map(str::trim) {
+        let Some((key, value)) = part.split_once('=') else {
+            return Err(refuse(format!(
+                "`{part}` is not key=value (write `spec`, or key=value[,key=value…] with keys {})",
+                keys.join(", ")
+            )));
+        };
+        let (key, value) = (key.trim(), value.trim());
+        if !keys.contains(&key) {
+            return Err(refuse(format!(
+                "unknown key `{key}`: expected one of {}",
+                keys.join(", ")
+            )));
+        }
+        if parts.iter().any(|(k, _)| *k == key) {
+            return Err(refuse(format!("key `{key}` given twice")));
+        }
+        parts.push((key, value));
+    }
+    Ok(parts)
+}
+
+impl ArenaReading {
+    /// The options' keys in the text form, in canonical order (the evolver's
+    /// `--reading` uses the same names).
+    pub const KEYS: [&'static str; 7] = [
+        "light",
+        "noise",
+        "ir",
+        "bump",
+        "bulb",
+        "crossbar",
+        "r1-in-phase2",
+    ];
+
+    fn slot(&self, key: &str) -> Option<&dyn Slot> {
+        Some(match key {
+            "light" => &self.light,
+            "noise" => &self.noise,
+            "ir" => &self.ir_range,
+            "bump" => &self.bump,
+            "bulb" => &self.bulb,
+            "crossbar" => &self.crossbar,
+            "r1-in-phase2" => &self.r1_in_phase2,
+            _ => return None,
+        })
+    }
+
+    fn slot_mut(&mut self, key: &str) -> Option<&mut dyn Slot> {
+        Some(match key {
+            "light" => &mut self.light,
+            "noise" => &mut self.noise,
+            "ir" => &mut self.ir_range,
+            "bump" => &mut self.bump,
+            "bulb" => &mut self.bulb,
+            "crossbar" => &mut self.crossbar,
+            "r1-in-phase2" => &mut self.r1_in_phase2,
+            _ => return None,
+        })
+    }
+}
+
+/// The text form: `spec`, or the changed options as `key=value` in [`ArenaReading::KEYS`]
+/// order (what `StartTrial.reading` carries).
+impl std::fmt::Display for ArenaReading {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let spec = ArenaReading::spec();
+        let changed: Vec<String> = ArenaReading::KEYS
+            .iter()
+            .filter_map(|key| {
+                let (value, base) = (self.slot(key)?.value(), spec.slot(key)?.value());
+                (value != base).then(|| format!("{key}={value}"))
+            })
+            .collect();
+        if changed.is_empty() {
+            f.write_str("spec")
+        } else {
+            f.write_str(&changed.join(","))
+        }
+    }
+}
+
+impl std::str::FromStr for ArenaReading {
+    type Err = ReadingTextError;
+    fn from_str(text: &str) -> Result<ArenaReading, ReadingTextError> {
+        let mut reading = ArenaReading::spec();
+        for (key, value) in split_reading_text(text, &ArenaReading::KEYS)? {
+            let Some(slot) = reading.slot_mut(key) else {
+                unreachable!("split_reading_text passes only ArenaReading::KEYS");
+            };
+            if !slot.set(value) {
+                return Err(ReadingTextError {
+                    text: text.trim().to_owned(),
+                    problem: format!(
+                        "unknown value `{value}` for `{key}`: expected one of {}",
+                        slot.values().join(", ")
+                    ),
+                });
+            }
+        }
+        Ok(reading)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The text form round-trips for every one-change reading, and bad text is refused
+    /// with what would be valid.
+    #[test]
+    fn the_text_form_round_trips_and_refuses_what_is_not_an_arena_option() {
+        assert_eq!(ArenaReading::spec().to_string(), "spec");
+        assert_eq!("".parse::<ArenaReading>().unwrap(), ArenaReading::spec());
+        for key in ArenaReading::KEYS {
+            let values = ArenaReading::spec().slot(key).unwrap().values();
+            for value in values.iter().skip(1) {
+                let text = format!("{key}={value}");
+                let r: ArenaReading = text.parse().unwrap();
+                assert_ne!(r, ArenaReading::spec(), "{text}");
+                assert_eq!(r.to_string(), text);
+            }
+        }
+        let r: ArenaReading = "crossbar=narrow, light=unoccluded".parse().unwrap();
+        assert_eq!(r.to_string(), "light=unoccluded,crossbar=narrow");
+        let err = |t: &str| t.parse::<ArenaReading>().unwrap_err().to_string();
+        assert!(
+            err("lowlow=stop").contains("unknown key `lowlow`"),
+            "{}",
+            err("lowlow=stop")
+        );
+        assert!(err("bump=jump").contains("reverse, reverse-at-once, refuse"));
+        assert!(err("light").contains("not key=value"));
+        assert!(err("ir=4cm,ir=7cm").contains("given twice"));
+    }
 
     #[test]
     fn the_default_of_every_option_is_model_md() {

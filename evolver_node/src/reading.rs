@@ -26,7 +26,7 @@
 use std::fmt;
 use std::str::FromStr;
 
-use arena_sim_node::reading::{ArenaReading, Choice};
+use arena_sim_node::reading::{split_reading_text, ArenaReading, Choice};
 use arena_sim_node::{reading_choice, Task};
 use serde::{Deserialize, Serialize};
 use snn_controller_node::action::LowLow;
@@ -271,36 +271,23 @@ fn reading_error(text: &str, problem: String) -> EvolverError {
 impl FromStr for Reading {
     type Err = EvolverError;
     fn from_str(text: &str) -> Result<Reading, EvolverError> {
-        let text = text.trim();
-        let mut reading = Reading::spec();
-        if text == "spec" {
-            return Ok(reading);
+        if text.trim().is_empty() {
+            return Err(reading_error(
+                text,
+                "empty: write `spec`, or key=value[,key=value…]".to_owned(),
+            ));
         }
-        let key_names = || KEYS.iter().map(|k| k.name).collect::<Vec<_>>().join(", ");
-        let mut seen: Vec<&str> = Vec::new();
-        for part in text.split(',').map(str::trim) {
-            let Some((name, value)) = part.split_once('=') else {
-                return Err(reading_error(
-                    text,
-                    format!(
-                        "`{part}` is not key=value (write `spec`, or key=value[,key=value…] with keys {})",
-                        key_names()
-                    ),
-                ));
-            };
+        let names: Vec<&str> = KEYS.iter().map(|k| k.name).collect();
+        let parts =
+            split_reading_text(text, &names).map_err(|e| reading_error(&e.text, e.problem))?;
+        let mut reading = Reading::spec();
+        for (name, value) in parts {
             let Some(key) = KEYS.iter().find(|k| k.name == name) else {
-                return Err(reading_error(
-                    text,
-                    format!("unknown key `{name}`: expected one of {}", key_names()),
-                ));
+                unreachable!("split_reading_text passes only the keys it was given");
             };
-            if seen.contains(&name) {
-                return Err(reading_error(text, format!("key `{name}` given twice")));
-            }
-            seen.push(key.name);
             if !(key.set)(&mut reading, value) {
                 return Err(reading_error(
-                    text,
+                    text.trim(),
                     format!(
                         "unknown value `{value}` for `{name}`: expected one of {}",
                         key.values().join(", ")
@@ -361,6 +348,25 @@ mod tests {
         let both: Reading = "lowlow=keep,crossbar=narrow".parse().unwrap();
         assert_eq!(both.gen0_tasks(), vec![Task::Phototaxis, Task::TMaze]);
         assert_eq!(Reading::spec().gen0_tasks().len(), 2);
+    }
+
+    /// The arena's keys are the nodes' (`StartTrial.reading`) in the same order, so the
+    /// arena part of a reading travels as its text and reads back the same.
+    #[test]
+    fn the_arena_part_travels_as_the_arenas_own_text() {
+        let ours: Vec<&str> = KEYS
+            .iter()
+            .map(|k| k.name)
+            .filter(|n| ArenaReading::KEYS.contains(n))
+            .collect();
+        assert_eq!(ours, ArenaReading::KEYS);
+        for r in Reading::one_change_alternatives() {
+            let wire = r.arena.to_string();
+            assert_eq!(wire.parse::<ArenaReading>().unwrap(), r.arena, "{r}");
+            if r.arena != ArenaReading::spec() {
+                assert_eq!(wire, r.to_string());
+            }
+        }
     }
 
     #[test]

@@ -152,13 +152,14 @@ ros_message!(
 );
 
 /// Request half of `srv/SetGenome.srv` (kept equal to the file by a test).
-pub const SET_GENOME_REQUEST_DEFINITION: &str = "string genome_json\nstring synapse_type\n";
+pub const SET_GENOME_REQUEST_DEFINITION: &str =
+    "string genome_json\nstring synapse_type\nstring low_low\n";
 /// Response half of `srv/SetGenome.srv`.
 pub const SET_GENOME_RESPONSE_DEFINITION: &str =
     "bool accepted\nstring message\nstring genome_id\n";
 /// Request half of `srv/StartTrial.srv`.
 pub const START_TRIAL_REQUEST_DEFINITION: &str =
-    "string task\nuint64 seed\nuint32 trial_id\nstring mode\n";
+    "string task\nuint64 seed\nuint32 trial_id\nstring mode\nstring reading\n";
 /// Response half of `srv/StartTrial.srv`.
 pub const START_TRIAL_RESPONSE_DEFINITION: &str =
     "bool accepted\nstring message\nfloat64 start_x\nfloat64 start_y\nfloat64 start_theta\n";
@@ -170,6 +171,9 @@ pub struct SetGenomeRequest {
     pub genome_json: String,
     /// `"unipolar"`, `"bipolar"` or `"constant"`.
     pub synapse_type: String,
+    /// The §4 (low, low) reading: `""` or `"forward"` (MODEL.md), `"stop"`, `"keep"`,
+    /// `"left"`, `"right"`.
+    pub low_low: String,
 }
 ros_message!(
     SetGenomeRequest,
@@ -221,6 +225,9 @@ pub struct StartTrialRequest {
     pub trial_id: u32,
     /// `"realtime"` or `"lockstep"`.
     pub mode: String,
+    /// The arena's reading (§5–§7): `""` or `"spec"` (MODEL.md), or `key=value` changes
+    /// (`arena_sim_node::reading::ArenaReading`'s text form).
+    pub reading: String,
 }
 ros_message!(
     StartTrialRequest,

@@ -124,6 +124,7 @@ fn cdr_bytes_equal_rosbags_serialize_cdr() {
     let set_req = SetGenomeRequest {
         genome_json: "{\"a\": 1}".into(),
         synapse_type: "unipolar".into(),
+        low_low: "keep".into(),
     };
     let set_resp = SetGenomeResponse {
         accepted: true,
@@ -135,6 +136,7 @@ fn cdr_bytes_equal_rosbags_serialize_cdr() {
         seed: 1 << 63,
         trial_id: 9,
         mode: "lockstep".into(),
+        reading: "light=unoccluded,bump=refuse".into(),
     };
     let start_resp = StartTrialResponse {
         accepted: true,

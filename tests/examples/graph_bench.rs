@@ -128,6 +128,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let req = SetGenomeRequest {
                 genome_json: genome.clone(),
                 synapse_type: "unipolar".into(),
+                low_low: String::new(),
             };
             let r = within(call_limit, set_genome.async_call_service(req))
                 .await
@@ -141,6 +142,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 seed,
                 trial_id,
                 mode: mode.into(),
+                reading: String::new(),
             };
             let r = within(call_limit, start_trial.async_call_service(req))
                 .await

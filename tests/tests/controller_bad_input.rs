@@ -90,6 +90,7 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
     let request = |json: &str, synapse: &str| SetGenomeRequest {
         genome_json: json.to_owned(),
         synapse_type: synapse.to_owned(),
+        low_low: String::new(),
     };
     // Every call below is idempotent (a refusal, or the same genome again): sent again while
     // unanswered, as the evolver does (graph_runtime::service).
@@ -192,6 +193,7 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
             seed,
             trial_id: 1,
             mode: "lockstep".into(),
+            reading: String::new(),
         };
         let resp = within(CALL, start_trial.async_call_service(req))
             .await

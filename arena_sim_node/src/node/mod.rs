@@ -23,7 +23,7 @@ mod stats;
 use std::str::FromStr;
 use std::time::{Duration, Instant};
 
-use arena_sim_node::{Task, Trial, WheelSpeeds};
+use arena_sim_node::{ArenaReading, Task, Trial, WheelSpeeds};
 use futures::{FutureExt, StreamExt};
 use graph_runtime::service::reply;
 use graph_runtime::{GraphNode, GraphOptions, Shutdown};
@@ -218,6 +218,10 @@ impl Sim {
             Ok(m) => m,
             Err(e) => return refuse(e),
         };
+        let reading: ArenaReading = match req.reading.parse() {
+            Ok(r) => r,
+            Err(e) => return refuse(e.to_string()),
+        };
         if let Some(old) = self.running.take() {
             tracing::warn!(
                 trial_id = old.id,
@@ -225,7 +229,7 @@ impl Sim {
                 "trial replaced before it ended"
             );
         }
-        let trial = Trial::new(task, req.seed);
+        let trial = Trial::with_reading(task, req.seed, reading);
         let pose = trial.observation().pose;
         self.latest = WheelSpeeds::default();
         self.last_tick = None;
@@ -238,21 +242,21 @@ impl Sim {
             resends: 0,
         });
         self.trials += 1;
-        println!(
-            "{}",
-            serde_json::json!({"trial_start": {"trial_id": req.trial_id, "task": task.as_str(), "seed": req.seed,
-            "mode": format!("{mode:?}").to_lowercase()}})
-        );
+        let mut line = serde_json::json!({"trial_start": {"trial_id": req.trial_id, "task": task.as_str(), "seed": req.seed,
+            "mode": format!("{mode:?}").to_lowercase()}});
+        if reading != ArenaReading::spec() {
+            line["trial_start"]["reading"] = reading.to_string().into();
+        }
+        println!("{line}");
         StartTrialResponse {
             accepted: true,
             message: format!(
-                "trial {} started: {} seed {} {:?}",
+                "trial {} started: {} seed {} {}, reading {reading}",
                 req.trial_id,
                 task.as_str(),
                 req.seed,
-                mode
-            )
-            .to_lowercase(),
+                format!("{mode:?}").to_lowercase(),
+            ),
             start_x: pose.x,
             start_y: pose.y,
             start_theta: pose.heading,

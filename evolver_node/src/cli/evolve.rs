@@ -76,13 +76,11 @@ impl BackendArgs {
         match self.backend {
             Backend::Inprocess => Ok(Box::new(InProcess::new(*reading))),
             Backend::Graph => {
-                refuse_graph_reading(reading)?;
                 let (opts, timeouts) = self.graph_setup()?;
-                Ok(Box::new(evolver_node::graph::GraphEvaluator::connect(
-                    &opts,
-                    &self.workers,
-                    timeouts,
-                )?))
+                Ok(Box::new(
+                    evolver_node::graph::GraphEvaluator::connect(&opts, &self.workers, timeouts)?
+                        .with_reading(*reading),
+                ))
             }
         }
     }
@@ -95,18 +93,6 @@ impl BackendArgs {
         let ns = self.workers.first().map_or("/", String::as_str);
         evolver_node::graph::Worker::connect(&opts, ns, timeouts).map_err(anyhow::Error::msg)
     }
-}
-
-/// The graph backend runs MODEL.md's reading only: the nodes do not take a reading yet, and
-/// a graph trial must equal the in-process one, so any other reading is refused.
-pub fn refuse_graph_reading(reading: &Reading) -> anyhow::Result<()> {
-    if !reading.is_spec() {
-        anyhow::bail!(
-            "--backend graph runs --reading spec only (the nodes do not take a reading yet); \
-             asked for `{reading}`: use --backend inprocess"
-        );
-    }
-    Ok(())
 }
 
 /// `generations.csv` is also rewritten (atomically) every this many generations, so a long

@@ -73,9 +73,6 @@ impl TrialArgs {
                 "--record records MODEL.md's reading only; drop it with --reading {reading}"
             );
         }
-        if self.backend.backend == Backend::Graph {
-            super::evolve::refuse_graph_reading(&reading)?;
-        }
         if self.backend.backend == Backend::Graph && self.path.is_some() {
             anyhow::bail!("--path records in process only: drop it with --backend graph (record the graph with a bag instead)");
         }

@@ -1,9 +1,10 @@
 //! The graph backend (feature `graph`): an [`Evaluator`] that makes every run over the ROS 2
 //! graph, through `arena_sim` + `snn_controller` worker pairs in their own namespaces
 //! (`/w0`, `/w1`, …, INTERFACES.md). The §6/§7 logic (which runs, which seeds, retests,
-//! combining run fitnesses) is the in-process runner's own [`evaluate_with`]; only "make one
-//! run" differs, so a graph evaluation equals the in-process one bit for bit (the simulator
-//! runs lock-step; fitness travels as float64).
+//! combining run fitnesses, "solved" under the reading) is the in-process runner's own
+//! [`evaluate_with_in`]; only "make one run" differs, so a graph evaluation equals the
+//! in-process one bit for bit under any reading (the simulator runs lock-step; fitness
+//! travels as float64; the nodes get the reading's options with each run).
 //!
 //! A batch is spread over the workers, one thread each; results come back in job order.
 //! A stalled run (a killed controller) is waited out and made again ([`worker::Worker::run`]).
@@ -23,10 +24,11 @@ use graph_runtime::GraphOptions;
 use snn_controller_node::genome::Genome;
 
 use crate::evaluator::{Evaluator, Job};
-use crate::runner::{evaluate_with, Evaluation};
+use crate::reading::{Reading, RetestState};
+use crate::runner::{evaluate_with_in, Evaluation};
 use crate::EvolverError;
 pub use record::{record_bag, GraphRecording, RecordStop, Tap};
-pub use worker::{Timeouts, Worker};
+pub use worker::{AttemptError, Timeouts, Worker};
 
 const BACKEND: &str = "graph";
 
@@ -37,11 +39,14 @@ const BACKEND: &str = "graph";
 /// use evolver_node::graph::{GraphEvaluator, Timeouts};
 /// # let genome: snn_controller_node::genome::Genome = unimplemented!();
 /// let opts = graph_runtime::GraphOptions::new("evolver").with_domain_id(Some(7));
-/// let mut graph = GraphEvaluator::connect(&opts, &["/w0".into(), "/w1".into()], Timeouts::default()).unwrap();
+/// let mut graph = GraphEvaluator::connect(&opts, &["/w0".into(), "/w1".into()], Timeouts::default())
+///     .unwrap()
+///     .with_reading("lowlow=stop".parse().unwrap());
 /// let eval = graph.evaluate(&genome, arena_sim_node::Task::TMaze, 1, 0).unwrap();
 /// ```
 pub struct GraphEvaluator {
     workers: Vec<Worker>,
+    reading: Reading,
 }
 
 impl GraphEvaluator {
@@ -67,7 +72,18 @@ impl GraphEvaluator {
                 message: "no worker namespaces given".into(),
             });
         }
-        Ok(GraphEvaluator { workers })
+        Ok(GraphEvaluator {
+            workers,
+            reading: Reading::spec(),
+        })
+    }
+
+    /// Evaluates under `reading` (MODEL.md's, `spec`, unless set): the nodes get its
+    /// (low, low) mapping and arena options with every run, and the retests and "solved"
+    /// follow it as in process.
+    pub fn with_reading(mut self, reading: Reading) -> GraphEvaluator {
+        self.reading = reading;
+        self
     }
 
     /// Runs made again after a failure, over all workers.
@@ -82,20 +98,39 @@ fn evaluate_on(
     task: Task,
     seed: u64,
     individual: u64,
+    reading: &Reading,
 ) -> Result<Evaluation, EvolverError> {
     genome
         .validate()
         .map_err(|source| EvolverError::Genome { individual, source })?;
     let json = genome.to_json();
-    evaluate_with(task, seed, individual, |start| {
-        worker
-            .run(&json, genome, start)
-            .map_err(|e| EvolverError::Backend {
-                backend: BACKEND,
-                individual,
-                message: format!("worker {} run {}: {e}", worker.namespace(), start.run),
-            })
-    })
+    let keep_state = reading.evaluation.retests == RetestState::KeptState;
+    let mut restarts = 0;
+    loop {
+        let mut state_lost = false;
+        let result = evaluate_with_in(task, seed, individual, reading.evaluation.solved, |start| {
+            let carried = keep_state && start.run > 0;
+            worker
+                .run(&json, genome, start, reading, carried)
+                .map_err(|e| {
+                    state_lost = matches!(e, AttemptError::StateLost { .. });
+                    EvolverError::Backend {
+                        backend: BACKEND,
+                        individual,
+                        message: format!("worker {} run {}: {e}", worker.namespace(), start.run),
+                    }
+                })
+        });
+        // A kept-state retest cannot be made again alone: the whole evaluation is.
+        if state_lost && restarts < worker.timeouts().attempts {
+            restarts += 1;
+            worker.reruns += 1;
+            tracing::warn!(worker = %worker.namespace(), individual, restarts,
+                "a kept-state retest failed: making the evaluation again from run 0");
+            continue;
+        }
+        return result;
+    }
 }
 
 impl Evaluator for GraphEvaluator {
@@ -116,6 +151,7 @@ impl Evaluator for GraphEvaluator {
             task,
             experiment_seed,
             individual,
+            &self.reading,
         )
     }
 
@@ -126,6 +162,7 @@ impl Evaluator for GraphEvaluator {
         experiment_seed: u64,
     ) -> Result<Vec<Evaluation>, EvolverError> {
         let next = AtomicUsize::new(0);
+        let reading = &self.reading;
         let results: Vec<Mutex<Option<Result<Evaluation, EvolverError>>>> =
             jobs.iter().map(|_| Mutex::new(None)).collect();
         std::thread::scope(|scope| {
@@ -134,7 +171,14 @@ impl Evaluator for GraphEvaluator {
                 scope.spawn(move || loop {
                     let k = next.fetch_add(1, Ordering::SeqCst);
                     let Some(job) = jobs.get(k) else { break };
-                    let r = evaluate_on(worker, job.genome, task, experiment_seed, job.individual);
+                    let r = evaluate_on(
+                        worker,
+                        job.genome,
+                        task,
+                        experiment_seed,
+                        job.individual,
+                        reading,
+                    );
                     let failed = r.is_err();
                     if let Ok(mut slot) = results[k].lock() {
                         *slot = Some(r);

@@ -39,6 +39,7 @@ use crate::bag_recorder::{
     finish_bag, sim_topics, Completion, MessageSink, RunSpan, TrialBag, TrialInfo,
     CONTROLLER_TOPICS,
 };
+use crate::reading::Reading;
 use crate::recorder::RunStart;
 use crate::runner::{evaluate_with, Evaluation, RunResult, ROBOT_STEP_NS};
 use crate::EvolverError;
@@ -312,7 +313,9 @@ impl Worker {
         tap.drain();
         let trial_id = start.run;
         let mut incoming = tap.messages();
-        self.begin(genome_json, genome, start, trial_id).await?;
+        // Recording is MODEL.md's reading only (the CLI refuses others).
+        self.begin(Some(genome_json), genome, start, trial_id, &Reading::spec())
+            .await?;
         let mut capture = Capture::default();
         let mut last: Option<TrialStatus> = None;
         let mut phase2_from = None;

@@ -2,6 +2,11 @@
 //! driven through their services and the `trial_status` topic. A run is set_genome (which
 //! also resets the network) → start_trial (lock-step) → `trial_status` until `done`.
 //!
+//! Readings: the (low, low) mapping travels in `SetGenome.low_low`, the arena's options in
+//! `StartTrial.reading`. A T-maze retest under `retests=kept-state` skips set_genome, so the
+//! controller's network goes on from where the previous run left it (a new trial id starts
+//! a fresh wheel mapping there, as a new run does in process).
+//!
 //! Recovery: when a run stalls (no status of the trial for `stall` — a controller was killed,
 //! say), the worker waits for the pair to be reachable again (a restarted process) and makes
 //! the same run again from the start: same genome, same seed ⇒ the same result as an
@@ -19,6 +24,7 @@ use snn_msgs::{
     topics, SetGenomeRequest, SetGenomeResponse, StartTrialRequest, StartTrialResponse, TrialStatus,
 };
 
+use crate::reading::Reading;
 use crate::recorder::RunStart;
 use crate::runner::RunResult;
 
@@ -86,6 +92,15 @@ pub enum AttemptError {
         /// How long it was awaited.
         seconds: f64,
     },
+    /// A run that goes on from the previous run's network state (`retests=kept-state`)
+    /// failed: the state it needed is gone, so only the whole evaluation can be made again.
+    #[error("run {run} went on from the previous run's network state and failed ({cause}): the evaluation is made again from run 0")]
+    StateLost {
+        /// The run that failed.
+        run: u32,
+        /// Why.
+        cause: String,
+    },
     /// DDS reported an error.
     #[error("{what}: {reason}")]
     Dds {
@@ -104,6 +119,7 @@ impl AttemptError {
             AttemptError::Refused { .. }
                 | AttemptError::Silent { .. }
                 | AttemptError::NoPublisher { .. }
+                | AttemptError::StateLost { .. }
         )
     }
 }
@@ -256,8 +272,11 @@ impl Worker {
         Ok(())
     }
 
-    /// Makes run `start` of `genome`, again after failures: at least `attempts` times, and for
-    /// as long as `reachable` after the first failure. (A killed controller's reader stays
+    /// Makes run `start` of `genome` under `reading`, again after failures: at least
+    /// `attempts` times, and for as long as `reachable` after the first failure. With
+    /// `carried` (a retest under `retests=kept-state`) the genome is not sent again and the
+    /// run goes on from the controller's network state; such a run is not made again, its
+    /// failure is [`AttemptError::StateLost`]. (A killed controller's reader stays
     /// matched until its participant lease ends, 50 s with rustdds; until then the sim's
     /// reliable sensor_frame writer has a full send window and its frames are dropped, so a
     /// restarted controller gets no frame for up to that long.)
@@ -266,12 +285,21 @@ impl Worker {
         genome_json: &str,
         genome: &Genome,
         start: &RunStart,
+        reading: &Reading,
+        carried: bool,
     ) -> Result<RunResult, AttemptError> {
         let mut attempt = 1;
         let mut first_failure: Option<Instant> = None;
+        let load = (!carried).then_some(genome_json);
         loop {
-            match smol::block_on(self.attempt(genome_json, genome, start)) {
+            match smol::block_on(self.attempt(load, genome, start, reading)) {
                 Ok(r) => return Ok(r),
+                Err(e) if carried => {
+                    return Err(AttemptError::StateLost {
+                        run: start.run,
+                        cause: e.to_string(),
+                    })
+                }
                 Err(e)
                     if e.retryable()
                         && (attempt < self.timeouts.attempts
@@ -290,19 +318,35 @@ impl Worker {
         }
     }
 
-    /// Starts run `start` of `genome` as trial `trial_id`: set_genome (which also resets the
-    /// network), then start_trial in lock-step.
+    /// Starts run `start` of `genome` as trial `trial_id` under `reading`: set_genome (which
+    /// also resets the network; skipped when `genome_json` is `None`, the network going on
+    /// as it is), then start_trial in lock-step.
     pub(crate) async fn begin(
         &self,
-        genome_json: &str,
+        genome_json: Option<&str>,
         genome: &Genome,
         start: &RunStart,
         trial_id: u32,
+        reading: &Reading,
+    ) -> Result<(), AttemptError> {
+        if let Some(json) = genome_json {
+            self.load(json, genome, reading).await?;
+        }
+        self.start(start, trial_id, reading).await
+    }
+
+    /// set_genome with the reading's (low, low) mapping.
+    async fn load(
+        &self,
+        genome_json: &str,
+        genome: &Genome,
+        reading: &Reading,
     ) -> Result<(), AttemptError> {
         let call = self.timeouts.call;
         let req = SetGenomeRequest {
             genome_json: genome_json.to_owned(),
             synapse_type: genome.synapse.as_str().to_owned(),
+            low_low: reading.low_low.to_string(),
         };
         if req.genome_json.len() > MAX_GENOME_JSON_BYTES {
             return Err(AttemptError::Refused {
@@ -334,11 +378,23 @@ impl Worker {
                 message: resp.message,
             });
         }
+        Ok(())
+    }
+
+    /// start_trial in lock-step with the reading's arena options.
+    async fn start(
+        &self,
+        start: &RunStart,
+        trial_id: u32,
+        reading: &Reading,
+    ) -> Result<(), AttemptError> {
+        let call = self.timeouts.call;
         let req = StartTrialRequest {
             task: start.task.as_str().into(),
             seed: start.seed,
             trial_id,
             mode: "lockstep".into(),
+            reading: reading.arena.to_string(),
         };
         let resp = within(
             call,
@@ -361,14 +417,16 @@ impl Worker {
 
     async fn attempt(
         &mut self,
-        genome_json: &str,
+        genome_json: Option<&str>,
         genome: &Genome,
         start: &RunStart,
+        reading: &Reading,
     ) -> Result<RunResult, AttemptError> {
         self.next_trial_id = self.next_trial_id.wrapping_add(1);
         let trial_id = self.next_trial_id;
         let mut statuses = Box::pin(self.status.async_stream());
-        self.begin(genome_json, genome, start, trial_id).await?;
+        self.begin(genome_json, genome, start, trial_id, reading)
+            .await?;
         let mut phase2_from = None;
         let mut last_seen = Instant::now();
         loop {

@@ -62,6 +62,7 @@ pub fn run(args: &RunArgs, ros: &RosArgs) -> anyhow::Result<()> {
         let req = SetGenomeRequest {
             genome_json: text,
             synapse_type: genome.synapse.as_str().to_owned(),
+            low_low: String::new(),
         };
         let resp = controller.set_genome(&req);
         anyhow::ensure!(resp.accepted, "genome {}: {}", path.display(), resp.message);

@@ -2,7 +2,7 @@
 //! they are unit-tested here: decode a request or message, call the core (`Genome::from_json`,
 //! `Network::robot_step`), encode the answer. The node loop (`super`) only moves messages.
 
-use snn_controller_node::action::WHEEL_SPEED_MAX;
+use snn_controller_node::action::{Drive, LowLow, WHEEL_SPEED_MAX};
 use snn_controller_node::genome::{Genome, SynapseType};
 use snn_controller_node::messages::{
     controller_messages, inputs_from_standard, ControllerMessages, InputWarning,
@@ -11,11 +11,24 @@ use snn_controller_node::network::{Network, StepReport};
 use snn_msgs::units::Clamped;
 use snn_msgs::{SensorFrame, SetGenomeRequest, SetGenomeResponse};
 
-/// The loaded controller: its genome, running network and id.
+/// The loaded controller: its genome, running network and id, and its §4 (low, low)
+/// mapping with the trial it is driving (a new trial starts a fresh [`Drive`]; the
+/// network's state is only reset by `set_genome` and `reset`).
 #[derive(Debug)]
 struct Loaded {
     network: Network,
     id: String,
+    low_low: LowLow,
+    drive: Drive,
+    /// Frame mode: the trial `drive` belongs to.
+    drive_trial: Option<u32>,
+}
+
+impl Loaded {
+    fn restart_drive(&mut self, trial: Option<u32>) {
+        self.drive = Drive::new(self.low_low, WHEEL_SPEED_MAX);
+        self.drive_trial = trial;
+    }
 }
 
 /// Everything one robot step sends out (wheel_cmd, cmd_vel, network_activity).
@@ -62,13 +75,9 @@ pub fn clamp_scaled(v: f64) -> Clamped {
     }
 }
 
-fn answer(report: &StepReport, step: u64, stamp_ns: u64) -> Answer {
-    controller_messages(
-        report,
-        step,
-        report.action.wheel_speeds(WHEEL_SPEED_MAX),
-        stamp_ns,
-    )
+fn answer(report: &StepReport, drive: &mut Drive, step: u64, stamp_ns: u64) -> Answer {
+    let wheels = drive.wheels(report.action, report.output_spikes);
+    controller_messages(report, step, wheels, stamp_ns)
 }
 
 impl Controller {
@@ -90,6 +99,13 @@ impl Controller {
             Ok(t) => t,
             Err(e) => return refuse(format!("synapse_type: {e}")),
         };
+        let low_low: LowLow = match req.low_low.as_str() {
+            "" => LowLow::default(),
+            text => match text.parse() {
+                Ok(l) => l,
+                Err(e) => return refuse(format!("low_low: {e}")),
+            },
+        };
         let genome = match Genome::from_json(&req.genome_json) {
             Ok(g) => g,
             Err(e) => return refuse(format!("genome refused: {e}")),
@@ -103,15 +119,21 @@ impl Controller {
         }
         let id = genome_id(&genome);
         let network = Network::new(&genome);
-        let message = format!(
+        let mut message = format!(
             "accepted: {} hidden, {} synapses, {}",
             genome.hidden_count(),
             network.synapse_count(),
             wanted.as_str()
         );
+        if low_low != LowLow::default() {
+            message.push_str(&format!(", (low, low) → {low_low}"));
+        }
         self.loaded = Some(Loaded {
             network,
             id: id.clone(),
+            low_low,
+            drive: Drive::new(low_low, WHEEL_SPEED_MAX),
+            drive_trial: None,
         });
         self.after_reset();
         SetGenomeResponse {
@@ -128,6 +150,7 @@ impl Controller {
             .as_mut()
             .ok_or_else(|| "no genome loaded: call set_genome first".to_owned())?;
         loaded.network.reset();
+        loaded.restart_drive(None);
         let id = loaded.id.clone();
         self.after_reset();
         Ok(format!("network {id} reset"))
@@ -148,6 +171,9 @@ impl Controller {
             }
         }
         let loaded = self.loaded.as_mut()?;
+        if loaded.drive_trial != Some(frame.trial_id) {
+            loaded.restart_drive(Some(frame.trial_id));
+        }
         let mut inputs = frame.network_inputs();
         let mut clamped = Vec::new();
         for (k, v) in inputs.iter_mut().enumerate() {
@@ -158,7 +184,12 @@ impl Controller {
             *v = c.value;
         }
         let report = loaded.network.robot_step(&inputs);
-        let a = answer(&report, frame.step, frame.header.stamp.to_nanos());
+        let a = answer(
+            &report,
+            &mut loaded.drive,
+            frame.step,
+            frame.header.stamp.to_nanos(),
+        );
         self.last = Some((key, a.clone()));
         Some((a, clamped))
     }
@@ -184,7 +215,7 @@ impl Controller {
         let ranges = [physical[3], physical[4], physical[5]];
         let (inputs, warnings) = inputs_from_standard(ranges, lux);
         let report = loaded.network.robot_step(&inputs);
-        let a = answer(&report, self.standard_steps, stamp_ns);
+        let a = answer(&report, &mut loaded.drive, self.standard_steps, stamp_ns);
         self.standard_steps += 1;
         Some((a, warnings))
     }
@@ -206,6 +237,7 @@ mod tests {
         SetGenomeRequest {
             genome_json: json.to_owned(),
             synapse_type: synapse.to_owned(),
+            low_low: String::new(),
         }
     }
 
@@ -240,6 +272,39 @@ mod tests {
         assert_eq!(a.wheel_cmd.header.stamp, frame(0, 1.0).header.stamp);
         assert_eq!(a.cmd_vel.angular.z, 0.0205 * (2.85 - 1.425) / 0.052);
         assert!(a.network_activity.output_spikes[0] >= 11);
+    }
+
+    /// §4 readings over the wire: a silent network (no light) drives forward under
+    /// MODEL.md, stands still under `stop`; under `keep` a new trial starts stopped again
+    /// after a left turn; an unknown value is refused and the old genome stays.
+    #[test]
+    fn the_low_low_reading_comes_with_the_genome_and_a_new_trial_restarts_it() {
+        let mut c = Controller::default();
+        let with = |low_low: &str| SetGenomeRequest {
+            low_low: low_low.to_owned(),
+            ..req(&genome_json("unipolar"), "unipolar")
+        };
+        let wheels = |a: Answer| (a.wheel_cmd.left, a.wheel_cmd.right);
+        assert!(c.set_genome(&with("")).accepted);
+        assert_eq!(wheels(c.on_frame(&frame(0, 0.0)).unwrap().0), (2.85, 2.85));
+        let resp = c.set_genome(&with("stop"));
+        assert!(resp.accepted && resp.message.contains("stop"), "{resp:?}");
+        assert_eq!(wheels(c.on_frame(&frame(0, 0.0)).unwrap().0), (0.0, 0.0));
+        assert!(c.set_genome(&with("keep")).accepted);
+        assert_eq!(wheels(c.on_frame(&frame(0, 1.0)).unwrap().0), (1.425, 2.85));
+        assert_eq!(wheels(c.on_frame(&frame(1, 0.0)).unwrap().0), (1.425, 2.85));
+        let next_trial = SensorFrame {
+            trial_id: 2,
+            ..frame(0, 0.0)
+        };
+        assert_eq!(wheels(c.on_frame(&next_trial).unwrap().0), (0.0, 0.0));
+        let id = c.genome_id().unwrap().to_owned();
+        let bad = c.set_genome(&with("halt"));
+        assert!(
+            !bad.accepted && bad.message.contains("forward, stop, keep"),
+            "{bad:?}"
+        );
+        assert_eq!(c.genome_id(), Some(id.as_str()));
     }
 
     #[test]

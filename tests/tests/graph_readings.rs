@@ -1,0 +1,113 @@
+//! Issue 9: a trial under any reading is the same over the graph as in process. For `spec`
+//! and every one-change alternative (docs/model-notes/readings.md), `evolver_node trial
+//! --reading R --backend graph` through one lock-step `arena_sim` + `snn_controller` pair
+//! prints the same JSON as `evolver_node trial --reading R` in process: the (low, low)
+//! mapping reaches the controller with the genome (`SetGenome.low_low`), the arena's options
+//! reach the simulator with the trial (`StartTrial.reading`), and the retests and "solved"
+//! follow the reading in the evolver. The test also checks that each arena and controller
+//! reading changed the trial (so the reading really travelled).
+//!
+//! Real processes, inside a loopback-only namespace (scripts/in-netns.sh); needs the workspace
+//! binaries built (the release ones are used when present).
+
+use graph_tests::graph::{evolver, pair};
+use graph_tests::{domains, require_loopback_netns};
+
+const DOMAIN: u16 = domains::READINGS;
+
+fn genome(name: &str) -> String {
+    format!("{}/genomes/{name}.genome.json", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// `trial` of `genome` on `task` (seed 1) under `reading`, in process, then over the pair.
+fn both(task: &str, genome: &str, reading: &str) -> (String, String) {
+    let args = [
+        "trial",
+        "--task",
+        task,
+        "--genome",
+        genome,
+        "--seed",
+        "1",
+        "--reading",
+        reading,
+    ];
+    let local = evolver(&args);
+    let d = DOMAIN.to_string();
+    let mut graph_args = args.to_vec();
+    graph_args.extend(["--backend", "graph", "--workers", "/w0", "--domain-id", &d]);
+    (local, evolver(&graph_args))
+}
+
+fn steps(json: &str) -> u64 {
+    let v: serde_json::Value = serde_json::from_str(json).unwrap();
+    v["steps"].as_u64().unwrap()
+}
+
+#[test]
+fn every_reading_gives_the_same_trial_over_the_graph_as_in_process() {
+    if let Err(e) = require_loopback_netns() {
+        panic!("{e}");
+    }
+    let (_sim, _ctl) = pair(
+        DOMAIN,
+        "/w0",
+        &["--topics", "frame"],
+        &["--topics", "frame"],
+    )
+    .unwrap();
+    let solver = genome("tmaze-constant-solver");
+    let (spec_local, spec_graph) = both("tmaze", &solver, "spec");
+    assert_eq!(spec_graph, spec_local, "spec: graph ≠ in process");
+    let spec_steps = steps(&spec_local);
+    // Every one-change alternative (issue 9's table), on the T-maze solver.
+    let alternatives = [
+        ("lowlow=stop", true),
+        ("lowlow=keep", true),
+        ("lowlow=left", true),
+        ("lowlow=right", true),
+        ("light=unoccluded", true),
+        ("noise=relative", true),
+        ("ir=4cm", true),
+        ("bump=reverse-at-once", true),
+        ("bump=refuse", true),
+        ("bulb=top-centre", true),
+        ("crossbar=narrow", true),
+        ("r1-in-phase2=ends-run", true),
+        ("retests=kept-state", true),
+        // How "solved" and "gens to solve" are counted: the same runs.
+        ("solved=first-run", false),
+        ("gens-to-solve=from-first-r1", false),
+    ];
+    for (reading, changes_the_trial) in alternatives {
+        let (local, graph) = both("tmaze", &solver, reading);
+        assert_eq!(graph, local, "{reading}: graph ≠ in process");
+        assert!(
+            local.contains(&format!("\"reading\": \"{reading}\"")),
+            "{local}"
+        );
+        assert_eq!(
+            steps(&local) != spec_steps,
+            changes_the_trial,
+            "{reading}: {} steps vs spec's {spec_steps}",
+            steps(&local)
+        );
+    }
+    // Plastic synapses carried from run to run, and readings combined.
+    let plastic = genome("tmaze-unipolar-r1");
+    for reading in ["retests=kept-state", "lowlow=keep,r1-in-phase2=ends-run"] {
+        let (local, graph) = both("tmaze", &plastic, reading);
+        assert_eq!(graph, local, "unipolar {reading}: graph ≠ in process");
+    }
+    // The phototaxis arena under the §5 readings.
+    let photo = genome("phototaxis-unipolar-solver");
+    for reading in [
+        "light=unoccluded",
+        "noise=relative",
+        "ir=4cm",
+        "bump=refuse",
+    ] {
+        let (local, graph) = both("phototaxis", &photo, reading);
+        assert_eq!(graph, local, "phototaxis {reading}: graph ≠ in process");
+    }
+}
