@@ -3,6 +3,7 @@
 
 mod evolve;
 mod files;
+mod readings;
 mod record;
 mod replay;
 mod replicate;
@@ -50,6 +51,8 @@ pub enum Command {
     Report(report::ReportArgs),
     /// Re-create generation 0 under readings and compare it with the paper's figures.
     Screen(screen::ScreenArgs),
+    /// Write READINGS.md: the paper's claims under each reading's study, beside `spec`'s.
+    Readings(readings::ReadingsArgs),
 }
 
 /// Validates the arguments of the chosen subcommand and runs it.
@@ -62,6 +65,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Replicate(args) => replicate::run(args.validate()?),
         Command::Report(args) => report::run(args),
         Command::Screen(args) => screen::run(args.validate()?),
+        Command::Readings(args) => readings::run(args),
     }
 }
 

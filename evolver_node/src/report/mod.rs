@@ -16,6 +16,7 @@
 pub mod figures;
 pub mod gen0;
 pub mod paper;
+pub mod readings;
 pub mod routes;
 pub mod tables;
 
@@ -326,4 +327,4 @@ pub fn runs_csv(runs: &[RunData]) -> String {
 
 #[cfg(test)]
 #[path = "tests.rs"]
-mod tests;
+pub(crate) mod tests;

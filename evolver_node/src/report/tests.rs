@@ -20,7 +20,7 @@ fn stats(generation: u64, best: f64, psi: f64) -> GenerationStats {
     }
 }
 
-fn run(
+pub(crate) fn run(
     task: Task,
     synapse: SynapseType,
     repeat: u32,

@@ -1,0 +1,111 @@
+//! `evolver_node readings`: READINGS.md, the paper's claims under each reading side by side
+//! ([`evolver_node::report::readings`]). Reads the `spec` study, every study folder under
+//! `--studies` (a folder holding a `replicate` manifest) and the screen's CSV, and writes one
+//! markdown file. Unfinished studies are included with their run counts.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context};
+use clap::Args;
+use evolver_node::report::readings::{markdown, parse_screen_csv, Study};
+
+use super::files::write_atomic;
+use super::replicate::MANIFEST;
+use super::report::{load, Inputs};
+
+/// Arguments of `readings`.
+#[derive(Debug, Args)]
+pub struct ReadingsArgs {
+    /// The study under MODEL.md's reading (`spec`), compared with the others.
+    #[arg(long, default_value = "results")]
+    pub spec: PathBuf,
+    /// The folder whose sub-folders are studies under other readings
+    /// (`replicate --reading R --out DIR/<name>`).
+    #[arg(long, default_value = "results/readings")]
+    pub studies: PathBuf,
+    /// The screen's folder (`screen --out`; its `screen.csv` is read). Default:
+    /// STUDIES/screen; the section is left out when it has no screen.csv.
+    #[arg(long)]
+    pub screen: Option<PathBuf>,
+    /// The file to write.
+    #[arg(long, default_value = "results/READINGS.md")]
+    pub out: PathBuf,
+}
+
+/// The study folders under `root`, by name.
+fn study_dirs(root: &Path) -> anyhow::Result<Vec<PathBuf>> {
+    let mut dirs: Vec<PathBuf> = fs::read_dir(root)
+        .with_context(|| format!("cannot read the studies folder {}", root.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.join(MANIFEST).is_file())
+        .collect();
+    dirs.sort();
+    Ok(dirs)
+}
+
+/// Whether a study folder holds a finished run (`runs/<run>/summary.json`).
+fn has_a_complete_run(dir: &Path) -> bool {
+    fs::read_dir(dir.join("runs")).is_ok_and(|entries| {
+        entries
+            .filter_map(Result::ok)
+            .any(|e| e.path().join("summary.json").is_file())
+    })
+}
+
+/// Writes READINGS.md.
+pub fn run(args: ReadingsArgs) -> anyhow::Result<()> {
+    let spec =
+        load(&args.spec).with_context(|| format!("the spec study {}", args.spec.display()))?;
+    if !spec.config.reading.is_spec() {
+        bail!(
+            "--spec {} was run under `{}`, not `spec`",
+            args.spec.display(),
+            spec.config.reading
+        );
+    }
+    let mut loaded: Vec<(String, Inputs)> = vec![(args.spec.display().to_string(), spec)];
+    for dir in study_dirs(&args.studies)? {
+        if !has_a_complete_run(&dir) {
+            eprintln!("{}: no complete run yet, left out", dir.display());
+            continue;
+        }
+        loaded.push((dir.display().to_string(), load(&dir)?));
+    }
+    let screen_dir = args
+        .screen
+        .clone()
+        .unwrap_or_else(|| args.studies.join("screen"));
+    let screen_csv = screen_dir.join("screen.csv");
+    let screen = if screen_csv.is_file() {
+        let text = fs::read_to_string(&screen_csv)
+            .with_context(|| format!("cannot read {}", screen_csv.display()))?;
+        Some(
+            parse_screen_csv(&text)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", screen_csv.display()))?,
+        )
+    } else if args.screen.is_some() {
+        bail!("{} does not exist", screen_csv.display());
+    } else {
+        None
+    };
+    let studies: Vec<Study<'_>> = loaded
+        .iter()
+        .map(|(name, i)| Study {
+            name,
+            reading: &i.config.reading,
+            runs: &i.runs,
+            planned: i.planned,
+            synapses: &i.config.synapses,
+        })
+        .collect();
+    let text = markdown(&studies, screen.as_deref());
+    write_atomic(&args.out, text.as_bytes())?;
+    eprintln!(
+        "wrote {} ({} studies{})",
+        args.out.display(),
+        studies.len(),
+        if screen.is_some() { ", the screen" } else { "" }
+    );
+    Ok(())
+}
