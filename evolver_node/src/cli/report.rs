@@ -10,6 +10,7 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
+use arena_sim_node::geometry::Arena;
 use arena_sim_node::Task;
 use clap::Args;
 use evolver_node::ga::initial_genomes;
@@ -308,7 +309,8 @@ enum Figure<'a> {
         task: Task,
         rates: bool,
     },
-    Paths(&'a [Trace<'a>]),
+    /// The paths, in the T-maze of the replication's reading.
+    Paths(&'a [Trace<'a>], &'a Arena),
     Weights(&'a [Trace<'a>]),
 }
 
@@ -331,10 +333,11 @@ impl Figure<'_> {
                 };
                 figures::draw_generations(root, title, runs, *task, synapses, &panels)
             }
-            Figure::Paths(t) => figures::draw_paths(
+            Figure::Paths(t, arena) => figures::draw_paths(
                 root,
                 "Figure 9: best T-maze controller of each type, run 0",
                 t,
+                arena,
             ),
             Figure::Weights(t) => figures::draw_weights(
                 root,
@@ -449,7 +452,10 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
         draw_both(
             &figures_dir,
             "fig9_tmaze_paths",
-            &Figure::Paths(&traces),
+            &Figure::Paths(
+                &traces,
+                &Arena::for_reading(Task::TMaze, &inputs.config.reading.arena),
+            ),
             runs,
             &synapses,
         )?;

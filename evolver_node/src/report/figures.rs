@@ -178,6 +178,7 @@ fn draw_tmaze<DB: DrawingBackend>(
     caption: &str,
     traces: &[Trace<'_>],
     phase: u8,
+    arena: &Arena,
 ) -> DrawResult
 where
     DB::ErrorType: 'static,
@@ -204,7 +205,6 @@ where
             .zip([-0.97, 0.83])
             .map(|(t, x)| Text::new(*t, (x, 0.95), ("sans-serif", 14))),
     )?;
-    let arena = Arena::for_task(Task::TMaze);
     chart.draw_series(
         arena
             .walls()
@@ -249,11 +249,13 @@ where
 }
 
 /// Figure 9: the best T-maze controller of each type, its run 0 before the switch (phase 1,
-/// to R1) and after it (phase 2, to R2).
+/// to R1) and after it (phase 2, to R2), in `arena` (the T-maze of the runs' reading:
+/// `Arena::for_reading`).
 pub fn draw_paths<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
     traces: &[Trace<'_>],
+    arena: &Arena,
 ) -> DrawResult
 where
     DB::ErrorType: 'static,
@@ -261,8 +263,14 @@ where
     root.fill(&WHITE)?;
     let root = root.titled(title, ("sans-serif", 20))?;
     let halves = root.split_evenly((1, 2));
-    draw_tmaze(&halves[0], "(a) phase 1: start to R1", traces, 1)?;
-    draw_tmaze(&halves[1], "(b) after the switch: start to R2", traces, 2)?;
+    draw_tmaze(&halves[0], "(a) phase 1: start to R1", traces, 1, arena)?;
+    draw_tmaze(
+        &halves[1],
+        "(b) after the switch: start to R2",
+        traces,
+        2,
+        arena,
+    )?;
     root.present()?;
     Ok(())
 }
