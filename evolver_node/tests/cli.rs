@@ -150,3 +150,66 @@ fn trial_reruns_identically_and_writes_its_path() {
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("cannot read genome file"));
 }
+
+/// `screen` goes on after an interruption: given the populations an earlier screen had
+/// finished (`populations.partial.csv`), it scores only the rest and writes the same tables
+/// as an uninterrupted screen; a resume with other settings is refused.
+#[test]
+fn an_interrupted_screen_goes_on_and_gives_the_same_tables() {
+    let dir = tempfile::tempdir().unwrap();
+    let (whole, resumed) = (dir.path().join("whole"), dir.path().join("resumed"));
+    let screen = |out: &Path, population: &str| {
+        run(
+            &[
+                "screen",
+                "--repeats",
+                "1",
+                "--population",
+                population,
+                "--reading",
+                "lowlow=stop",
+                "--jobs",
+                "2",
+                "--out",
+                out.to_str().unwrap(),
+            ],
+            "2",
+        )
+    };
+    let r = screen(&whole, "3");
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    assert!(!whole.join("populations.partial.csv").exists());
+    let populations = std::fs::read_to_string(whole.join("populations.csv")).unwrap();
+    let lines: Vec<&str> = populations.lines().collect();
+    assert_eq!(
+        lines.len(),
+        1 + 12,
+        "spec and lowlow=stop on 6 cells: {populations}"
+    );
+    // An interrupted screen: five populations finished, the sixth line cut by the kill.
+    std::fs::create_dir_all(&resumed).unwrap();
+    let mut partial = lines[..6].join("\n");
+    partial.push('\n');
+    partial.push_str(&lines[6][..lines[6].len() / 2]);
+    std::fs::write(resumed.join("populations.partial.csv"), partial).unwrap();
+    std::fs::write(
+        resumed.join("screen.progress.json"),
+        r#"{"settings":{"population":3,"seed":1},"wall_seconds":1.5}"#,
+    )
+    .unwrap();
+    let refused = screen(&resumed, "4");
+    assert!(!refused.status.success());
+    let why = String::from_utf8_lossy(&refused.stderr);
+    assert!(why.contains("unfinished screen"), "{why}");
+    let r = screen(&resumed, "3");
+    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    let said = String::from_utf8_lossy(&r.stderr);
+    assert!(said.contains("5 of 12 populations already done"), "{said}");
+    for file in ["populations.csv", "screen.csv"] {
+        assert_eq!(
+            std::fs::read_to_string(resumed.join(file)).unwrap(),
+            std::fs::read_to_string(whole.join(file)).unwrap(),
+            "{file}"
+        );
+    }
+}

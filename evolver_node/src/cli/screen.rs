@@ -7,7 +7,9 @@
 //! generations.csv`) and `screen.json` (the settings and the wall time).
 
 use std::collections::HashMap;
+use std::io::{IsTerminal, Write};
 use std::path::PathBuf;
+use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::{bail, Context};
@@ -95,15 +97,95 @@ impl ScreenArgs {
     }
 }
 
-/// One evaluation to make: reading, population, individual.
+/// One first population to score under one reading: 100 evaluations, the screen's unit of
+/// work and of resuming.
 #[derive(Debug, Clone, Copy)]
-struct Job {
+struct Chunk {
     reading: usize,
     population: usize,
-    individual: usize,
 }
 
-/// Runs the screen and writes its files.
+/// The header of `populations.csv` (and of its partial twin).
+const POPULATIONS_HEADER: &str = "reading,run,seed,best,mean,holds_solver,holds_r1\n";
+/// Finished populations of an unfinished screen, one line each as in `populations.csv`,
+/// appended as they finish: a screen started again with the same `--out` goes on from them.
+const PARTIAL: &str = "populations.partial.csv";
+/// The settings the partial lines were made with (a resume must have the same).
+const PROGRESS: &str = "screen.progress.json";
+
+/// A scored population's key: (reading, run name, run seed).
+type PopulationKey = (String, String, u64);
+/// Scored populations by key.
+type Scored = HashMap<PopulationKey, PopulationFigures>;
+
+/// One line of `populations.csv`.
+fn population_line(reading: &Reading, pop: &Population, f: &PopulationFigures) -> String {
+    format!(
+        "\"{reading}\",{}-{}-{:02},{},{},{},{},{}\n",
+        pop.task,
+        pop.synapse.as_str(),
+        pop.repeat,
+        pop.seed,
+        f.best,
+        f.mean,
+        f.holds_solver,
+        f.holds_r1
+    )
+}
+
+/// Reads a line of [`PARTIAL`] back: ((reading, run, seed), figures). `None` for a line cut
+/// short by a kill.
+fn parse_population_line(line: &str) -> Option<(PopulationKey, PopulationFigures)> {
+    let (reading, rest) = line.strip_prefix('"')?.split_once("\",")?;
+    let f: Vec<&str> = rest.split(',').collect();
+    let [run, seed, best, mean, solver, r1] = f.as_slice() else {
+        return None;
+    };
+    Some((
+        (reading.to_owned(), (*run).to_owned(), seed.parse().ok()?),
+        PopulationFigures {
+            best: best.parse().ok()?,
+            mean: mean.parse().ok()?,
+            holds_solver: solver.parse().ok()?,
+            holds_r1: r1.parse().ok()?,
+        },
+    ))
+}
+
+/// The finished populations of an earlier, interrupted screen in `out` (refused when it was
+/// made with another population size or seed), and the wall seconds its sessions took.
+fn resume(out: &std::path::Path, config: &ScreenConfig) -> anyhow::Result<(Scored, f64)> {
+    let settings = serde_json::json!({"population": config.population, "seed": config.seed});
+    let progress = out.join(PROGRESS);
+    let mut earlier = 0.0;
+    if progress.is_file() {
+        let text = std::fs::read_to_string(&progress)
+            .with_context(|| format!("cannot read {}", progress.display()))?;
+        let old: serde_json::Value = serde_json::from_str(&text)
+            .with_context(|| format!("{} is not JSON", progress.display()))?;
+        if old["settings"] != settings {
+            bail!(
+                "{} holds an unfinished screen with {} (this one: {settings}): give another --out, or remove {} and {PARTIAL} to start afresh",
+                out.display(),
+                old["settings"],
+                progress.display()
+            );
+        }
+        earlier = old["wall_seconds"].as_f64().unwrap_or(0.0);
+    }
+    let mut done = HashMap::new();
+    if let Ok(text) = std::fs::read_to_string(out.join(PARTIAL)) {
+        for line in text.lines().skip(1) {
+            if let Some((key, figures)) = parse_population_line(line) {
+                done.insert(key, figures);
+            }
+        }
+    }
+    Ok((done, earlier))
+}
+
+/// Runs the screen and writes its files; an interrupted screen goes on from the
+/// populations it finished.
 pub fn run(config: ScreenConfig) -> anyhow::Result<()> {
     let started = Instant::now();
     let (screened, not_run): (Vec<Reading>, Vec<Reading>) = config
@@ -112,7 +194,7 @@ pub fn run(config: ScreenConfig) -> anyhow::Result<()> {
         .partition(|r| !r.gen0_tasks().is_empty());
     let mut populations: Vec<Population> = Vec::new();
     let mut population_of: HashMap<(Task, usize, u32), usize> = HashMap::new();
-    let mut jobs = Vec::new();
+    let mut chunks = Vec::new();
     for (ri, reading) in screened.iter().enumerate() {
         for task in reading.gen0_tasks() {
             for (si, &(_, synapse, _)) in PAPER_GEN0_BEST
@@ -131,23 +213,66 @@ pub fn run(config: ScreenConfig) -> anyhow::Result<()> {
                         ));
                         populations.len() - 1
                     });
-                    jobs.extend((0..config.population).map(|individual| Job {
+                    chunks.push(Chunk {
                         reading: ri,
                         population: pi,
-                        individual,
-                    }));
+                    });
                 }
             }
         }
     }
+    let out = &config.out;
+    let (mut done, earlier_seconds) = resume(out, &config)?;
+    let key = |c: &Chunk| {
+        let pop = &populations[c.population];
+        (
+            screened[c.reading].to_string(),
+            format!("{}-{}-{:02}", pop.task, pop.synapse.as_str(), pop.repeat),
+            pop.seed,
+        )
+    };
+    let todo: Vec<&Chunk> = chunks
+        .iter()
+        .filter(|c| !done.contains_key(&key(c)))
+        .collect();
+    let evaluations = chunks.len() * config.population;
     eprintln!(
-        "screen: {} readings screened ({} not run), {} evaluations on {} threads",
+        "screen: {} readings screened ({} not run), {evaluations} evaluations on {} threads{}",
         screened.len(),
         not_run.len(),
-        jobs.len(),
-        config.jobs
+        config.jobs,
+        if todo.len() < chunks.len() {
+            format!(
+                "; {} of {} populations already done in {}, going on",
+                chunks.len() - todo.len(),
+                chunks.len(),
+                out.join(PARTIAL).display()
+            )
+        } else {
+            String::new()
+        }
     );
-    let bar = ProgressBar::new(jobs.len() as u64);
+    let partial_path = out.join(PARTIAL);
+    let mut partial_file = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(&partial_path)
+        .with_context(|| format!("cannot write {}", partial_path.display()))?;
+    if partial_file.metadata()?.len() == 0 {
+        partial_file.write_all(POPULATIONS_HEADER.as_bytes())?;
+    }
+    let partial = Mutex::new(partial_file);
+    let settings = serde_json::json!({"population": config.population, "seed": config.seed});
+    let write_progress = || {
+        let p = serde_json::json!({
+            "settings": settings,
+            "wall_seconds": earlier_seconds + started.elapsed().as_secs_f64(),
+        });
+        write_atomic(&out.join(PROGRESS), (p.to_string() + "\n").as_bytes())
+    };
+    write_progress()?;
+    let bar = ProgressBar::new(evaluations as u64);
+    bar.set_position(((chunks.len() - todo.len()) * config.population) as u64);
     bar.set_style(
         ProgressStyle::with_template(
             "{elapsed_precise} [{bar:30}] {pos}/{len} evaluations, eta {eta}",
@@ -155,43 +280,62 @@ pub fn run(config: ScreenConfig) -> anyhow::Result<()> {
         .unwrap_or_else(|_| ProgressStyle::default_bar())
         .progress_chars("=> "),
     );
+    // Without a terminal the bar is hidden: a line every 2 % instead.
+    let plain = !std::io::stderr().is_terminal();
+    let finished = std::sync::atomic::AtomicUsize::new(chunks.len() - todo.len());
+    let every = (chunks.len() / 50).max(1);
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(config.jobs)
         .build()?;
-    let outcomes: Vec<Outcome> = pool.install(|| {
-        jobs.par_iter()
-            .map(|j| {
-                let e = populations[j.population].evaluate(j.individual, &screened[j.reading]);
-                bar.inc(1);
-                e.map(|e| Outcome::from(&e))
+    let fresh: Vec<(PopulationKey, PopulationFigures)> = pool.install(|| {
+        todo.par_iter()
+            .map(|c| -> anyhow::Result<_> {
+                let pop = &populations[c.population];
+                let outcomes = (0..config.population)
+                    .map(|k| {
+                        pop.evaluate(k, &screened[c.reading])
+                            .map(|e| Outcome::from(&e))
+                    })
+                    .collect::<Result<Vec<_>, _>>()?;
+                let f = PopulationFigures::of(pop.task, &outcomes);
+                let line = population_line(&screened[c.reading], pop, &f);
+                {
+                    let mut file = partial
+                        .lock()
+                        .map_err(|_| anyhow::anyhow!("a screen thread panicked"))?;
+                    file.write_all(line.as_bytes())?;
+                    file.flush()?;
+                }
+                write_progress()?;
+                bar.inc(config.population as u64);
+                let n = finished.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
+                if plain && n % every == 0 {
+                    eprintln!(
+                        "[{:>7.0} s] {n}/{} populations",
+                        started.elapsed().as_secs_f64(),
+                        chunks.len()
+                    );
+                }
+                Ok((key(c), f))
             })
-            .collect::<Result<Vec<_>, _>>()
+            .collect::<anyhow::Result<Vec<_>>>()
     })?;
     bar.finish();
-    let wall = started.elapsed().as_secs_f64();
+    done.extend(fresh);
+    let wall = earlier_seconds + started.elapsed().as_secs_f64();
 
     let mut figures: HashMap<(usize, usize), PopulationFigures> = HashMap::new();
-    let mut population_lines = String::from("reading,run,seed,best,mean,holds_solver,holds_r1\n");
-    for (chunk_jobs, chunk) in jobs
-        .chunks(config.population)
-        .zip(outcomes.chunks(config.population))
-    {
-        let (ri, pi) = (chunk_jobs[0].reading, chunk_jobs[0].population);
-        let pop = &populations[pi];
-        let f = PopulationFigures::of(pop.task, chunk);
-        population_lines.push_str(&format!(
-            "\"{}\",{}-{}-{:02},{},{},{},{},{}\n",
-            screened[ri],
-            pop.task,
-            pop.synapse.as_str(),
-            pop.repeat,
-            pop.seed,
-            f.best,
-            f.mean,
-            f.holds_solver,
-            f.holds_r1
+    let mut population_lines = String::from(POPULATIONS_HEADER);
+    for c in &chunks {
+        let f = *done
+            .get(&key(c))
+            .ok_or_else(|| anyhow::anyhow!("population {:?} was not scored", key(c)))?;
+        population_lines.push_str(&population_line(
+            &screened[c.reading],
+            &populations[c.population],
+            &f,
         ));
-        figures.insert((ri, pi), f);
+        figures.insert((c.reading, c.population), f);
     }
     let cell = |ri: usize, task: Task, synapse| {
         let screened_here = ri == 0 || screened[ri].gen0_tasks().contains(&task);
@@ -223,7 +367,6 @@ pub fn run(config: ScreenConfig) -> anyhow::Result<()> {
         "\nWritten by `evolver_node screen --repeats {} --seed {}` in {wall:.0} s on {} threads.\n",
         config.repeats, config.seed, config.jobs
     ));
-    let out = &config.out;
     write_atomic(&out.join("screen.csv"), csv(&rows).as_bytes())?;
     write_atomic(&out.join("screen.md"), md.as_bytes())?;
     write_atomic(&out.join("populations.csv"), population_lines.as_bytes())?;
@@ -234,13 +377,18 @@ pub fn run(config: ScreenConfig) -> anyhow::Result<()> {
         "population": config.population,
         "seed": config.seed,
         "threads": config.jobs,
-        "evaluations": jobs.len(),
+        "evaluations": evaluations,
         "wall_seconds": wall,
     });
     write_atomic(
         &out.join("screen.json"),
         (serde_json::to_string_pretty(&meta)? + "\n").as_bytes(),
     )?;
+    // Finished: the partial lines are all in populations.csv now.
+    for done_file in [PARTIAL, PROGRESS] {
+        let path = out.join(done_file);
+        std::fs::remove_file(&path).with_context(|| format!("cannot remove {}", path.display()))?;
+    }
     super::say(md);
     Ok(())
 }
