@@ -11,7 +11,9 @@
 //!   against every step record; it is what the lock-step `arena_sim` node publishes.
 //! - [`BagRecorder`]: [`TrialMessages`] into a [`TrialBag`], plus the trial metadata
 //!   ([`TrialInfo`], MCAP metadata records `trial` and `runs`) and the genome as the
-//!   attachment `genome.json`, so the bag is self-contained.
+//!   attachment `genome.json`, so the bag is self-contained. What the evaluation is (the
+//!   record `trial_header`) and the genome are written and flushed *first*, so that a
+//!   recording killed by SIGKILL can be recovered (`evolver_node bag reindex`).
 //!
 //! Timing (CONTRACT.md "Message encoding"): each run is one `start_trial` of the lock-step
 //! `arena_sim` node, so the messages of a run are stamped as that node stamps them: observation
@@ -349,6 +351,22 @@ impl TrialBag {
         })
     }
 
+    /// Starts the bag `dir` of the evaluation `info` describes: [`TrialBag::create`], then
+    /// the record [`TRIAL_HEADER`] and the genome attachment, flushed to the file, so that a
+    /// recording killed at any later point leaves a bag `evolver_node bag reindex` recovers
+    /// into a replayable one ([`crate::bag_recovery`]).
+    pub fn start(dir: &Path, namespace: &str, info: &TrialInfo) -> Result<TrialBag, EvolverError> {
+        let mut bag = TrialBag::create(dir, namespace)?;
+        bag.add_metadata(TRIAL_HEADER, header_record(info))?;
+        bag.add_attachment(
+            GENOME_ATTACHMENT,
+            "application/json",
+            info.genome.to_json().as_bytes(),
+        )?;
+        bag.writer.flush().map_err(|e| bag_error(dir, e))?;
+        Ok(bag)
+    }
+
     /// Adds an MCAP metadata record.
     pub fn add_metadata(
         &mut self,
@@ -440,6 +458,29 @@ pub struct TrialInfo {
 /// Name of the genome attachment.
 pub const GENOME_ATTACHMENT: &str = "genome.json";
 
+/// Name of the metadata record written when a recording starts: what the evaluation is
+/// (task, synapse, experiment_seed, individual, source, robot_step_ns), the part of the
+/// `trial` record known before any run. The `trial` record itself is written at the end.
+pub const TRIAL_HEADER: &str = "trial_header";
+
+/// The [`TRIAL_HEADER`] record of `info`.
+pub fn header_record(info: &TrialInfo) -> BTreeMap<String, String> {
+    BTreeMap::from([
+        ("task".to_string(), info.task.as_str().to_string()),
+        (
+            "synapse".to_string(),
+            info.genome.synapse.as_str().to_string(),
+        ),
+        (
+            "experiment_seed".to_string(),
+            info.experiment_seed.to_string(),
+        ),
+        ("individual".to_string(), info.individual.to_string()),
+        ("source".to_string(), info.source.clone()),
+        ("robot_step_ns".to_string(), ROBOT_STEP_NS.to_string()),
+    ])
+}
+
 /// How a recording ended: the whole evaluation, or stopped (by a signal) inside a run.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Completion {
@@ -481,17 +522,8 @@ pub fn metadata_records(
         } => Some(p),
         _ => None,
     };
-    let mut trial = BTreeMap::from([
-        ("task".to_string(), info.task.as_str().to_string()),
-        (
-            "synapse".to_string(),
-            info.genome.synapse.as_str().to_string(),
-        ),
-        (
-            "experiment_seed".to_string(),
-            info.experiment_seed.to_string(),
-        ),
-        ("individual".to_string(), info.individual.to_string()),
+    let mut trial = header_record(info);
+    trial.extend([
         ("fitness".to_string(), format!("{fitness:?}")),
         ("solved".to_string(), solved.to_string()),
         (
@@ -506,8 +538,6 @@ pub fn metadata_records(
             "complete".to_string(),
             (*completion == Completion::Complete).to_string(),
         ),
-        ("source".to_string(), info.source.clone()),
-        ("robot_step_ns".to_string(), ROBOT_STEP_NS.to_string()),
     ]);
     if let Completion::Stopped { reason, .. } = completion {
         trial.insert("stopped_by".to_string(), reason.clone());
@@ -548,9 +578,9 @@ pub fn metadata_records(
     [("trial", trial), ("runs", per_run)]
 }
 
-/// Makes `bag` self-contained and finishes it: the metadata records of
-/// [`metadata_records`] and the genome as the attachment [`GENOME_ATTACHMENT`]. Every
-/// recorder (in process, from the graph) ends its bag here.
+/// Finishes a bag begun by [`TrialBag::start`] (which wrote the genome): the metadata
+/// records of [`metadata_records`]. Every recorder (in process, from the graph) ends its bag
+/// here.
 pub fn finish_bag(
     mut bag: TrialBag,
     info: &TrialInfo,
@@ -561,11 +591,6 @@ pub fn finish_bag(
     for (name, map) in metadata_records(info, runs, unrecorded, completion) {
         bag.add_metadata(name, map)?;
     }
-    bag.add_attachment(
-        GENOME_ATTACHMENT,
-        "application/json",
-        info.genome.to_json().as_bytes(),
-    )?;
     bag.finish()
 }
 
@@ -596,7 +621,7 @@ pub fn is_stop_error(e: &EvolverError) -> bool {
 impl BagRecorder {
     /// Starts the bag `dir` for the evaluation described by `info`.
     pub fn create(dir: &Path, info: TrialInfo) -> Result<BagRecorder, EvolverError> {
-        let inner = TrialMessages::new(TrialBag::create(dir, "/")?);
+        let inner = TrialMessages::new(TrialBag::start(dir, "/", &info)?);
         Ok(BagRecorder {
             inner,
             info,

@@ -1,6 +1,7 @@
 //! Command-line parsing (clap derive) and dispatch. Each subcommand lives in its own file
 //! under `src/cli/`: its arguments, their validation into a typed config, and its run.
 
+mod bag;
 mod evolve;
 mod files;
 mod record;
@@ -50,6 +51,8 @@ pub enum Command {
     Report(report::ReportArgs),
     /// Re-create generation 0 under readings and compare it with the paper's figures.
     Screen(screen::ScreenArgs),
+    /// Bag tools: `bag reindex` recovers a bag whose recording was killed.
+    Bag(bag::BagArgs),
 }
 
 /// Validates the arguments of the chosen subcommand and runs it.
@@ -62,6 +65,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Replicate(args) => replicate::run(args.validate()?),
         Command::Report(args) => report::run(args),
         Command::Screen(args) => screen::run(args.validate()?),
+        Command::Bag(args) => bag::run(args),
     }
 }
 

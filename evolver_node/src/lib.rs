@@ -16,6 +16,7 @@
 //! The library is pure: no DDS, no clock, no files (recorders write to any `std::io::Write`).
 
 pub mod bag_recorder;
+pub mod bag_recovery;
 pub mod error;
 pub mod evaluator;
 pub mod ga;

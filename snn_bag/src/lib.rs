@@ -1,10 +1,12 @@
 //! rosbag2 bags in MCAP storage for the SNN robot graph, without DDS: [`BagWriter`] records
 //! typed `snn_msgs` messages (log time = sim time) plus MCAP metadata and attachments into a
 //! bag folder that `ros2 bag play`, rosbags and the mcap tools read; [`BagReader`] reads it
-//! back for the project's replay tool. The layout follows `shared/notes/bags.md`.
+//! back for the project's replay tool; [`recover`] makes a bag whose recording was killed
+//! readable again (`evolver_node bag reindex`). The layout follows `shared/notes/bags.md`.
 
 pub mod error;
 pub mod reader;
+pub mod recover;
 pub mod writer;
 pub mod yaml;
 

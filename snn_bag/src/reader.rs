@@ -250,7 +250,7 @@ impl BagReader {
     }
 }
 
-fn first_mcap(dir: &Path) -> Result<PathBuf, BagError> {
+pub(crate) fn first_mcap(dir: &Path) -> Result<PathBuf, BagError> {
     let entries = fs::read_dir(dir).map_err(|source| BagError::Io {
         action: "cannot list",
         path: dir.to_path_buf(),

@@ -65,7 +65,7 @@ impl Default for BagOptions {
 }
 
 impl BagOptions {
-    fn mcap(&self) -> mcap::WriteOptions {
+    pub(crate) fn mcap(&self) -> mcap::WriteOptions {
         let compression = match self.compression {
             ChunkCompression::None => None,
             ChunkCompression::Lz4 => Some(mcap::Compression::Lz4),
@@ -381,6 +381,16 @@ impl BagWriter {
         };
         self.mcap()?
             .attach(&attachment)
+            .map_err(|source| BagError::Mcap { path, source })
+    }
+
+    /// Closes the chunk being filled and hands everything written so far to the OS, so that
+    /// a process killed afterwards leaves it recoverable by [`crate::recover`] (the
+    /// recorder calls this once its channels, trial header and genome are written).
+    pub fn flush(&mut self) -> Result<(), BagError> {
+        let path = self.mcap_path();
+        self.mcap()?
+            .flush()
             .map_err(|source| BagError::Mcap { path, source })
     }
 

@@ -75,9 +75,18 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<()> {
     )?;
     let check_it = args.check || (!args.drive && args.plot.is_none() && !args.publish);
     let mut failed = false;
+    let incomplete = if bag.complete {
+        String::new()
+    } else {
+        let last = bag.messages.iter().map(|(_, l, _)| *l).max().unwrap_or(0);
+        let (run, step) = bag.run_step(last);
+        format!(
+            "; the bag is incomplete: compared with the re-run up to its last message (run {run} step {step})"
+        )
+    };
     let mut show = |what: &str, outcome: Outcome| {
         failed |= !matches!(outcome, Outcome::Identical { .. });
-        super::say(format_args!("{what}: {outcome}"));
+        super::say(format_args!("{what}: {outcome}{incomplete}"));
     };
     if check_it {
         show("check", check(&bag)?);

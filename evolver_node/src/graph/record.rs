@@ -492,7 +492,7 @@ pub fn record_bag(
     stop: Option<&AtomicBool>,
     stop_reason: impl Fn() -> String,
 ) -> Result<GraphRecording, EvolverError> {
-    let mut bag = TrialBag::create(dir, worker.namespace())?;
+    let mut bag = TrialBag::start(dir, worker.namespace(), info)?;
     let recorded = worker.record(
         &info.genome,
         info.task,

@@ -228,6 +228,23 @@ fn locate(bag: &RecordedTrial, found: Option<(u64, Difference)>, compared: usize
     }
 }
 
+/// For an incomplete bag (a stopped recording, or one recovered by `bag reindex`): keeps of
+/// `msgs` only what lies up to the bag's last log time, and at that time only the topics the
+/// bag holds (the stop may fall between an observation and its answer, or inside one).
+fn trim_to_incomplete_bag(bag: &RecordedTrial, msgs: &mut Vec<(String, u64, AnyMessage)>) {
+    if bag.complete {
+        return;
+    }
+    let last = bag.messages.iter().map(|(_, l, _)| *l).max().unwrap_or(0);
+    let at_last: std::collections::HashSet<&str> = bag
+        .messages
+        .iter()
+        .filter(|(_, l, _)| *l == last)
+        .map(|(t, _, _)| t.as_str())
+        .collect();
+    msgs.retain(|(t, l, _)| *l < last || (*l == last && at_last.contains(t.as_str())));
+}
+
 /// Re-runs the recorded genome, task and seeds in process and compares every message. An
 /// bag of the first runs only is compared with the re-run's messages of those runs. An
 /// incomplete bag (stopped recording) is compared with the re-run's messages up to its
@@ -255,16 +272,7 @@ pub fn check(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
     {
         rerun.retain(|(_, l, _)| *l < next.start_ns);
     }
-    if !bag.complete {
-        let last = bag.messages.iter().map(|(_, l, _)| *l).max().unwrap_or(0);
-        let at_last: std::collections::HashSet<&str> = bag
-            .messages
-            .iter()
-            .filter(|(_, l, _)| *l == last)
-            .map(|(t, _, _)| t.as_str())
-            .collect();
-        rerun.retain(|(t, l, _)| *l < last || (*l == last && at_last.contains(t.as_str())));
-    }
+    trim_to_incomplete_bag(bag, &mut rerun);
     let compared = bag.messages.len();
     Ok(locate(
         bag,
@@ -318,6 +326,7 @@ pub fn drive(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
             c.network_activity.into(),
         ));
     }
+    trim_to_incomplete_bag(bag, &mut driven);
     let compared = recorded.len();
     Ok(locate(bag, first_difference(&recorded, &driven), compared))
 }

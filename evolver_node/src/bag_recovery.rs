@@ -1,0 +1,136 @@
+//! What `evolver_node bag reindex` adds to a recovered trial bag: the `trial` and `runs`
+//! metadata records a killed recording never wrote, rebuilt from the `trial_header` record
+//! (written when the recording started, [`crate::bag_recorder::TrialBag::start`]) and from
+//! the messages recovered. The MCAP side (what is kept, where the files go) is
+//! [`snn_bag::recover`]; this module knows only what a trial bag means.
+//!
+//! The records say what the bag holds, never more: `complete = false`, `stopped_by =
+//! "killed (recovered by bag reindex)"`, `runs = recorded_runs` = the runs with at least one
+//! message, `fitness = NaN` (the evaluation's fitness needs runs the bag may lack). Per run:
+//! `start_ns` (log time of its first message), `seed` is not known and left out. A run whose
+//! final `trial_status` (`done`) was recovered gets `fitness`, `steps`, `reached_r1` and
+//! `reached_goal` from that status; another gets `steps` = the controller answers recovered
+//! and `complete = false`. `replay --check` then compares the bag with the re-run up to its
+//! last message.
+
+use std::collections::BTreeMap;
+
+use snn_bag::recover::{Metadata, Salvage};
+use snn_msgs::AnyMessage;
+
+use crate::bag_recorder::TRIAL_HEADER;
+
+/// What `stopped_by` says of a recovered bag.
+pub const STOPPED_BY: &str = "killed (recovered by bag reindex)";
+
+/// What recovery found about the trial records.
+#[derive(Debug, Clone, PartialEq)]
+pub enum TrialRecords {
+    /// The bag has its `trial` record (the recording was finished, or stopped cleanly):
+    /// nothing to add.
+    Present,
+    /// No `trial_header` either: not a bag of this project's trial recorder (or one from
+    /// before `trial_header` existed). Recovered as a plain rosbag2 bag.
+    Unknown,
+    /// The records to add.
+    Rebuilt(Vec<Metadata>),
+}
+
+#[derive(Debug, Default)]
+struct RunSeen {
+    start_ns: u64,
+    answers: u64,
+    done: Option<snn_msgs::TrialStatus>,
+}
+
+/// The `trial` and `runs` records for the trial bag `salvage` holds (see the module docs).
+/// Messages that do not decode are skipped: the MCAP side kept them, and replay names them.
+pub fn trial_records(salvage: &Salvage) -> TrialRecords {
+    if salvage.metadata("trial").is_some() {
+        return TrialRecords::Present;
+    }
+    let Some(header) = salvage.metadata(TRIAL_HEADER) else {
+        return TrialRecords::Unknown;
+    };
+    let mut runs: BTreeMap<u32, RunSeen> = BTreeMap::new();
+    let mut current: Option<u32> = None;
+    for msg in salvage.bag_messages() {
+        let Ok(Some(any)) = msg.decode_any() else {
+            continue;
+        };
+        match any {
+            AnyMessage::TrialStatus(status) => {
+                let run = runs.entry(status.trial_id).or_insert_with(|| RunSeen {
+                    start_ns: msg.log_time,
+                    ..RunSeen::default()
+                });
+                run.start_ns = run.start_ns.min(msg.log_time);
+                current = Some(status.trial_id);
+                if status.done {
+                    run.done = Some(status);
+                }
+            }
+            AnyMessage::SensorFrame(frame) => {
+                let run = runs.entry(frame.trial_id).or_insert_with(|| RunSeen {
+                    start_ns: msg.log_time,
+                    ..RunSeen::default()
+                });
+                run.start_ns = run.start_ns.min(msg.log_time);
+                current = Some(frame.trial_id);
+            }
+            AnyMessage::WheelCommand(_) => {
+                if let Some(run) = current.and_then(|r| runs.get_mut(&r)) {
+                    run.answers += 1;
+                }
+            }
+            _ => {}
+        }
+    }
+    // Runs are recorded in order from 0: keep the unbroken prefix (a gap would be damage
+    // inside the file, which salvage does not pass).
+    let count = runs
+        .keys()
+        .enumerate()
+        .take_while(|(i, r)| *i as u32 == **r)
+        .count();
+    let mut trial = header.clone();
+    trial.extend([
+        ("fitness".to_string(), format!("{:?}", f64::NAN)),
+        ("solved".to_string(), "false".to_string()),
+        ("runs".to_string(), count.to_string()),
+        ("recorded_runs".to_string(), count.to_string()),
+        ("complete".to_string(), "false".to_string()),
+        ("stopped_by".to_string(), STOPPED_BY.to_string()),
+    ]);
+    let mut per_run = BTreeMap::new();
+    for (r, seen) in runs.iter().take(count) {
+        per_run.insert(format!("{r}.start_ns"), seen.start_ns.to_string());
+        match &seen.done {
+            Some(s) => {
+                let fields = [
+                    ("fitness", format!("{:?}", s.fitness)),
+                    ("steps", s.step.to_string()),
+                    ("reached_r1", s.reached_r1.to_string()),
+                    ("reached_goal", s.reached_goal.to_string()),
+                ];
+                for (k, v) in fields {
+                    per_run.insert(format!("{r}.{k}"), v);
+                }
+            }
+            None => {
+                per_run.insert(format!("{r}.steps"), seen.answers.to_string());
+                per_run.insert(format!("{r}.complete"), "false".to_string());
+            }
+        }
+    }
+    TrialRecords::Rebuilt(vec![
+        Metadata {
+            name: "trial".to_string(),
+            metadata: trial,
+        },
+        Metadata {
+            name: "runs".to_string(),
+            metadata: per_run,
+        },
+    ])
+}
