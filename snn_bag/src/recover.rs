@@ -120,15 +120,7 @@ pub fn salvage(path: &Path) -> Result<Salvage, BagError> {
         path: path.to_path_buf(),
         source,
     })?;
-    if !data.starts_with(mcap::MAGIC) {
-        return Err(BagError::NotABag {
-            path: path.to_path_buf(),
-            reason: format!(
-                "it does not start with the MCAP magic bytes ({} bytes long)",
-                data.len()
-            ),
-        });
-    }
+    crate::reader::check_magic(path, &data)?;
     let mut out = Salvage {
         file_bytes: data.len() as u64,
         kept_bytes: mcap::MAGIC.len() as u64,
