@@ -161,10 +161,10 @@ fn wrong_type_for_a_topic_is_refused() {
     let err = bag
         .message("odom", 0, snn_msgs::Clock::default().into())
         .unwrap_err();
+    let text = crate::error::Chain(&err).to_string();
     assert!(
-        err.to_string()
-            .contains("rosgraph_msgs/msg/Clock is not the type of topic odom"),
-        "{err}"
+        text.contains("rosgraph_msgs/msg/Clock is not the type of topic odom"),
+        "{text}"
     );
 }
 

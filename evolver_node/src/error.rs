@@ -1,4 +1,8 @@
-//! The library's error type.
+//! The library's error type, and [`Chain`], an error with its causes on one line.
+//!
+//! Errors are said once: a variant's message never repeats its source's (the source is
+//! reached through `source()`), so a caller prints the whole chain with anyhow's `{:#}` or
+//! [`Chain`] and each cause appears once.
 
 use std::path::PathBuf;
 
@@ -34,7 +38,7 @@ pub enum EvolverError {
         what: String,
     },
     /// A genome handed to the runner or the GA failed validation.
-    #[error("invalid genome for individual {individual}: {source}")]
+    #[error("invalid genome for individual {individual}")]
     Genome {
         /// The individual the genome belongs to.
         individual: u64,
@@ -53,7 +57,7 @@ pub enum EvolverError {
         expected: &'static str,
     },
     /// A recorder could not write.
-    #[error("recorder {recorder} failed to write{}: {source}", path.as_ref().map(|p| format!(" {}", p.display())).unwrap_or_default())]
+    #[error("recorder {recorder} failed to write{}", path.as_ref().map(|p| format!(" {}", p.display())).unwrap_or_default())]
     Record {
         /// Which recorder.
         recorder: &'static str,
@@ -81,4 +85,27 @@ pub enum EvolverError {
         /// Evaluations returned.
         got: usize,
     },
+}
+
+/// Displays an error and its causes, `outer: cause: root cause`, each once (anyhow's `{:#}`
+/// for a plain `std::error::Error`; for logs and messages that hold an error as text).
+///
+/// ```
+/// use evolver_node::error::Chain;
+/// let io = std::io::Error::other("disk full");
+/// let e = evolver_node::EvolverError::Record { recorder: "bag", path: None, source: io };
+/// assert_eq!(Chain(&e).to_string(), "recorder bag failed to write: disk full");
+/// ```
+pub struct Chain<'a>(pub &'a (dyn std::error::Error + 'static));
+
+impl std::fmt::Display for Chain<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.0)?;
+        let mut next = self.0.source();
+        while let Some(e) = next {
+            write!(f, ": {e}")?;
+            next = e.source();
+        }
+        Ok(())
+    }
 }

@@ -4,7 +4,7 @@
 #[derive(Debug, thiserror::Error)]
 pub enum MsgError {
     /// The CDR serialiser refused the value.
-    #[error("cannot serialise {ros_type} to CDR: {source}")]
+    #[error("cannot serialise {ros_type} to CDR")]
     Serialize {
         /// ROS type being written.
         ros_type: &'static str,
@@ -13,7 +13,7 @@ pub enum MsgError {
         source: cdr_encoding::Error,
     },
     /// The bytes are not a valid CDR body of this type.
-    #[error("cannot deserialise {ros_type} from {len} bytes of CDR: {source}")]
+    #[error("cannot deserialise {ros_type} from {len} bytes of CDR")]
     Deserialize {
         /// ROS type expected.
         ros_type: &'static str,

@@ -5,8 +5,18 @@ use std::path::PathBuf;
 /// What went wrong writing or reading a bag.
 #[derive(Debug, thiserror::Error)]
 pub enum BagError {
+    /// The MCAP file has no readable footer or summary: a recording killed mid-write, or a
+    /// file cut off.
+    #[error("{path} is damaged or cut off: it has no readable MCAP footer and summary (a recording killed mid-write?); `evolver_node bag reindex` recovers its complete chunks")]
+    Damaged {
+        /// The `.mcap` file.
+        path: PathBuf,
+        /// What the MCAP library found.
+        #[source]
+        source: mcap::McapError,
+    },
     /// A file or folder could not be created, written, renamed or read.
-    #[error("{action} {path}: {source}")]
+    #[error("{action} {path}")]
     Io {
         /// What was being done, e.g. "cannot create".
         action: &'static str,
@@ -17,7 +27,7 @@ pub enum BagError {
         source: std::io::Error,
     },
     /// The MCAP library refused a record or the file is not valid MCAP.
-    #[error("MCAP error in {path}: {source}")]
+    #[error("MCAP file {path}")]
     Mcap {
         /// The `.mcap` file.
         path: PathBuf,
@@ -26,7 +36,7 @@ pub enum BagError {
         source: mcap::McapError,
     },
     /// A message could not be encoded or decoded.
-    #[error("message on {topic}: {source}")]
+    #[error("message on {topic}")]
     Msg {
         /// Topic of the message.
         topic: String,

@@ -123,8 +123,9 @@ impl BagReader {
             path: file.clone(),
             source,
         })?;
+        check_magic(&file, &data)?;
         let summary = mcap::Summary::read(&data)
-            .map_err(|source| BagError::Mcap {
+            .map_err(|source| BagError::Damaged {
                 path: file.clone(),
                 source,
             })?
@@ -248,6 +249,20 @@ impl BagReader {
         }
         Ok(out)
     }
+}
+
+/// Refuses a file that does not start as MCAP (before anything reads it as MCAP).
+pub(crate) fn check_magic(path: &Path, data: &[u8]) -> Result<(), BagError> {
+    if data.starts_with(mcap::MAGIC) {
+        return Ok(());
+    }
+    Err(BagError::NotABag {
+        path: path.to_path_buf(),
+        reason: format!(
+            "it does not start with the MCAP magic bytes ({} bytes long)",
+            data.len()
+        ),
+    })
 }
 
 pub(crate) fn first_mcap(dir: &Path) -> Result<PathBuf, BagError> {

@@ -216,7 +216,17 @@ fn reading_what_is_not_a_bag_fails_cleanly() {
     ));
     let junk = tmp.path().join("junk.mcap");
     std::fs::write(&junk, b"not an mcap file at all").unwrap();
-    assert!(matches!(BagReader::open(&junk), Err(BagError::Mcap { .. })));
+    assert!(matches!(BagReader::open(&junk), Err(BagError::NotABag { .. })));
+    // MCAP that stops short (a killed recording) is named as such.
+    let mut bag = snn_bag::BagWriter::create(tmp.path().join("b")).unwrap();
+    let ch = bag.add_topic(&topics::CLOCK, "/").unwrap();
+    bag.write(&ch, 1, &Clock::default()).unwrap();
+    let done = bag.finish().unwrap();
+    let bytes = std::fs::read(&done.mcap_path).unwrap();
+    std::fs::write(&junk, &bytes[..bytes.len() - 20]).unwrap();
+    let err = BagReader::open(&junk).unwrap_err();
+    assert!(matches!(err, BagError::Damaged { .. }), "{err}");
+    assert!(err.to_string().contains("bag reindex"), "{err}");
     assert!(matches!(
         BagReader::open(tmp.path().join("missing.mcap")),
         Err(BagError::Io { .. })

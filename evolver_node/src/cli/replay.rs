@@ -77,6 +77,8 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<()> {
     let mut failed = false;
     let incomplete = if bag.complete {
         String::new()
+    } else if bag.messages.is_empty() {
+        "; the bag is incomplete and holds no message".to_string()
     } else {
         let last = bag.messages.iter().map(|(_, l, _)| *l).max().unwrap_or(0);
         let (run, step) = bag.run_step(last);

@@ -93,7 +93,12 @@ fn evaluate_on(
             .map_err(|e| EvolverError::Backend {
                 backend: BACKEND,
                 individual,
-                message: format!("worker {} run {}: {e}", worker.namespace(), start.run),
+                message: format!(
+                    "worker {} run {}: {}",
+                    worker.namespace(),
+                    start.run,
+                    crate::error::Chain(&e)
+                ),
             })
     })
 }

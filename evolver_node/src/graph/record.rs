@@ -417,14 +417,20 @@ impl Worker {
                 match smol::block_on(self.record_attempt(&tap, &json, genome, start)) {
                     Ok(r) => break r,
                     Err(e) if e.retryable() && attempt < self.timeouts().attempts => {
-                        tracing::warn!(worker = %self.namespace(), run = start.run, attempt, error = %e,
+                        tracing::warn!(worker = %self.namespace(), run = start.run, attempt, error = %crate::error::Chain(&e),
                             "recorded run incomplete: making it again");
                         self.reruns += 1;
                         attempt += 1;
                         smol::block_on(tap.matched(self.graph_node().node(), reachable))
                             .map_err(|e| backend(e.to_string()))?;
                     }
-                    Err(e) => return Err(backend(format!("run {}: {e}", start.run))),
+                    Err(e) => {
+                        return Err(backend(format!(
+                            "run {}: {}",
+                            start.run,
+                            crate::error::Chain(&e)
+                        )))
+                    }
                 }
             };
             let start_ns = next_start_ns;

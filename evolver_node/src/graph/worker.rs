@@ -279,7 +279,7 @@ impl Worker {
                                 < self.timeouts.reachable) =>
                 {
                     first_failure.get_or_insert_with(Instant::now);
-                    tracing::warn!(worker = %self.namespace, individual = start.individual, run = start.run, attempt, error = %e,
+                    tracing::warn!(worker = %self.namespace, individual = start.individual, run = start.run, attempt, error = %crate::error::Chain(&e),
                         "run failed: waiting for the worker pair, then making the run again");
                     self.reruns += 1;
                     attempt += 1;

@@ -37,7 +37,7 @@ pub use compare::{first_difference, Difference};
 #[derive(Debug, thiserror::Error)]
 pub enum ReplayError {
     /// The bag could not be read.
-    #[error("cannot read the bag: {0}")]
+    #[error("cannot read the bag")]
     Bag(#[from] BagError),
     /// A metadata value the replay needs is missing or malformed.
     #[error("bag metadata {record}.{key} is missing or invalid: {reason}")]
@@ -50,10 +50,10 @@ pub enum ReplayError {
         reason: String,
     },
     /// The attached genome is invalid.
-    #[error("the bag's genome.json is invalid: {0}")]
+    #[error("the bag's genome.json is invalid")]
     Genome(#[from] GenomeError),
     /// The re-run failed.
-    #[error("re-running the trial failed: {0}")]
+    #[error("re-running the trial failed")]
     Run(#[from] EvolverError),
 }
 
