@@ -5,8 +5,9 @@
 # 2. builds every crate and test once (one shared target dir; debug, except what needs speed),
 # 3. runs all tests inside a network namespace that holds only loopback, so no DDS packet
 #    can leave this machine, even by mistake (needs root, as CI has),
-# 4. runs a short evolve of each task as a smoke test of the main tool,
-# 5. checks formatting and clippy (warnings are errors).
+# 4. runs the fuzz targets with their case counts printed (FUZZ_CASES, default 4000),
+# 5. runs a short evolve of each task as a smoke test of the main tool,
+# 6. checks formatting and clippy (warnings are errors).
 # Every step runs even when one before it failed; the script then exits 1 and names them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -34,7 +35,13 @@ step() {
 
 echo "== tests (loopback-only network namespace)"
 # --no-fail-fast: every test binary runs even when an earlier one failed.
-step "tests" scripts/in-netns.sh cargo test --workspace --offline --locked --no-fail-fast
+# The fuzz targets (test names starting fuzz_) run in the next step, where their case counts
+# are printed.
+step "tests" scripts/in-netns.sh cargo test --workspace --offline --locked --no-fail-fast -- --skip fuzz_
+
+echo "== fuzz: CDR decoding of every accepted type, genome JSON (bounded case counts, printed)"
+step "fuzz" env FUZZ_CASES="${FUZZ_CASES:-4000}" cargo test --offline --locked -p snn_msgs \
+  --test fuzz_cdr -p snn_controller_node --test fuzz_genome -- --nocapture
 
 echo "== short evolve of each task"
 out="$(mktemp -d)"
