@@ -49,4 +49,6 @@ pub mod domains {
     pub const PUBLISH: u16 = 66;
     /// A service reply written before the client's reply reader matched.
     pub const REPLY_RACE: u16 = 67;
+    /// A flood of malformed and oversized input to the controller.
+    pub const FLOOD: u16 = 68;
 }

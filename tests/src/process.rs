@@ -121,11 +121,22 @@ impl Proc {
         args: &[String],
         env: &[(&str, &str)],
     ) -> Result<Proc, ProcError> {
+        Self::spawn_with_stderr(name, program, args, env, Stdio::inherit())
+    }
+
+    /// As [`Proc::spawn`], with stderr going to `stderr` (e.g. a log file a test reads).
+    pub fn spawn_with_stderr(
+        name: &str,
+        program: &PathBuf,
+        args: &[String],
+        env: &[(&str, &str)],
+        stderr: Stdio,
+    ) -> Result<Proc, ProcError> {
         let mut cmd = Command::new(program);
         cmd.args(args)
             .stdin(Stdio::null())
             .stdout(Stdio::piped())
-            .stderr(Stdio::inherit());
+            .stderr(stderr);
         for (k, v) in env {
             cmd.env(k, v);
         }
