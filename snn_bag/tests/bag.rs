@@ -216,7 +216,10 @@ fn reading_what_is_not_a_bag_fails_cleanly() {
     ));
     let junk = tmp.path().join("junk.mcap");
     std::fs::write(&junk, b"not an mcap file at all").unwrap();
-    assert!(matches!(BagReader::open(&junk), Err(BagError::NotABag { .. })));
+    assert!(matches!(
+        BagReader::open(&junk),
+        Err(BagError::NotABag { .. })
+    ));
     // MCAP that stops short (a killed recording) is named as such.
     let mut bag = snn_bag::BagWriter::create(tmp.path().join("b")).unwrap();
     let ch = bag.add_topic(&topics::CLOCK, "/").unwrap();
