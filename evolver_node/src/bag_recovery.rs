@@ -58,32 +58,26 @@ pub fn trial_records(salvage: &Salvage) -> TrialRecords {
         let Ok(Some(any)) = msg.decode_any() else {
             continue;
         };
-        match any {
-            AnyMessage::TrialStatus(status) => {
-                let run = runs.entry(status.trial_id).or_insert_with(|| RunSeen {
-                    start_ns: msg.log_time,
-                    ..RunSeen::default()
-                });
-                run.start_ns = run.start_ns.min(msg.log_time);
-                current = Some(status.trial_id);
-                if status.done {
-                    run.done = Some(status);
-                }
-            }
-            AnyMessage::SensorFrame(frame) => {
-                let run = runs.entry(frame.trial_id).or_insert_with(|| RunSeen {
-                    start_ns: msg.log_time,
-                    ..RunSeen::default()
-                });
-                run.start_ns = run.start_ns.min(msg.log_time);
-                current = Some(frame.trial_id);
-            }
+        // A run's observations carry its index (trial_id); its answers follow them.
+        let (trial_id, done) = match any {
+            AnyMessage::TrialStatus(status) => (status.trial_id, status.done.then_some(status)),
+            AnyMessage::SensorFrame(frame) => (frame.trial_id, None),
             AnyMessage::WheelCommand(_) => {
                 if let Some(run) = current.and_then(|r| runs.get_mut(&r)) {
                     run.answers += 1;
                 }
+                continue;
             }
-            _ => {}
+            _ => continue,
+        };
+        let run = runs.entry(trial_id).or_insert_with(|| RunSeen {
+            start_ns: msg.log_time,
+            ..RunSeen::default()
+        });
+        run.start_ns = run.start_ns.min(msg.log_time);
+        current = Some(trial_id);
+        if done.is_some() {
+            run.done = done;
         }
     }
     // Runs are recorded in order from 0: keep the unbroken prefix (a gap would be damage
@@ -133,4 +127,68 @@ pub fn trial_records(salvage: &Salvage) -> TrialRecords {
             metadata: per_run,
         },
     ])
+}
+
+#[cfg(test)]
+mod tests {
+    use std::path::Path;
+
+    use super::*;
+    use crate::bag_recorder::{BagRecorder, TrialInfo};
+    use crate::recorder::Recorder;
+    use arena_sim_node::Task;
+    use snn_bag::recover::{locate, salvage};
+    use snn_controller_node::genome::Genome;
+
+    /// The shipped 6-run genome, recorded whole; its MCAP file cut at 70 %: the rebuilt
+    /// `runs` record gives every finished run the start, fitness, steps, R1 and goal the
+    /// recorder wrote, and the run cut short its answers so far.
+    #[test]
+    fn rebuilt_runs_match_what_the_recorder_wrote_for_finished_runs() {
+        let text = include_str!("../../bags/tmaze_unipolar_genome.json");
+        let genome = Genome::from_json(text).unwrap();
+        let tmp = tempfile::tempdir().unwrap();
+        let dir = tmp.path().join("whole");
+        let info = TrialInfo {
+            task: Task::TMaze,
+            genome: genome.clone(),
+            experiment_seed: 1,
+            individual: 324,
+            source: "test".into(),
+        };
+        let mut rec = BagRecorder::create(&dir, info).unwrap();
+        crate::runner::evaluate(&genome, Task::TMaze, 1, 324, &mut rec as &mut dyn Recorder)
+            .unwrap();
+        let done = rec.finish().unwrap();
+        let original = snn_bag::BagReader::open(&done.dir)
+            .unwrap()
+            .metadata()
+            .unwrap();
+        let bytes = std::fs::read(&done.mcap_path).unwrap();
+        let cut: &Path = &tmp.path().join("cut_0.mcap");
+        std::fs::write(cut, &bytes[..bytes.len() * 7 / 10]).unwrap();
+        let found = salvage(&locate(cut).unwrap().mcap_path).unwrap();
+        let TrialRecords::Rebuilt(records) = trial_records(&found) else {
+            panic!("the cut file lost its trial record, so it is rebuilt");
+        };
+        let (trial, runs) = (&records[0].metadata, &records[1].metadata);
+        assert_eq!(trial["complete"], "false");
+        let n: u32 = trial["recorded_runs"].parse().unwrap();
+        assert!((2..6).contains(&n), "70 % of 6 runs: {n}");
+        for r in 0..n {
+            let key = |k: &str| format!("{r}.{k}");
+            assert_eq!(
+                runs[&key("start_ns")],
+                original["runs"][&key("start_ns")],
+                "run {r}"
+            );
+            if runs.contains_key(&key("complete")) {
+                assert_eq!(r, n - 1, "only the last run is cut short");
+                continue;
+            }
+            for k in ["fitness", "steps", "reached_r1", "reached_goal"] {
+                assert_eq!(runs[&key(k)], original["runs"][&key(k)], "run {r} {k}");
+            }
+        }
+    }
 }
