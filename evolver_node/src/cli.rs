@@ -1,6 +1,7 @@
 //! Command-line parsing (clap derive) and dispatch. Each subcommand lives in its own file
 //! under `src/cli/`: its arguments, their validation into a typed config, and its run.
 
+mod bag;
 mod evolve;
 mod files;
 mod readings;
@@ -53,6 +54,8 @@ pub enum Command {
     Screen(screen::ScreenArgs),
     /// Write READINGS.md: the paper's claims under each reading's study, beside `spec`'s.
     Readings(readings::ReadingsArgs),
+    /// Bag tools: `bag reindex` recovers a bag whose recording was killed.
+    Bag(bag::BagArgs),
 }
 
 /// Validates the arguments of the chosen subcommand and runs it.
@@ -66,6 +69,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Report(args) => report::run(args),
         Command::Screen(args) => screen::run(args.validate()?),
         Command::Readings(args) => readings::run(args),
+        Command::Bag(args) => bag::run(args),
     }
 }
 

@@ -123,8 +123,9 @@ impl BagReader {
             path: file.clone(),
             source,
         })?;
+        check_magic(&file, &data)?;
         let summary = mcap::Summary::read(&data)
-            .map_err(|source| BagError::Mcap {
+            .map_err(|source| BagError::Damaged {
                 path: file.clone(),
                 source,
             })?
@@ -250,7 +251,21 @@ impl BagReader {
     }
 }
 
-fn first_mcap(dir: &Path) -> Result<PathBuf, BagError> {
+/// Refuses a file that does not start as MCAP (before anything reads it as MCAP).
+pub(crate) fn check_magic(path: &Path, data: &[u8]) -> Result<(), BagError> {
+    if data.starts_with(mcap::MAGIC) {
+        return Ok(());
+    }
+    Err(BagError::NotABag {
+        path: path.to_path_buf(),
+        reason: format!(
+            "it does not start with the MCAP magic bytes ({} bytes long)",
+            data.len()
+        ),
+    })
+}
+
+pub(crate) fn first_mcap(dir: &Path) -> Result<PathBuf, BagError> {
     let entries = fs::read_dir(dir).map_err(|source| BagError::Io {
         action: "cannot list",
         path: dir.to_path_buf(),

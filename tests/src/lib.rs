@@ -50,5 +50,7 @@ pub mod domains {
     /// A service reply written before the client's reply reader matched.
     pub const REPLY_RACE: u16 = 67;
     /// Trials under every reading, in process and over the graph.
-    pub const READINGS: u16 = 68;
+    pub const READINGS: u16 = 70;
+    /// A flood of malformed and oversized input to the controller.
+    pub const FLOOD: u16 = 68;
 }
