@@ -81,4 +81,15 @@ pub enum EvolverError {
         /// Evaluations returned.
         got: usize,
     },
+    /// A choice of runs of a replication's plan (`--runs`, `--shard`, an array index) is
+    /// malformed or outside the plan.
+    #[error("{option} `{text}`: {problem}")]
+    Selection {
+        /// The option or variable it came from.
+        option: &'static str,
+        /// The text given.
+        text: String,
+        /// What is wrong with it, and what is accepted.
+        problem: String,
+    },
 }

@@ -3,6 +3,7 @@
 use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
 
 use anyhow::{bail, Context};
 use snn_controller_node::genome::{Genome, MAX_GENOME_JSON_BYTES};
@@ -48,13 +49,10 @@ pub fn prepare_out_dir(dir: &Path, force: bool) -> anyhow::Result<()> {
 }
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same directory, synced,
-/// then renamed over `path`.
+/// then renamed over `path`. The temporary name holds the process id and a counter, so two
+/// processes (or threads) writing the same path never write into one temporary file.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp: PathBuf = path.with_file_name(format!(".{name}.tmp"));
+    let tmp = temp_sibling(path);
     let mut file =
         fs::File::create(&tmp).with_context(|| format!("cannot create {}", tmp.display()))?;
     file.write_all(bytes)
@@ -63,6 +61,17 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
     drop(file);
     fs::rename(&tmp, path)
         .with_context(|| format!("cannot rename {} to {}", tmp.display(), path.display()))
+}
+
+/// A fresh temporary name beside `path`: `.<name>.<pid>-<n>.tmp`.
+pub fn temp_sibling(path: &Path) -> PathBuf {
+    static COUNTER: AtomicU64 = AtomicU64::new(0);
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let n = COUNTER.fetch_add(1, Ordering::Relaxed);
+    path.with_file_name(format!(".{name}.{}-{n}.tmp", std::process::id()))
 }
 
 #[cfg(test)]
@@ -77,7 +86,11 @@ mod tests {
         assert!(out.is_dir());
         write_atomic(&out.join("a.txt"), b"one").unwrap();
         assert_eq!(fs::read(out.join("a.txt")).unwrap(), b"one");
-        assert!(!out.join(".a.txt.tmp").exists());
+        let names: Vec<_> = fs::read_dir(&out)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, ["a.txt"], "no temporary file is left");
         let err = prepare_out_dir(&out, false).unwrap_err().to_string();
         assert!(err.contains("not empty"), "{err}");
         prepare_out_dir(&out, true).unwrap();

@@ -139,8 +139,11 @@ pub fn load(dir: &Path) -> anyhow::Result<Inputs> {
 /// The wall time of every `replicate` session in `sessions.jsonl`: each session's last line
 /// (sessions log after every finished run, so a killed one counts up to its last run; a
 /// line without a `session` id, from before ids were logged, is a session of its own).
+/// Sessions that logged their start (`started_unix`) may have run at the same time (several
+/// processes filling one study): they count as the union of their intervals; the others
+/// (older logs, one process after the other) as the sum of their wall times.
 fn session_wall_seconds(sessions: &str) -> f64 {
-    let mut last: BTreeMap<String, f64> = BTreeMap::new();
+    let mut last: BTreeMap<String, (Option<f64>, f64)> = BTreeMap::new();
     for (k, v) in sessions
         .lines()
         .filter_map(|l| serde_json::from_str::<serde_json::Value>(l).ok())
@@ -150,10 +153,33 @@ fn session_wall_seconds(sessions: &str) -> f64 {
             .as_str()
             .map_or_else(|| format!("line {k}"), str::to_owned);
         if let Some(w) = v["wall_seconds"].as_f64() {
-            last.insert(id, w);
+            last.insert(id, (v["started_unix"].as_f64(), w));
         }
     }
-    last.values().sum()
+    let mut intervals: Vec<(f64, f64)> = last
+        .values()
+        .filter_map(|&(start, w)| Some((start?, start? + w)))
+        .collect();
+    intervals.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut union = 0.0;
+    let mut open: Option<(f64, f64)> = None;
+    for (a, b) in intervals {
+        open = match open {
+            Some((s, e)) if a <= e => Some((s, e.max(b))),
+            Some((s, e)) => {
+                union += e - s;
+                Some((a, b))
+            }
+            None => Some((a, b)),
+        };
+    }
+    union += open.map_or(0.0, |(s, e)| e - s);
+    let unstarted: f64 = last
+        .values()
+        .filter(|(start, _)| start.is_none())
+        .map(|&(_, w)| w)
+        .sum();
+    unstarted + union
 }
 
 /// Re-runs the final best controller of `run` with its own trial seeds into `recorder`,
@@ -520,4 +546,25 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
         out.join("REPORT.md").display()
     );
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::session_wall_seconds;
+
+    /// Old sessions (no start logged) add up; sessions that logged their start count as the
+    /// union of their intervals, so processes running side by side are not counted twice.
+    #[test]
+    fn session_wall_time_is_the_union_of_concurrent_sessions() {
+        let old = "{\"session\":\"a\",\"wall_seconds\":10.0}\n\
+                   {\"session\":\"a\",\"wall_seconds\":20.0}\n\
+                   {\"wall_seconds\":5.0}\n";
+        assert_eq!(session_wall_seconds(old), 25.0);
+        // [100, 130] and [110, 150] overlap: 50 s; [200, 210]: 10 s more.
+        let new = "{\"session\":\"x\",\"started_unix\":100.0,\"wall_seconds\":30.0}\n\
+                   {\"session\":\"y\",\"started_unix\":110.0,\"wall_seconds\":40.0}\n\
+                   {\"session\":\"z\",\"started_unix\":200.0,\"wall_seconds\":10.0}\n";
+        assert_eq!(session_wall_seconds(new), 60.0);
+        assert_eq!(session_wall_seconds(&format!("{old}{new}")), 85.0);
+    }
 }

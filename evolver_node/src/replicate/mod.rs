@@ -8,7 +8,9 @@
 //! - [`RunSpec`]: one (task, synapse, repeat) run and its [`GaConfig`];
 //! - [`run_seed`]: `splitmix64` mixing of (seed, task, synapse, repeat);
 //! - [`SerialEvaluator`]: the in-process evaluator without rayon, so that whole runs can be
-//!   spread over the cores instead (a run's result does not depend on it: §10).
+//!   spread over the cores instead (a run's result does not depend on it: §10);
+//! - [`Selection`]: which runs of the plan one process makes (`--runs`, `--shard`, a job-array
+//!   index), so that many processes fill one study.
 //!
 //! ```
 //! use evolver_node::replicate::ReplicationConfig;
@@ -19,6 +21,7 @@
 //! assert_eq!(plan[0].ga.generations, 1000);
 //! ```
 
+mod select;
 mod serial;
 
 use arena_sim_node::Task;
@@ -31,6 +34,7 @@ use crate::reading::Reading;
 use crate::seeds::splitmix64;
 use crate::EvolverError;
 
+pub use select::{RunList, Selection, Shard};
 pub use serial::{CountingEvaluator, Counts, SerialEvaluator};
 
 /// The manifest format version.

@@ -1,0 +1,368 @@
+//! Claims: how many `replicate` processes, on one host or many sharing a filesystem, never
+//! make the same run at once.
+//!
+//! A run `runs/<name>/` is claimed by creating `runs/<name>.claim` with `O_EXCL`
+//! (`create_new`), which exactly one process can win, also over NFS v3+ and Lustre. The file
+//! holds one JSON line (host, pid, a token unique to the claim, the claim time); while the
+//! run is made a heartbeat thread sets the file's modification time every
+//! [`ClaimTimes::heartbeat`]. A claim whose modification time is older than
+//! [`ClaimTimes::stale`] was left by a process that died without releasing it (SIGKILL, a
+//! lost node): another process takes it over by renaming it aside (atomic: one winner),
+//! checking that what it moved is still stale, and claiming afresh; the run is then made
+//! again from its start. The hosts' clocks must agree to well within `stale` (NTP).
+//!
+//! A holder whose claim was taken over (its heartbeats stopped for longer than `stale`, e.g.
+//! a suspended job) notices at its next heartbeat ([`Claim::lost`]) and drops its run.
+
+use std::fs;
+use std::io::{ErrorKind, Write};
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{mpsc, Arc};
+use std::thread::JoinHandle;
+use std::time::{Duration, SystemTime, UNIX_EPOCH};
+
+use anyhow::Context;
+
+/// How long a claim lives without a heartbeat, and how often the holder beats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ClaimTimes {
+    /// A claim not refreshed for this long is stale and may be taken over.
+    pub stale: Duration,
+    /// The holder refreshes its claim this often (a tenth of `stale`, 1 s to 60 s).
+    pub heartbeat: Duration,
+}
+
+impl ClaimTimes {
+    /// Times for a staleness of `stale`.
+    pub fn new(stale: Duration) -> ClaimTimes {
+        ClaimTimes {
+            stale,
+            heartbeat: (stale / 10).clamp(Duration::from_secs(1), Duration::from_secs(60)),
+        }
+    }
+}
+
+/// This process, as it signs its claims.
+#[derive(Debug, Clone)]
+pub struct Owner {
+    /// Host name.
+    pub host: String,
+    /// Process id.
+    pub pid: u32,
+}
+
+impl Owner {
+    /// This process.
+    pub fn this_process() -> Owner {
+        let host = fs::read_to_string("/proc/sys/kernel/hostname")
+            .ok()
+            .or_else(|| std::env::var("HOSTNAME").ok())
+            .map(|h| h.trim().to_owned())
+            .filter(|h| !h.is_empty())
+            .unwrap_or_else(|| "unknown-host".into());
+        Owner {
+            host,
+            pid: std::process::id(),
+        }
+    }
+}
+
+/// The claim file of run `name` in `runs`.
+pub fn claim_path(runs: &Path, name: &str) -> PathBuf {
+    runs.join(format!("{name}.claim"))
+}
+
+/// What trying to claim a run gave.
+#[derive(Debug)]
+pub enum Attempt {
+    /// This process holds the run now.
+    Claimed(Claim),
+    /// Another process holds it, with a fresh claim.
+    Held(Holder),
+}
+
+/// Who holds a claim, as its file says.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Holder {
+    /// `host:pid` (or `?` while the file is being written).
+    pub by: String,
+    /// Time since its last heartbeat.
+    pub age: Duration,
+}
+
+/// Reads who holds `path`, if it exists.
+pub fn holder(path: &Path) -> anyhow::Result<Option<Holder>> {
+    let modified = match fs::metadata(path) {
+        Ok(m) => m.modified()?,
+        Err(e) if e.kind() == ErrorKind::NotFound => return Ok(None),
+        Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
+    };
+    let text = fs::read_to_string(path).unwrap_or_default();
+    let by = serde_json::from_str::<serde_json::Value>(&text)
+        .ok()
+        .and_then(|v| Some(format!("{}:{}", v["host"].as_str()?, v["pid"].as_u64()?)))
+        .unwrap_or_else(|| "?".into());
+    let age = SystemTime::now()
+        .duration_since(modified)
+        .unwrap_or_default();
+    Ok(Some(Holder { by, age }))
+}
+
+/// Claims `path` for `owner`, taking over a stale claim; `took_over` is told whose.
+pub fn try_claim(
+    path: &Path,
+    owner: &Owner,
+    times: ClaimTimes,
+    took_over: &mut dyn FnMut(&Holder),
+) -> anyhow::Result<Attempt> {
+    let now = SystemTime::now()
+        .duration_since(UNIX_EPOCH)
+        .unwrap_or_default();
+    let token = format!("{}-{}-{}", owner.host, owner.pid, now.as_nanos());
+    // Up to three rounds: another after a stale claim was moved aside (or vanished).
+    for _ in 0..3 {
+        match fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(path)
+        {
+            Ok(mut file) => {
+                let line = serde_json::json!({
+                    "host": owner.host, "pid": owner.pid, "token": token,
+                    "claimed_unix": now.as_secs(),
+                });
+                file.write_all(format!("{line}\n").as_bytes())
+                    .and_then(|()| file.sync_all())
+                    .with_context(|| format!("cannot write claim {}", path.display()))?;
+                return Ok(Attempt::Claimed(Claim::start(path, token, times)));
+            }
+            Err(e) if e.kind() == ErrorKind::AlreadyExists => {}
+            Err(e) => return Err(e).with_context(|| format!("cannot create {}", path.display())),
+        }
+        let Some(held) = holder(path)? else { continue };
+        if held.age < times.stale {
+            return Ok(Attempt::Held(held));
+        }
+        // Stale: move it aside (one process wins the rename), then make sure what was moved
+        // is the stale claim and not a fresh one made since.
+        let aside = path.with_extension(format!("claim.stale-{token}"));
+        match fs::rename(path, &aside) {
+            Ok(()) => {}
+            Err(e) if e.kind() == ErrorKind::NotFound => continue,
+            Err(e) => return Err(e).with_context(|| format!("cannot move {}", path.display())),
+        }
+        let moved = holder(&aside)?;
+        match moved {
+            Some(m) if m.age < times.stale => {
+                // A fresh claim: put it back (a link fails if a third process claimed since).
+                let _ = fs::hard_link(&aside, path);
+                let _ = fs::remove_file(&aside);
+                return Ok(Attempt::Held(m));
+            }
+            Some(m) => {
+                let _ = fs::remove_file(&aside);
+                took_over(&m);
+            }
+            None => {}
+        }
+    }
+    // Three rounds lost to other processes: report whoever holds it now.
+    let by = holder(path)?.unwrap_or(Holder {
+        by: "?".into(),
+        age: Duration::ZERO,
+    });
+    Ok(Attempt::Held(by))
+}
+
+/// A held claim; its heartbeat runs until it is released (or dropped, which releases it).
+#[derive(Debug)]
+pub struct Claim {
+    path: PathBuf,
+    token: String,
+    lost: Arc<AtomicBool>,
+    stop: Option<mpsc::Sender<()>>,
+    heartbeat: Option<JoinHandle<()>>,
+}
+
+impl Claim {
+    fn start(path: &Path, token: String, times: ClaimTimes) -> Claim {
+        let lost = Arc::new(AtomicBool::new(false));
+        let (stop, stopped) = mpsc::channel::<()>();
+        let heartbeat = {
+            let (path, token, lost) = (path.to_owned(), token.clone(), Arc::clone(&lost));
+            std::thread::spawn(move || {
+                while let Err(mpsc::RecvTimeoutError::Timeout) =
+                    stopped.recv_timeout(times.heartbeat)
+                {
+                    if !beat(&path, &token) {
+                        lost.store(true, Ordering::SeqCst);
+                        break;
+                    }
+                }
+            })
+        };
+        Claim {
+            path: path.to_owned(),
+            token,
+            lost,
+            stop: Some(stop),
+            heartbeat: Some(heartbeat),
+        }
+    }
+
+    /// Whether another process has taken the claim over (the run must be dropped).
+    pub fn lost(&self) -> bool {
+        self.lost.load(Ordering::SeqCst)
+    }
+
+    /// Stops the heartbeat and removes the claim file if it is still this claim's.
+    pub fn release(mut self) {
+        self.release_now();
+    }
+
+    fn release_now(&mut self) {
+        drop(self.stop.take());
+        if let Some(h) = self.heartbeat.take() {
+            let _ = h.join();
+        }
+        if is_ours(&self.path, &self.token) {
+            let _ = fs::remove_file(&self.path);
+        }
+    }
+}
+
+impl Drop for Claim {
+    fn drop(&mut self) {
+        self.release_now();
+    }
+}
+
+fn is_ours(path: &Path, token: &str) -> bool {
+    fs::read_to_string(path).is_ok_and(|t| t.contains(&format!("\"token\":\"{token}\"")))
+}
+
+/// One heartbeat: the claim is still ours, and its modification time is now.
+fn beat(path: &Path, token: &str) -> bool {
+    is_ours(path, token)
+        && fs::OpenOptions::new()
+            .write(true)
+            .open(path)
+            .and_then(|f| f.set_modified(SystemTime::now()))
+            .is_ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn owner(pid: u32) -> Owner {
+        Owner {
+            host: "h".into(),
+            pid,
+        }
+    }
+
+    fn age(path: &Path, by: Duration) {
+        let f = fs::OpenOptions::new().write(true).open(path).unwrap();
+        f.set_modified(SystemTime::now() - by).unwrap();
+    }
+
+    /// One claim at a time; a released claim can be claimed again.
+    #[test]
+    fn a_claim_excludes_others_until_released() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = claim_path(dir.path(), "r");
+        let times = ClaimTimes::new(Duration::from_secs(60));
+        let Attempt::Claimed(a) = try_claim(&path, &owner(1), times, &mut |_| {}).unwrap() else {
+            panic!("first claim failed")
+        };
+        match try_claim(&path, &owner(2), times, &mut |_| panic!("not stale")).unwrap() {
+            Attempt::Held(h) => assert_eq!(h.by, "h:1"),
+            Attempt::Claimed(_) => panic!("claimed twice"),
+        }
+        a.release();
+        assert!(!path.exists());
+        assert!(matches!(
+            try_claim(&path, &owner(2), times, &mut |_| {}).unwrap(),
+            Attempt::Claimed(_)
+        ));
+    }
+
+    /// A claim past its staleness is taken over; its old holder sees it lost at its next
+    /// heartbeat, and its release leaves the new claim alone.
+    #[test]
+    fn a_stale_claim_is_taken_over_and_its_holder_notices() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = claim_path(dir.path(), "r");
+        let times = ClaimTimes {
+            stale: Duration::from_secs(30),
+            heartbeat: Duration::from_millis(50),
+        };
+        let Attempt::Claimed(old) = try_claim(&path, &owner(1), times, &mut |_| {}).unwrap() else {
+            panic!()
+        };
+        // Not stale yet.
+        assert!(matches!(
+            try_claim(&path, &owner(2), times, &mut |_| {}).unwrap(),
+            Attempt::Held(_)
+        ));
+        // Pretend the holder's heartbeats stopped 31 s ago (the heartbeat thread may refresh
+        // it in between: age it until the take-over happens).
+        let mut from = Vec::new();
+        let new = loop {
+            age(&path, Duration::from_secs(31));
+            match try_claim(&path, &owner(2), times, &mut |h| from.push(h.by.clone())).unwrap() {
+                Attempt::Claimed(c) => break c,
+                Attempt::Held(_) => continue,
+            }
+        };
+        assert_eq!(from, ["h:1"]);
+        let deadline = std::time::Instant::now() + Duration::from_secs(10);
+        while !old.lost() {
+            assert!(
+                std::time::Instant::now() < deadline,
+                "the old holder never noticed"
+            );
+            std::thread::sleep(Duration::from_millis(10));
+        }
+        old.release();
+        assert_eq!(
+            holder(&path).unwrap().unwrap().by,
+            "h:2",
+            "the new claim stays"
+        );
+        drop(new);
+        assert!(!path.exists());
+        let leftovers: Vec<_> = fs::read_dir(dir.path()).unwrap().collect();
+        assert!(leftovers.is_empty(), "{leftovers:?}");
+    }
+
+    /// Many threads race for one run: exactly one wins.
+    #[test]
+    fn exactly_one_of_many_racers_wins() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = claim_path(dir.path(), "r");
+        let times = ClaimTimes::new(Duration::from_secs(60));
+        let claims: Vec<_> = std::thread::scope(|s| {
+            let handles: Vec<_> = (0..8)
+                .map(|pid| {
+                    let path = &path;
+                    s.spawn(move || try_claim(path, &owner(pid), times, &mut |_| {}).unwrap())
+                })
+                .collect();
+            handles.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        let won = claims
+            .iter()
+            .filter(|a| matches!(a, Attempt::Claimed(_)))
+            .count();
+        assert_eq!(won, 1);
+    }
+
+    #[test]
+    fn heartbeat_is_a_tenth_of_staleness_within_bounds() {
+        let hb = |s| ClaimTimes::new(Duration::from_secs(s)).heartbeat.as_secs();
+        assert_eq!((hb(5), hb(100), hb(6000)), (1, 10, 60));
+    }
+}
