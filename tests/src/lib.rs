@@ -49,4 +49,7 @@ pub mod domains {
     pub const PUBLISH: u16 = 66;
     /// A service reply written before the client's reply reader matched.
     pub const REPLY_RACE: u16 = 67;
+    /// `evolve --discovery subnet` with its worker pair in another network namespace (68 is
+    /// left to the readings tests of another branch).
+    pub const OTHER_HOST: u16 = 69;
 }
