@@ -31,6 +31,35 @@ pub fn evolver(args: &[&str]) -> String {
     String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
+/// The evolution the graph-evolution tests make, before their `--out` and backend options:
+/// T-maze, unipolar, population 10, 3 generations, seed 4.
+pub const SMALL_EVOLVE: &[&str] = &[
+    "evolve",
+    "--task",
+    "tmaze",
+    "--synapse",
+    "unipolar",
+    "--population",
+    "10",
+    "--generations",
+    "3",
+    "--seed",
+    "4",
+];
+
+/// Asserts that `other/generations.csv` equals `in_process/generations.csv` byte for byte
+/// and that it holds a [`SMALL_EVOLVE`] run (a header and generations 0..=3).
+pub fn assert_same_generations(in_process: &std::path::Path, other: &std::path::Path) {
+    let a = std::fs::read(in_process.join("generations.csv")).unwrap();
+    let b = std::fs::read(other.join("generations.csv")).unwrap();
+    assert_eq!(String::from_utf8_lossy(&b), String::from_utf8_lossy(&a));
+    assert_eq!(
+        a.iter().filter(|&&c| c == b'\n').count(),
+        5,
+        "header + generations 0..=3"
+    );
+}
+
 /// The workspace's root folder (where `bags/` and `Cargo.toml` are).
 pub fn workspace() -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))

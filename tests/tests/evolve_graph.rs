@@ -7,7 +7,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use graph_tests::graph::{bin as built, pair};
+use graph_tests::graph::{assert_same_generations, bin as built, pair, SMALL_EVOLVE};
 use graph_tests::{domains, require_loopback_netns};
 
 const DOMAIN: u16 = domains::EVOLVE;
@@ -17,19 +17,7 @@ fn bin(name: &str) -> PathBuf {
 }
 
 fn evolve(out: &Path, extra: &[&str]) {
-    let mut args = vec![
-        "evolve",
-        "--task",
-        "tmaze",
-        "--synapse",
-        "unipolar",
-        "--population",
-        "10",
-        "--generations",
-        "3",
-        "--seed",
-        "4",
-    ];
+    let mut args = SMALL_EVOLVE.to_vec();
     let o = out.display().to_string();
     args.extend(["--out", o.as_str()]);
     args.extend(extra);
@@ -64,13 +52,6 @@ fn graph_evolution_writes_the_same_generations_csv_as_in_process() {
             &d,
         ],
     );
-    let a = std::fs::read(local.join("generations.csv")).unwrap();
-    let b = std::fs::read(graph.join("generations.csv")).unwrap();
-    assert_eq!(String::from_utf8_lossy(&b), String::from_utf8_lossy(&a));
-    assert_eq!(
-        a.iter().filter(|&&c| c == b'\n').count(),
-        5,
-        "header + generations 0..=3"
-    );
+    assert_same_generations(&local, &graph);
     let _ = std::fs::remove_dir_all(&dir);
 }

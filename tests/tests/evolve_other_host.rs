@@ -14,23 +14,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
-use graph_tests::graph::{bin, STARTUP};
+use graph_tests::graph::{assert_same_generations, bin, SMALL_EVOLVE, STARTUP};
 use graph_tests::{domains, require_loopback_netns, Proc};
 
 const DOMAIN: u16 = domains::OTHER_HOST;
-const EVOLVE: &[&str] = &[
-    "evolve",
-    "--task",
-    "tmaze",
-    "--synapse",
-    "unipolar",
-    "--population",
-    "10",
-    "--generations",
-    "3",
-    "--seed",
-    "4",
-];
 
 /// A process that holds a fresh network namespace while it lives (SIGKILL on drop).
 struct Namespace {
@@ -184,7 +171,7 @@ fn a_pair_in_another_namespace_evolves_the_same_generations_as_in_process() {
     let (local, remote) = (dir.join("local"), dir.join("remote"));
     let exe = bin("evolver_node").unwrap_or_else(|e| panic!("{e}"));
     let (r, l) = (remote.display().to_string(), local.display().to_string());
-    let mut over_veth: Vec<&str> = EVOLVE.to_vec();
+    let mut over_veth: Vec<&str> = SMALL_EVOLVE.to_vec();
     over_veth.extend(["--backend", "graph", "--workers", "/w0", "--out", &r]);
     over_veth.extend(graph);
     let before = evolver_ns.counters("sv0");
@@ -194,17 +181,10 @@ fn a_pair_in_another_namespace_evolves_the_same_generations_as_in_process() {
     );
     let after = evolver_ns.counters("sv0");
     let mut in_process = Command::new(&exe);
-    in_process.args(EVOLVE).args(["--out", &l]);
+    in_process.args(SMALL_EVOLVE).args(["--out", &l]);
     run(in_process, Duration::from_secs(300));
 
-    let a = std::fs::read(local.join("generations.csv")).unwrap();
-    let b = std::fs::read(remote.join("generations.csv")).unwrap();
-    assert_eq!(String::from_utf8_lossy(&b), String::from_utf8_lossy(&a));
-    assert_eq!(
-        a.iter().filter(|&&c| c == b'\n').count(),
-        5,
-        "header + generations 0..=3"
-    );
+    assert_same_generations(&local, &remote);
     // 10 + 2·3 T-maze evaluations of at least one 8000-step run each went over the link.
     let (rx, tx) = (after.0 - before.0, after.1 - before.1);
     assert!(
