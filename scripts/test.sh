@@ -6,7 +6,10 @@
 # 3. runs all tests inside a network namespace that holds only loopback, so no DDS packet
 #    can leave this machine, even by mistake (needs root, as CI has),
 # 4. runs a short evolve of each task as a smoke test of the main tool,
-# 5. checks formatting and clippy (warnings are errors).
+# 5. runs the study as a Slurm job array on a one-node cluster on 127.0.0.1
+#    (scripts/slurm/test.sh; installs slurm-wlm and munge from the Debian package archive if
+#    missing; about 5-8 min on 2 busy cores),
+# 6. checks formatting and clippy (warnings are errors).
 # Every step runs even when one before it failed; the script then exits 1 and names them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -44,6 +47,9 @@ for task in phototaxis tmaze; do
   step "evolve $task wrote generations.csv" test -s "$out/$task/generations.csv"
 done
 rm -rf "$out"
+
+echo "== the study as a Slurm job array (one-node cluster on 127.0.0.1)"
+step "slurm" scripts/slurm/test.sh
 
 echo "== lint (rustfmt, clippy with warnings as errors)"
 step "rustfmt" cargo fmt --all --check
