@@ -48,9 +48,11 @@ enum Event {
         name: String,
         why: String,
     },
+    /// A run that failed; `started` when it failed after [`Event::Started`].
     Failed {
         name: String,
         error: String,
+        started: bool,
     },
 }
 
@@ -190,8 +192,12 @@ pub fn run(config: ReplicateConfig) -> anyhow::Result<()> {
                 running -= 1;
                 say(format!("run {name} dropped ({why}); its claim is released"));
             }
-            Event::Failed { name, error } => {
-                running = running.saturating_sub(1);
+            Event::Failed {
+                name,
+                error,
+                started,
+            } => {
+                running -= usize::from(started);
                 say(format!("run {name} failed: {error}"));
                 failed.push(name);
             }
@@ -265,7 +271,12 @@ fn worker(shared: &Shared, tx: &mpsc::Sender<Event>) {
             }
             Err(e) => {
                 let error = format!("{e:#}");
-                let _ = tx.send(Event::Failed { name, error });
+                let started = false;
+                let _ = tx.send(Event::Failed {
+                    name,
+                    error,
+                    started,
+                });
                 continue;
             }
         };
@@ -284,6 +295,7 @@ fn worker(shared: &Shared, tx: &mpsc::Sender<Event>) {
             Err(e) => Event::Failed {
                 name,
                 error: format!("{e:#}"),
+                started: true,
             },
         });
     }
