@@ -11,9 +11,14 @@ use std::sync::{mpsc, Arc, Mutex};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use anyhow::{bail, Context};
+use arena_sim_node::Task;
+use evolver_node::evaluator::Evaluator;
 use evolver_node::ga::Ga;
 use evolver_node::replicate::{CountingEvaluator, RunSpec, SerialEvaluator};
+use evolver_node::runner::Evaluation;
+use evolver_node::EvolverError;
 use indicatif::{ProgressBar, ProgressStyle};
+use snn_controller_node::genome::Genome;
 
 use super::super::evolve::write_results;
 use super::super::record::SignalStop;
@@ -350,12 +355,12 @@ fn make_run(
     fs::create_dir_all(&partial).with_context(|| format!("cannot create {}", partial.display()))?;
     let mut guard = Partial(Some(partial.clone()));
     let per_evaluation = cost(run) / run.evaluations().max(1);
-    let evaluator = CountingEvaluator::new(SerialEvaluator::new(run.ga.reading));
+    let stoppable = Stoppable {
+        inner: SerialEvaluator::new(run.ga.reading),
+        signals: shared.signals.clone(),
+    };
+    let evaluator = CountingEvaluator::new(stoppable);
     let counts = evaluator.counts();
-    let mut ga = Ga::new(run.ga.clone(), evaluator)?;
-    let _ = tx.send(Event::Generation {
-        cost: run.ga.population as u64 * per_evaluation,
-    });
     let interrupted = || {
         if let Some(signal) = shared.signals.caught() {
             Some(format!("stopped by {signal}"))
@@ -365,12 +370,27 @@ fn make_run(
             None
         }
     };
+    // A signal fails the evaluation in progress (see `Stoppable`): that error is the stop.
+    let stopped = |e: EvolverError| match interrupted() {
+        Some(why) => Ok(Made::Dropped(why)),
+        None => Err(anyhow::Error::from(e)),
+    };
+    let mut ga = match Ga::new(run.ga.clone(), evaluator) {
+        Ok(ga) => ga,
+        Err(e) => return stopped(e),
+    };
+    let _ = tx.send(Event::Generation {
+        cost: run.ga.population as u64 * per_evaluation,
+    });
     let mut rows = vec![ga.stats().csv_row()];
     while ga.generation() < run.ga.generations {
+        match ga.step() {
+            Ok(stats) => rows.push(stats.csv_row()),
+            Err(e) => return stopped(e),
+        }
         if let Some(why) = interrupted() {
             return Ok(Made::Dropped(why));
         }
-        rows.push(ga.step()?.csv_row());
         let _ = tx.send(Event::Generation {
             cost: 2 * per_evaluation,
         });
@@ -395,6 +415,38 @@ fn make_run(
         line: format!("{wall:.0} s, best {:.1}, first solved {first}", stats.best),
         steps,
     })
+}
+
+/// An evaluator that fails once SIGINT or SIGTERM came, so that a run stops within one
+/// evaluation (the first generation alone is a population of evaluations). Until then it is
+/// `inner`, evaluation for evaluation.
+struct Stoppable<E> {
+    inner: E,
+    signals: SignalStop,
+}
+
+impl<E: Evaluator> Evaluator for Stoppable<E> {
+    fn name(&self) -> &'static str {
+        self.inner.name()
+    }
+
+    fn evaluate(
+        &mut self,
+        genome: &Genome,
+        task: Task,
+        experiment_seed: u64,
+        individual: u64,
+    ) -> Result<Evaluation, EvolverError> {
+        if let Some(signal) = self.signals.caught() {
+            return Err(EvolverError::Backend {
+                backend: "replicate",
+                individual,
+                message: format!("stopped by {signal}"),
+            });
+        }
+        self.inner
+            .evaluate(genome, task, experiment_seed, individual)
+    }
 }
 
 /// Makes a rename in `dir` durable (best effort: not every filesystem syncs directories).
