@@ -8,7 +8,7 @@
 # 4. runs a short evolve of each task as a smoke test of the main tool,
 # 5. runs the study as a Slurm job array on a one-node cluster on 127.0.0.1
 #    (scripts/slurm/test.sh; installs slurm-wlm and munge from the Debian package archive if
-#    missing; about 5-8 min on 2 busy cores),
+#    missing; 276 s measured on 2 shared cores, 23 min when they were saturated),
 # 6. checks formatting and clippy (warnings are errors).
 # Every step runs even when one before it failed; the script then exits 1 and names them.
 set -euo pipefail
