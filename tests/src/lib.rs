@@ -53,4 +53,6 @@ pub mod domains {
     pub const READINGS: u16 = 70;
     /// A flood of malformed and oversized input to the controller.
     pub const FLOOD: u16 = 68;
+    /// `evolve --discovery subnet` with its worker pair in another network namespace.
+    pub const OTHER_HOST: u16 = 69;
 }
