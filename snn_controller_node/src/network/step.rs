@@ -5,6 +5,16 @@
 //! synapse kind, so that for small networks every bitset operation is a few unrolled
 //! word operations without loops or bounds checks, and the spike/no-spike choice of a
 //! neuron is a mask rather than a branch.
+//!
+//! Data layout: every per-synapse array is in storage order (postsynaptic-major,
+//! presynaptic ascending, see `topology`), and every bitset has `words` words over
+//! those synapses. The ring holds one bitset per step slot (synapses whose presynaptic
+//! neuron spiked then); `post_now` / `post_prev` the synapses whose postsynaptic neuron
+//! spiked at t / t − 1; unipolar S_c and LRS are bit planes; bipolar keeps `at_one` /
+//! `at_zero` planes (w exactly 1 / 0) so that plasticity visits only the synapses whose
+//! weight really moves. The bipolar and constant weight arrays and `topology`'s
+//! `sign_post` are padded to whole words, so that a bit position indexes a fixed
+//! 64-entry window with no bounds check.
 
 use super::sum::{bit, Inputs, Neuron, WINDOW};
 use super::topology::Topology;
@@ -28,9 +38,9 @@ pub(super) struct State {
     /// s_k of the current robot step (§3.1: I_k = s_k for input neurons).
     inputs: [f64; INPUTS],
     neurons: Vec<Neuron>,
-    /// Bipolar and constant: weight per synapse, and weight × (−1 if the presynaptic
-    /// neuron is inhibitory), the latter padded by `WINDOW` zeros. Unipolar weights are
-    /// read from `lrs`.
+    /// Bipolar and constant: weight per synapse, padded by zeros to whole words, and
+    /// weight × (−1 if the presynaptic neuron is inhibitory), padded by `WINDOW` zeros
+    /// (so at least to whole words too). Unipolar weights are read from `lrs`.
     weight: Vec<f64>,
     signed: Vec<f64>,
     /// `ring[slot·words..]`: synapses whose presynaptic neuron spiked at step
@@ -47,6 +57,10 @@ pub(super) struct State {
     c0: Vec<u64>,
     c1: Vec<u64>,
     lrs: Vec<u64>,
+    /// Bipolar: synapses whose weight is exactly 1.0 / exactly 0.0, where a +Δw / −Δw
+    /// clamps back to the same value and changes nothing.
+    at_one: Vec<u64>,
+    at_zero: Vec<u64>,
     /// (mean weight, LRS count): valid until a weight changes.
     stats: Option<(f64, u32)>,
 }
@@ -61,6 +75,11 @@ impl State {
             SynapseType::Bipolar => vec![BIPOLAR_START; n],
             SynapseType::Constant => topo.genome_weight.clone(),
         };
+        // Padded with zeros to whole words (see `bipolar`).
+        let mut weight = weight;
+        if topo.synapse != SynapseType::Unipolar {
+            weight.resize(words * 64, 0.0);
+        }
         let mut lrs = vec![0u64; words + 1];
         if topo.synapse == SynapseType::Unipolar {
             for s in 0..n {
@@ -82,6 +101,8 @@ impl State {
             c0: vec![0; words],
             c1: vec![0; words],
             lrs,
+            at_one: vec![0; words],
+            at_zero: vec![0; words],
             stats: None,
         }
     }
@@ -293,7 +314,11 @@ impl State {
     }
 
     /// §3.5 bipolar: on coincidence, +Δw if LS_j > LS_i (post spiked now, pre the step
-    /// before), −Δw if LS_i > LS_j, none if equal; clamp to [0, 1].
+    /// before), −Δw if LS_i > LS_j, none if equal; clamp to [0, 1]. A step changes w
+    /// unless it is clamped back to where it was, which happens exactly at w = 1 (+Δw)
+    /// and w = 0 (−Δw): those synapses are masked out by `at_one` / `at_zero`, so every
+    /// step that is taken is a change. Per-synapse arrays are padded to whole words, so
+    /// a bit indexes a 64-entry window without a bounds check.
     #[inline(always)]
     fn bipolar<const W: usize>(&mut self, topo: &Topology, now: usize, prev: usize) -> u32 {
         let words = if W == 0 { topo.words } else { W };
@@ -302,17 +327,47 @@ impl State {
             let (pre, pre_prev) = (self.ring[now + w], self.ring[prev + w]);
             let (post, post_prev) = (self.post_now[w], self.post_prev[w]);
             let c = (pre | pre_prev) & (post | post_prev) & (pre | post);
-            for (mut bits, delta) in [(c & post & !pre, DELTA_W), (c & pre & !post, -DELTA_W)] {
+            let up = c & post & !pre & !self.at_one[w];
+            let down = c & pre & !post & !self.at_zero[w];
+            changes += (up | down).count_ones();
+            // A step leaves 0 (up) or 1 (down); reaching 1 or 0 is marked below.
+            self.at_zero[w] &= !up;
+            self.at_one[w] &= !down;
+            let base = w * 64;
+            let weight = window_mut(&mut self.weight, base);
+            let signed = window_mut(&mut self.signed, base);
+            let sign_post: &[(f64, u32); 64] = topo.sign_post[base..base + 64]
+                .try_into()
+                .expect("sign_post is padded to whole words");
+            for (mut bits, up) in [(up, true), (down, false)] {
                 while bits != 0 {
-                    let s = w * 64 + bits.trailing_zeros() as usize;
-                    let old = self.weight[s];
-                    let new = (old + delta).clamp(0.0, 1.0);
-                    if new != old {
-                        self.weight[s] = new;
-                        self.signed[s] = topo.sign[s] * new;
-                        self.neurons[topo.post[s] as usize].version += 1;
-                        changes += 1;
+                    let i = bits.trailing_zeros() as usize % 64;
+                    // clamp(w ± Δw, 0, 1) with one bound: w + Δw > 0, w − Δw < 1.
+                    let new = if up {
+                        let x = weight[i] + DELTA_W;
+                        if x < 1.0 {
+                            x
+                        } else {
+                            1.0
+                        }
+                    } else {
+                        let x = weight[i] - DELTA_W;
+                        if x > 0.0 {
+                            x
+                        } else {
+                            0.0
+                        }
+                    };
+                    if up && new == 1.0 {
+                        self.at_one[w] |= 1 << i;
                     }
+                    if !up && new == 0.0 {
+                        self.at_zero[w] |= 1 << i;
+                    }
+                    weight[i] = new;
+                    let (sign, post) = sign_post[i];
+                    signed[i] = sign * new;
+                    self.neurons[post as usize].version += 1;
                     bits &= bits - 1;
                 }
             }
@@ -335,7 +390,14 @@ impl State {
         if let Some(stats) = self.stats {
             return stats;
         }
-        let stats = sum_stats((0..topo.synapses()).map(|s| self.weight(topo, s)));
+        let n = topo.synapses();
+        let stats = match topo.synapse {
+            SynapseType::Unipolar => sum_stats((0..n).map(|s| match bit(&self.lrs, s) {
+                true => UNIPOLAR_LRS,
+                false => UNIPOLAR_HRS,
+            })),
+            _ => sum_stats(self.weight[..n].iter().copied()),
+        };
         self.stats = Some(stats);
         stats
     }
@@ -371,7 +433,21 @@ fn update(n: &mut Neuron, current: f64, t: u64) -> u64 {
     let spiked = v > M_THETA;
     n.m = if spiked { C } else { v };
     n.last_spike = if spiked { t } else { n.last_spike };
-    u64::from(spiked).wrapping_neg()
+    mask(spiked)
+}
+
+/// The 64 entries of a per-synapse array (padded to whole words) of word `base / 64`.
+#[inline(always)]
+fn window_mut(padded: &mut [f64], base: usize) -> &mut [f64; 64] {
+    (&mut padded[base..base + 64])
+        .try_into()
+        .expect("per-synapse arrays are padded to whole words")
+}
+
+/// All ones if `b`, else 0.
+#[inline(always)]
+fn mask(b: bool) -> u64 {
+    u64::from(b).wrapping_neg()
 }
 
 /// (Σ w in storage order / count, count of w > 0.5); (0, 0) without synapses.

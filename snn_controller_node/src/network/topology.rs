@@ -39,6 +39,9 @@ pub(super) struct Topology {
     /// Unipolar: per synapse, sign × (0.1, 0.9), the signed weight in HRS and LRS;
     /// padded by `WINDOW` entries (see `sum`).
     pub signed_states: Vec<[f64; 2]>,
+    /// Per synapse, padded to `words · 64` entries (so that a bitset bit indexes a
+    /// 64-entry window): (sign of the presynaptic neuron, postsynaptic neuron).
+    pub sign_post: Vec<(f64, u32)>,
     /// Per neuron, its incoming synapses.
     pub spans: Vec<InSpan>,
     /// `out[k·words..]`: the synapses whose presynaptic neuron is k.
@@ -162,6 +165,11 @@ impl Topology {
             signed_states: (sign.iter())
                 .map(|s| [s * super::UNIPOLAR_HRS, s * super::UNIPOLAR_LRS])
                 .chain([[0.0; 2]; WINDOW])
+                .collect(),
+            sign_post: (sign.iter().zip(&syn))
+                .map(|(&sign, s)| (sign, s.0 as u32))
+                .chain(std::iter::repeat((0.0, 0)))
+                .take(words * 64)
                 .collect(),
             sign,
             genome_weight: syn.iter().map(|s| s.3).collect(),
