@@ -395,17 +395,31 @@ fn conclusion(out: &mut String, studies: &[Study<'_>], screen: Option<&[ScreenLi
             s.reading,
             verdicts.len()
         );
+        if let (Some(lines), Some(d)) = (screen, s.gen0_distance()) {
+            let text = s.reading.to_string();
+            if let Some(l) = lines.iter().find(|l| l.reading == text) {
+                let _ = writeln!(
+                    out,
+                    "  - The screen put this reading at distance {:.3} on {} repeats; its own \
+                     generation 0 over ≈ {} repeats is at {d:.3}.",
+                    l.distance,
+                    l.repeats,
+                    s.repeats()
+                );
+            }
+        }
         for v in verdicts.iter().filter(|v| is_headline(&v.claim)) {
-            let t = v.test.map_or("no test".into(), |t| {
-                format!("t = {:.2}, p = {}", t.t, pval(t.p_value))
-            });
-            let _ = writeln!(
-                out,
-                "  - {}: {} vs {} ({t})",
-                claim_text(&v.claim),
-                num(v.means.0),
-                num(v.means.1)
-            );
+            let line = match v.test {
+                Some(t) => format!(
+                    "{} vs {} (t = {:.2}, p = {})",
+                    num(v.means.0),
+                    num(v.means.1),
+                    t.t,
+                    pval(t.p_value)
+                ),
+                None => "cannot be tested: fewer than two repeats of a type solved".into(),
+            };
+            let _ = writeln!(out, "  - {}: {line}", claim_text(&v.claim));
         }
     }
     out.push('\n');
