@@ -106,7 +106,7 @@ fn killed_replication_resumes_to_identical_results() {
     let resumed = finish(command(&killed).spawn().unwrap());
     let log = String::from_utf8_lossy(&resumed.stderr);
     assert!(resumed.status.success(), "{log}");
-    assert!(log.contains(&format!("{before} already complete")), "{log}");
+    assert!(log.contains(&format!("{before} of them complete")), "{log}");
     assert_eq!(run_files(&calm), run_files(&killed));
     assert_eq!(
         std::fs::read(calm.join("replication.json")).unwrap(),

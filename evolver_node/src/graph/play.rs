@@ -18,6 +18,9 @@ use ros2_client::{Message, Publisher};
 use snn_msgs::topics::{self, TableMessage, TopicVisitor};
 use snn_msgs::{AnyMessage, Topic};
 
+/// How long the player keeps its publishers after the last message (see [`play`]).
+const LINGER_AFTER_LAST: Duration = Duration::from_secs(2);
+
 /// One topic's publisher, whatever its type.
 trait Playable {
     fn publish(&self, m: AnyMessage) -> Result<(), String>;
@@ -183,6 +186,12 @@ pub fn play(
         *published.entry(topic.clone()).or_default() += 1;
         progress(k + 1, chosen.len());
     }
+    // The last samples may still be on their way (a reliable writer repairs what a loaded
+    // receiver missed): dropping the publishers now would lose them, as the fresh-clone CI
+    // saw (the last 2 of 2 739 frames unanswered). ros2-client does not expose the writer's
+    // wait_for_acknowledgments, so the player lingers as `ros2 bag play --wait-for-all-acked`
+    // would, for a bounded time.
+    std::thread::sleep(LINGER_AFTER_LAST);
     Ok(PlayReport {
         published,
         seconds: start.elapsed().as_secs_f64(),

@@ -89,6 +89,24 @@ pub struct Holder {
     pub by: String,
     /// Time since its last heartbeat.
     pub age: Duration,
+    /// The holding process, when the file names it.
+    pub process: Option<(String, u32)>,
+}
+
+impl Holder {
+    /// Whether the claim may be taken over by `owner`: its heartbeat stopped for `stale`,
+    /// or its holder is a process of `owner`'s own host that no longer exists (a
+    /// `replicate` killed on this machine need not be waited out). A pid reused since reads
+    /// as alive, so that case falls back to the staleness.
+    pub fn may_be_taken_by(&self, owner: &Owner, stale: Duration) -> bool {
+        self.age >= stale
+            || self.process.as_ref().is_some_and(|(host, pid)| {
+                *host == owner.host
+                    && owner.host == Owner::this_process().host
+                    && *pid != owner.pid
+                    && !Path::new("/proc").join(pid.to_string()).exists()
+            })
+    }
 }
 
 /// Reads who holds `path`, if it exists.
@@ -99,14 +117,21 @@ pub fn holder(path: &Path) -> anyhow::Result<Option<Holder>> {
         Err(e) => return Err(e).with_context(|| format!("cannot read {}", path.display())),
     };
     let text = fs::read_to_string(path).unwrap_or_default();
-    let by = serde_json::from_str::<serde_json::Value>(&text)
+    let process = serde_json::from_str::<serde_json::Value>(&text)
         .ok()
-        .and_then(|v| Some(format!("{}:{}", v["host"].as_str()?, v["pid"].as_u64()?)))
-        .unwrap_or_else(|| "?".into());
+        .and_then(|v| {
+            Some((
+                v["host"].as_str()?.to_owned(),
+                u32::try_from(v["pid"].as_u64()?).ok()?,
+            ))
+        });
+    let by = process
+        .as_ref()
+        .map_or_else(|| "?".into(), |(host, pid)| format!("{host}:{pid}"));
     let age = SystemTime::now()
         .duration_since(modified)
         .unwrap_or_default();
-    Ok(Some(Holder { by, age }))
+    Ok(Some(Holder { by, age, process }))
 }
 
 /// Claims `path` for `owner`, taking over a stale claim; `took_over` is told whose.
@@ -141,7 +166,7 @@ pub fn try_claim(
             Err(e) => return Err(e).with_context(|| format!("cannot create {}", path.display())),
         }
         let Some(held) = holder(path)? else { continue };
-        if held.age < times.stale {
+        if !held.may_be_taken_by(owner, times.stale) {
             return Ok(Attempt::Held(held));
         }
         // Stale: move it aside (one process wins the rename), then make sure what was moved
@@ -154,7 +179,7 @@ pub fn try_claim(
         }
         let moved = holder(&aside)?;
         match moved {
-            Some(m) if m.age < times.stale => {
+            Some(m) if !m.may_be_taken_by(owner, times.stale) => {
                 // A fresh claim: put it back (a link fails if a third process claimed since).
                 let _ = fs::hard_link(&aside, path);
                 let _ = fs::remove_file(&aside);
@@ -171,6 +196,7 @@ pub fn try_claim(
     let by = holder(path)?.unwrap_or(Holder {
         by: "?".into(),
         age: Duration::ZERO,
+        process: None,
     });
     Ok(Attempt::Held(by))
 }
@@ -339,6 +365,45 @@ mod tests {
     }
 
     /// Many threads race for one run: exactly one wins.
+    /// A claim of a process of this host that is gone is taken over at once; one of another
+    /// host (whose processes cannot be seen) only when stale.
+    #[test]
+    fn a_claim_of_a_dead_process_here_is_taken_over_at_once() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = claim_path(dir.path(), "phototaxis-unipolar-00");
+        let times = ClaimTimes::new(Duration::from_secs(600));
+        let me = Owner::this_process();
+        // pid_max is at most 2^22 on Linux: this pid cannot be running.
+        let dead = Owner {
+            pid: 4_194_304 + 7,
+            ..me.clone()
+        };
+        let elsewhere = Owner {
+            host: format!("{}-other", me.host),
+            ..dead.clone()
+        };
+        let Attempt::Claimed(c) = try_claim(&path, &elsewhere, times, &mut |_| {}).unwrap() else {
+            panic!("free")
+        };
+        std::mem::forget(c); // the holder "dies" without releasing
+        assert!(matches!(
+            try_claim(&path, &me, times, &mut |_| panic!(
+                "another host's claim is not stale"
+            ))
+            .unwrap(),
+            Attempt::Held(_)
+        ));
+        fs::remove_file(&path).unwrap();
+        let Attempt::Claimed(c) = try_claim(&path, &dead, times, &mut |_| {}).unwrap() else {
+            panic!("free")
+        };
+        std::mem::forget(c);
+        let mut took = None;
+        let got = try_claim(&path, &me, times, &mut |h| took = Some(h.by.clone())).unwrap();
+        assert!(matches!(got, Attempt::Claimed(_)), "{got:?}");
+        assert_eq!(took, Some(format!("{}:{}", dead.host, dead.pid)));
+    }
+
     #[test]
     fn exactly_one_of_many_racers_wins() {
         let dir = tempfile::tempdir().unwrap();
