@@ -54,7 +54,7 @@ fn every_message_type_round_trips_through_a_bag() {
     assert_eq!(attachments[0].data, genome);
 }
 
-/// metadata.yaml of notes/bags.md: version 8, counts and times consistent with the messages.
+/// metadata.yaml of shared/notes/bags.md: version 8, counts and times consistent with the messages.
 #[test]
 fn metadata_yaml_describes_the_mcap_file() {
     let tmp = tempfile::tempdir().unwrap();

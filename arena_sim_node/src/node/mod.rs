@@ -5,9 +5,9 @@
 //! - `lockstep`: step k's sensors go out, the node waits for the `wheel_cmd` answering step k
 //!   (matched by step index, others ignored), then `Trial::step`. If no answer comes within
 //!   `--resend-ms` the sensor frame is sent again (a volatile writer may drop what it sends
-//!   before it has matched the reader, graph.md problem 6; the controller answers a repeated
-//!   frame from its cache without stepping its network again). Deterministic: same genome +
-//!   seed ⇒ the same trajectory as in process, bit for bit.
+//!   before it has matched the reader, docs/model-notes/graph.md problem 6; the controller
+//!   answers a repeated frame from its cache without stepping its network again).
+//!   Deterministic: same genome + seed ⇒ the same trajectory as in process, bit for bit.
 //! - `realtime`: a 64 ms wall-clock timer steps the trial with the latest `wheel_cmd` or
 //!   `cmd_vel` received; answer latency (wheel_cmd for the latest step) and tick jitter are
 //!   measured and printed in the summary line.
