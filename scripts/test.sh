@@ -10,7 +10,7 @@
 # 6. runs the study as a Slurm job array on a one-node cluster on 127.0.0.1
 #    (scripts/slurm/test.sh; installs slurm-wlm and munge from the Debian package archive if
 #    missing; 276 s measured on 2 shared cores, 23 min when they were saturated),
-# 7. checks formatting and clippy (warnings are errors).
+# 7. checks formatting, clippy (warnings are errors) and that every documentation link resolves.
 # Every step runs even when one before it failed; the script then exits 1 and names them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -58,9 +58,10 @@ rm -rf "$out"
 echo "== the study as a Slurm job array (one-node cluster on 127.0.0.1)"
 step "slurm" scripts/slurm/test.sh
 
-echo "== lint (rustfmt, clippy with warnings as errors)"
+echo "== lint (rustfmt, clippy with warnings as errors, documentation links)"
 step "rustfmt" cargo fmt --all --check
 step "clippy" cargo clippy --workspace --all-targets --locked --offline -- -D warnings
+step "links" python3 scripts/check_links.py
 
 if ((${#failed[@]})); then
   echo "== FAILED steps: ${failed[*]}" >&2
