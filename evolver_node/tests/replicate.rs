@@ -102,11 +102,31 @@ fn killed_replication_resumes_to_identical_results() {
     child.wait().unwrap();
     let before = complete_runs(&killed);
     assert!(before >= 1);
+    // A kill between a run's rename into place and the release of its claim leaves the
+    // claim on a complete run; make that instant happen on every run of this test: the
+    // resume removes it (its holder, a process of this host, is gone).
+    let first_complete = std::fs::read_dir(killed.join("runs"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.join("summary.json").exists())
+        .unwrap();
+    let left_claim = first_complete.with_extension("claim");
+    let host = std::fs::read_to_string("/proc/sys/kernel/hostname").unwrap();
+    std::fs::write(
+        &left_claim,
+        format!(
+            "{{\"host\":\"{}\",\"pid\":4194311,\"token\":\"t\",\"claimed_unix\":0}}\n",
+            host.trim()
+        ),
+    )
+    .unwrap();
 
     let resumed = finish(command(&killed).spawn().unwrap());
     let log = String::from_utf8_lossy(&resumed.stderr);
     assert!(resumed.status.success(), "{log}");
     assert!(log.contains(&format!("{before} of them complete")), "{log}");
+    assert!(log.contains("removed the claim"), "{log}");
+    assert!(!left_claim.exists());
     assert_eq!(run_files(&calm), run_files(&killed));
     assert_eq!(
         std::fs::read(calm.join("replication.json")).unwrap(),

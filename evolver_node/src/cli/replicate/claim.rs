@@ -201,6 +201,29 @@ pub fn try_claim(
     Ok(Attempt::Held(by))
 }
 
+/// Removes the claim left on a run that is already complete, when its holder died between
+/// renaming the run into place and releasing the claim (a SIGKILL at that instant): nothing
+/// would ever release it. A claim that may not be taken over (its holder is alive, or of
+/// another host and still fresh) is left alone: that holder releases it itself. Returns
+/// whose claim was removed.
+pub fn clear_left_over(
+    path: &Path,
+    owner: &Owner,
+    stale: Duration,
+) -> anyhow::Result<Option<Holder>> {
+    let Some(held) = holder(path)? else {
+        return Ok(None);
+    };
+    if !held.may_be_taken_by(owner, stale) {
+        return Ok(None);
+    }
+    match fs::remove_file(path) {
+        Ok(()) => Ok(Some(held)),
+        Err(e) if e.kind() == ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(e).with_context(|| format!("cannot remove {}", path.display())),
+    }
+}
+
 /// A held claim; its heartbeat runs until it is released (or dropped, which releases it).
 #[derive(Debug)]
 pub struct Claim {
@@ -402,6 +425,42 @@ mod tests {
         let got = try_claim(&path, &me, times, &mut |h| took = Some(h.by.clone())).unwrap();
         assert!(matches!(got, Attempt::Claimed(_)), "{got:?}");
         assert_eq!(took, Some(format!("{}:{}", dead.host, dead.pid)));
+    }
+
+    /// The claim a dead holder left on a complete run is removed; a live holder's is kept.
+    #[test]
+    fn a_left_over_claim_of_a_dead_process_is_cleared() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = claim_path(dir.path(), "tmaze-bipolar-01");
+        let stale = Duration::from_secs(600);
+        let me = Owner::this_process();
+        let dead = Owner {
+            pid: 4_194_304 + 9,
+            ..me.clone()
+        };
+        assert_eq!(clear_left_over(&path, &me, stale).unwrap(), None, "no claim");
+        let Attempt::Claimed(live) =
+            try_claim(&path, &me, ClaimTimes::new(stale), &mut |_| {}).unwrap()
+        else {
+            panic!("free")
+        };
+        let other = Owner {
+            pid: me.pid + 1,
+            ..me.clone()
+        };
+        // This process is alive: its claim stays, whoever looks.
+        assert_eq!(clear_left_over(&path, &other, stale).unwrap(), None);
+        assert!(path.exists());
+        live.release();
+        let Attempt::Claimed(c) =
+            try_claim(&path, &dead, ClaimTimes::new(stale), &mut |_| {}).unwrap()
+        else {
+            panic!("free")
+        };
+        std::mem::forget(c);
+        let cleared = clear_left_over(&path, &me, stale).unwrap();
+        assert_eq!(cleared.map(|h| h.by), Some(format!("{}:{}", dead.host, dead.pid)));
+        assert!(!path.exists());
     }
 
     #[test]

@@ -22,7 +22,7 @@ use snn_controller_node::genome::Genome;
 
 use super::super::evolve::write_results;
 use super::super::record::SignalStop;
-use super::claim::{claim_path, try_claim, Attempt, Claim, ClaimTimes, Owner};
+use super::claim::{claim_path, clear_left_over, try_claim, Attempt, Claim, ClaimTimes, Owner};
 use super::{cost, is_complete, list, open_replication, ReplicateConfig};
 
 /// How often a run another process holds is looked at again (at most; the heartbeat when
@@ -100,6 +100,17 @@ pub fn run(config: ReplicateConfig) -> anyhow::Result<()> {
         })
         .collect();
     let already = selected - todo.len();
+    let owner = Owner::this_process();
+    for (_, run) in config.selected.iter().filter(|(_, run)| is_complete(&out, run)) {
+        let path = claim_path(&out.join("runs"), &run.name());
+        if let Some(h) = clear_left_over(&path, &owner, config.claims.stale)? {
+            eprintln!(
+                "replicate: run {} is complete; removed the claim {} left on it",
+                run.name(),
+                h.by
+            );
+        }
+    }
     eprintln!(
         "replicate: {total} runs in {}; selected {selected} ({}), {already} of them complete, \
          {} to do on {} threads",
@@ -113,7 +124,7 @@ pub fn run(config: ReplicateConfig) -> anyhow::Result<()> {
     let shared = Arc::new(Shared {
         out: out.clone(),
         queue: Mutex::new(todo),
-        owner: Owner::this_process(),
+        owner,
         claims: config.claims,
         signals: signals.clone(),
     });
