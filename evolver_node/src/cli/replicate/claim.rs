@@ -438,7 +438,11 @@ mod tests {
             pid: 4_194_304 + 9,
             ..me.clone()
         };
-        assert_eq!(clear_left_over(&path, &me, stale).unwrap(), None, "no claim");
+        assert_eq!(
+            clear_left_over(&path, &me, stale).unwrap(),
+            None,
+            "no claim"
+        );
         let Attempt::Claimed(live) =
             try_claim(&path, &me, ClaimTimes::new(stale), &mut |_| {}).unwrap()
         else {
@@ -459,7 +463,10 @@ mod tests {
         };
         std::mem::forget(c);
         let cleared = clear_left_over(&path, &me, stale).unwrap();
-        assert_eq!(cleared.map(|h| h.by), Some(format!("{}:{}", dead.host, dead.pid)));
+        assert_eq!(
+            cleared.map(|h| h.by),
+            Some(format!("{}:{}", dead.host, dead.pid))
+        );
         assert!(!path.exists());
     }
 

@@ -101,7 +101,11 @@ pub fn run(config: ReplicateConfig) -> anyhow::Result<()> {
         .collect();
     let already = selected - todo.len();
     let owner = Owner::this_process();
-    for (_, run) in config.selected.iter().filter(|(_, run)| is_complete(&out, run)) {
+    for (_, run) in config
+        .selected
+        .iter()
+        .filter(|(_, run)| is_complete(&out, run))
+    {
         let path = claim_path(&out.join("runs"), &run.name());
         if let Some(h) = clear_left_over(&path, &owner, config.claims.stale)? {
             eprintln!(
