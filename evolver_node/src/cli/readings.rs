@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
 use clap::Args;
-use evolver_node::report::readings::{markdown, parse_screen_csv, Study};
+use evolver_node::report::readings::{markdown, parse_screen_csv, Screen, Study};
 
 use super::files::write_atomic;
 use super::replicate::MANIFEST;
@@ -25,7 +25,8 @@ pub struct ReadingsArgs {
     #[arg(long, default_value = "results/readings")]
     pub studies: PathBuf,
     /// The screen's folder (`screen --out`; its `screen.csv` is read). Default:
-    /// STUDIES/screen; the section is left out when it has no screen.csv.
+    /// STUDIES/screen-30 (the default 30-repeat screen); the section is left out when it
+    /// has no screen.csv.
     #[arg(long)]
     pub screen: Option<PathBuf>,
     /// The file to write.
@@ -75,7 +76,7 @@ pub fn run(args: ReadingsArgs) -> anyhow::Result<()> {
     let screen_dir = args
         .screen
         .clone()
-        .unwrap_or_else(|| args.studies.join("screen"));
+        .unwrap_or_else(|| args.studies.join("screen-30"));
     let screen_csv = screen_dir.join("screen.csv");
     let screen = if screen_csv.is_file() {
         let text = fs::read_to_string(&screen_csv)
@@ -99,7 +100,14 @@ pub fn run(args: ReadingsArgs) -> anyhow::Result<()> {
             synapses: &i.config.synapses,
         })
         .collect();
-    let text = markdown(&studies, screen.as_deref());
+    let folder = screen_dir.display().to_string();
+    let text = markdown(
+        &studies,
+        screen.as_deref().map(|lines| Screen {
+            folder: folder.trim_end_matches('/'),
+            lines,
+        }),
+    );
     write_atomic(&args.out, text.as_bytes())?;
     eprintln!(
         "wrote {} ({} studies{})",

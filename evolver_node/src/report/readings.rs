@@ -195,8 +195,17 @@ fn claim_text(c: &Claim) -> String {
     )
 }
 
+/// A screen's lines and the folder they were read from (named in READINGS.md).
+#[derive(Debug, Clone, Copy)]
+pub struct Screen<'a> {
+    /// The screen's folder as the user gave it, e.g. `results/readings/screen-30`.
+    pub folder: &'a str,
+    /// Its `screen.csv`, one line per reading.
+    pub lines: &'a [ScreenLine],
+}
+
 /// READINGS.md: the screen (if given), then every study against the paper.
-pub fn markdown(studies: &[Study<'_>], screen: Option<&[ScreenLine]>) -> String {
+pub fn markdown(studies: &[Study<'_>], screen: Option<Screen<'_>>) -> String {
     let mut out = String::new();
     let _ = writeln!(
         out,
@@ -208,22 +217,22 @@ pub fn markdown(studies: &[Study<'_>], screen: Option<&[ScreenLine]>) -> String 
          (C). Distance: the root mean square over the six cells of (generation 0's mean best \
          here − the paper's) / the paper's (`evolver_node screen`).\n"
     );
-    if let Some(lines) = screen {
-        screen_section(&mut out, lines);
+    if let Some(screen) = screen {
+        screen_section(&mut out, screen);
     }
     studies_section(&mut out, studies);
     claims_section(&mut out, studies);
-    conclusion(&mut out, studies, screen);
+    conclusion(&mut out, studies, screen.map(|s| s.lines));
     out
 }
 
-fn screen_section(out: &mut String, lines: &[ScreenLine]) {
+fn screen_section(out: &mut String, Screen { folder, lines }: Screen<'_>) {
     let repeats = lines.first().map_or(0, |l| l.repeats);
     let _ = writeln!(
         out,
         "## The screen: generation 0 under each reading\n\n\
          Generation 0 re-created as the GA makes it ({repeats} repeats × 100 random networks \
-         per cell; `results/readings/screen/`), closest to the paper first.\n"
+         per cell; `{folder}/`), closest to the paper first.\n"
     );
     let mut header = "| reading | distance |".to_owned();
     let mut rule = "|---|---|".to_owned();
