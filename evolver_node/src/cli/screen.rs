@@ -113,6 +113,30 @@ const PARTIAL: &str = "populations.partial.csv";
 /// The settings the partial lines were made with (a resume must have the same).
 const PROGRESS: &str = "screen.progress.json";
 
+/// What a screen's populations depend on beside the reading and run: a resume must have the
+/// same.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+struct Settings {
+    population: usize,
+    seed: u64,
+}
+
+impl Settings {
+    fn of(config: &ScreenConfig) -> Settings {
+        Settings {
+            population: config.population,
+            seed: config.seed,
+        }
+    }
+}
+
+/// [`PROGRESS`]: an unfinished screen's settings and the wall seconds its sessions took.
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
+struct Progress {
+    settings: Settings,
+    wall_seconds: f64,
+}
+
 /// A scored population's key: (reading, run name, run seed).
 type PopulationKey = (String, String, u64);
 /// Scored populations by key.
@@ -155,23 +179,24 @@ fn parse_population_line(line: &str) -> Option<(PopulationKey, PopulationFigures
 /// The finished populations of an earlier, interrupted screen in `out` (refused when it was
 /// made with another population size or seed), and the wall seconds its sessions took.
 fn resume(out: &std::path::Path, config: &ScreenConfig) -> anyhow::Result<(Scored, f64)> {
-    let settings = serde_json::json!({"population": config.population, "seed": config.seed});
+    let settings = Settings::of(config);
     let progress = out.join(PROGRESS);
     let mut earlier = 0.0;
     if progress.is_file() {
         let text = std::fs::read_to_string(&progress)
             .with_context(|| format!("cannot read {}", progress.display()))?;
-        let old: serde_json::Value = serde_json::from_str(&text)
-            .with_context(|| format!("{} is not JSON", progress.display()))?;
-        if old["settings"] != settings {
+        let old: Progress = serde_json::from_str(&text)
+            .with_context(|| format!("{} is not a screen's progress", progress.display()))?;
+        if old.settings != settings {
             bail!(
-                "{} holds an unfinished screen with {} (this one: {settings}): give another --out, or remove {} and {PARTIAL} to start afresh",
+                "{} holds an unfinished screen with {} (this one: {}): give another --out, or remove {} and {PARTIAL} to start afresh",
                 out.display(),
-                old["settings"],
+                serde_json::to_string(&old.settings)?,
+                serde_json::to_string(&settings)?,
                 progress.display()
             );
         }
-        earlier = old["wall_seconds"].as_f64().unwrap_or(0.0);
+        earlier = old.wall_seconds;
     }
     let mut done = HashMap::new();
     if let Ok(text) = std::fs::read_to_string(out.join(PARTIAL)) {
@@ -262,13 +287,16 @@ pub fn run(config: ScreenConfig) -> anyhow::Result<()> {
         partial_file.write_all(POPULATIONS_HEADER.as_bytes())?;
     }
     let partial = Mutex::new(partial_file);
-    let settings = serde_json::json!({"population": config.population, "seed": config.seed});
-    let write_progress = || {
-        let p = serde_json::json!({
-            "settings": settings,
-            "wall_seconds": earlier_seconds + started.elapsed().as_secs_f64(),
-        });
-        write_atomic(&out.join(PROGRESS), (p.to_string() + "\n").as_bytes())
+    let settings = Settings::of(&config);
+    let write_progress = || -> anyhow::Result<()> {
+        let p = Progress {
+            settings,
+            wall_seconds: earlier_seconds + started.elapsed().as_secs_f64(),
+        };
+        write_atomic(
+            &out.join(PROGRESS),
+            (serde_json::to_string(&p)? + "\n").as_bytes(),
+        )
     };
     write_progress()?;
     let bar = ProgressBar::new(evaluations as u64);

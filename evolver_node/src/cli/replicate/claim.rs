@@ -55,17 +55,24 @@ pub struct Owner {
 impl Owner {
     /// This process.
     pub fn this_process() -> Owner {
-        let host = fs::read_to_string("/proc/sys/kernel/hostname")
+        Owner {
+            host: this_host().to_owned(),
+            pid: std::process::id(),
+        }
+    }
+}
+
+/// This machine's host name, read once (`/proc/sys/kernel/hostname`, else `$HOSTNAME`).
+fn this_host() -> &'static str {
+    static HOST: std::sync::OnceLock<String> = std::sync::OnceLock::new();
+    HOST.get_or_init(|| {
+        fs::read_to_string("/proc/sys/kernel/hostname")
             .ok()
             .or_else(|| std::env::var("HOSTNAME").ok())
             .map(|h| h.trim().to_owned())
             .filter(|h| !h.is_empty())
-            .unwrap_or_else(|| "unknown-host".into());
-        Owner {
-            host,
-            pid: std::process::id(),
-        }
-    }
+            .unwrap_or_else(|| "unknown-host".into())
+    })
 }
 
 /// The claim file of run `name` in `runs`.
@@ -102,7 +109,7 @@ impl Holder {
         self.age >= stale
             || self.process.as_ref().is_some_and(|(host, pid)| {
                 *host == owner.host
-                    && owner.host == Owner::this_process().host
+                    && owner.host == this_host()
                     && *pid != owner.pid
                     && !Path::new("/proc").join(pid.to_string()).exists()
             })
