@@ -75,8 +75,19 @@ fn synapse_type() -> impl Strategy<Value = SynapseType> {
     ]
 }
 
+/// `Network::new` and both kernels: the neuron-major one (`new_small`, ≤ 64 neurons) and
+/// the general one (`new_wide`, which unipolar and larger networks use).
 fn check_same(genome: &Genome, rows: &[[f64; 6]]) -> Result<(), TestCaseError> {
-    let mut fast = Network::new(genome);
+    check_kernel(Network::new(genome), genome, rows)?;
+    check_kernel(Network::new_small(genome), genome, rows)?;
+    check_kernel(Network::new_wide(genome), genome, rows)
+}
+
+fn check_kernel(
+    mut fast: Network,
+    genome: &Genome,
+    rows: &[[f64; 6]],
+) -> Result<(), TestCaseError> {
     let mut slow = Reference::new(genome);
     for (step, row) in rows.iter().enumerate() {
         let (f, s) = (fast.robot_step(row), slow.robot_step(row));
@@ -130,6 +141,23 @@ proptest! {
         hidden in 13usize..=40,
         density in 0.05..=0.9f64,
         rows in proptest::collection::vec(input_row(), 1..5),
+    ) {
+        check_same(&random_genome(seed, synapse, hidden, density), &rows)?;
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 6, ..ProptestConfig::default() })]
+
+    /// Up to the neuron-major kernel's limit (64 neurons = 56 hidden) and just past it
+    /// (57, 58: `Network::new` takes the general kernel), sparse.
+    #[test]
+    fn fast_equals_reference_edge(
+        seed in any::<u64>(),
+        synapse in synapse_type(),
+        hidden in 50usize..=58,
+        density in 0.02..=0.15f64,
+        rows in proptest::collection::vec(input_row(), 1..4),
     ) {
         check_same(&random_genome(seed, synapse, hidden, density), &rows)?;
     }

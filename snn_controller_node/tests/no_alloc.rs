@@ -47,16 +47,24 @@ fn genome(synapse: SynapseType, hidden: usize, seed: u64) -> Genome {
 
 #[test]
 fn robot_step_makes_no_allocation() {
-    // 9 hidden (2 bitset words), 3 (1 word) and 16 (a wide network: 5 words, the
-    // generic kernel), dark to bright inputs.
+    // 9 hidden, 3 and 16 with the neuron-major kernel (`new_small`, ≤ 64 neurons) and
+    // with the general one (`new_wide`: 2, 1 and 5 bitset words, the last the generic
+    // kernel), dark to bright inputs.
     for synapse in SynapseType::ALL {
-        for (hidden, seed) in [(9, 1), (3, 2), (16, 3)] {
+        for ((hidden, seed), wide) in [(9, 1), (3, 2), (16, 3)]
+            .into_iter()
+            .flat_map(|c| [(c, false), (c, true)])
+        {
             let g = genome(synapse, hidden, seed);
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
             let rows: Vec<[f64; 6]> = (0..64)
                 .map(|_| std::array::from_fn(|_| rng.random::<f64>()))
                 .collect();
-            let mut net = Network::new(&g);
+            let mut net = if wide {
+                Network::new_wide(&g)
+            } else {
+                Network::new_small(&g)
+            };
             let region = Region::new(GLOBAL);
             let mut changes = 0u64;
             for k in 0..4000 {
@@ -67,7 +75,7 @@ fn robot_step_makes_no_allocation() {
             assert_eq!(
                 (stats.allocations, stats.reallocations),
                 (0, 0),
-                "{synapse}, {hidden} hidden: robot steps allocated ({changes} weight changes)"
+                "{synapse}, {hidden} hidden (wide {wide}): robot steps allocated ({changes} weight changes)"
             );
             if synapse != SynapseType::Constant {
                 assert!(changes > 0, "{synapse}, {hidden} hidden: no weight changed");

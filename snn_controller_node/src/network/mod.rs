@@ -17,9 +17,13 @@
 //! neuron's input sum comes from a small cache keyed by its arrival pattern (`sum`).
 //! The input neurons, which see s_k alone, are stepped ahead for the whole robot step
 //! and only until their spikes become periodic (`step::State::input_trains`).
+//! Constant networks of at most 64 neurons run a neuron-major kernel
+//! instead (`small`): neuron sets are one word, hidden → hidden spikes in flight are two
+//! rings of diagonals, and nothing fans out over synapses.
 //! `tests/reference/` holds a plain implementation; a property test checks both agree
 //! bit for bit.
 
+mod small;
 mod step;
 mod sum;
 mod topology;
@@ -90,16 +94,77 @@ pub struct StepReport {
 #[derive(Debug, Clone)]
 pub struct Network {
     topo: Topology,
-    state: step::State,
+    state: Kernel,
+    choice: Choice,
+}
+
+/// The state of one of the two kernels: neuron-major for constant networks of ≤ 64
+/// neurons (`small`), the synapse-bitset one for any size (`step`). Unipolar and bipolar
+/// take `step`: their plasticity is per word of synapses there (2 words for 9 hidden) and
+/// per postsynaptic neuron in `small` (11), and in trials that costs more than `small`
+/// saves (instr/robot step, phototaxis: unipolar 29 899 → 36 838, bipolar 32 966 → 38 285;
+/// docs/model-notes/network.md, part 3). `small` runs both bit-exactly (the equivalence
+/// tests check it through `new_small`).
+// One per network, kept inline: a Box would add an indirection to every robot step.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone)]
+enum Kernel {
+    Small(small::State),
+    Wide(step::State),
+}
+
+/// Which kernel a network gets.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Choice {
+    Auto,
+    Small,
+    Wide,
+}
+
+impl Kernel {
+    fn new(topo: &Topology, choice: Choice) -> Kernel {
+        let small = match choice {
+            Choice::Auto if topo.synapse != SynapseType::Constant => None,
+            Choice::Wide => None,
+            _ => small::State::new(topo),
+        };
+        match small {
+            Some(state) => Kernel::Small(state),
+            None => Kernel::Wide(step::State::new(topo)),
+        }
+    }
 }
 
 impl Network {
     /// Builds a network in its trial-start state. The genome should be valid
     /// ([`Genome::validate`]); connections at illegal or repeated sites are ignored.
     pub fn new(genome: &Genome) -> Network {
+        Network::with_kernel(genome, Choice::Auto)
+    }
+
+    /// Like [`Network::new`], but always with the general (synapse-bitset) kernel that
+    /// plastic networks and networks of more than 64 neurons use; for tests that check
+    /// both kernels.
+    #[doc(hidden)]
+    pub fn new_wide(genome: &Genome) -> Network {
+        Network::with_kernel(genome, Choice::Wide)
+    }
+
+    /// Like [`Network::new`], but with the neuron-major kernel whenever the network has
+    /// at most 64 neurons, plastic ones too; for tests that check both kernels.
+    #[doc(hidden)]
+    pub fn new_small(genome: &Genome) -> Network {
+        Network::with_kernel(genome, Choice::Small)
+    }
+
+    fn with_kernel(genome: &Genome, choice: Choice) -> Network {
         let topo = Topology::new(genome);
-        let state = step::State::new(&topo);
-        Network { topo, state }
+        let state = Kernel::new(&topo, choice);
+        Network {
+            topo,
+            state,
+            choice,
+        }
     }
 
     /// Like [`Network::new`], but refuses an invalid genome.
@@ -111,14 +176,23 @@ impl Network {
     /// Back to the trial-start state: membranes, LS, S_c 0, no spikes in flight,
     /// weights per §2.
     pub fn reset(&mut self) {
-        self.state = step::State::new(&self.topo);
+        self.state = Kernel::new(&self.topo, self.choice);
     }
 
     /// One robot step: 21 processing steps with the same scaled inputs (§3, §4).
     pub fn robot_step(&mut self, inputs: &[f64; 6]) -> StepReport {
-        self.state.set_inputs(inputs);
-        let (output_spikes, weight_changes) = self.state.run(&self.topo, STEPS_PER_ROBOT_STEP);
-        let (mean_weight, lrs_synapses) = self.state.weight_stats(&self.topo);
+        let ((output_spikes, weight_changes), (mean_weight, lrs_synapses)) = match &mut self.state {
+            Kernel::Small(state) => {
+                state.set_inputs(inputs);
+                let run = state.run(self.topo.synapse, STEPS_PER_ROBOT_STEP);
+                (run, state.weight_stats(self.topo.synapse))
+            }
+            Kernel::Wide(state) => {
+                state.set_inputs(inputs);
+                let run = state.run(&self.topo, STEPS_PER_ROBOT_STEP);
+                (run, state.weight_stats(&self.topo))
+            }
+        };
         StepReport {
             action: Action::from_outputs(
                 output_spikes[0] >= HIGH_SPIKES,
@@ -135,8 +209,16 @@ impl Network {
     /// spiked and the number of weight changes. For inspection and tests;
     /// [`Network::robot_step`] is 21 of these.
     pub fn processing_step(&mut self, inputs: &[f64; 6]) -> ([bool; 2], u32) {
-        self.state.set_inputs(inputs);
-        let (spikes, changes) = self.state.run(&self.topo, 1);
+        let (spikes, changes) = match &mut self.state {
+            Kernel::Small(state) => {
+                state.set_inputs(inputs);
+                state.run(self.topo.synapse, 1)
+            }
+            Kernel::Wide(state) => {
+                state.set_inputs(inputs);
+                state.run(&self.topo, 1)
+            }
+        };
         ([spikes[0] == 1, spikes[1] == 1], changes)
     }
 
@@ -152,29 +234,53 @@ impl Network {
 
     /// Processing steps run since the trial start.
     pub fn steps(&self) -> u64 {
-        self.state.t
+        match &self.state {
+            Kernel::Small(state) => state.t,
+            Kernel::Wide(state) => state.t,
+        }
     }
 
     /// Membrane potential of a neuron, `None` if it does not exist.
     pub fn membrane(&self, node: NodeRef) -> Option<f64> {
-        self.topo.neuron(node).map(|k| self.state.membrane(k))
+        self.topo.neuron(node).map(|k| match &self.state {
+            Kernel::Small(state) => state.membrane(k),
+            Kernel::Wide(state) => state.membrane(k),
+        })
     }
 
     /// LS of a neuron after the last step's decay (§3.6), `None` if it does not exist.
     pub fn ls(&self, node: NodeRef) -> Option<u8> {
-        self.topo.neuron(node).map(|k| self.state.ls(k))
+        self.topo.neuron(node).map(|k| match &self.state {
+            Kernel::Small(state) => state.ls(k),
+            Kernel::Wide(state) => state.ls(k),
+        })
     }
 
     /// Current weight of the synapse `from → to`, `None` if there is none.
     pub fn weight(&self, from: NodeRef, to: NodeRef) -> Option<f64> {
-        self.topo
-            .find(from, to)
-            .map(|s| self.state.weight(&self.topo, s))
+        self.topo.find(from, to).map(|s| self.synapse_weight(s))
     }
 
     /// Unipolar coincidence counter S_c of `from → to` (0 for the other types).
     pub fn coincidence_count(&self, from: NodeRef, to: NodeRef) -> Option<u8> {
-        self.topo.find(from, to).map(|s| self.state.counter(s))
+        self.topo.find(from, to).map(|s| match &self.state {
+            Kernel::Small(state) => {
+                state.counter(self.topo.pre[s] as usize, self.topo.post[s] as usize)
+            }
+            Kernel::Wide(state) => state.counter(s),
+        })
+    }
+
+    /// Weight of synapse `s` (storage order).
+    fn synapse_weight(&self, s: usize) -> f64 {
+        match &self.state {
+            Kernel::Small(state) => state.weight(
+                self.topo.synapse,
+                self.topo.pre[s] as usize,
+                self.topo.post[s] as usize,
+            ),
+            Kernel::Wide(state) => state.weight(&self.topo, s),
+        }
     }
 
     /// All synapses as (from, to, weight), in storage order: by postsynaptic neuron
@@ -196,7 +302,7 @@ impl Network {
             (
                 node(self.topo.pre[s]),
                 node(self.topo.post[s]),
-                self.state.weight(&self.topo, s),
+                self.synapse_weight(s),
             )
         })
     }
