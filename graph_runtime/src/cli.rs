@@ -111,7 +111,7 @@ mod tests {
     fn launch_file_command_line_resolves_to_one_options_value() {
         let env = EnvSettings {
             domain_id: Some(5),
-            discovery: None,
+            ..EnvSettings::default()
         };
         let (cli, opts, ros) = parse(
             &[
@@ -147,6 +147,7 @@ mod tests {
         let env = EnvSettings {
             domain_id: Some(5),
             discovery: Some(DiscoveryRange::Subnet),
+            ..EnvSettings::default()
         };
         let (_, opts, _) = parse(
             &[

@@ -120,13 +120,17 @@ impl fmt::Display for ServiceMappingKind {
 /// .unwrap();
 /// assert_eq!(env.domain_id, Some(42));
 /// assert_eq!(env.discovery, Some(DiscoveryRange::Subnet));
+/// assert!(!env.security.enabled);
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct EnvSettings {
     /// `ROS_DOMAIN_ID`, when set and non-empty.
     pub domain_id: Option<u16>,
     /// From `ROS_AUTOMATIC_DISCOVERY_RANGE` and `ROS_LOCALHOST_ONLY`, when either is set.
     pub discovery: Option<DiscoveryRange>,
+    /// `ROS_SECURITY_ENABLE`, `ROS_SECURITY_STRATEGY`, `ROS_SECURITY_KEYSTORE`,
+    /// `ROS_SECURITY_ENCLAVE_OVERRIDE` (see [`crate::SecurityOptions`]).
+    pub security: crate::SecurityOptions,
 }
 
 /// Largest domain id whose RTPS ports (7400 + 250·id + offsets) fit in 16 bits.
@@ -167,6 +171,7 @@ impl EnvSettings {
         Ok(EnvSettings {
             domain_id,
             discovery,
+            security: crate::SecurityOptions::from_lookup(&lookup),
         })
     }
 }

@@ -82,4 +82,13 @@ pub enum GraphError {
         /// The OS error.
         reason: String,
     },
+    /// DDS Security could not be set up (a missing or broken keystore file under Enforce, a
+    /// broken file under Permissive, a build without the `security` feature under Enforce).
+    #[error("DDS security: {reason}")]
+    Security {
+        /// The keystore file or folder concerned, when there is one.
+        path: Option<std::path::PathBuf>,
+        /// What is wrong, naming the file.
+        reason: String,
+    },
 }

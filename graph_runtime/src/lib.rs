@@ -11,6 +11,8 @@
 //! - [`service`]: idempotent calls sent again until answered, and replies that never stop a
 //!   node;
 //! - [`Shutdown`]: a flag and future raised by SIGINT or SIGTERM;
+//! - [`SecurityOptions`]: SROS2-style DDS Security from `ROS_SECURITY_*` and `--enclave`
+//!   (the DDS side with the cargo feature `security`);
 //! - `cli` (feature `cli`, default): the clap options every node accepts, and one call that
 //!   turns argv + environment into `GraphOptions`.
 //!
@@ -24,6 +26,7 @@ mod node;
 mod options;
 pub mod qos;
 mod ros_args;
+mod security;
 pub mod service;
 mod shutdown;
 mod typed;
@@ -35,6 +38,10 @@ pub use error::GraphError;
 pub use node::{context, participant, resolve_name, GraphNode};
 pub use options::GraphOptions;
 pub use ros_args::{parse_parameter_value, split_ros_args, RosArgs};
+pub use security::{
+    enclave_files, FileKind, SecurityOptions, SecurityPlan, SecurityStrategy, ENCLAVE_FILES,
+    SECURITY_BUILT,
+};
 pub use shutdown::Shutdown;
 
 /// A `tracing` filter for node binaries when `RUST_LOG` is unset: warnings of our own code, and

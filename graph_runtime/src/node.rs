@@ -23,6 +23,11 @@ use crate::{DiscoveryRange, GraphError, GraphOptions};
 /// locator and no same-host loopback, so no peer discovers this participant.
 pub fn participant(opts: &GraphOptions) -> Result<DomainParticipant, GraphError> {
     let builder = DomainParticipantBuilder::new(opts.domain_id);
+    let plan = opts.security.plan()?;
+    if let crate::SecurityPlan::Off { warning: Some(w) } = &plan {
+        tracing::warn!("{w}");
+        eprintln!("warning: {w}");
+    }
     let builder = match opts.discovery {
         DiscoveryRange::Localhost => builder.with_only_networks([IpAddr::V4(Ipv4Addr::LOCALHOST)]),
         DiscoveryRange::Subnet => builder,
@@ -30,9 +35,22 @@ pub fn participant(opts: &GraphOptions) -> Result<DomainParticipant, GraphError>
             .with_only_networks(Vec::<IpAddr>::new())
             .same_host_loopback(false),
     };
-    builder.build().map_err(|e| GraphError::Participant {
-        domain_id: opts.domain_id,
-        reason: e.to_string(),
+    let secured = matches!(plan, crate::SecurityPlan::Enclave(_));
+    let builder = crate::security::configure(builder, &plan, &opts.security)?;
+    builder.build().map_err(|e| match &plan {
+        crate::SecurityPlan::Enclave(dir) if secured => GraphError::Security {
+            path: Some(dir.clone()),
+            reason: format!(
+                "rustdds refused the enclave {:?} in {} (one of {}): {e}",
+                opts.security.enclave(),
+                dir.display(),
+                crate::ENCLAVE_FILES.map(|(n, _)| n).join(", ")
+            ),
+        },
+        _ => GraphError::Participant {
+            domain_id: opts.domain_id,
+            reason: e.to_string(),
+        },
     })
 }
 

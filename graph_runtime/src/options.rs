@@ -4,14 +4,16 @@
 
 use ros2_client::{NodeName, ParameterValue};
 
-use crate::{DiscoveryRange, EnvSettings, GraphError, RosArgs, ServiceMappingKind};
+use crate::{
+    DiscoveryRange, EnvSettings, GraphError, RosArgs, SecurityOptions, ServiceMappingKind,
+};
 
 /// How one node joins the ROS 2 graph.
 ///
 /// ```
 /// use graph_runtime::{split_ros_args, DiscoveryRange, EnvSettings, GraphOptions};
 /// let (_app, ros) = split_ros_args(["--ros-args", "-r", "__ns:=/w0"]).unwrap();
-/// let env = EnvSettings { domain_id: Some(7), discovery: None };
+/// let env = EnvSettings { domain_id: Some(7), ..EnvSettings::default() };
 /// let opts = GraphOptions::new("snn_controller").with_env(&env).with_ros_args(&ros);
 /// assert_eq!(opts.domain_id, 7);
 /// assert_eq!(opts.discovery, DiscoveryRange::Localhost);
@@ -31,6 +33,8 @@ pub struct GraphOptions {
     pub name: String,
     /// Parameters to declare on the node (`-p name:=value`).
     pub parameters: Vec<(String, ParameterValue)>,
+    /// DDS Security (SROS2 environment and `--enclave`); off unless `ROS_SECURITY_ENABLE=true`.
+    pub security: SecurityOptions,
 }
 
 impl GraphOptions {
@@ -43,6 +47,7 @@ impl GraphOptions {
             namespace: "/".to_owned(),
             name: default_name.to_owned(),
             parameters: Vec::new(),
+            security: SecurityOptions::default(),
         }
     }
 
@@ -61,6 +66,12 @@ impl GraphOptions {
         if let Some(range) = env.discovery {
             self.discovery = range;
         }
+        // `--enclave` (from `with_ros_args`, in whichever order they are applied) stays.
+        let enclave_arg = self.security.enclave_arg.take();
+        self.security = SecurityOptions {
+            enclave_arg,
+            ..env.security.clone()
+        };
         self
     }
 
@@ -73,6 +84,9 @@ impl GraphOptions {
             self.name = name.clone();
         }
         self.parameters.extend(ros.parameters.iter().cloned());
+        if let Some(enclave) = &ros.enclave {
+            self.security.enclave_arg = Some(enclave.clone());
+        }
         self
     }
 

@@ -4,7 +4,8 @@
 //! [`split_ros_args`] separates them from the program's own arguments (so clap sees only the
 //! latter) and parses them into a typed [`RosArgs`]. What this runtime cannot honour, it refuses
 //! with a message rather than ignores: `--params-file` (no YAML reader here), topic remapping
-//! (topic names are declared once, in `snn_msgs`), enclaves.
+//! (topic names are declared once, in `snn_msgs`). `--enclave NAME` selects the SROS2 enclave
+//! (see [`crate::SecurityOptions`]).
 
 use ros2_client::ParameterValue;
 
@@ -31,6 +32,8 @@ pub struct RosArgs {
     pub parameters: Vec<(String, ParameterValue)>,
     /// From `--log-level LEVEL` (ROS' levels: debug, info, warn, error, fatal), lower-cased.
     pub log_level: Option<String>,
+    /// From `-e NAME` / `--enclave NAME`: the SROS2 security enclave.
+    pub enclave: Option<String>,
 }
 
 impl RosArgs {
@@ -84,10 +87,7 @@ where
                     })
                 }
                 "-e" | "--enclave" => {
-                    return Err(GraphError::UnsupportedRosArg {
-                        argument: item,
-                        reason: "SROS2 security enclaves are not supported".into(),
-                    })
+                    ros.enclave = Some(value_of(&item, iter.next(), "an enclave name, e.g. /w0/arena_sim")?);
                 }
                 "--enable-rosout-logs" | "--disable-rosout-logs" | "--enable-stdout-logs"
                 | "--disable-stdout-logs" | "--enable-external-lib-logs"
@@ -97,7 +97,7 @@ where
                 _ => {
                     return Err(GraphError::UnsupportedRosArg {
                         argument: item,
-                        reason: "accepted: -p name:=value, -r __ns:=/ns, -r __node:=name, --log-level LEVEL".into(),
+                        reason: "accepted: -p name:=value, -r __ns:=/ns, -r __node:=name, --log-level LEVEL, --enclave NAME".into(),
                     })
                 }
             }

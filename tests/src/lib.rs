@@ -9,6 +9,7 @@
 pub mod graph;
 mod netns;
 mod process;
+pub mod security;
 
 pub use netns::{require_loopback_netns, NetnsError};
 pub use process::{built_binary, Proc, ProcError};
@@ -55,4 +56,18 @@ pub mod domains {
     pub const FLOOD: u16 = 68;
     /// `evolve --discovery subnet` with its worker pair in another network namespace.
     pub const OTHER_HOST: u16 = 69;
+    /// DDS Security: two secured participants talk, an unsecured one hears nothing.
+    pub const SECURE_TALK: u16 = 100;
+    /// DDS Security: `evolve --backend graph` over a secured worker pair.
+    pub const SECURE_EVOLVE: u16 = 101;
+    /// DDS Security: an unsecured intruder against a secured worker pair.
+    pub const SECURE_INTRUDER: u16 = 102;
+    /// DDS Security: an enclave whose permissions lack set_genome.
+    pub const SECURE_NO_SET_GENOME: u16 = 103;
+    /// DDS Security: nodes refuse to start under Enforce with a broken keystore.
+    pub const SECURE_REFUSE: u16 = 104;
+    /// DDS Security: the Python Cyclone DDS peer without credentials.
+    pub const SECURE_PYTHON: u16 = 105;
+    /// DDS Security: lock-step bench with and without security.
+    pub const SECURE_BENCH: u16 = 106;
 }
