@@ -21,8 +21,14 @@ scripts/python-env.sh
 echo "== build"
 # One build, never rebuilt: incremental caches would only cost disk (over 1 GB here).
 export CARGO_INCREMENTAL=0
-cargo build --workspace --all-targets --locked
-cargo build --workspace --bins --release --locked
+# DDS Security (issue 12) is off in the default build (it adds OpenSSL, ring, cryptoki and
+# the X.509 crates); CI builds everything with it, so that the security tests
+# (tests/tests/security_*.rs) run against the same binaries as the others. The cost is in
+# docs/model-notes/graph.md ("DDS security"). Every cargo command below takes the same
+# features, so nothing is built twice.
+features=(--features graph_runtime/security,graph_tests/security)
+cargo build --workspace --all-targets --locked "${features[@]}"
+cargo build --workspace --bins --release --locked "${features[@]}"
 
 # A failed step does not stop the ones after it (each failure would hide the next); the
 # script fails at the end, naming them.
@@ -40,11 +46,14 @@ echo "== tests (loopback-only network namespace)"
 # --no-fail-fast: every test binary runs even when an earlier one failed.
 # The fuzz targets (test names starting fuzz_) run in the next step, where their case counts
 # are printed.
-step "tests" scripts/in-netns.sh cargo test --workspace --offline --locked --no-fail-fast -- --skip fuzz_
+step "tests" scripts/in-netns.sh cargo test --workspace --offline --locked --no-fail-fast \
+  "${features[@]}" -- --skip fuzz_
 
 echo "== fuzz: CDR decoding of every accepted type, genome JSON (bounded case counts, printed)"
+# (snn_controller_node/security: the same graph_runtime as the build above, not a second one)
 step "fuzz" env FUZZ_CASES="${FUZZ_CASES:-4000}" cargo test --offline --locked -p snn_msgs \
-  --test fuzz_cdr -p snn_controller_node --test fuzz_genome -- --nocapture
+  --test fuzz_cdr -p snn_controller_node --test fuzz_genome \
+  --features snn_controller_node/security -- --nocapture
 
 echo "== short evolve of each task"
 out="$(mktemp -d)"
@@ -60,7 +69,8 @@ step "slurm" scripts/slurm/test.sh
 
 echo "== lint (rustfmt, clippy with warnings as errors)"
 step "rustfmt" cargo fmt --all --check
-step "clippy" cargo clippy --workspace --all-targets --locked --offline -- -D warnings
+step "clippy" cargo clippy --workspace --all-targets --locked --offline "${features[@]}" -- -D warnings
+step "clippy (default features)" cargo clippy -p graph_runtime --all-targets --locked --offline -- -D warnings
 
 if ((${#failed[@]})); then
   echo "== FAILED steps: ${failed[*]}" >&2

@@ -34,6 +34,10 @@ pub struct GraphArgs {
     /// Service mapping: enhanced (default) | cyclone (for rmw_cyclonedds peers).
     #[arg(long)]
     pub service_mapping: Option<ServiceMappingKind>,
+    /// SROS2 security enclave (as `--ros-args --enclave`; ROS_SECURITY_ENCLAVE_OVERRIDE wins).
+    /// Used when ROS_SECURITY_ENABLE=true.
+    #[arg(long)]
+    pub enclave: Option<String>,
 }
 
 fn domain_id_arg(text: &str) -> Result<u16, GraphError> {
@@ -43,9 +47,14 @@ fn domain_id_arg(text: &str) -> Result<u16, GraphError> {
 impl GraphArgs {
     /// Applies these explicit options over `opts`.
     pub fn apply(&self, opts: GraphOptions) -> GraphOptions {
-        opts.with_domain_id(self.domain_id)
+        let mut opts = opts
+            .with_domain_id(self.domain_id)
             .with_discovery(self.discovery)
-            .with_service_mapping(self.service_mapping)
+            .with_service_mapping(self.service_mapping);
+        if let Some(enclave) = &self.enclave {
+            opts.security.enclave_arg = Some(enclave.clone());
+        }
+        opts
     }
 }
 

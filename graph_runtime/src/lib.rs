@@ -24,6 +24,7 @@ mod discovery;
 mod error;
 mod node;
 mod options;
+pub mod permissions;
 pub mod qos;
 mod ros_args;
 mod security;

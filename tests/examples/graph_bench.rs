@@ -15,7 +15,10 @@
 //! cargo build --release -p graph_tests --example graph_bench
 //! scripts/in-netns.sh target/release/examples/graph_bench --topics frame --trials 6 --realtime-steps 150
 //! ```
-//! Prints one JSON object.
+//! Prints one JSON object. `--secure 1` (build with `--features graph_tests/security` and the
+//! node binaries with `--features graph_runtime/security`) runs the same under DDS Security
+//! enforced: the project keystore (scripts/security/project_keystore.sh), each process in
+//! its own enclave.
 
 use std::time::{Duration, Instant};
 
@@ -32,6 +35,7 @@ struct Args {
     trials: u32,
     realtime_steps: u64,
     domain: u16,
+    secure: bool,
 }
 
 fn parse_args() -> Result<Args, String> {
@@ -40,6 +44,7 @@ fn parse_args() -> Result<Args, String> {
         trials: 6,
         realtime_steps: 150,
         domain: 90,
+        secure: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -50,7 +55,8 @@ fn parse_args() -> Result<Args, String> {
             "--trials" => a.trials = value.parse().map_err(bad)?,
             "--realtime-steps" => a.realtime_steps = value.parse().map_err(bad)?,
             "--domain" => a.domain = value.parse().map_err(bad)?,
-            other => return Err(format!("unknown option {other}: --topics frame|all --trials N --realtime-steps N --domain D")),
+            "--secure" => a.secure = value == "1" || value == "true",
+            other => return Err(format!("unknown option {other}: --topics frame|all --trials N --realtime-steps N --domain D --secure 0|1")),
         }
     }
     Ok(a)
@@ -84,14 +90,45 @@ fn cpu_s(pid: &str) -> Option<f64> {
     Some(ticks as f64 / 100.0)
 }
 
+type Setup = (
+    graph_tests::Proc,
+    graph_tests::Proc,
+    GraphOptions,
+    Option<Box<dyn std::any::Any>>,
+);
+
+/// The secured pair and client options (the client in enclave /evolver, so named `evolver`).
+#[cfg(feature = "security")]
+fn secured(args: &Args) -> Result<Setup, Box<dyn std::error::Error>> {
+    use graph_tests::security::{secured_pair, Keystore};
+    let t = args.topics.as_str();
+    let ks = Keystore::project(args.domain, &[NS]);
+    let (sim, ctl) = secured_pair(&ks, args.domain, NS, &["--topics", t], &["--topics", t])?;
+    let mut opts = GraphOptions::new("evolver")
+        .with_domain_id(Some(args.domain))
+        .with_namespace(NS);
+    opts.security = ks.options("/evolver");
+    Ok((sim, ctl, opts, Some(Box::new(ks))))
+}
+
+#[cfg(not(feature = "security"))]
+fn secured(_: &Args) -> Result<Setup, Box<dyn std::error::Error>> {
+    Err("--secure 1 needs graph_bench built with --features graph_tests/security".into())
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     require_loopback_netns()?;
     let args = parse_args()?;
     let t = args.topics.as_str();
-    let (sim, ctl) = pair(args.domain, NS, &["--topics", t], &["--topics", t])?;
-    let opts = GraphOptions::new("graph_bench")
-        .with_domain_id(Some(args.domain))
-        .with_namespace(NS);
+    let (sim, ctl, opts, _keystore) = if args.secure {
+        secured(&args)?
+    } else {
+        let (sim, ctl) = pair(args.domain, NS, &["--topics", t], &["--topics", t])?;
+        let opts = GraphOptions::new("graph_bench")
+            .with_domain_id(Some(args.domain))
+            .with_namespace(NS);
+        (sim, ctl, opts, None)
+    };
     let mut node = GraphNode::start(&opts)?;
     let set_genome = node.client_of(&topics::SET_GENOME)?;
     let start_trial = node.client_of(&topics::START_TRIAL)?;
@@ -195,6 +232,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     )?;
     let report = serde_json::json!({
         "topics": t,
+        "secure": args.secure,
         "lockstep": {
             "trials": args.trials, "steps": steps, "seconds": seconds,
             "steps_per_s": steps as f64 / seconds,

@@ -30,13 +30,7 @@ impl Keystore {
     /// A keystore whose governance covers `domain`, with `enclaves`: each a name and its
     /// permissions XML (None: SROS2's default, everything allowed).
     pub fn create(domain: u16, enclaves: &[(&str, Option<&Path>)]) -> Keystore {
-        let dir = std::env::temp_dir().join(format!(
-            "graph-keystore-{domain}-{}-{}",
-            std::process::id(),
-            std::time::SystemTime::now()
-                .duration_since(std::time::UNIX_EPOCH)
-                .map_or(0, |d| d.as_nanos())
-        ));
+        let dir = fresh_dir(domain);
         let d = domain.to_string();
         let k = dir.display().to_string();
         script("create_keystore.sh", &[&k, "--domain", &d]);
@@ -75,4 +69,111 @@ impl Drop for Keystore {
     fn drop(&mut self) {
         let _ = std::fs::remove_dir_all(&self.dir);
     }
+}
+
+impl Keystore {
+    /// The project's keystore (`scripts/security/project_keystore.sh`): enclave `/evolver`
+    /// and `<ns>/arena_sim`, `<ns>/snn_controller` for each of `workers`, with the permissions
+    /// `graph_permissions` generates from the topic table.
+    pub fn project(domain: u16, workers: &[&str]) -> Keystore {
+        let dir = fresh_dir(domain);
+        let perm = crate::built_binary("graph_permissions", false, "graph_runtime")
+            .unwrap_or_else(|e| panic!("{e}"));
+        let path = workspace().join("scripts/security/project_keystore.sh");
+        let out = Command::new(&path)
+            .arg(&dir)
+            .args([
+                "--workers",
+                &workers.join(","),
+                "--domain",
+                &domain.to_string(),
+            ])
+            .env("GRAPH_PERMISSIONS", perm)
+            .output()
+            .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        assert!(
+            out.status.success(),
+            "project_keystore.sh failed: {}{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        );
+        Keystore { dir }
+    }
+
+    /// The environment of a node under Enforce with this keystore (its enclave given apart,
+    /// by `--enclave` or [`Keystore::env_with_enclave`]).
+    pub fn env(&self) -> Vec<(&'static str, String)> {
+        vec![
+            ("ROS_SECURITY_ENABLE", "true".into()),
+            ("ROS_SECURITY_STRATEGY", "Enforce".into()),
+            ("ROS_SECURITY_KEYSTORE", self.dir.display().to_string()),
+        ]
+    }
+
+    /// [`Keystore::env`] with `ROS_SECURITY_ENCLAVE_OVERRIDE=enclave`.
+    pub fn env_with_enclave(&self, enclave: &str) -> Vec<(&'static str, String)> {
+        let mut env = self.env();
+        env.push(("ROS_SECURITY_ENCLAVE_OVERRIDE", enclave.into()));
+        env
+    }
+
+    /// Security options for an in-process node of enclave `enclave` (Enforce).
+    pub fn options(&self, enclave: &str) -> graph_runtime::SecurityOptions {
+        graph_runtime::SecurityOptions {
+            enabled: true,
+            strategy: graph_runtime::SecurityStrategy::Enforce,
+            keystore: Some(self.dir.clone()),
+            enclave_override: Some(enclave.to_owned()),
+            enclave_arg: None,
+        }
+    }
+}
+
+fn fresh_dir(domain: u16) -> PathBuf {
+    std::env::temp_dir().join(format!(
+        "graph-keystore-{domain}-{}-{}",
+        std::process::id(),
+        std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .map_or(0, |d| d.as_nanos())
+    ))
+}
+
+/// Borrowed `(name, value)` pairs for [`crate::Proc::spawn`].
+pub fn env_refs<'a>(env: &'a [(&'static str, String)]) -> Vec<(&'static str, &'a str)> {
+    env.iter().map(|(k, v)| (*k, v.as_str())).collect()
+}
+
+/// A secured worker pair in `namespace`: `arena_sim_node` and `snn_controller_node run` with
+/// enclaves `<namespace>/arena_sim` and `<namespace>/snn_controller` (given as
+/// `--ros-args --enclave`, as a launch file does), under Enforce.
+pub fn secured_pair(
+    keystore: &Keystore,
+    domain: u16,
+    namespace: &str,
+    sim_extra: &[&str],
+    ctl_extra: &[&str],
+) -> Result<(crate::Proc, crate::Proc), crate::ProcError> {
+    let env = keystore.env();
+    let prefix = namespace.trim_end_matches('/');
+    let start = |name: &str, mut args: Vec<String>, enclave: String| {
+        args.extend(crate::graph::graph_args(domain, namespace));
+        args.extend(["--enclave".to_string(), enclave]);
+        let p = crate::Proc::spawn(name, &crate::graph::bin(name)?, &args, &env_refs(&env))?;
+        p.json_line(crate::graph::STARTUP, "a secured node's ready line")?;
+        Ok::<_, crate::ProcError>(p)
+    };
+    let sim = start(
+        "arena_sim_node",
+        crate::graph::strings(sim_extra),
+        format!("{prefix}/arena_sim"),
+    )?;
+    let mut ctl = vec!["run".to_string()];
+    ctl.extend(crate::graph::strings(ctl_extra));
+    let ctl = start(
+        "snn_controller_node",
+        ctl,
+        format!("{prefix}/snn_controller"),
+    )?;
+    Ok((sim, ctl))
 }
