@@ -38,15 +38,26 @@ pub fn participant(opts: &GraphOptions) -> Result<DomainParticipant, GraphError>
     let secured = matches!(plan, crate::SecurityPlan::Enclave(_));
     let builder = crate::security::configure(builder, &plan, &opts.security)?;
     builder.build().map_err(|e| match &plan {
-        crate::SecurityPlan::Enclave(dir) if secured => GraphError::Security {
-            path: Some(dir.clone()),
-            reason: format!(
-                "rustdds refused the enclave {:?} in {} (one of {}): {e}",
-                opts.security.enclave(),
-                dir.display(),
-                crate::ENCLAVE_FILES.map(|(n, _)| n).join(", ")
-            ),
-        },
+        crate::SecurityPlan::Enclave(dir) if secured => {
+            let text = e.to_string();
+            let file = crate::security::file_named_by(&text);
+            let path = file.map_or_else(|| dir.clone(), |f| dir.join(f));
+            GraphError::Security {
+                reason: format!(
+                    "rustdds refused {} of enclave {:?}: {text}",
+                    match file {
+                        Some(_) => path.display().to_string(),
+                        None => format!(
+                            "the files ({}) in {}",
+                            crate::ENCLAVE_FILES.map(|(n, _)| n).join(", "),
+                            dir.display()
+                        ),
+                    },
+                    opts.security.enclave(),
+                ),
+                path: Some(path),
+            }
+        }
         _ => GraphError::Participant {
             domain_id: opts.domain_id,
             reason: e.to_string(),

@@ -322,6 +322,28 @@ pub(crate) fn configure(
     }
 }
 
+/// The enclave file a rustdds security error is about, from its wording (rustdds' errors name
+/// the document, not the file): `None` when it cannot tell.
+pub(crate) fn file_named_by(error: &str) -> Option<&'static str> {
+    let e = error.to_ascii_lowercase();
+    [
+        ("permissions certificate", "permissions_ca.cert.pem"),
+        ("permissions ca", "permissions_ca.cert.pem"),
+        ("local permissions", "permissions.p7s"),
+        ("participant permissions", "permissions.p7s"),
+        ("permissions document", "permissions.p7s"),
+        ("no valid grants", "permissions.p7s"),
+        ("governance", "governance.p7s"),
+        ("domain rule", "governance.p7s"),
+        ("identity ca", "identity_ca.cert.pem"),
+        ("private key", "key.pem"),
+        ("identity certificate", "cert.pem"),
+    ]
+    .into_iter()
+    .find(|(words, _)| e.contains(words))
+    .map(|(_, file)| file)
+}
+
 /// Whether this build has DDS security (the cargo feature `security`).
 pub const SECURITY_BUILT: bool = cfg!(feature = "security");
 
@@ -422,6 +444,18 @@ mod tests {
         let err = opts(&unknown).plan().unwrap_err().to_string();
         assert!(err.contains("enclaves/nope"), "{err}");
         let _ = std::fs::remove_dir_all(&dir);
+    }
+
+    #[test]
+    fn rustdds_errors_are_mapped_to_their_file() {
+        let e =
+            "Not allowed by security: Validating local permissions failed: ConfigError Pkcs7(..)";
+        assert_eq!(file_named_by(e), Some("permissions.p7s"));
+        assert_eq!(
+            file_named_by("Failed to read the identity CA certificate"),
+            Some("identity_ca.cert.pem")
+        );
+        assert_eq!(file_named_by("something else"), None);
     }
 
     #[test]

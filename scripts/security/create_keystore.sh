@@ -2,7 +2,10 @@
 # Creates an SROS2 keystore (what `ros2 security create_keystore KEYSTORE` makes): one
 # self-signed prime256v1 CA serving as identity CA and permissions CA, and the domain
 # governance document (SROS2's default: authenticated participants only, discovery and
-# liveliness encrypted, RTPS signed, every topic access-controlled and encrypted), signed.
+# liveliness encrypted, RTPS signed, every topic access-controlled and its submessages
+# encrypted; one departure, see the comment below), signed. SROS_METADATA_PROTECTION and
+# SROS_DATA_PROTECTION (ENCRYPT, SIGN, NONE) override the two topic protection kinds, for
+# experiments.
 #
 #   scripts/security/create_keystore.sh KEYSTORE [--domain ID|MIN-MAX]
 #
@@ -63,14 +66,20 @@ XML
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
       <rtps_protection_kind>SIGN</rtps_protection_kind>
       <topic_access_rules>
+        <!-- One departure from SROS2's default governance: data_protection_kind NONE, with
+             metadata_protection_kind ENCRYPT, so every submessage (payload included) is still
+             encrypted and authenticated, but the payload is not encrypted a second time. With
+             data_protection_kind ENCRYPT, rustdds 0.15.1 delivers the sim's sensor_frame to
+             no controller and ros2-client's service replies to no client (lock-step trials and
+             set_genome never complete): docs/model-notes/graph.md, "DDS security". -->
         <topic_rule>
           <topic_expression>*</topic_expression>
           <enable_discovery_protection>true</enable_discovery_protection>
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>ENCRYPT</metadata_protection_kind>
-          <data_protection_kind>ENCRYPT</data_protection_kind>
+          <metadata_protection_kind>${SROS_METADATA_PROTECTION:-ENCRYPT}</metadata_protection_kind>
+          <data_protection_kind>${SROS_DATA_PROTECTION:-NONE}</data_protection_kind>
         </topic_rule>
       </topic_access_rules>
     </domain_rule>

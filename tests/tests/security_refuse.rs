@@ -24,6 +24,10 @@ fn command(name: &str, enclave: &str) -> Vec<String> {
     match name {
         "evolver_node" => strings(&[
             "evolve",
+            "--task",
+            "tmaze",
+            "--synapse",
+            "unipolar",
             "--population",
             "2",
             "--generations",
