@@ -324,6 +324,20 @@ mod tests {
     }
 
     #[test]
+    fn enclave_is_taken_as_rcl_does() {
+        let (_, ros) = split(&["--ros-args", "--enclave", "/w0/arena_sim"]).unwrap();
+        assert_eq!(ros.enclave.as_deref(), Some("/w0/arena_sim"));
+        let (_, ros) = split(&["--ros-args", "-e", "/evolver"]).unwrap();
+        assert_eq!(ros.enclave.as_deref(), Some("/evolver"));
+        assert!(matches!(
+            split(&["--ros-args", "--enclave"]),
+            Err(GraphError::MissingRosArgValue { .. })
+        ));
+        let opts = crate::GraphOptions::new("sim").with_ros_args(&ros);
+        assert_eq!(opts.security.enclave(), "/evolver");
+    }
+
+    #[test]
     fn params_file_is_refused_with_a_reason() {
         let err = split(&["--ros-args", "--params-file", "/tmp/p.yaml"]).unwrap_err();
         let text = err.to_string();
