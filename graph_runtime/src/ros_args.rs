@@ -4,7 +4,8 @@
 //! [`split_ros_args`] separates them from the program's own arguments (so clap sees only the
 //! latter) and parses them into a typed [`RosArgs`]. What this runtime cannot honour, it refuses
 //! with a message rather than ignores: `--params-file` (no YAML reader here), topic remapping
-//! (topic names are declared once, in `snn_msgs`), enclaves.
+//! (topic names are declared once, in `snn_msgs`). `--enclave NAME` selects the SROS2 enclave
+//! (see [`crate::SecurityOptions`]).
 
 use ros2_client::ParameterValue;
 
@@ -31,6 +32,8 @@ pub struct RosArgs {
     pub parameters: Vec<(String, ParameterValue)>,
     /// From `--log-level LEVEL` (ROS' levels: debug, info, warn, error, fatal), lower-cased.
     pub log_level: Option<String>,
+    /// From `-e NAME` / `--enclave NAME`: the SROS2 security enclave.
+    pub enclave: Option<String>,
 }
 
 impl RosArgs {
@@ -84,10 +87,7 @@ where
                     })
                 }
                 "-e" | "--enclave" => {
-                    return Err(GraphError::UnsupportedRosArg {
-                        argument: item,
-                        reason: "SROS2 security enclaves are not supported".into(),
-                    })
+                    ros.enclave = Some(value_of(&item, iter.next(), "an enclave name, e.g. /w0/arena_sim")?);
                 }
                 "--enable-rosout-logs" | "--disable-rosout-logs" | "--enable-stdout-logs"
                 | "--disable-stdout-logs" | "--enable-external-lib-logs"
@@ -97,7 +97,7 @@ where
                 _ => {
                     return Err(GraphError::UnsupportedRosArg {
                         argument: item,
-                        reason: "accepted: -p name:=value, -r __ns:=/ns, -r __node:=name, --log-level LEVEL".into(),
+                        reason: "accepted: -p name:=value, -r __ns:=/ns, -r __node:=name, --log-level LEVEL, --enclave NAME".into(),
                     })
                 }
             }
@@ -321,6 +321,20 @@ mod tests {
         let (app, ros) = split(&["evolve", "--backend", "graph"]).unwrap();
         assert_eq!(app, ["evolve", "--backend", "graph"]);
         assert_eq!(ros, RosArgs::default());
+    }
+
+    #[test]
+    fn enclave_is_taken_as_rcl_does() {
+        let (_, ros) = split(&["--ros-args", "--enclave", "/w0/arena_sim"]).unwrap();
+        assert_eq!(ros.enclave.as_deref(), Some("/w0/arena_sim"));
+        let (_, ros) = split(&["--ros-args", "-e", "/evolver"]).unwrap();
+        assert_eq!(ros.enclave.as_deref(), Some("/evolver"));
+        assert!(matches!(
+            split(&["--ros-args", "--enclave"]),
+            Err(GraphError::MissingRosArgValue { .. })
+        ));
+        let opts = crate::GraphOptions::new("sim").with_ros_args(&ros);
+        assert_eq!(opts.security.enclave(), "/evolver");
     }
 
     #[test]
