@@ -13,7 +13,6 @@ use parry2d_f64::query::{Ray, RayCast};
 use parry2d_f64::shape::{Cuboid, Polyline};
 
 use crate::reading::ArenaReading;
-use crate::task::Task;
 
 /// One straight wall edge, `a` to `b`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -106,19 +105,6 @@ fn cuboid_walls(iso: &Isometry2<f64>, cuboid: &Cuboid) -> [Wall; 4] {
 }
 
 impl Arena {
-    /// The arena of `task`.
-    pub fn for_task(task: Task) -> Arena {
-        Arena::for_reading(task, &ArenaReading::spec())
-    }
-
-    /// The arena of `task` under `reading` (its T-maze bulb and cross-bar width).
-    pub fn for_reading(task: Task, reading: &ArenaReading) -> Arena {
-        match task {
-            Task::Phototaxis => Arena::phototaxis(),
-            Task::TMaze => Arena::tmaze_with(reading.crossbar_floor(), reading.tmaze_bulb_x()),
-        }
-    }
-
     /// §6: walls at x, y = ±1, a box with corners (±0.4, ±0.4), bulb at (1, 1).
     pub fn phototaxis() -> Arena {
         let outer = closed_polyline(&[(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]);
@@ -184,11 +170,6 @@ impl Arena {
     /// The bulb position.
     pub fn bulb(&self) -> Point2<f64> {
         self.bulb
-    }
-
-    /// The parry shapes: outer boundary polyline and the placed obstacles.
-    pub fn shapes(&self) -> (&Polyline, &[(Isometry2<f64>, Cuboid)]) {
-        (&self.outer, &self.obstacles)
     }
 
     /// Distance from `p` to the nearest wall and the nearest wall point.

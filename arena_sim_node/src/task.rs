@@ -9,6 +9,7 @@ use rand::Rng;
 
 use crate::error::ArenaError;
 use crate::geometry::Arena;
+use crate::reading::ArenaReading;
 use crate::robot::{Pose, BODY_RADIUS};
 
 /// Which task a trial runs.
@@ -54,6 +55,24 @@ impl FromStr for Task {
             }),
         }
     }
+}
+
+/// The arena of each task. (Here, not in `geometry`, so that the geometry knows shapes only
+/// and not which task uses them.)
+impl Arena {
+    /// The arena of `task`.
+    pub fn for_task(task: Task) -> Arena {
+        Arena::for_reading(task, &ArenaReading::spec())
+    }
+
+    /// The arena of `task` under `reading` (its T-maze bulb and cross-bar width).
+    pub fn for_reading(task: Task, reading: &ArenaReading) -> Arena {
+        match task {
+            Task::Phototaxis => Arena::phototaxis(),
+            Task::TMaze => Arena::tmaze_with(reading.crossbar_floor(), reading.tmaze_bulb_x()),
+        }
+    }
+
 }
 
 /// Phototaxis trial length, robot steps (§6).

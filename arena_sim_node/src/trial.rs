@@ -122,11 +122,6 @@ impl Trial {
         self.task
     }
 
-    /// The world (arena, pose, reversal state).
-    pub fn world(&self) -> &World {
-        &self.world
-    }
-
     /// The current observation: sensors for the coming step, already sensed.
     pub fn observation(&self) -> &Observation {
         &self.obs

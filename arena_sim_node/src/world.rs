@@ -86,11 +86,6 @@ impl World {
         self.pose
     }
 
-    /// The trial's RNG (start positions and noise draw from it).
-    pub fn rng_mut(&mut self) -> &mut ChaCha8Rng {
-        &mut self.rng
-    }
-
     /// Robot steps of reversing still to come.
     pub fn reverse_steps_left(&self) -> u8 {
         self.reverse_left

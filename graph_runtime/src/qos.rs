@@ -1,6 +1,6 @@
 //! The QoS profiles INTERFACES.md asks for, in one place so both sides of a topic use the same:
 //! sensor, command, status and clock topics reliable + volatile + keep-last 10 (INTERFACES.md
-//! allows a best-effort clock; see `snn_msgs::topics::Qos::CLOCK`); best-effort for peers that need it;
+//! allows a best-effort clock; see `snn_msgs::topics::Qos::CLOCK`);
 //! services reliable + volatile + keep-last 10 for request and reply.
 //!
 //! (The per-topic choice lives in `snn_msgs`' topic table; these are the building blocks.)
@@ -27,27 +27,14 @@ pub fn reliable(depth: usize) -> QosProfile {
         .history(History::KeepLast { depth })
 }
 
-/// Reliable like [`reliable`] but transient-local: a late joiner gets the last `depth` samples.
-pub fn latched(depth: usize) -> QosProfile {
-    reliable(depth).durability(Durability::TransientLocal)
-}
-
-/// Best-effort, volatile, keep-last `depth` (e.g. rclcpp's `ClockQoS`). A best-effort *writer* does not
-/// match a reliable *reader*: subscribe to such a topic with this profile too.
-pub fn best_effort(depth: usize) -> QosProfile {
-    QosProfile::subscription_default()
-        .reliability_best_effort()
-        .durability(Durability::Volatile)
-        .history(History::KeepLast { depth })
-}
-
 /// Request QoS of every service, and reply QoS of every client: reliable, volatile, keep-last
 /// 10 (rclcpp's services default).
 pub fn service() -> QosProfile {
     reliable(DEFAULT_DEPTH)
 }
 
-/// Reply QoS of every *server*: as [`service`] but transient-local.
+/// Reply QoS of every *server*: as [`service`] but transient-local (a late joiner gets the
+/// last 10 samples).
 ///
 /// A volatile writer never sends what it wrote before a reader matched (rustdds marks it as a
 /// GAP), and a server can answer a client before it has matched that client's reply reader:
@@ -58,5 +45,5 @@ pub fn service() -> QosProfile {
 /// request id). A transient-local writer matches volatile readers (rclpy's, ours), so this
 /// changes nothing for them.
 pub fn service_reply() -> QosProfile {
-    latched(DEFAULT_DEPTH)
+    reliable(DEFAULT_DEPTH).durability(Durability::TransientLocal)
 }
