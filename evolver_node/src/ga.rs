@@ -25,7 +25,7 @@
 
 use arena_sim_node::Task;
 use rand::Rng;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use snn_controller_node::genome::{Genome, SynapseType};
 
 use crate::evaluator::{Evaluator, Job};
@@ -33,6 +33,7 @@ use crate::mutation::{mutate, random_genome, NodeRule};
 use crate::reading::{GensToSolve, Reading};
 use crate::runner::Evaluation;
 use crate::seeds::{experiment_rng, ExperimentRng};
+pub use crate::stats::{better, Individual};
 use crate::stats::GenerationStats;
 use crate::EvolverError;
 
@@ -45,10 +46,13 @@ pub const MIN_ROULETTE_WEIGHT: f64 = 1e-9;
 pub const TMAZE_WEIGHT_BASE: f64 = 8001.0;
 
 /// Settings of one GA run (one repeat).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GaConfig {
     /// The task.
-    #[serde(serialize_with = "crate::ga::serialize_display")]
+    #[serde(
+        serialize_with = "crate::ga::serialize_display",
+        deserialize_with = "crate::ga::deserialize_from_str"
+    )]
     pub task: Task,
     /// The synapse type of every genome.
     pub synapse: SynapseType,
@@ -63,12 +67,17 @@ pub struct GaConfig {
     /// The reading of the paper's open choices (the evaluator must follow the same one;
     /// here it sets how "gens to solve" is counted). Not written when `spec`, so MODEL.md
     /// runs' files stay as they were before readings existed.
-    #[serde(skip_serializing_if = "Reading::is_spec")]
+    #[serde(default = "Reading::spec", skip_serializing_if = "Reading::is_spec")]
     pub reading: Reading,
 }
 
 pub(crate) fn serialize_display<S: serde::Serializer>(t: &Task, s: S) -> Result<S::Ok, S::Error> {
     s.collect_str(t)
+}
+
+pub(crate) fn deserialize_from_str<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Task, D::Error> {
+    let text = String::deserialize(d)?;
+    text.parse().map_err(serde::de::Error::custom)
 }
 
 /// §9's default generation count for `task`.
@@ -103,27 +112,6 @@ impl GaConfig {
             });
         }
         Ok(())
-    }
-}
-
-/// One member of the population.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Individual {
-    /// Unique id in creation order (also feeds its trial seeds).
-    pub id: u64,
-    /// Generation it was created in.
-    pub born: u64,
-    /// The genome.
-    pub genome: Genome,
-    /// Its evaluation.
-    pub evaluation: Evaluation,
-}
-
-/// Whether fitness `a` is strictly better than `b` on `task` (phototaxis higher, T-maze lower).
-pub fn better(task: Task, a: f64, b: f64) -> bool {
-    match task {
-        Task::Phototaxis => a > b,
-        Task::TMaze => a < b,
     }
 }
 

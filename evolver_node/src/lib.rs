@@ -10,6 +10,8 @@
 //! - [`evaluator`]: the [`evaluator::Evaluator`] backends the GA evaluates through;
 //! - [`ga`]: the steady-state GA (§9); [`stats`]: its generation statistics;
 //! - [`screen`]: generation 0 re-created under readings, against the paper's figures;
+//! - [`run_folder`]: the run and study folders' file names, `summary.json` and `timing.json`
+//!   as types;
 //! - [`replicate`]: the paper's study as a plan of runs; [`report`]: its tables and figures;
 //!   [`ttest`]: the report's t-tests.
 //!
@@ -29,6 +31,7 @@ pub mod recorder;
 pub mod replay;
 pub mod replicate;
 pub mod report;
+pub mod run_folder;
 pub mod runner;
 pub mod screen;
 pub mod seeds;

@@ -1,9 +1,34 @@
-//! Generation statistics (MODEL.md §9): what `generations.csv` holds, one row per generation.
+//! Generation statistics (MODEL.md §9): what `generations.csv` holds, one row per generation;
+//! and what they are computed from, a population's [`Individual`]s and which fitness is
+//! [`better`] (the GA, `crate::ga`, builds on these).
 
 use arena_sim_node::Task;
 use serde::{Deserialize, Serialize};
+use snn_controller_node::genome::Genome;
 
-use crate::ga::{better, Individual};
+use crate::runner::Evaluation;
+
+/// One member of the population.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Individual {
+    /// Unique id in creation order (also feeds its trial seeds).
+    pub id: u64,
+    /// Generation it was created in.
+    pub born: u64,
+    /// The genome.
+    pub genome: Genome,
+    /// Its evaluation.
+    pub evaluation: Evaluation,
+}
+
+/// Whether fitness `a` is strictly better than `b` on `task` (phototaxis higher, T-maze lower).
+pub fn better(task: Task, a: f64, b: f64) -> bool {
+    match task {
+        Task::Phototaxis => a > b,
+        Task::TMaze => a < b,
+    }
+}
+
 
 /// The population's figures after one generation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

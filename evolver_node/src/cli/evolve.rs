@@ -8,6 +8,7 @@ use clap::Args;
 use evolver_node::evaluator::{Evaluator, InProcess};
 use evolver_node::ga::{default_generations, Ga, GaConfig};
 use evolver_node::mutation::NodeRule;
+use evolver_node::run_folder::{RunFolder, RunSummary, RunTiming};
 use evolver_node::stats::{GenerationStats, GENERATIONS_CSV_HEADER};
 use indicatif::{ProgressBar, ProgressStyle};
 use snn_controller_node::genome::SynapseType;
@@ -230,57 +231,38 @@ fn run_with<E: Evaluator>(config: EvolveConfig, evaluator: E) -> anyhow::Result<
         bar.set_message(message(&stats));
         recording.after_generation(&ga)?;
         if stats.generation % CHECKPOINT_EVERY == 0 {
-            write_atomic(&out.join("generations.csv"), csv(&rows).as_bytes())?;
+            write_atomic(&RunFolder::new(out).generations(), csv(&rows).as_bytes())?;
         }
     }
     bar.finish();
-    write_results(out, &ga, &rows, &[])?;
+    write_results(out, &ga, &rows, None)?;
     recording.finish(&ga)
 }
 
-/// Writes what a finished run leaves in `out`: `generations.csv` (`rows` under the header),
-/// `best_genome.json`, `population.json`, then each of `extra` (file name, JSON), and
-/// `summary.json` last, so that its presence marks the run complete (`replicate` resumes by
-/// it). Every file is written atomically.
+/// Writes what a finished run leaves in the run folder `out` (`run_folder`):
+/// `generations.csv` (`rows` under the header), `best_genome.json`, `population.json`, then
+/// `timing` if given, and `summary.json` last, so that its presence marks the run complete
+/// (`replicate` resumes by it). Every file is written atomically.
 pub fn write_results<E: Evaluator>(
     out: &Path,
     ga: &Ga<E>,
     rows: &[String],
-    extra: &[(&str, serde_json::Value)],
+    timing: Option<&RunTiming>,
 ) -> anyhow::Result<()> {
-    let best = ga.best();
-    let summary = serde_json::json!({
-        "config": ga.config(),
-        "backend": ga.backend(),
-        "generations_run": ga.generation(),
-        "evaluations": ga.evaluations(),
-        "first_solved": ga.first_solved(),
-        "best": { "id": best.id, "born": best.born, "fitness": best.evaluation.fitness, "solved": best.evaluation.solved },
-        "final": ga.stats(),
-    });
-    let mut summary = summary;
-    if !ga.config().reading.is_spec() {
-        // Under MODEL.md's reading the summary stays as it was before readings existed.
-        summary["reading"] = serde_json::json!(ga.config().reading);
-        summary["first_reached_r1"] = serde_json::json!(ga.first_reached_r1());
-        summary["gens_to_solve"] = serde_json::json!(ga.gens_to_solve());
-    }
-    let json = |v: &serde_json::Value| -> anyhow::Result<Vec<u8>> {
-        Ok((serde_json::to_string_pretty(v)? + "\n").into_bytes())
-    };
-    write_atomic(&out.join("generations.csv"), csv(rows).as_bytes())?;
+    let folder = RunFolder::new(out);
+    write_atomic(&folder.generations(), csv(rows).as_bytes())?;
     write_atomic(
-        &out.join("best_genome.json"),
-        (best.genome.to_json() + "\n").as_bytes(),
+        &folder.best_genome(),
+        (ga.best().genome.to_json() + "\n").as_bytes(),
     )?;
     write_atomic(
-        &out.join("population.json"),
+        &folder.population(),
         (serde_json::to_string_pretty(ga.population())? + "\n").as_bytes(),
     )?;
-    for (name, value) in extra {
-        write_atomic(&out.join(name), &json(value)?)?;
+    if let Some(timing) = timing {
+        write_atomic(&folder.timing(), timing.to_json().as_bytes())?;
     }
-    write_atomic(&out.join("summary.json"), &json(&summary)?)?;
+    write_atomic(&folder.summary(), RunSummary::of(ga).to_json().as_bytes())?;
     Ok(())
 }
 

@@ -11,7 +11,7 @@ use clap::Args;
 use evolver_node::report::readings::{markdown, parse_screen_csv, Study};
 
 use super::files::write_atomic;
-use super::replicate::MANIFEST;
+use evolver_node::run_folder::{RunFolder, StudyFolder, MANIFEST};
 use super::report::{load, Inputs};
 
 /// Arguments of `readings`.
@@ -46,10 +46,10 @@ fn study_dirs(root: &Path) -> anyhow::Result<Vec<PathBuf>> {
 
 /// Whether a study folder holds a finished run (`runs/<run>/summary.json`).
 fn has_a_complete_run(dir: &Path) -> bool {
-    fs::read_dir(dir.join("runs")).is_ok_and(|entries| {
+    fs::read_dir(StudyFolder::new(dir).runs()).is_ok_and(|entries| {
         entries
             .filter_map(Result::ok)
-            .any(|e| e.path().join("summary.json").is_file())
+            .any(|e| RunFolder::new(e.path()).summary().is_file())
     })
 }
 

@@ -374,7 +374,7 @@ impl EvolveRecording {
         ga: &GaConfig,
         rerun: Rerun,
     ) -> anyhow::Result<EvolveRecording> {
-        let dir = out.join("bags");
+        let dir = evolver_node::run_folder::RunFolder::new(out).bags();
         let signals = if mode == RecordMode::None {
             None
         } else {

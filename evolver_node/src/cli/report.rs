@@ -14,7 +14,7 @@ use arena_sim_node::geometry::Arena;
 use arena_sim_node::Task;
 use clap::Args;
 use evolver_node::ga::initial_genomes;
-use evolver_node::reading::{GensToSolve, Reading};
+use evolver_node::reading::Reading;
 use evolver_node::recorder::{Recorder, VecRecorder};
 use evolver_node::replicate::ReplicationConfig;
 use evolver_node::report::figures::{self, DrawResult, Trace};
@@ -22,13 +22,15 @@ use evolver_node::report::gen0::{Gen0Sample, LowLowReading, OutputMix, OutputMix
 use evolver_node::report::routes::{Phase2Route, RouteCounts, RouteRecorder};
 use evolver_node::report::{parse_generations_csv, RunData};
 use evolver_node::runner::{evaluate_in, Evaluation};
-use evolver_node::stats::GenerationStats;
 use plotters::prelude::*;
 use rayon::prelude::*;
 use snn_controller_node::genome::{Genome, SynapseType};
 
 use super::files::{load_genome, write_atomic};
-use super::replicate::MANIFEST;
+use evolver_node::run_folder::{
+    RunSummary, RunTiming, StudyFolder, CURVES_CSV, FIGURES, MANIFEST, REPORT, RUNS_CSV, SESSIONS,
+    SUMMARY,
+};
 
 #[path = "report_text.rs"]
 mod text;
@@ -83,23 +85,28 @@ fn read_json(path: &Path) -> anyhow::Result<serde_json::Value> {
 
 /// Reads the manifest and every complete run of `dir`.
 pub fn load(dir: &Path) -> anyhow::Result<Inputs> {
-    let manifest = dir.join(MANIFEST);
+    let study = StudyFolder::new(dir);
+    let manifest = study.manifest();
     let config: ReplicationConfig = serde_json::from_value(read_json(&manifest)?)
         .with_context(|| format!("{} is not a replication manifest", manifest.display()))?;
     let plan = config.plan();
     let mut runs = Vec::new();
     for spec in &plan {
-        let run_dir = dir.join("runs").join(spec.name());
-        if !run_dir.join("summary.json").exists() {
+        let run_dir = study.run(&spec.name());
+        if !run_dir.is_complete() {
             continue;
         }
-        let summary = read_json(&run_dir.join("summary.json"))?;
-        let final_stats: GenerationStats = serde_json::from_value(summary["final"].clone())
-            .with_context(|| format!("{}: no final statistics", run_dir.display()))?;
-        let csv = fs::read_to_string(run_dir.join("generations.csv"))?;
-        let curve =
-            parse_generations_csv(&csv).with_context(|| format!("{}", run_dir.display()))?;
-        let timing = read_json(&run_dir.join("timing.json")).ok();
+        let path = run_dir.summary();
+        let text =
+            fs::read_to_string(&path).with_context(|| format!("cannot read {}", path.display()))?;
+        let summary = RunSummary::from_json(&text)
+            .with_context(|| format!("{} is not a run summary", path.display()))?;
+        let csv = fs::read_to_string(run_dir.generations())?;
+        let curve = parse_generations_csv(&csv)
+            .with_context(|| format!("{}", run_dir.path().display()))?;
+        let timing = fs::read_to_string(run_dir.timing())
+            .ok()
+            .and_then(|t| RunTiming::from_json(&t).ok());
         runs.push(RunData {
             task: spec.task,
             synapse: spec.synapse,
@@ -107,23 +114,18 @@ pub fn load(dir: &Path) -> anyhow::Result<Inputs> {
             seed: spec.ga.seed,
             // §9 "gens to solve" as the reading counts it (MODEL.md: the first solved
             // generation; `gens-to-solve=from-first-r1` runs record theirs).
-            first_solved: match config.reading.evaluation.gens_to_solve {
-                GensToSolve::FromGen0 => summary["first_solved"].as_u64(),
-                GensToSolve::FromFirstR1 => summary["gens_to_solve"].as_u64(),
-            },
-            final_stats,
+            first_solved: summary.gens_to_solve(config.reading.evaluation.gens_to_solve),
+            final_stats: summary.final_stats,
             curve,
-            best_id: summary["best"]["id"]
-                .as_u64()
-                .context("summary.json: best.id")?,
-            robot_steps: timing.as_ref().and_then(|t| t["robot_steps"].as_u64()),
-            wall_seconds: timing.as_ref().and_then(|t| t["wall_seconds"].as_f64()),
+            best_id: summary.best.id,
+            robot_steps: timing.as_ref().map(|t| t.robot_steps),
+            wall_seconds: timing.as_ref().map(|t| t.wall_seconds),
         });
     }
     if runs.is_empty() {
         bail!("{} holds no complete run yet", dir.display());
     }
-    let sessions = fs::read_to_string(dir.join("sessions.jsonl")).unwrap_or_default();
+    let sessions = fs::read_to_string(study.sessions()).unwrap_or_default();
     let wall_seconds = session_wall_seconds(&sessions);
     let robot_steps = runs.iter().filter_map(|r| r.robot_steps).sum();
     let run_seconds = runs.iter().filter_map(|r| r.wall_seconds).sum();
@@ -192,7 +194,7 @@ fn rerun_best(
     recorder: &mut dyn Recorder,
 ) -> anyhow::Result<(Evaluation, Genome)> {
     let name = format!("{}-{}-{:02}", run.task, run.synapse, run.repeat);
-    let path = dir.join("runs").join(&name).join("best_genome.json");
+    let path = StudyFolder::new(dir).run(&name).best_genome();
     let genome = load_genome(&path)?;
     let evaluation = evaluate_in(&genome, run.task, run.seed, run.best_id, reading, recorder)?;
     if evaluation.fitness != run.final_stats.best {
@@ -414,7 +416,7 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
     }
     let synapses = inputs.config.synapses.clone();
     let tasks = inputs.config.parsed_tasks()?;
-    let figures_dir = out.join("figures");
+    let figures_dir = out.join(FIGURES);
     fs::create_dir_all(&figures_dir)
         .with_context(|| format!("cannot create {}", figures_dir.display()))?;
     let runs = &inputs.runs;
@@ -524,22 +526,22 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
         gen0: &gen0,
     };
     let report = text::report_markdown(&inputs, &tasks, &synapses, &analyses);
-    write_atomic(&out.join("REPORT.md"), report.as_bytes())?;
+    write_atomic(&out.join(REPORT), report.as_bytes())?;
     write_atomic(
-        &out.join("runs.csv"),
+        &out.join(RUNS_CSV),
         evolver_node::report::runs_csv(runs).as_bytes(),
     )?;
     write_atomic(
-        &out.join("curves.csv"),
+        &out.join(CURVES_CSV),
         evolver_node::report::curves_csv(runs, &tasks, &synapses).as_bytes(),
     )?;
     let summary = text::summary_json(&inputs, &synapses, &analyses);
     write_atomic(
-        &out.join("summary.json"),
+        &out.join(SUMMARY),
         (serde_json::to_string_pretty(&summary)? + "\n").as_bytes(),
     )?;
     if out != *dir {
-        for f in [MANIFEST, "sessions.jsonl"] {
+        for f in [MANIFEST, SESSIONS] {
             if dir.join(f).exists() {
                 fs::copy(dir.join(f), out.join(f))?;
             }
@@ -549,7 +551,7 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
         "report: {} of {} runs; wrote {}",
         runs.len(),
         inputs.planned,
-        out.join("REPORT.md").display()
+        out.join(REPORT).display()
     );
     Ok(())
 }

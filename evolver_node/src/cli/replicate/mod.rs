@@ -48,7 +48,8 @@ use claim::{claim_path, holder, ClaimTimes};
 pub use run::run;
 
 /// The manifest's file name.
-pub const MANIFEST: &str = "replication.json";
+pub use evolver_node::run_folder::MANIFEST;
+use evolver_node::run_folder::{StudyFolder, RUNS};
 
 /// The environment variable `--array-task` reads the array index from.
 pub const ARRAY_TASK_VAR: &str = "SLURM_ARRAY_TASK_ID";
@@ -260,7 +261,7 @@ fn open_replication(out: &Path, config: &ReplicationConfig) -> anyhow::Result<()
         // Another process's manifest (or its temporary file) may appear at any time here.
         let foreign = fs::read_dir(out)?.filter_map(Result::ok).any(|e| {
             let name = e.file_name().to_string_lossy().into_owned();
-            !(name == MANIFEST || name == "runs" || name.starts_with(&format!(".{MANIFEST}.")))
+            !(name == MANIFEST || name == RUNS || name.starts_with(&format!(".{MANIFEST}.")))
         });
         if foreign && !out.join(MANIFEST).exists() {
             bail!(
@@ -284,16 +285,13 @@ fn open_replication(out: &Path, config: &ReplicationConfig) -> anyhow::Result<()
             }
         }
     }
-    fs::create_dir_all(out.join("runs"))
-        .with_context(|| format!("cannot create {}", out.join("runs").display()))
+    let runs = StudyFolder::new(out).runs();
+    fs::create_dir_all(&runs).with_context(|| format!("cannot create {}", runs.display()))
 }
 
 /// A run is complete when its folder holds `summary.json` (written last).
 fn is_complete(out: &Path, run: &RunSpec) -> bool {
-    out.join("runs")
-        .join(run.name())
-        .join("summary.json")
-        .exists()
+    StudyFolder::new(out).run(&run.name()).is_complete()
 }
 
 /// The state of a run in `out`, as `--list` prints it.
@@ -301,7 +299,7 @@ fn state(out: &Path, run: &RunSpec) -> anyhow::Result<String> {
     if is_complete(out, run) {
         return Ok("complete".into());
     }
-    Ok(match holder(&claim_path(&out.join("runs"), &run.name()))? {
+    Ok(match holder(&claim_path(&StudyFolder::new(out).runs(), &run.name()))? {
         Some(h) => format!("claimed by {} ({} s ago)", h.by, h.age.as_secs()),
         None => "todo".into(),
     })

@@ -21,6 +21,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use snn_controller_node::genome::Genome;
 
 use super::super::evolve::write_results;
+use evolver_node::run_folder::{RunTiming, StudyFolder};
 use super::super::record::SignalStop;
 use super::claim::{claim_path, try_claim, Attempt, Claim, ClaimTimes, Owner};
 use super::{cost, is_complete, list, open_replication, ReplicateConfig};
@@ -143,7 +144,7 @@ pub fn run(config: ReplicateConfig) -> anyhow::Result<()> {
         let mut log = fs::OpenOptions::new()
             .create(true)
             .append(true)
-            .open(out.join("sessions.jsonl"))?;
+            .open(StudyFolder::new(&out).sessions())?;
         log.write_all(format!("{line}\n").as_bytes())?;
         Ok(())
     };
@@ -254,7 +255,7 @@ fn worker(shared: &Shared, tx: &mpsc::Sender<Event>) {
             let _ = tx.send(Event::MadeElsewhere);
             continue;
         }
-        let path = claim_path(&shared.out.join("runs"), &name);
+        let path = claim_path(&StudyFolder::new(&shared.out).runs(), &name);
         let mut took_over = |h: &super::claim::Holder| {
             let _ = tx.send(Event::TookOver {
                 name: name.clone(),
@@ -334,7 +335,7 @@ fn make_run(
     tx: &mpsc::Sender<Event>,
 ) -> anyhow::Result<Made> {
     let started = Instant::now();
-    let runs = shared.out.join("runs");
+    let runs = StudyFolder::new(&shared.out).runs();
     let name = run.name();
     let dir = runs.join(&name);
     // What an earlier holder left: an incomplete folder (older versions), partial folders.
@@ -398,8 +399,7 @@ fn make_run(
     let stats = ga.stats();
     let steps = counts.robot_steps();
     let wall = started.elapsed().as_secs_f64();
-    let timing = serde_json::json!({ "wall_seconds": wall, "robot_steps": steps, "steps_per_second": steps as f64 / wall.max(1e-9) });
-    write_results(&partial, &ga, &rows, &[("timing.json", timing)])?;
+    write_results(&partial, &ga, &rows, Some(&RunTiming::new(wall, steps)))?;
     if let Some(why) = interrupted() {
         return Ok(Made::Dropped(why));
     }
