@@ -39,6 +39,7 @@ use snn_msgs::{topics, AnyMessage, RosMessage, Topic};
 
 use crate::recorder::{Recorder, RunStart, StepRecord};
 use crate::runner::{RunResult, ROBOT_STEP_NS};
+use crate::trial_record::{RunRecord, RunsRecord, TrialHeader, TrialRecord, RUNS, TRIAL};
 use crate::EvolverError;
 
 /// Where trial messages go. `topic` is the relative name of the topic table
@@ -151,11 +152,7 @@ pub fn emit_controller(
 }
 
 fn mismatch(what: String) -> EvolverError {
-    EvolverError::Record {
-        recorder: "trial messages",
-        path: None,
-        source: std::io::Error::other(what),
-    }
+    EvolverError::Mismatch { what }
 }
 
 /// One finished run as the messages placed it in time.
@@ -357,7 +354,7 @@ impl TrialBag {
     /// into a replayable one ([`crate::bag_recovery`]).
     pub fn start(dir: &Path, namespace: &str, info: &TrialInfo) -> Result<TrialBag, EvolverError> {
         let mut bag = TrialBag::create(dir, namespace)?;
-        bag.add_metadata(TRIAL_HEADER, header_record(info))?;
+        bag.add_metadata(TRIAL_HEADER, header_record(info).to_record())?;
         bag.add_attachment(
             GENOME_ATTACHMENT,
             "application/json",
@@ -458,27 +455,18 @@ pub struct TrialInfo {
 /// Name of the genome attachment.
 pub const GENOME_ATTACHMENT: &str = "genome.json";
 
-/// Name of the metadata record written when a recording starts: what the evaluation is
-/// (task, synapse, experiment_seed, individual, source, robot_step_ns), the part of the
-/// `trial` record known before any run. The `trial` record itself is written at the end.
-pub const TRIAL_HEADER: &str = "trial_header";
+pub use crate::trial_record::TRIAL_HEADER;
 
 /// The [`TRIAL_HEADER`] record of `info`.
-pub fn header_record(info: &TrialInfo) -> BTreeMap<String, String> {
-    BTreeMap::from([
-        ("task".to_string(), info.task.as_str().to_string()),
-        (
-            "synapse".to_string(),
-            info.genome.synapse.as_str().to_string(),
-        ),
-        (
-            "experiment_seed".to_string(),
-            info.experiment_seed.to_string(),
-        ),
-        ("individual".to_string(), info.individual.to_string()),
-        ("source".to_string(), info.source.clone()),
-        ("robot_step_ns".to_string(), ROBOT_STEP_NS.to_string()),
-    ])
+pub fn header_record(info: &TrialInfo) -> TrialHeader {
+    TrialHeader {
+        task: info.task,
+        synapse: Some(info.genome.synapse),
+        experiment_seed: info.experiment_seed,
+        individual: info.individual,
+        source: info.source.clone(),
+        robot_step_ns: Some(ROBOT_STEP_NS),
+    }
 }
 
 /// How a recording ended: the whole evaluation, or stopped (by a signal) inside a run.
@@ -495,7 +483,7 @@ pub enum Completion {
     },
 }
 
-/// The MCAP metadata records of an evaluation: `trial` (task, synapse, seeds, fitness,
+/// The MCAP metadata records of an evaluation ([`crate::trial_record`]): `trial` (task, synapse, seeds, fitness,
 /// solved, run count, `complete`, and `stopped_by` when stopped) and `runs` (`<r>.<field>`
 /// per run: seed, fitness, steps, phase steps, reached_r1, reached_goal, start_ns). A run a
 /// recording was stopped in is counted in `runs` with its seed, steps so far, start_ns and
@@ -508,7 +496,7 @@ pub fn metadata_records(
     runs: &[RunSpan],
     unrecorded: &[RunResult],
     completion: &Completion,
-) -> [(&'static str, BTreeMap<String, String>); 2] {
+) -> (TrialRecord, RunsRecord) {
     let mut results: Vec<RunResult> = runs.iter().map(|r| r.result.clone()).collect();
     results.extend(unrecorded.iter().cloned());
     let (fitness, solved) = if results.is_empty() {
@@ -522,60 +510,52 @@ pub fn metadata_records(
         } => Some(p),
         _ => None,
     };
-    let mut trial = header_record(info);
-    trial.extend([
-        ("fitness".to_string(), format!("{fitness:?}")),
-        ("solved".to_string(), solved.to_string()),
-        (
-            "runs".to_string(),
-            (results.len() + usize::from(partial.is_some())).to_string(),
-        ),
-        (
-            "recorded_runs".to_string(),
-            (runs.len() + usize::from(partial.is_some())).to_string(),
-        ),
-        (
-            "complete".to_string(),
-            (*completion == Completion::Complete).to_string(),
-        ),
-    ]);
-    if let Completion::Stopped { reason, .. } = completion {
-        trial.insert("stopped_by".to_string(), reason.clone());
-    }
-    let mut per_run = BTreeMap::new();
+    let trial = TrialRecord {
+        header: header_record(info),
+        fitness,
+        solved,
+        runs: results.len() + usize::from(partial.is_some()),
+        recorded_runs: runs.len() + usize::from(partial.is_some()),
+        complete: *completion == Completion::Complete,
+        stopped_by: match completion {
+            Completion::Stopped { reason, .. } => Some(reason.clone()),
+            Completion::Complete => None,
+        },
+    };
+    let mut per_run = RunsRecord::default();
     let spans = runs
         .iter()
         .map(|s| (&s.result, Some(s.start_ns)))
         .chain(unrecorded.iter().map(|r| (r, None)));
     for (r, start_ns) in spans {
-        let fields = [
-            ("seed", r.seed.to_string()),
-            ("fitness", format!("{:?}", r.fitness)),
-            ("steps", r.steps.to_string()),
-            ("steps_phase1", r.steps_phase1.to_string()),
-            ("steps_phase2", r.steps_phase2.to_string()),
-            ("reached_r1", r.reached_r1.to_string()),
-            ("reached_goal", r.reached_goal.to_string()),
-        ];
-        for (k, v) in fields {
-            per_run.insert(format!("{}.{k}", r.run), v);
-        }
-        if let Some(t) = start_ns {
-            per_run.insert(format!("{}.start_ns", r.run), t.to_string());
-        }
+        per_run.runs.insert(
+            r.run,
+            RunRecord {
+                seed: Some(r.seed),
+                fitness: Some(r.fitness),
+                steps: r.steps,
+                steps_phase1: Some(r.steps_phase1),
+                steps_phase2: Some(r.steps_phase2),
+                reached_r1: Some(r.reached_r1),
+                reached_goal: Some(r.reached_goal),
+                start_ns,
+                complete: true,
+            },
+        );
     }
     if let Some(p) = partial {
-        let fields = [
-            ("seed", p.seed.to_string()),
-            ("steps", p.steps.to_string()),
-            ("start_ns", p.start_ns.to_string()),
-            ("complete", "false".into()),
-        ];
-        for (k, v) in fields {
-            per_run.insert(format!("{}.{k}", p.run), v);
-        }
+        per_run.runs.insert(
+            p.run,
+            RunRecord {
+                seed: Some(p.seed),
+                steps: p.steps,
+                start_ns: Some(p.start_ns),
+                complete: false,
+                ..RunRecord::default()
+            },
+        );
     }
-    [("trial", trial), ("runs", per_run)]
+    (trial, per_run)
 }
 
 /// Finishes a bag begun by [`TrialBag::start`] (which wrote the genome): the metadata
@@ -588,9 +568,9 @@ pub fn finish_bag(
     unrecorded: &[RunResult],
     completion: &Completion,
 ) -> Result<BagSummary, EvolverError> {
-    for (name, map) in metadata_records(info, runs, unrecorded, completion) {
-        bag.add_metadata(name, map)?;
-    }
+    let (trial, per_run) = metadata_records(info, runs, unrecorded, completion);
+    bag.add_metadata(TRIAL, trial.to_record())?;
+    bag.add_metadata(RUNS, per_run.to_record())?;
     bag.finish()
 }
 
@@ -598,24 +578,15 @@ pub fn finish_bag(
 /// the evaluation; a recorder dropped unfinished leaves only `<dir>.partial/`.
 ///
 /// With [`BagRecorder::with_stop`], the recorder refuses the next step once the flag is set
-/// (the runner then stops with [`is_stop_error`]); [`BagRecorder::finish_stopped`] then
+/// (the runner then stops with [`EvolverError::Stopped`]); [`BagRecorder::finish_stopped`] then
 /// completes a valid bag marked `complete = false`.
 pub struct BagRecorder {
     inner: TrialMessages<TrialBag>,
     info: TrialInfo,
     stop: Option<Arc<AtomicBool>>,
-    dir: PathBuf,
     keep_runs: u32,
     skipping: bool,
     unrecorded: Vec<RunResult>,
-}
-
-/// The message of the error a stopped [`BagRecorder`] returns.
-const STOP_MESSAGE: &str = "recording stopped on request";
-
-/// Whether `e` is the error a [`BagRecorder`] returns when its stop flag is set.
-pub fn is_stop_error(e: &EvolverError) -> bool {
-    matches!(e, EvolverError::Record { source, .. } if source.kind() == std::io::ErrorKind::Interrupted && source.to_string() == STOP_MESSAGE)
 }
 
 impl BagRecorder {
@@ -626,7 +597,6 @@ impl BagRecorder {
             inner,
             info,
             stop: None,
-            dir: dir.to_path_buf(),
             keep_runs: u32::MAX,
             skipping: false,
             unrecorded: Vec::new(),
@@ -648,10 +618,8 @@ impl BagRecorder {
 
     fn check_stop(&self) -> Result<(), EvolverError> {
         match &self.stop {
-            Some(flag) if flag.load(Ordering::SeqCst) => Err(EvolverError::Record {
-                recorder: "bag",
-                path: Some(self.dir.clone()),
-                source: std::io::Error::new(std::io::ErrorKind::Interrupted, STOP_MESSAGE),
+            Some(flag) if flag.load(Ordering::SeqCst) => Err(EvolverError::Stopped {
+                what: "recording",
             }),
             _ => Ok(()),
         }

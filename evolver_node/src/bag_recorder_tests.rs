@@ -214,7 +214,7 @@ fn a_stopped_recording_is_a_valid_bag_marked_incomplete() {
         &mut Tee(&mut StopAt(100, flag), &mut rec),
     )
     .unwrap_err();
-    assert!(is_stop_error(&err), "{err}");
+    assert!(matches!(err, EvolverError::Stopped { .. }), "{err}");
     let summary = rec.finish_stopped("SIGINT").unwrap();
     assert_eq!(summary.message_count, 11 * 101 + 3 * 100);
     let meta = snn_bag::BagReader::open(&summary.dir)

@@ -18,7 +18,9 @@ use std::collections::BTreeMap;
 use snn_bag::recover::{Metadata, Salvage};
 use snn_msgs::AnyMessage;
 
-use crate::bag_recorder::TRIAL_HEADER;
+use crate::trial_record::{
+    RunRecord, RunsRecord, TrialHeader, TrialRecord, RUNS, TRIAL, TRIAL_HEADER,
+};
 
 /// What `stopped_by` says of a recovered bag.
 pub const STOPPED_BY: &str = "killed (recovered by bag reindex)";
@@ -29,8 +31,9 @@ pub enum TrialRecords {
     /// The bag has its `trial` record (the recording was finished, or stopped cleanly):
     /// nothing to add.
     Present,
-    /// No `trial_header` either: not a bag of this project's trial recorder (or one from
-    /// before `trial_header` existed). Recovered as a plain rosbag2 bag.
+    /// No `trial_header` either (or one that does not read as a [`TrialHeader`]): not a bag
+    /// of this project's trial recorder (or one from before `trial_header` existed).
+    /// Recovered as a plain rosbag2 bag.
     Unknown,
     /// The records to add.
     Rebuilt(Vec<Metadata>),
@@ -46,10 +49,13 @@ struct RunSeen {
 /// The `trial` and `runs` records for the trial bag `salvage` holds (see the module docs).
 /// Messages that do not decode are skipped: the MCAP side kept them, and replay names them.
 pub fn trial_records(salvage: &Salvage) -> TrialRecords {
-    if salvage.metadata("trial").is_some() {
+    if salvage.metadata(TRIAL).is_some() {
         return TrialRecords::Present;
     }
-    let Some(header) = salvage.metadata(TRIAL_HEADER) else {
+    let Some(Ok(header)) = salvage
+        .metadata(TRIAL_HEADER)
+        .map(|m| TrialHeader::from_record(TRIAL_HEADER, m))
+    else {
         return TrialRecords::Unknown;
     };
     let mut runs: BTreeMap<u32, RunSeen> = BTreeMap::new();
@@ -87,44 +93,44 @@ pub fn trial_records(salvage: &Salvage) -> TrialRecords {
         .enumerate()
         .take_while(|(i, r)| *i as u32 == **r)
         .count();
-    let mut trial = header.clone();
-    trial.extend([
-        ("fitness".to_string(), format!("{:?}", f64::NAN)),
-        ("solved".to_string(), "false".to_string()),
-        ("runs".to_string(), count.to_string()),
-        ("recorded_runs".to_string(), count.to_string()),
-        ("complete".to_string(), "false".to_string()),
-        ("stopped_by".to_string(), STOPPED_BY.to_string()),
-    ]);
-    let mut per_run = BTreeMap::new();
+    let trial = TrialRecord {
+        header,
+        fitness: f64::NAN,
+        solved: false,
+        runs: count,
+        recorded_runs: count,
+        complete: false,
+        stopped_by: Some(STOPPED_BY.to_string()),
+    };
+    let mut per_run = RunsRecord::default();
     for (r, seen) in runs.iter().take(count) {
-        per_run.insert(format!("{r}.start_ns"), seen.start_ns.to_string());
-        match &seen.done {
-            Some(s) => {
-                let fields = [
-                    ("fitness", format!("{:?}", s.fitness)),
-                    ("steps", s.step.to_string()),
-                    ("reached_r1", s.reached_r1.to_string()),
-                    ("reached_goal", s.reached_goal.to_string()),
-                ];
-                for (k, v) in fields {
-                    per_run.insert(format!("{r}.{k}"), v);
-                }
-            }
-            None => {
-                per_run.insert(format!("{r}.steps"), seen.answers.to_string());
-                per_run.insert(format!("{r}.complete"), "false".to_string());
-            }
-        }
+        let record = match &seen.done {
+            Some(s) => RunRecord {
+                fitness: Some(s.fitness),
+                steps: s.step,
+                reached_r1: Some(s.reached_r1),
+                reached_goal: Some(s.reached_goal),
+                start_ns: Some(seen.start_ns),
+                complete: true,
+                ..RunRecord::default()
+            },
+            None => RunRecord {
+                steps: seen.answers,
+                start_ns: Some(seen.start_ns),
+                complete: false,
+                ..RunRecord::default()
+            },
+        };
+        per_run.runs.insert(*r, record);
     }
     TrialRecords::Rebuilt(vec![
         Metadata {
-            name: "trial".to_string(),
-            metadata: trial,
+            name: TRIAL.to_string(),
+            metadata: trial.to_record(),
         },
         Metadata {
-            name: "runs".to_string(),
-            metadata: per_run,
+            name: RUNS.to_string(),
+            metadata: per_run.to_record(),
         },
     ])
 }

@@ -67,6 +67,21 @@ pub enum EvolverError {
         #[source]
         source: std::io::Error,
     },
+    /// Work was stopped on request (a stop flag, a signal) before it finished: not a failure
+    /// of the work itself; the caller decides what the stop means (e.g. a bag finished and
+    /// marked incomplete).
+    #[error("{what} stopped on request")]
+    Stopped {
+        /// What was stopped (`"recording"`, `"evaluation"`).
+        what: &'static str,
+    },
+    /// What was recorded or re-run does not match what it should repeat (the runner's step
+    /// records against the trial they came from, a message against its topic's type).
+    #[error("{what}")]
+    Mismatch {
+        /// What differs, where (run, step, topic).
+        what: String,
+    },
     /// An evaluator backend failed (reserved for backends other than in-process).
     #[error("evaluator {backend} failed on individual {individual}: {message}")]
     Backend {

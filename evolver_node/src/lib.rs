@@ -12,6 +12,7 @@
 //! - [`screen`]: generation 0 re-created under readings, against the paper's figures;
 //! - [`run_folder`]: the run and study folders' file names, `summary.json` and `timing.json`
 //!   as types;
+//! - [`trial_record`]: a trial bag's metadata records (`trial_header`, `trial`, `runs`) as types;
 //! - [`replicate`]: the paper's study as a plan of runs; [`report`]: its tables and figures;
 //!   [`ttest`]: the report's t-tests.
 //!
@@ -36,6 +37,7 @@ pub mod runner;
 pub mod screen;
 pub mod seeds;
 pub mod stats;
+pub mod trial_record;
 pub mod ttest;
 
 pub use error::EvolverError;

@@ -18,7 +18,7 @@ use std::sync::Arc;
 
 use anyhow::{bail, Context};
 use arena_sim_node::Task;
-use evolver_node::bag_recorder::{is_stop_error, BagRecorder, TrialInfo};
+use evolver_node::bag_recorder::{BagRecorder, TrialInfo};
 use evolver_node::evaluator::{Evaluator, Job};
 use evolver_node::ga::{better, Ga, GaConfig};
 use evolver_node::runner::{evaluate, Evaluation};
@@ -148,7 +148,7 @@ pub fn evaluate_recorded_with(
                 .with_context(|| format!("cannot finish bag {}", dir.display()))?;
             Ok((eval, summary.message_count))
         }
-        Err(e) if is_stop_error(&e) => {
+        Err(EvolverError::Stopped { .. }) => {
             let reason = signals.and_then(SignalStop::caught).unwrap_or("signal");
             let summary = recorder
                 .finish_stopped(reason)

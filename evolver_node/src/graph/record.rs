@@ -409,11 +409,9 @@ impl Worker {
         })?;
         let mut spans: Vec<RunSpan> = Vec::new();
         let mut next_start_ns = 0;
-        let mut stopped = false;
         let evaluation = evaluate_with(task, experiment_seed, individual, |start| {
             if stop.is_some_and(|s| s.load(Ordering::SeqCst)) {
-                stopped = true;
-                return Err(backend("recording stopped on request".into()));
+                return Err(EvolverError::Stopped { what: "recording" });
             }
             let mut attempt = 1;
             let (result, messages) = loop {
@@ -457,7 +455,7 @@ impl Worker {
         });
         match evaluation {
             Ok(e) => Ok((e, spans)),
-            Err(_) if stopped => Err(RecordStop::Stopped { runs: spans }),
+            Err(EvolverError::Stopped { .. }) => Err(RecordStop::Stopped { runs: spans }),
             Err(error) => Err(RecordStop::Failed { error, runs: spans }),
         }
     }

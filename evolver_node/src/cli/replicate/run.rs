@@ -437,12 +437,8 @@ impl<E: Evaluator> Evaluator for Stoppable<E> {
         experiment_seed: u64,
         individual: u64,
     ) -> Result<Evaluation, EvolverError> {
-        if let Some(signal) = self.signals.caught() {
-            return Err(EvolverError::Backend {
-                backend: "replicate",
-                individual,
-                message: format!("stopped by {signal}"),
-            });
+        if self.signals.caught().is_some() {
+            return Err(EvolverError::Stopped { what: "evaluation" });
         }
         self.inner
             .evaluate(genome, task, experiment_seed, individual)
