@@ -41,10 +41,10 @@ pub struct RunArgs {
     #[arg(long, value_enum, default_value_t = Mode::Lockstep)]
     pub mode: Mode,
     /// Lock-step: send a step's sensor frame again when its wheel_cmd is this many ms late.
-    #[arg(long, default_value_t = 200)]
+    #[arg(long, default_value_t = 200, value_parser = graph_runtime::cli::millis_at_least::<2>)]
     pub resend_ms: u64,
     /// Realtime: robot step period in ms (64 in the paper's robot).
-    #[arg(long, default_value_t = 64)]
+    #[arg(long, default_value_t = 64, value_parser = graph_runtime::cli::millis_at_least::<1>)]
     pub period_ms: u64,
     /// Topics every step is published on: all (INTERFACES.md) or frame (sensor_frame + trial_status).
     #[arg(long, value_enum, default_value_t = TopicSet::All)]
@@ -91,5 +91,23 @@ mod tests {
             (TopicSet::Frame, 50, Mode::Lockstep)
         );
         assert!(Cli::try_parse_from(["arena_sim_node", "--mode", "fast"]).is_err());
+    }
+
+    /// `--resend-ms 0` and `--period-ms 0` are refused with the valid range, not raised to
+    /// a minimum behind the user's back.
+    #[test]
+    fn times_below_their_minimum_are_refused_with_the_range() {
+        let err = |args: &[&str]| {
+            let mut all = vec!["arena_sim_node", "run"];
+            all.extend_from_slice(args);
+            Cli::try_parse_from(all).unwrap_err().to_string()
+        };
+        let e = err(&["--resend-ms", "1"]);
+        assert!(e.contains("--resend-ms") && e.contains("expected 2 ms or more"), "{e}");
+        let e = err(&["--period-ms", "0"]);
+        assert!(e.contains("--period-ms") && e.contains("expected 1 ms or more"), "{e}");
+        let ok = Cli::try_parse_from(["arena_sim_node", "run", "--resend-ms", "2", "--period-ms", "1"]);
+        let ok = ok.unwrap();
+        assert_eq!((ok.run_args().resend_ms, ok.run_args().period_ms), (2, 1));
     }
 }

@@ -213,3 +213,42 @@ fn an_interrupted_screen_goes_on_and_gives_the_same_tables() {
         );
     }
 }
+
+/// Values outside their range are refused before anything starts, with the range in the
+/// message: `--stall-s` and `--reachable-s` below 0.01 s (they were raised to it), a
+/// negative `--delay` (it was refused only after the graph had started), and a manifest whose
+/// task is neither phototaxis nor tmaze (it gave an empty plan).
+#[test]
+fn values_outside_their_range_are_refused_with_the_range() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("o");
+    let out = out.to_str().unwrap();
+    let refused = |args: &[&str], expected: &str| {
+        let o = run(args, "1");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!o.status.success(), "{args:?} was accepted");
+        assert!(err.contains(expected), "{args:?}: {err}");
+    };
+    let evolve = ["evolve", "--task", "tmaze", "--synapse", "unipolar", "--out", out];
+    for option in ["--stall-s", "--reachable-s"] {
+        let mut args = evolve.to_vec();
+        args.extend([option, "0"]);
+        refused(&args, "expected a finite number, 0.01 or more");
+    }
+    refused(
+        &["replay", "bags/tmaze_unipolar", "--publish", "--delay=-1"],
+        "expected a finite number, 0 or more",
+    );
+    let study = dir.path().join("study");
+    std::fs::create_dir_all(&study).unwrap();
+    let manifest = serde_json::json!({
+        "version": 1, "tasks": ["maze"], "synapses": ["unipolar"], "repeats": 1, "seed": 1,
+        "population": 4, "phototaxis_generations": 1, "tmaze_generations": 1,
+        "node_rule": "text", "quick": true,
+    });
+    std::fs::write(study.join("replication.json"), manifest.to_string()).unwrap();
+    refused(
+        &["report", study.to_str().unwrap()],
+        "`maze` is not a valid task: expected phototaxis or tmaze",
+    );
+}

@@ -40,6 +40,56 @@ fn domain_id_arg(text: &str) -> Result<u16, GraphError> {
     parse_domain_id(text, "--domain-id")
 }
 
+/// A clap value parser: a whole number of milliseconds, at least `MIN`; the error says the
+/// valid range (no value is silently raised to the minimum).
+///
+/// ```
+/// use graph_runtime::cli::millis_at_least;
+/// assert_eq!(millis_at_least::<2>("200"), Ok(200));
+/// assert_eq!(millis_at_least::<2>("0").unwrap_err(), "0 ms is too short: expected 2 ms or more");
+/// assert!(millis_at_least::<1>("-3").unwrap_err().contains("1 ms or more"));
+/// ```
+pub fn millis_at_least<const MIN: u64>(text: &str) -> Result<u64, String> {
+    match text.parse::<u64>() {
+        Ok(v) if v >= MIN => Ok(v),
+        Ok(v) => Err(format!("{v} ms is too short: expected {MIN} ms or more")),
+        Err(_) => Err(format!(
+            "`{text}` is not a whole number of milliseconds: expected {MIN} ms or more"
+        )),
+    }
+}
+
+/// A clap value parser: seconds, a finite number ≥ 0.
+///
+/// ```
+/// use graph_runtime::cli::seconds_non_negative;
+/// assert_eq!(seconds_non_negative("0"), Ok(0.0));
+/// assert!(seconds_non_negative("-1").unwrap_err().contains("0 or more"));
+/// ```
+pub fn seconds_non_negative(text: &str) -> Result<f64, String> {
+    seconds_in(text, 0.0)
+}
+
+/// A clap value parser for a timeout: seconds, a finite number ≥ 0.01.
+///
+/// ```
+/// use graph_runtime::cli::timeout_seconds;
+/// assert_eq!(timeout_seconds("3"), Ok(3.0));
+/// assert!(timeout_seconds("0").unwrap_err().contains("0.01 or more"));
+/// ```
+pub fn timeout_seconds(text: &str) -> Result<f64, String> {
+    seconds_in(text, 0.01)
+}
+
+fn seconds_in(text: &str, min: f64) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= min => Ok(v),
+        _ => Err(format!(
+            "`{text}` is not a valid number of seconds: expected a finite number, {min} or more"
+        )),
+    }
+}
+
 impl GraphArgs {
     /// Applies these explicit options over `opts`.
     pub fn apply(&self, opts: GraphOptions) -> GraphOptions {

@@ -72,6 +72,15 @@ mod tests {
     }
 
     #[test]
+    fn period_zero_is_refused_with_the_range() {
+        let e = Cli::try_parse_from(["snn_controller_node", "run", "--period-ms", "0"])
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("--period-ms") && e.contains("expected 1 ms or more"), "{e}");
+        assert!(Cli::try_parse_from(["snn_controller_node", "run", "--period-ms", "1"]).is_ok());
+    }
+
+    #[test]
     fn a_subcommand_is_required() {
         assert!(Cli::try_parse_from(["snn_controller_node"]).is_err());
     }

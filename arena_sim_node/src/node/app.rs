@@ -36,8 +36,8 @@ fn run() -> anyhow::Result<()> {
     let args = cli.run_args();
     let settings = SimSettings {
         default_mode: args.mode,
-        resend: Duration::from_millis(args.resend_ms.max(2)),
-        period: Duration::from_millis(args.period_ms.max(1)),
+        resend: Duration::from_millis(args.resend_ms),
+        period: Duration::from_millis(args.period_ms),
         topics: args.topics,
     };
     super::run(&opts, settings, &shutdown)

@@ -32,10 +32,10 @@ pub struct BackendArgs {
     #[command(flatten)]
     pub graph: graph_runtime::cli::GraphArgs,
     /// Graph: seconds without progress of a run before it is made again.
-    #[arg(long, default_value_t = 3.0)]
+    #[arg(long, default_value_t = 3.0, value_parser = graph_runtime::cli::timeout_seconds)]
     pub stall_s: f64,
     /// Graph: seconds to wait for a worker pair to be reachable (at start, after a failure).
-    #[arg(long, default_value_t = 60.0)]
+    #[arg(long, default_value_t = 60.0, value_parser = graph_runtime::cli::timeout_seconds)]
     pub reachable_s: f64,
 }
 
@@ -63,7 +63,7 @@ impl BackendArgs {
         let opts = self
             .graph
             .apply(graph_runtime::GraphOptions::new("evolver").with_env(&env));
-        let secs = |s: f64| std::time::Duration::from_secs_f64(s.max(0.01));
+        let secs = std::time::Duration::from_secs_f64;
         let timeouts = evolver_node::graph::Timeouts {
             stall: secs(self.stall_s),
             reachable: secs(self.reachable_s),

@@ -44,7 +44,7 @@ pub struct ReplayArgs {
     pub topics: Option<Vec<String>>,
     /// With --publish: seconds to wait after the publishers start, so that subscribers are
     /// discovered before the first message (volatile topics drop what nobody has matched).
-    #[arg(long, default_value_t = 1.0, requires = "publish")]
+    #[arg(long, default_value_t = 1.0, requires = "publish", value_parser = graph_runtime::cli::seconds_non_negative)]
     pub delay: f64,
     /// With --publish: also wait, at most this many seconds, until every topic played has a
     /// matched subscriber (else fail, naming the topics nobody subscribes to).
@@ -126,11 +126,6 @@ fn publish(args: &ReplayArgs, bag: &RecordedTrial) -> anyhow::Result<()> {
         .progress_chars("=> "),
     );
     bar.set_prefix("publish");
-    anyhow::ensure!(
-        args.delay.is_finite() && args.delay >= 0.0,
-        "--delay must be a number of seconds >= 0, not {}",
-        args.delay
-    );
     let delay = Duration::from_secs_f64(args.delay);
     let wait = match args.wait_for_subscribers {
         Some(s) if s.is_finite() && s > 0.0 => Some(Duration::from_secs_f64(s)),

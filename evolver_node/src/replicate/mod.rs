@@ -47,7 +47,9 @@ pub const MANIFEST_VERSION: u32 = 1;
 pub struct ReplicationConfig {
     /// Manifest format version ([`MANIFEST_VERSION`]).
     pub version: u32,
-    /// Tasks, in the order given (spelled `phototaxis` / `tmaze`).
+    /// Tasks, in the order given (spelled `phototaxis` / `tmaze`; a manifest with another
+    /// name does not read).
+    #[serde(deserialize_with = "task_names")]
     pub tasks: Vec<String>,
     /// Synapse types, in the order given.
     pub synapses: Vec<SynapseType>,
@@ -70,6 +72,20 @@ pub struct ReplicationConfig {
     /// before, so their files stay byte for byte the same.
     #[serde(default, skip_serializing_if = "Reading::is_spec")]
     pub reading: Reading,
+}
+
+/// The manifest's task names, each `phototaxis` or `tmaze` (else an error saying so, rather
+/// than a plan without that task).
+fn task_names<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Vec<String>, D::Error> {
+    let names = Vec::<String>::deserialize(d)?;
+    for name in &names {
+        if name.parse::<Task>().is_err() {
+            return Err(serde::de::Error::custom(format!(
+                "`{name}` is not a valid task: expected phototaxis or tmaze"
+            )));
+        }
+    }
+    Ok(names)
 }
 
 impl ReplicationConfig {
@@ -104,7 +120,7 @@ impl ReplicationConfig {
         }
     }
 
-    /// The tasks, parsed.
+    /// The tasks, parsed (an error names a task that is neither `phototaxis` nor `tmaze`).
     pub fn parsed_tasks(&self) -> Result<Vec<Task>, EvolverError> {
         self.tasks
             .iter()

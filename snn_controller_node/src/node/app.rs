@@ -26,7 +26,7 @@ pub struct RunArgs {
     #[arg(long, value_name = "G.json")]
     pub genome: Option<PathBuf>,
     /// Standard mode: robot step period in ms (64 on the e-puck).
-    #[arg(long, default_value_t = 64)]
+    #[arg(long, default_value_t = 64, value_parser = graph_runtime::cli::millis_at_least::<1>)]
     pub period_ms: u64,
     /// Topics each answer is published on: all (INTERFACES.md) or frame (wheel_cmd only in
     /// frame mode, cmd_vel only in standard mode).
@@ -71,7 +71,7 @@ pub fn run(args: &RunArgs, ros: &RosArgs) -> anyhow::Result<()> {
         &opts,
         args.input,
         args.topics,
-        Duration::from_millis(args.period_ms.max(1)),
+        Duration::from_millis(args.period_ms),
         controller,
         &shutdown,
     )
