@@ -22,6 +22,7 @@
 
 use std::fmt;
 
+use snn_msgs::topics;
 use snn_msgs::units::{ir_from_range, light_from_lux, twist_from_wheels, Clamped};
 use snn_msgs::{Header, NetworkActivity, Time, Twist, Vector3, WheelCommand};
 
@@ -104,13 +105,11 @@ pub struct InputWarning {
     pub used: f64,
 }
 
-const POSITIONS: [u8; 3] = [0, 2, 5];
-
 impl fmt::Display for InputWarning {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let (topic, unit) = match self.input {
-            StandardInput::Ir(k) => (format!("ps{}", POSITIONS[usize::from(k.min(2))]), "m"),
-            StandardInput::Light(k) => (format!("ls{}", POSITIONS[usize::from(k.min(2))]), "lux"),
+            StandardInput::Ir(k) => (topics::IR_TOPICS[usize::from(k.min(2))].name(), "m"),
+            StandardInput::Light(k) => (topics::LIGHT_TOPICS[usize::from(k.min(2))].name(), "lux"),
         };
         write!(
             f,

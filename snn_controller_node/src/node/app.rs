@@ -10,7 +10,7 @@ use graph_runtime::{EnvSettings, GraphOptions, RosArgs, Shutdown, DEFAULT_LOG_FI
 use snn_controller_node::genome::Genome;
 use snn_msgs::SetGenomeRequest;
 
-use super::state::Controller;
+use super::state::NodeState;
 use super::{InputMode, OutputSet};
 
 /// Options of `run`.
@@ -53,7 +53,7 @@ pub fn run(args: &RunArgs, ros: &RosArgs) -> anyhow::Result<()> {
             .with_ros_args(ros),
     );
     let shutdown = Shutdown::on_signals()?;
-    let mut controller = Controller::default();
+    let mut controller = NodeState::default();
     if let Some(path) = &args.genome {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("reading genome {}", path.display()))?;

@@ -11,7 +11,7 @@
 //! - services `snn_controller/set_genome` (snn_msgs/SetGenome) and `snn_controller/reset`
 //!   (std_srvs/Trigger).
 //!
-//! The loop takes one [`Event`] at a time; the reactions live in [`state::Controller`].
+//! The loop takes one [`Event`] at a time; the reactions live in [`state::NodeState`].
 
 pub mod app;
 pub mod state;
@@ -31,7 +31,7 @@ use snn_msgs::{
 };
 
 use snn_controller_node::messages::StandardInput;
-use state::{Answer, Controller, INPUT_TOPICS};
+use state::{Answer, NodeState, INPUT_TOPICS};
 
 /// Where the network's inputs come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -74,13 +74,17 @@ impl Outputs {
     fn send(&self, a: Answer, frame_mode: bool) -> anyhow::Result<()> {
         let all = self.set == OutputSet::All;
         if frame_mode {
-            publish(&self.wheel_cmd, a.wheel_cmd, "wheel_cmd")?;
+            publish(&self.wheel_cmd, a.wheel_cmd, topics::WHEEL_CMD.name())?;
         }
         if all || !frame_mode {
-            publish(&self.cmd_vel, a.cmd_vel, "cmd_vel")?;
+            publish(&self.cmd_vel, a.cmd_vel, topics::CMD_VEL.name())?;
         }
         if all {
-            publish(&self.activity, a.network_activity, "network_activity")?;
+            publish(
+                &self.activity,
+                a.network_activity,
+                topics::NETWORK_ACTIVITY.name(),
+            )?;
         }
         Ok(())
     }
@@ -125,7 +129,7 @@ pub fn run(
     input: InputMode,
     set: OutputSet,
     period: Duration,
-    mut controller: Controller,
+    mut controller: NodeState,
     shutdown: &Shutdown,
 ) -> anyhow::Result<()> {
     let mut node = GraphNode::start(opts)?;

@@ -1,45 +1,45 @@
 //! What the `snn_controller` node knows between events, and its reactions, free of DDS so
-//! they are unit-tested here: decode a request or message, call the core (`Genome::from_json`,
-//! `Network::robot_step`), encode the answer. The node loop (`super`) only moves messages.
+//! they are unit-tested here: decode a request or message, call the core
+//! (`Genome::from_json`, [`Controller::step`]), encode the answer. The node loop (`super`)
+//! only moves messages.
 
-use snn_controller_node::action::{Drive, LowLow, WHEEL_SPEED_MAX};
+use snn_controller_node::action::LowLow;
+use snn_controller_node::controller::Controller;
 use snn_controller_node::genome::{Genome, SynapseType};
 use snn_controller_node::messages::{
     controller_messages, inputs_from_standard, ControllerMessages, InputWarning,
 };
-use snn_controller_node::network::{Network, StepReport};
+use snn_msgs::topics;
 use snn_msgs::units::Clamped;
 use snn_msgs::{SensorFrame, SetGenomeRequest, SetGenomeResponse};
 
-/// The loaded controller: its genome, running network and id, and its §4 (low, low)
-/// mapping with the trial it is driving (a new trial starts a fresh [`Drive`]; the
+/// The loaded controller and its genome id, with the trial it is driving (frame mode: a
+/// new trial id starts a new trial of the controller, [`Controller::new_trial`]; the
 /// network's state is only reset by `set_genome` and `reset`).
 #[derive(Debug)]
 struct Loaded {
-    network: Network,
+    controller: Controller,
     id: String,
-    low_low: LowLow,
-    drive: Drive,
-    /// Frame mode: the trial `drive` belongs to.
-    drive_trial: Option<u32>,
-}
-
-impl Loaded {
-    fn restart_drive(&mut self, trial: Option<u32>) {
-        self.drive = Drive::new(self.low_low, WHEEL_SPEED_MAX);
-        self.drive_trial = trial;
-    }
+    /// Frame mode: the trial the controller is driving.
+    trial: Option<u32>,
 }
 
 /// Everything one robot step sends out (wheel_cmd, cmd_vel, network_activity).
 pub type Answer = ControllerMessages;
 
 /// The names of the six standard inputs, in MODEL.md §1 order.
-pub const INPUT_TOPICS: [&str; 6] = ["ls0", "ls2", "ls5", "ps0", "ps2", "ps5"];
+pub const INPUT_TOPICS: [&str; 6] = [
+    topics::LIGHT_TOPICS[0].name(),
+    topics::LIGHT_TOPICS[1].name(),
+    topics::LIGHT_TOPICS[2].name(),
+    topics::IR_TOPICS[0].name(),
+    topics::IR_TOPICS[1].name(),
+    topics::IR_TOPICS[2].name(),
+];
 
-/// Controller state.
+/// The node's state between events.
 #[derive(Debug, Default)]
-pub struct Controller {
+pub struct NodeState {
     loaded: Option<Loaded>,
     /// (trial id, step) of the last frame answered, and the answer: a repeated frame
     /// (the sim re-sends when an answer is late) gets the same answer, the network is not
@@ -75,12 +75,13 @@ pub fn clamp_scaled(v: f64) -> Clamped {
     }
 }
 
-fn answer(report: &StepReport, drive: &mut Drive, step: u64, stamp_ns: u64) -> Answer {
-    let wheels = drive.wheels(report.action, report.output_spikes);
-    controller_messages(report, step, wheels, stamp_ns)
+/// The controller's step on `inputs`, as the messages answering robot step `step`.
+fn answer(controller: &mut Controller, inputs: &[f64; 6], step: u64, stamp_ns: u64) -> Answer {
+    let s = controller.step(inputs);
+    controller_messages(&s.report, step, s.wheels, stamp_ns)
 }
 
-impl Controller {
+impl NodeState {
     /// The id of the loaded genome, if any.
     pub fn genome_id(&self) -> Option<&str> {
         self.loaded.as_ref().map(|l| l.id.as_str())
@@ -118,22 +119,20 @@ impl Controller {
             ));
         }
         let id = genome_id(&genome);
-        let network = Network::new(&genome);
+        let controller = Controller::new(&genome, low_low);
         let mut message = format!(
             "accepted: {} hidden, {} synapses, {}",
             genome.hidden_count(),
-            network.synapse_count(),
+            controller.network().synapse_count(),
             wanted.as_str()
         );
         if low_low != LowLow::default() {
             message.push_str(&format!(", (low, low) → {low_low}"));
         }
         self.loaded = Some(Loaded {
-            network,
+            controller,
             id: id.clone(),
-            low_low,
-            drive: Drive::new(low_low, WHEEL_SPEED_MAX),
-            drive_trial: None,
+            trial: None,
         });
         self.after_reset();
         SetGenomeResponse {
@@ -149,8 +148,8 @@ impl Controller {
             .loaded
             .as_mut()
             .ok_or_else(|| "no genome loaded: call set_genome first".to_owned())?;
-        loaded.network.reset();
-        loaded.restart_drive(None);
+        loaded.controller.reset();
+        loaded.trial = None;
         let id = loaded.id.clone();
         self.after_reset();
         Ok(format!("network {id} reset"))
@@ -171,8 +170,9 @@ impl Controller {
             }
         }
         let loaded = self.loaded.as_mut()?;
-        if loaded.drive_trial != Some(frame.trial_id) {
-            loaded.restart_drive(Some(frame.trial_id));
+        if loaded.trial != Some(frame.trial_id) {
+            loaded.controller.new_trial();
+            loaded.trial = Some(frame.trial_id);
         }
         let mut inputs = frame.network_inputs();
         let mut clamped = Vec::new();
@@ -183,10 +183,9 @@ impl Controller {
             }
             *v = c.value;
         }
-        let report = loaded.network.robot_step(&inputs);
         let a = answer(
-            &report,
-            &mut loaded.drive,
+            &mut loaded.controller,
+            &inputs,
             frame.step,
             frame.header.stamp.to_nanos(),
         );
@@ -214,8 +213,12 @@ impl Controller {
         let lux = [physical[0], physical[1], physical[2]];
         let ranges = [physical[3], physical[4], physical[5]];
         let (inputs, warnings) = inputs_from_standard(ranges, lux);
-        let report = loaded.network.robot_step(&inputs);
-        let a = answer(&report, &mut loaded.drive, self.standard_steps, stamp_ns);
+        let a = answer(
+            &mut loaded.controller,
+            &inputs,
+            self.standard_steps,
+            stamp_ns,
+        );
         self.standard_steps += 1;
         Some((a, warnings))
     }
@@ -254,7 +257,7 @@ mod tests {
     /// input → Left: wheels (v_max/2, v_max), v_max = 2.85.
     #[test]
     fn a_frame_is_answered_with_wheels_twist_and_activity_of_that_step() {
-        let mut c = Controller::default();
+        let mut c = NodeState::default();
         assert!(c.on_frame(&frame(0, 1.0)).is_none(), "no genome yet");
         assert!(
             c.set_genome(&req(&genome_json("unipolar"), "unipolar"))
@@ -279,7 +282,7 @@ mod tests {
     /// after a left turn; an unknown value is refused and the old genome stays.
     #[test]
     fn the_low_low_reading_comes_with_the_genome_and_a_new_trial_restarts_it() {
-        let mut c = Controller::default();
+        let mut c = NodeState::default();
         let with = |low_low: &str| SetGenomeRequest {
             low_low: low_low.to_owned(),
             ..req(&genome_json("unipolar"), "unipolar")
@@ -309,12 +312,12 @@ mod tests {
 
     #[test]
     fn a_repeated_frame_gets_the_cached_answer_without_stepping_again() {
-        let mut c = Controller::default();
+        let mut c = NodeState::default();
         c.set_genome(&req(&genome_json("bipolar"), "bipolar"));
         let first = c.on_frame(&frame(0, 1.0)).unwrap().0;
         let again = c.on_frame(&frame(0, 1.0)).unwrap().0;
         assert_eq!(first, again);
-        let mut fresh = Controller::default();
+        let mut fresh = NodeState::default();
         fresh.set_genome(&req(&genome_json("bipolar"), "bipolar"));
         fresh.on_frame(&frame(0, 1.0));
         // step 1 after a duplicate equals step 1 of a controller that never saw the duplicate
@@ -326,7 +329,7 @@ mod tests {
 
     #[test]
     fn bad_genomes_are_refused_and_the_old_one_stays() {
-        let mut c = Controller::default();
+        let mut c = NodeState::default();
         let ok = c.set_genome(&req(&genome_json("unipolar"), "unipolar"));
         let id = ok.genome_id.clone();
         let cases = [
@@ -353,7 +356,7 @@ mod tests {
 
     #[test]
     fn nan_and_out_of_range_inputs_are_clamped_and_reported() {
-        let mut c = Controller::default();
+        let mut c = NodeState::default();
         c.set_genome(&req(&genome_json("constant"), "constant"));
         let mut f = frame(0, f64::NAN);
         f.ir = [2.0, -1.0, 0.5];
@@ -372,7 +375,7 @@ mod tests {
 
     #[test]
     fn standard_mode_steps_only_when_every_input_was_read() {
-        let mut c = Controller::default();
+        let mut c = NodeState::default();
         c.set_genome(&req(&genome_json("unipolar"), "unipolar"));
         for k in 0..5 {
             c.on_reading(k, 0.0);
