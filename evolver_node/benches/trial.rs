@@ -17,12 +17,12 @@ use evolver_node::mutation::random_genome;
 use evolver_node::recorder::{NullRecorder, RunStart};
 use evolver_node::runner::run_trial;
 use evolver_node::seeds::experiment_rng;
+use snn_controller_node::controller::Controller;
 use snn_controller_node::genome::SynapseType;
-use snn_controller_node::network::Network;
 
-/// Every case: (id, the trial's start, a network in its trial-start state, robot steps
+/// Every case: (id, the trial's start, a controller in its trial-start state, robot steps
 /// of one trial).
-fn cases() -> Vec<(String, RunStart, Network, u64)> {
+fn cases() -> Vec<(String, RunStart, Controller, u64)> {
     let mut cases = Vec::new();
     for task in [Task::Phototaxis, Task::TMaze] {
         for synapse in SynapseType::ALL {
@@ -34,16 +34,16 @@ fn cases() -> Vec<(String, RunStart, Network, u64)> {
                 run: 0,
                 seed: 77,
             };
-            let mut network = Network::new(&genome);
-            let steps = run_trial(&mut network, &start, &mut NullRecorder)
+            let mut controller = Controller::new(&genome, Default::default());
+            let steps = run_trial(&mut controller, &start, &mut NullRecorder)
                 .unwrap()
                 .steps;
-            network.reset();
+            controller.reset();
             let id = format!(
                 "{task}/{synapse}/{}_synapses/{steps}_steps",
-                network.synapse_count()
+                controller.network().synapse_count()
             );
-            cases.push((id, start, network, steps));
+            cases.push((id, start, controller, steps));
         }
     }
     cases
@@ -52,12 +52,12 @@ fn cases() -> Vec<(String, RunStart, Network, u64)> {
 fn bench_trials(c: &mut Criterion) {
     let mut group = c.benchmark_group("trial");
     group.sample_size(10);
-    for (id, start, mut network, steps) in cases() {
+    for (id, start, mut controller, steps) in cases() {
         group.throughput(Throughput::Elements(steps));
         group.bench_function(id, |b| {
             b.iter(|| {
-                network.reset();
-                black_box(run_trial(&mut network, black_box(&start), &mut NullRecorder).unwrap())
+                controller.reset();
+                black_box(run_trial(&mut controller, black_box(&start), &mut NullRecorder).unwrap())
             })
         });
     }
@@ -68,14 +68,14 @@ fn bench_trials(c: &mut Criterion) {
 /// robot steps per second of this process's CPU time (user + system, from
 /// /proc/self/stat; wall time would count the other processes of a shared machine).
 fn plain_loop(trials: u64, filter: &str) {
-    for (id, start, mut network, steps) in cases() {
+    for (id, start, mut controller, steps) in cases() {
         if !id.contains(filter) {
             continue;
         }
         let cpu_before = cpu_seconds();
         for _ in 0..trials {
-            network.reset();
-            black_box(run_trial(&mut network, black_box(&start), &mut NullRecorder).unwrap());
+            controller.reset();
+            black_box(run_trial(&mut controller, black_box(&start), &mut NullRecorder).unwrap());
         }
         let cpu = cpu_seconds() - cpu_before;
         let rate = (trials * steps) as f64 / cpu;

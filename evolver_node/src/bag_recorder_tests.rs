@@ -16,9 +16,14 @@ fn genome(seed: u64) -> Genome {
 /// Two recorders on one evaluation: a tee so the same run feeds both.
 struct Tee<'a>(&'a mut dyn Recorder, &'a mut dyn Recorder);
 impl Recorder for Tee<'_> {
-    fn run_start(&mut self, s: &RunStart) -> Result<(), EvolverError> {
-        self.0.run_start(s)?;
-        self.1.run_start(s)
+    fn run_start(
+        &mut self,
+        s: &RunStart,
+        first: &Observation,
+        status: &TrialStatus,
+    ) -> Result<(), EvolverError> {
+        self.0.run_start(s, first, status)?;
+        self.1.run_start(s, first, status)
     }
     fn step(&mut self, r: &StepRecord) -> Result<(), EvolverError> {
         self.0.step(r)?;
@@ -46,6 +51,7 @@ fn bag_holds_every_step_record_and_is_self_contained() {
         experiment_seed: 9,
         individual: 1,
         source: "test".into(),
+        reading: crate::reading::Reading::spec(),
     };
     let mut rec = BagRecorder::create(&dir, info).unwrap();
     assert!(tmp.path().join("trial.partial").is_dir());
@@ -80,7 +86,7 @@ fn bag_holds_every_step_record_and_is_self_contained() {
         let o: snn_msgs::Odometry = odoms[k + 1].decode().unwrap();
         assert_eq!(
             (o.pose.pose.position.x, o.pose.pose.position.y),
-            (r.pose.x, r.pose.y)
+            (r.observation.pose.x, r.observation.pose.y)
         );
         let c: snn_msgs::WheelCommand = cmds[k].decode().unwrap();
         assert_eq!(
@@ -124,7 +130,10 @@ fn runs_follow_each_other_in_sim_time() {
         run,
         seed: 40 + u64::from(run),
     };
-    msgs.run_start(&start(0)).unwrap();
+    let first = |run: u32| arena_sim_node::Trial::new(Task::TMaze, 40 + u64::from(run));
+    let t = first(0);
+    msgs.run_start(&start(0), t.observation(), &t.status())
+        .unwrap();
     let result = RunResult {
         run: 0,
         seed: 40,
@@ -136,7 +145,9 @@ fn runs_follow_each_other_in_sim_time() {
         steps_phase2: 0,
     };
     msgs.run_end(&result).unwrap();
-    msgs.run_start(&start(1)).unwrap();
+    let t = first(1);
+    msgs.run_start(&start(1), t.observation(), &t.status())
+        .unwrap();
     let (sink, runs) = msgs.into_parts();
     assert_eq!(runs[0].start_ns, 0);
     let frames: Vec<_> = sink
@@ -171,7 +182,12 @@ fn wrong_type_for_a_topic_is_refused() {
 /// Sets `flag` when step `at` comes (stands in for the signal handler).
 struct StopAt(u64, Arc<AtomicBool>);
 impl Recorder for StopAt {
-    fn run_start(&mut self, _: &RunStart) -> Result<(), EvolverError> {
+    fn run_start(
+        &mut self,
+        _: &RunStart,
+        _: &Observation,
+        _: &TrialStatus,
+    ) -> Result<(), EvolverError> {
         Ok(())
     }
     fn step(&mut self, r: &StepRecord) -> Result<(), EvolverError> {
@@ -201,6 +217,7 @@ fn a_stopped_recording_is_a_valid_bag_marked_incomplete() {
         experiment_seed: 9,
         individual: 1,
         source: "test".into(),
+        reading: crate::reading::Reading::spec(),
     };
     let flag = Arc::new(AtomicBool::new(false));
     let mut rec = BagRecorder::create(&dir, info)

@@ -155,6 +155,7 @@ mod tests {
             experiment_seed: 1,
             individual: 324,
             source: "test".into(),
+            reading: crate::reading::Reading::spec(),
         };
         let mut rec = BagRecorder::create(&dir, info).unwrap();
         crate::runner::evaluate(&genome, Task::TMaze, 1, 324, &mut rec as &mut dyn Recorder)

@@ -2,9 +2,13 @@
 //! implementations.
 //!
 //! The runner ([`crate::runner`]) calls [`Recorder::run_start`] once per run (the T-maze's
-//! first run and each retest are separate runs), [`Recorder::step`] once per robot step with
-//! a [`StepRecord`], and [`Recorder::run_end`] with the run's result. A [`StepRecord`] holds
-//! everything a rosbag needs, so a bag writer is just another implementation.
+//! first run and each retest are separate runs) with the trial's first observation,
+//! [`Recorder::step`] once per robot step with a [`StepRecord`] (the observation after the
+//! move included), and [`Recorder::run_end`] with the run's [`RunResult`]. What is seen at
+//! the start and each [`StepRecord`] hold everything a rosbag needs, so a bag writer is just
+//! another implementation, and nothing is simulated twice.
+//!
+//! This module knows nothing of the runner: the runner depends on it, not the reverse.
 //!
 //! - [`NullRecorder`]: records nothing (the GA's evaluations);
 //! - [`VecRecorder`]: keeps everything in memory (tests, replay comparison);
@@ -13,11 +17,32 @@
 
 use std::io::Write;
 
-use arena_sim_node::{Pose, SensorReadings, Task, TrialStatus, WheelSpeeds};
+use arena_sim_node::{Observation, SensorReadings, Task, TrialStatus, WheelSpeeds};
+use serde::{Deserialize, Serialize};
 use snn_controller_node::network::StepReport;
 
-use crate::runner::RunResult;
 use crate::EvolverError;
+
+/// The result of one run (one trial).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunResult {
+    /// Run index: 0 = first run, 1..=5 = T-maze retests.
+    pub run: u32,
+    /// The trial seed (§10).
+    pub seed: u64,
+    /// The run fitness (§6: higher is better; §7: steps used, lower is better).
+    pub fitness: f64,
+    /// Robot steps taken in the run (both phases).
+    pub steps: u64,
+    /// T-maze: R1 reached (phototaxis: false).
+    pub reached_r1: bool,
+    /// Phototaxis goal or T-maze R2 reached.
+    pub reached_goal: bool,
+    /// Steps in phase 1.
+    pub steps_phase1: u64,
+    /// Steps in phase 2 (T-maze only).
+    pub steps_phase2: u64,
+}
 
 /// The start of one run.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,8 +62,9 @@ pub struct RunStart {
 /// One robot step of one run, as the controller saw it and as the world answered.
 ///
 /// `sensors` and `inputs` are what the network was fed at the start of the step; `report`
-/// and `wheels` what it answered; `phase` the phase the step was taken in; `pose`,
-/// `velocity`, the bump flags, `reversing` and `status` the state after the move.
+/// and `wheels` what it answered; `phase` the phase the step was taken in; `observation`
+/// (pose, velocity, the sensors at the new pose, the bump flags, `reversing`) and `status`
+/// the trial after the move.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StepRecord {
     /// Run index (0 = first run, 1..=5 = retests).
@@ -57,16 +83,8 @@ pub struct StepRecord {
     pub report: StepReport,
     /// The wheel speeds commanded from the action (rad/s).
     pub wheels: WheelSpeeds,
-    /// Pose after the move.
-    pub pose: Pose,
-    /// (linear m/s, angular rad/s) after the move.
-    pub velocity: (f64, f64),
-    /// Left bump sensor after the move.
-    pub bump_left: bool,
-    /// Right bump sensor after the move.
-    pub bump_right: bool,
-    /// Whether the robot is in its post-bump reverse (§5).
-    pub reversing: bool,
+    /// What the trial observes after the move (the next step's sensors).
+    pub observation: Observation,
     /// Trial status after the step.
     pub status: TrialStatus,
 }
@@ -79,8 +97,13 @@ pub trait Recorder {
     fn wants_steps(&self) -> bool {
         true
     }
-    /// A run starts.
-    fn run_start(&mut self, start: &RunStart) -> Result<(), EvolverError>;
+    /// A run starts; `first` and `status` are what its trial shows before any step.
+    fn run_start(
+        &mut self,
+        start: &RunStart,
+        first: &Observation,
+        status: &TrialStatus,
+    ) -> Result<(), EvolverError>;
     /// One robot step was taken.
     fn step(&mut self, record: &StepRecord) -> Result<(), EvolverError>;
     /// The run ended.
@@ -95,7 +118,12 @@ impl Recorder for NullRecorder {
     fn wants_steps(&self) -> bool {
         false
     }
-    fn run_start(&mut self, _: &RunStart) -> Result<(), EvolverError> {
+    fn run_start(
+        &mut self,
+        _: &RunStart,
+        _: &Observation,
+        _: &TrialStatus,
+    ) -> Result<(), EvolverError> {
         Ok(())
     }
     fn step(&mut self, _: &StepRecord) -> Result<(), EvolverError> {
@@ -111,6 +139,8 @@ impl Recorder for NullRecorder {
 pub struct VecRecorder {
     /// Run starts, in order.
     pub starts: Vec<RunStart>,
+    /// What each run's trial showed at its start (observation, status), in order.
+    pub firsts: Vec<(Observation, TrialStatus)>,
     /// Step records, in order.
     pub steps: Vec<StepRecord>,
     /// Run results, in order.
@@ -118,8 +148,14 @@ pub struct VecRecorder {
 }
 
 impl Recorder for VecRecorder {
-    fn run_start(&mut self, start: &RunStart) -> Result<(), EvolverError> {
+    fn run_start(
+        &mut self,
+        start: &RunStart,
+        first: &Observation,
+        status: &TrialStatus,
+    ) -> Result<(), EvolverError> {
         self.starts.push(start.clone());
+        self.firsts.push((*first, *status));
         Ok(())
     }
     fn step(&mut self, record: &StepRecord) -> Result<(), EvolverError> {
@@ -172,7 +208,12 @@ impl<W: Write> CsvPathRecorder<W> {
 }
 
 impl<W: Write> Recorder for CsvPathRecorder<W> {
-    fn run_start(&mut self, _: &RunStart) -> Result<(), EvolverError> {
+    fn run_start(
+        &mut self,
+        _: &RunStart,
+        _: &Observation,
+        _: &TrialStatus,
+    ) -> Result<(), EvolverError> {
         Ok(())
     }
     fn step(&mut self, r: &StepRecord) -> Result<(), EvolverError> {
@@ -182,9 +223,9 @@ impl<W: Write> Recorder for CsvPathRecorder<W> {
             r.step,
             r.run,
             r.phase,
-            r.pose.x,
-            r.pose.y,
-            r.pose.heading,
+            r.observation.pose.x,
+            r.observation.pose.y,
+            r.observation.pose.heading,
             r.report.action.as_str()
         )
         .map_err(io_error)

@@ -1,8 +1,9 @@
 //! One controller's evaluation, closed in process (MODEL.md §6, §7 retests, §10).
 //!
 //! The loop is the same one the ROS graph runs, with the two step functions called
-//! directly: `Network::robot_step(inputs) → StepReport`, then
-//! `Trial::step(Action::wheel_speeds(WHEEL_SPEED_MAX)) → Observation`, until the trial is done.
+//! directly: `Controller::step(inputs) → (StepReport, wheel speeds)` (the network and its §4
+//! mapping, `snn_controller_node::controller`, as the `snn_controller` node steps it), then
+//! `Trial::step(wheels) → Observation`, until the trial is done.
 //!
 //! - Phototaxis: one run (run index 0).
 //! - T-maze: run 0; if it reached R1, five retests (run indices 1..=5), each a fresh `Trial`
@@ -21,13 +22,13 @@
 //! println!("fitness {} solved {}", eval.fitness, eval.solved);
 //! ```
 
-use arena_sim_node::{Task, Trial, WheelSpeeds, ROBOT_STEP_SECONDS};
+use arena_sim_node::{ArenaReading, Task, Trial, WheelSpeeds, ROBOT_STEP_SECONDS};
 use serde::{Deserialize, Serialize};
-use snn_controller_node::action::{Drive, WHEEL_SPEED_MAX};
+use snn_controller_node::controller::Controller;
 use snn_controller_node::genome::Genome;
-use snn_controller_node::network::Network;
 
 use crate::reading::{Reading, RetestState, SolvedRule};
+pub use crate::recorder::RunResult;
 use crate::recorder::{Recorder, RunStart, StepRecord};
 use crate::seeds::trial_seed;
 use crate::EvolverError;
@@ -37,27 +38,6 @@ pub const TMAZE_RETESTS: u32 = 5;
 
 /// Nanoseconds of simulated time per robot step (64 ms, §5).
 pub const ROBOT_STEP_NS: u64 = (ROBOT_STEP_SECONDS * 1e9 + 0.5) as u64;
-
-/// The result of one run (one trial).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct RunResult {
-    /// Run index: 0 = first run, 1..=5 = T-maze retests.
-    pub run: u32,
-    /// The trial seed (§10).
-    pub seed: u64,
-    /// The run fitness (§6: higher is better; §7: steps used, lower is better).
-    pub fitness: f64,
-    /// Robot steps taken in the run (both phases).
-    pub steps: u64,
-    /// T-maze: R1 reached (phototaxis: false).
-    pub reached_r1: bool,
-    /// Phototaxis goal or T-maze R2 reached.
-    pub reached_goal: bool,
-    /// Steps in phase 1.
-    pub steps_phase1: u64,
-    /// Steps in phase 2 (T-maze only).
-    pub steps_phase2: u64,
-}
 
 /// A controller's evaluation: its fitness and every run it took.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -100,37 +80,38 @@ pub fn combine_runs_in(task: Task, runs: &[RunResult], solved: SolvedRule) -> (f
     (fitness, solved)
 }
 
-/// Runs one trial to its end with `network` in whatever state it is (callers reset it),
-/// reporting to `recorder`; MODEL.md's reading.
+/// Runs one trial to its end as a new trial of `controller` (its wheel mapping starts
+/// afresh; the network as the caller left it: callers reset it), reporting to `recorder`;
+/// MODEL.md's arena.
 pub fn run_trial(
-    network: &mut Network,
+    controller: &mut Controller,
     start: &RunStart,
     recorder: &mut dyn Recorder,
 ) -> Result<RunResult, EvolverError> {
-    run_trial_in(network, start, &Reading::spec(), recorder)
+    run_trial_in(controller, start, ArenaReading::spec(), recorder)
 }
 
-/// [`run_trial`] under `reading`: its arena options in the trial, its (low, low) mapping
-/// in the wheel speeds.
+/// [`run_trial`] in the arena read by `arena` (the controller carries its own (low, low)
+/// reading).
 pub fn run_trial_in(
-    network: &mut Network,
+    controller: &mut Controller,
     start: &RunStart,
-    reading: &Reading,
+    arena: ArenaReading,
     recorder: &mut dyn Recorder,
 ) -> Result<RunResult, EvolverError> {
-    let mut drive = Drive::new(reading.low_low, WHEEL_SPEED_MAX);
-    recorder.run_start(start)?;
-    let mut trial = Trial::with_reading(start.task, start.seed, reading.arena);
+    controller.new_trial();
+    let mut trial = Trial::with_reading(start.task, start.seed, arena);
+    recorder.run_start(start, trial.observation(), &trial.status())?;
     let wants_steps = recorder.wants_steps();
     let mut step = 0u64;
     while !trial.is_done() {
-        let before = *trial.observation();
+        let before = trial.observation();
         let (phase, sensors) = (before.phase, before.sensors);
         let inputs = sensors.network_inputs();
-        let report = network.robot_step(&inputs);
-        let (left, right) = drive.wheels(report.action, report.output_spikes);
+        let answer = controller.step(&inputs);
+        let (left, right) = answer.wheels;
         let wheels = WheelSpeeds { left, right };
-        let after = trial.step(wheels);
+        let observation = *trial.step(wheels);
         if wants_steps {
             let record = StepRecord {
                 run: start.run,
@@ -139,13 +120,9 @@ pub fn run_trial_in(
                 sim_time_ns: (step + 1) * ROBOT_STEP_NS,
                 inputs,
                 sensors,
-                report,
+                report: answer.report,
                 wheels,
-                pose: after.pose,
-                velocity: after.velocity,
-                bump_left: after.sensors.bump_left,
-                bump_right: after.sensors.bump_right,
-                reversing: after.reversing,
+                observation,
                 status: trial.status(),
             };
             recorder.step(&record)?;
@@ -200,7 +177,7 @@ pub fn evaluate_in(
     genome
         .validate()
         .map_err(|source| EvolverError::Genome { individual, source })?;
-    let mut network = Network::new(genome);
+    let mut controller = Controller::new(genome, reading.low_low);
     let keep_state = reading.evaluation.retests == RetestState::KeptState;
     evaluate_with_in(
         task,
@@ -209,9 +186,9 @@ pub fn evaluate_in(
         reading.evaluation.solved,
         |start| {
             if start.run == 0 || !keep_state {
-                network.reset();
+                controller.reset();
             }
-            run_trial_in(&mut network, start, reading, recorder)
+            run_trial_in(&mut controller, start, reading.arena, recorder)
         },
     )
 }

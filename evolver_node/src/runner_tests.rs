@@ -80,7 +80,7 @@ fn evaluation_reruns_bit_identically() {
     // Another individual id means other trial seeds, so another start and run.
     let mut c = VecRecorder::default();
     evaluate(&genome, Task::Phototaxis, 9, 4, &mut c).unwrap();
-    assert_ne!(a.steps[0].pose, c.steps[0].pose);
+    assert_ne!(a.steps[0].observation.pose, c.steps[0].observation.pose);
 }
 
 /// The recorder sees one start and one end per run, and one record per robot step with
@@ -148,7 +148,7 @@ fn tmaze_retests_follow_a_run_that_reached_r1() {
                 seed: r.seed,
             };
             let fresh = run_trial(
-                &mut Network::new(&genome),
+                &mut Controller::new(&genome, Default::default()),
                 &start,
                 &mut crate::recorder::NullRecorder,
             )
@@ -180,7 +180,7 @@ fn poses(genome: &Genome, reading: &str) -> Vec<arena_sim_node::Pose> {
     let reading: Reading = reading.parse().unwrap();
     let mut rec = VecRecorder::default();
     evaluate_in(genome, Task::Phototaxis, 3, 0, &reading, &mut rec).unwrap();
-    rec.steps.iter().map(|s| s.pose).collect()
+    rec.steps.iter().map(|s| s.observation.pose).collect()
 }
 
 /// §4 (low, low) readings on a silent network: "forward" (MODEL.md) drives it straight
@@ -226,7 +226,7 @@ fn kept_state_retests_continue_the_network() {
         )
         .unwrap();
         assert_eq!(e.runs[0], fresh.runs[0]);
-        let mut network = Network::new(&genome);
+        let mut controller = Controller::new(&genome, Default::default());
         for (k, r) in e.runs.iter().enumerate() {
             let start = RunStart {
                 task: Task::TMaze,
@@ -236,7 +236,7 @@ fn kept_state_retests_continue_the_network() {
                 seed: trial_seed(1, individual, k as u32),
             };
             assert_eq!(
-                &run_trial(&mut network, &start, &mut NullRecorder).unwrap(),
+                &run_trial(&mut controller, &start, &mut NullRecorder).unwrap(),
                 r
             );
         }

@@ -328,3 +328,79 @@ fn shipped_bag_replays_identically() {
         "{stdout}"
     );
 }
+
+/// Runs `evolver_node ARGS` to its end and gives (success, stdout + stderr).
+fn run_bin(args: &[&str]) -> (bool, String, String) {
+    let out = finish(spawn(args));
+    (
+        out.status.success(),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+/// Bags under a reading (issue 9): `trial --reading R --record DIR` records the evaluation
+/// under R — a (low, low) reading with retests that keep the network's state, and an arena
+/// reading — writes R into the bag's trial metadata, prints the same JSON as the same
+/// `trial` without `--record`, and `replay --check --drive` of the bag runs under R and says
+/// identical; `replay --reading` with another reading is refused. The shipped bag, which
+/// names no reading, still replays under `spec` (and `--reading spec` is accepted for it).
+#[test]
+fn bags_record_and_replay_under_a_reading() {
+    let tmp = tempfile::tempdir().unwrap();
+    let genome = long_genome();
+    let genome = genome.to_str().unwrap();
+    let cases = [
+        ("tmaze", "lowlow=keep,retests=kept-state", "324"),
+        ("tmaze", "crossbar=narrow,light=unoccluded", "324"),
+        ("phototaxis", "bump=reverse-at-once,noise=relative", "3"),
+    ];
+    for (k, (task, reading, individual)) in cases.into_iter().enumerate() {
+        let dir = tmp.path().join(format!("bag{k}"));
+        let trial = [
+            "trial",
+            "--task",
+            task,
+            "--genome",
+            genome,
+            "--seed",
+            "1",
+            "--individual",
+            individual,
+            "--reading",
+            reading,
+        ];
+        let (ok, plain, err) = run_bin(&trial);
+        assert!(ok, "{reading}: {err}");
+        let mut recorded = trial.to_vec();
+        recorded.extend(["--record", dir.to_str().unwrap()]);
+        let (ok, json, err) = run_bin(&recorded);
+        assert!(ok, "{reading}: {err}");
+        assert_eq!(json, plain, "{reading}: recording changes nothing");
+        let meta = snn_bag::BagReader::open(&dir).unwrap().metadata().unwrap();
+        assert_eq!(meta["trial"]["reading"], reading);
+        assert_eq!(meta["trial_header"]["reading"], reading);
+        let bag = assert_identical(&dir);
+        assert_eq!(bag.info.reading.to_string(), reading);
+        let (ok, out, err) = run_bin(&["replay", dir.to_str().unwrap(), "--check", "--drive"]);
+        assert!(ok, "{reading}: {out}{err}");
+        assert!(
+            out.contains("check: identical") && out.contains("drive: identical"),
+            "{reading}: {out}"
+        );
+        let (ok, _, err) = run_bin(&["replay", dir.to_str().unwrap(), "--reading", "spec"]);
+        assert!(!ok && err.contains(reading), "{reading}: {err}");
+    }
+    let shipped = workspace().join("bags/tmaze_unipolar");
+    let meta = snn_bag::BagReader::open(&shipped)
+        .unwrap()
+        .metadata()
+        .unwrap();
+    assert!(!meta["trial"].contains_key("reading"), "an old bag");
+    assert!(assert_identical(&shipped).info.reading.is_spec());
+    let shipped = shipped.to_str().unwrap();
+    let (ok, out, err) = run_bin(&["replay", shipped, "--reading", "spec", "--drive"]);
+    assert!(ok && out.contains("drive: identical"), "{out}{err}");
+    let (ok, _, err) = run_bin(&["replay", shipped, "--reading", "lowlow=keep"]);
+    assert!(!ok && err.contains("lowlow=keep"), "{err}");
+}

@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use arena_sim_node::Task;
+use arena_sim_node::{Observation, Task, TrialStatus};
 use evolver_node::bag_recorder::{BagRecorder, TrialInfo};
 use evolver_node::recorder::{Recorder, RunStart, StepRecord, VecRecorder};
 use evolver_node::runner::{evaluate, RunResult};
@@ -38,9 +38,14 @@ fn python() -> PathBuf {
 /// Feeds one evaluation to two recorders.
 struct Tee<'a>(&'a mut dyn Recorder, &'a mut dyn Recorder);
 impl Recorder for Tee<'_> {
-    fn run_start(&mut self, s: &RunStart) -> Result<(), EvolverError> {
-        self.0.run_start(s)?;
-        self.1.run_start(s)
+    fn run_start(
+        &mut self,
+        s: &RunStart,
+        first: &Observation,
+        status: &TrialStatus,
+    ) -> Result<(), EvolverError> {
+        self.0.run_start(s, first, status)?;
+        self.1.run_start(s, first, status)
     }
     fn step(&mut self, r: &StepRecord) -> Result<(), EvolverError> {
         self.0.step(r)?;
@@ -74,6 +79,7 @@ fn trial_bag_reads_back_in_rosbags_and_mcap_ros2_as_the_trial_ran() {
         experiment_seed: 9,
         individual: 1,
         source: "test".into(),
+        reading: evolver_node::reading::Reading::spec(),
     };
     let mut bag = BagRecorder::create(&dir, info).unwrap();
     let mut vec = VecRecorder::default();
@@ -131,7 +137,11 @@ fn trial_bag_reads_back_in_rosbags_and_mcap_ros2_as_the_trial_ran() {
             let o = &odom[k + 1];
             assert_eq!(
                 (o[0].as_u64(), f(&o[1]), f(&o[2])),
-                (Some(t + STEP_NS), r.pose.x, r.pose.y),
+                (
+                    Some(t + STEP_NS),
+                    r.observation.pose.x,
+                    r.observation.pose.y
+                ),
                 "{reader} odom {k}"
             );
             let w = &wheel[k];

@@ -11,8 +11,8 @@ use evolver_node::mutation::random_genome;
 use evolver_node::recorder::{NullRecorder, RunStart};
 use evolver_node::runner::run_trial;
 use evolver_node::seeds::experiment_rng;
+use snn_controller_node::controller::Controller;
 use snn_controller_node::genome::SynapseType;
-use snn_controller_node::network::Network;
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 
 #[global_allocator]
@@ -34,9 +34,9 @@ fn a_trial_allocates_only_its_setup() {
                 run: 0,
                 seed: 77,
             };
-            let mut network = Network::new(&genome);
+            let mut controller = Controller::new(&genome, Default::default());
             let region = Region::new(GLOBAL);
-            let result = run_trial(&mut network, &start, &mut NullRecorder).unwrap();
+            let result = run_trial(&mut controller, &start, &mut NullRecorder).unwrap();
             let stats = region.change();
             assert!(
                 result.steps >= 1000,

@@ -21,6 +21,7 @@ use graph_runtime::{GraphNode, GraphOptions};
 use graph_tests::graph::{line_with, pair, STARTUP};
 use graph_tests::{domains, require_loopback_netns};
 use snn_controller_node::action::WHEEL_SPEED_MAX;
+use snn_controller_node::controller::Controller;
 use snn_controller_node::genome::Genome;
 use snn_controller_node::network::Network;
 use snn_msgs::{topics, SensorFrame, SetGenomeRequest, StartTrialRequest};
@@ -208,7 +209,7 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
         "the sim's trial_end line",
     )
     .unwrap();
-    let mut net = Network::new(&genome);
+    let mut net = Controller::new(&genome, Default::default());
     let start = RunStart {
         task: Task::TMaze,
         experiment_seed: 0,
@@ -218,7 +219,7 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
     };
     let mut rec = VecRecorder::default();
     let local = run_trial(&mut net, &start, &mut rec).unwrap();
-    let pose = rec.steps.last().unwrap().pose;
+    let pose = rec.steps.last().unwrap().observation.pose;
     assert_eq!(end["steps"].as_u64(), Some(local.steps));
     assert_eq!(
         end["fitness"].as_f64().map(f64::to_bits),

@@ -231,3 +231,71 @@ fn recording_from_a_frame_only_pair_says_what_is_missing() {
     assert!(!bag.exists(), "no finished bag");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Issue 9, bags under a reading: under a (low, low) reading with retests that keep the
+/// network's state and a narrow cross-bar, the graph recording (the nodes get the reading
+/// with set_genome and start_trial) holds the same messages and the same trial metadata,
+/// `reading` included, as the in-process one, and replays identically under it.
+#[test]
+fn a_graph_recording_under_a_reading_equals_the_in_process_one() {
+    if let Err(e) = require_loopback_netns() {
+        panic!("{e}");
+    }
+    let reading = "lowlow=keep,crossbar=narrow,retests=kept-state";
+    let genome = workspace().join("bags/tmaze_unipolar_genome.json");
+    let trial = [
+        "trial",
+        "--task",
+        "tmaze",
+        "--genome",
+        genome.to_str().unwrap(),
+        "--seed",
+        "1",
+        "--individual",
+        "324",
+        "--reading",
+        reading,
+    ];
+    let dir = std::env::temp_dir().join(format!("graph-record-reading-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let (local, graph) = (dir.join("local"), dir.join("graph"));
+    let mut args = trial.to_vec();
+    args.extend(["--record", local.to_str().unwrap()]);
+    let local_json = evolver(&args);
+
+    let _pair = pair(DOMAIN, "/rdg", &["--topics", "all"], &["--topics", "all"]).unwrap();
+    let d = DOMAIN.to_string();
+    let mut args = trial.to_vec();
+    args.extend(["--record", graph.to_str().unwrap()]);
+    args.extend(["--backend", "graph", "--workers", "/rdg", "--domain-id", &d]);
+    let graph_json = evolver(&args);
+    assert_eq!(
+        graph_json, local_json,
+        "the same evaluation under {reading}"
+    );
+    let (a, b) = (messages(&local), messages(&graph));
+    assert_eq!(b.len(), a.len(), "as many messages from the graph");
+    if let Some(k) = (0..a.len()).find(|&k| a[k] != b[k]) {
+        panic!(
+            "message {k} differs: {} at {} ns / {} at {} ns",
+            a[k].0, a[k].1, b[k].0, b[k].1
+        );
+    }
+    let trial_meta = |bag: &Path| {
+        let mut m = snn_bag::BagReader::open(bag).unwrap().metadata().unwrap();
+        let mut t = m.remove("trial").unwrap();
+        t.remove("source");
+        t
+    };
+    let (ma, mb) = (trial_meta(&local), trial_meta(&graph));
+    assert_eq!(ma.get("reading").map(String::as_str), Some(reading));
+    assert_eq!(mb, ma, "the same trial metadata");
+    let replay = evolver(&["replay", graph.to_str().unwrap(), "--check", "--drive"]);
+    assert_eq!(
+        replay.matches("identical").count(),
+        2,
+        "check and drive say identical: {replay}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -162,9 +162,6 @@ impl EvolveArgs {
             reading: self.reading.reading,
         };
         ga.validate()?;
-        if !ga.reading.is_spec() && self.record != RecordMode::None {
-            anyhow::bail!("--record re-runs and records under MODEL.md's reading only; drop it with --reading {}", ga.reading);
-        }
         prepare_out_dir(&self.out, self.force)?;
         Ok(EvolveConfig {
             ga,

@@ -21,7 +21,8 @@ use arena_sim_node::Task;
 use evolver_node::bag_recorder::{is_stop_error, BagRecorder, TrialInfo};
 use evolver_node::evaluator::{Evaluator, Job};
 use evolver_node::ga::{better, Ga, GaConfig};
-use evolver_node::runner::{evaluate, Evaluation};
+use evolver_node::reading::Reading;
+use evolver_node::runner::{evaluate_in, Evaluation};
 use evolver_node::EvolverError;
 use rayon::prelude::*;
 use signal_hook::consts::{SIGINT, SIGTERM};
@@ -88,11 +89,13 @@ impl Drop for RecordingGuard<'_> {
 
 /// `trial --record DIR`: [`evaluate_recorded_with`] with SIGINT / SIGTERM handled for the
 /// whole recording.
+#[allow(clippy::too_many_arguments)]
 pub fn evaluate_recorded(
     genome: &Genome,
     task: Task,
     experiment_seed: u64,
     individual: u64,
+    reading: &Reading,
     dir: &Path,
     source: &str,
 ) -> anyhow::Result<(Evaluation, u64)> {
@@ -103,6 +106,7 @@ pub fn evaluate_recorded(
         task,
         experiment_seed,
         individual,
+        reading,
         dir,
         source,
         Some(&signals),
@@ -110,7 +114,8 @@ pub fn evaluate_recorded(
     )
 }
 
-/// Evaluates `genome` as [`evaluate`] does and records every message into the bag folder
+/// Evaluates `genome` as [`evaluate_in`] does under `reading` (written into the bag's
+/// metadata) and records every message into the bag folder
 /// `dir` (written as `<dir>.partial/` and renamed when complete). With `signals` (inside a
 /// [`SignalStop::guard`]), a SIGINT or SIGTERM finishes the bag as incomplete and returns an
 /// error naming the signal. `runs` chooses the runs whose messages are written. Returns the
@@ -121,6 +126,7 @@ pub fn evaluate_recorded_with(
     task: Task,
     experiment_seed: u64,
     individual: u64,
+    reading: &Reading,
     dir: &Path,
     source: &str,
     signals: Option<&SignalStop>,
@@ -132,6 +138,7 @@ pub fn evaluate_recorded_with(
         experiment_seed,
         individual,
         source: source.to_string(),
+        reading: reading.clone(),
     };
     let mut recorder = BagRecorder::create(dir, info)
         .with_context(|| format!("cannot start bag {}", dir.display()))?;
@@ -141,7 +148,14 @@ pub fn evaluate_recorded_with(
     if let Some(s) = signals {
         recorder = recorder.with_stop(Arc::clone(&s.stop));
     }
-    match evaluate(genome, task, experiment_seed, individual, &mut recorder) {
+    match evaluate_in(
+        genome,
+        task,
+        experiment_seed,
+        individual,
+        reading,
+        &mut recorder,
+    ) {
         Ok(eval) => {
             let summary = recorder
                 .finish()
@@ -174,6 +188,7 @@ pub fn record_from_graph(
     task: Task,
     experiment_seed: u64,
     individual: u64,
+    reading: &Reading,
     dir: &Path,
     source: &str,
     signals: Option<&SignalStop>,
@@ -184,6 +199,7 @@ pub fn record_from_graph(
         experiment_seed,
         individual,
         source: format!("{source} (from the graph, {})", worker.namespace()),
+        reading: reading.clone(),
     };
     let reason = || {
         signals
@@ -226,7 +242,7 @@ impl std::fmt::Debug for Rerun {
 }
 
 impl Rerun {
-    /// Records evaluation (`genome`, `task`, `seed`, `individual`) into `dir`.
+    /// Records evaluation (`genome`, `task`, `seed`, `individual`) under `reading` into `dir`.
     #[allow(clippy::too_many_arguments)]
     fn record(
         &mut self,
@@ -234,6 +250,7 @@ impl Rerun {
         task: Task,
         seed: u64,
         individual: u64,
+        reading: &Reading,
         dir: &Path,
         mode: RecordMode,
         signals: Option<&SignalStop>,
@@ -243,11 +260,11 @@ impl Rerun {
                 let mode = format!("{mode:?}").to_lowercase();
                 let source = format!("evolver_node evolve --backend graph --record {mode}");
                 record_from_graph(
-                    worker, genome, task, seed, individual, dir, &source, signals,
+                    worker, genome, task, seed, individual, reading, dir, &source, signals,
                 )?;
             }
             Rerun::InProcess => {
-                record_in_process(genome, task, seed, individual, dir, mode, signals)?;
+                record_in_process(genome, task, seed, individual, reading, dir, mode, signals)?;
             }
         }
         Ok(())
@@ -255,11 +272,13 @@ impl Rerun {
 }
 
 /// `evolve --record MODE`'s in-process re-run of one evaluation into the bag `dir`.
+#[allow(clippy::too_many_arguments)]
 fn record_in_process(
     genome: &Genome,
     task: Task,
     seed: u64,
     individual: u64,
+    reading: &Reading,
     dir: &Path,
     mode: RecordMode,
     signals: Option<&SignalStop>,
@@ -271,6 +290,7 @@ fn record_in_process(
         task,
         seed,
         individual,
+        reading,
         dir,
         &source,
         signals,
@@ -323,6 +343,7 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
         args.task,
         args.seed,
         args.individual,
+        &Reading::spec(),
         &args.dir,
         &source,
         Some(&signals),
@@ -360,6 +381,7 @@ pub struct EvolveRecording {
     dir: PathBuf,
     task: Task,
     seed: u64,
+    reading: Reading,
     best_so_far: Option<f64>,
     signals: Option<SignalStop>,
     rerun: Rerun,
@@ -390,6 +412,7 @@ impl EvolveRecording {
             dir,
             task: ga.task,
             seed: ga.seed,
+            reading: ga.reading.clone(),
             best_so_far: None,
             signals,
             rerun,
@@ -403,6 +426,7 @@ impl EvolveRecording {
             self.task,
             self.seed,
             individual,
+            &self.reading,
             &self.dir.join(name),
             self.mode,
             self.signals.as_ref(),
@@ -414,7 +438,12 @@ impl EvolveRecording {
     pub fn evaluator<E: Evaluator>(&mut self, inner: E) -> RecordingEvaluator<E> {
         let all = (self.mode == RecordMode::All).then(|| {
             let rerun = std::mem::replace(&mut self.rerun, Rerun::InProcess);
-            (self.dir.clone(), self.signals.clone(), rerun)
+            (
+                self.dir.clone(),
+                self.signals.clone(),
+                rerun,
+                self.reading.clone(),
+            )
         });
         RecordingEvaluator { inner, all }
     }
@@ -453,12 +482,12 @@ impl EvolveRecording {
 /// graph pair.
 pub struct RecordingEvaluator<E> {
     inner: E,
-    all: Option<(PathBuf, Option<SignalStop>, Rerun)>,
+    all: Option<(PathBuf, Option<SignalStop>, Rerun, Reading)>,
 }
 
 impl<E: Evaluator> RecordingEvaluator<E> {
     fn record(&mut self, jobs: &[Job<'_>], task: Task, seed: u64) -> Result<(), EvolverError> {
-        let Some((dir, signals, rerun)) = &mut self.all else {
+        let Some((dir, signals, rerun, reading)) = &mut self.all else {
             return Ok(());
         };
         let _recording = signals.as_ref().map(SignalStop::guard);
@@ -470,6 +499,7 @@ impl<E: Evaluator> RecordingEvaluator<E> {
                     task,
                     seed,
                     j.individual,
+                    reading,
                     &bag(j),
                     RecordMode::All,
                     signals.as_ref(),
@@ -483,6 +513,7 @@ impl<E: Evaluator> RecordingEvaluator<E> {
                         task,
                         seed,
                         j.individual,
+                        reading,
                         &bag(j),
                         RecordMode::All,
                         signals.as_ref(),

@@ -14,8 +14,6 @@ use evolver_node::reading::Reading;
 use evolver_node::replay::{check, drive, Outcome, RecordedTrial};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use super::ReadingArgs;
-
 /// Arguments of `replay`.
 #[derive(Debug, Args)]
 pub struct ReplayArgs {
@@ -57,22 +55,22 @@ pub struct ReplayArgs {
     /// `/w0/sensor_frame`); the bag's own namespace is not used.
     #[arg(long, default_value = "/", requires = "publish")]
     pub namespace: String,
-    /// The reading the bag must have been recorded under. Bags are recorded under `spec`
-    /// only (their metadata carries no reading), so another reading is refused.
-    #[command(flatten)]
-    pub reading: ReadingArgs,
+    /// The reading the bag must have been recorded under (`spec` or key=value changes, as
+    /// elsewhere); --check and --drive run under the reading the bag's metadata names
+    /// (`spec` for a bag that names none), and a different one given here is refused.
+    #[arg(long)]
+    pub reading: Option<Reading>,
 }
 
 /// Runs the requested actions; fails (exit code 1) when a comparison differs.
 pub fn run(args: ReplayArgs) -> anyhow::Result<()> {
     let bag = RecordedTrial::load(&args.bag)?;
-    args.reading.reading.check_same(
-        &Reading::spec(),
-        &format!(
-            "the bag {} (bags are recorded under spec only)",
-            args.bag.display()
-        ),
-    )?;
+    if let Some(reading) = &args.reading {
+        reading.check_same(
+            &bag.info.reading,
+            &format!("the bag {} (its trial metadata)", args.bag.display()),
+        )?;
+    }
     let check_it = args.check || (!args.drive && args.plot.is_none() && !args.publish);
     let mut failed = false;
     let incomplete = if bag.complete {

@@ -68,11 +68,6 @@ impl TrialArgs {
             anyhow::bail!("--record and --path both record the trial: choose one");
         }
         let reading = self.reading.reading;
-        if self.record.is_some() && !reading.is_spec() {
-            anyhow::bail!(
-                "--record records MODEL.md's reading only; drop it with --reading {reading}"
-            );
-        }
         if self.backend.backend == Backend::Graph && self.path.is_some() {
             anyhow::bail!("--path records in process only: drop it with --backend graph (record the graph with a bag instead)");
         }
@@ -121,6 +116,7 @@ pub fn run(config: TrialConfig) -> anyhow::Result<()> {
                 config.task,
                 config.seed,
                 config.individual,
+                &config.reading,
                 dir,
                 "evolver_node trial --backend graph --record",
                 Some(&signals),
@@ -141,6 +137,7 @@ pub fn run(config: TrialConfig) -> anyhow::Result<()> {
             config.task,
             config.seed,
             config.individual,
+            &config.reading,
             dir,
             source,
         )?;

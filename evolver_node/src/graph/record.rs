@@ -39,9 +39,9 @@ use crate::bag_recorder::{
     finish_bag, sim_topics, Completion, MessageSink, RunSpan, TrialBag, TrialInfo,
     CONTROLLER_TOPICS,
 };
-use crate::reading::Reading;
+use crate::reading::{Reading, RetestState};
 use crate::recorder::RunStart;
-use crate::runner::{evaluate_with, Evaluation, RunResult, ROBOT_STEP_NS};
+use crate::runner::{evaluate_with_in, Evaluation, RunResult, ROBOT_STEP_NS};
 use crate::EvolverError;
 use snn_bag::BagSummary;
 
@@ -301,20 +301,22 @@ impl Capture {
 const SETTLE_AFTER_DONE: Duration = Duration::from_secs(2);
 
 impl Worker {
-    /// One attempt at recording run `start`: drain, start the trial as `trial_id` = run
-    /// index, collect until the final status and every message of the run are in.
+    /// One attempt at recording run `start` under `reading`: drain, start the trial as
+    /// `trial_id` = run index (with set_genome unless `genome_json` is `None`, a retest
+    /// going on with the network's state), collect until the final status and every
+    /// message of the run are in.
     async fn record_attempt(
         &self,
         tap: &Tap,
-        genome_json: &str,
+        genome_json: Option<&str>,
         genome: &Genome,
         start: &RunStart,
+        reading: &Reading,
     ) -> Result<(RunResult, RunMessages), AttemptError> {
         tap.drain();
         let trial_id = start.run;
         let mut incoming = tap.messages();
-        // Recording is MODEL.md's reading only (the CLI refuses others).
-        self.begin(Some(genome_json), genome, start, trial_id, &Reading::spec())
+        self.begin(genome_json, genome, start, trial_id, reading)
             .await?;
         let mut capture = Capture::default();
         let mut last: Option<TrialStatus> = None;
@@ -369,17 +371,20 @@ impl Worker {
         }
     }
 
-    /// Records the evaluation of `genome` (task, experiment seed, individual as
-    /// [`crate::runner::evaluate`]) from the graph into `sink`, one run after another, each
-    /// made again until it is complete (up to the worker's attempts). Returns the
-    /// evaluation and each run's place on the bag's clock. With `stop` set, no further run
-    /// is started; the runs done so far are kept and the error says so.
+    /// Records the evaluation of `genome` (task, experiment seed, individual, reading as
+    /// [`crate::runner::evaluate_in`]) from the graph into `sink`, one run after another,
+    /// each made again until it is complete (up to the worker's attempts; a retest under
+    /// `retests=kept-state` goes on from the network's state and is not made again).
+    /// Returns the evaluation and each run's place on the bag's clock. With `stop` set, no
+    /// further run is started; the runs done so far are kept and the error says so.
+    #[allow(clippy::too_many_arguments)]
     pub fn record(
         &mut self,
         genome: &Genome,
         task: arena_sim_node::Task,
         experiment_seed: u64,
         individual: u64,
+        reading: &Reading,
         sink: &mut dyn MessageSink,
         stop: Option<&AtomicBool>,
     ) -> Result<(Evaluation, Vec<RunSpan>), RecordStop> {
@@ -410,16 +415,20 @@ impl Worker {
         let mut spans: Vec<RunSpan> = Vec::new();
         let mut next_start_ns = 0;
         let mut stopped = false;
-        let evaluation = evaluate_with(task, experiment_seed, individual, |start| {
+        let keep_state = reading.evaluation.retests == RetestState::KeptState;
+        let solved = reading.evaluation.solved;
+        let evaluation = evaluate_with_in(task, experiment_seed, individual, solved, |start| {
             if stop.is_some_and(|s| s.load(Ordering::SeqCst)) {
                 stopped = true;
                 return Err(backend("recording stopped on request".into()));
             }
+            let carried = keep_state && start.run > 0;
+            let load = (!carried).then_some(json.as_str());
             let mut attempt = 1;
             let (result, messages) = loop {
-                match smol::block_on(self.record_attempt(&tap, &json, genome, start)) {
+                match smol::block_on(self.record_attempt(&tap, load, genome, start, reading)) {
                     Ok(r) => break r,
-                    Err(e) if e.retryable() && attempt < self.timeouts().attempts => {
+                    Err(e) if !carried && e.retryable() && attempt < self.timeouts().attempts => {
                         tracing::warn!(worker = %self.namespace(), run = start.run, attempt, error = %crate::error::Chain(&e),
                             "recorded run incomplete: making it again");
                         self.reruns += 1;
@@ -507,6 +516,7 @@ pub fn record_bag(
         info.task,
         info.experiment_seed,
         info.individual,
+        &info.reading,
         &mut bag,
         stop,
     );

@@ -7,7 +7,7 @@ use std::path::Path;
 use arena_sim_node::geometry::Arena;
 use arena_sim_node::Task;
 use plotters::prelude::*;
-use snn_msgs::AnyMessage;
+use snn_msgs::{topics, AnyMessage};
 
 use crate::replay::RecordedTrial;
 
@@ -40,10 +40,10 @@ pub fn paths(bag: &RecordedTrial) -> Vec<PathPoints> {
     let mut current = (0u32, 1u8);
     for (topic, _, m) in &bag.messages {
         match m {
-            AnyMessage::SensorFrame(f) if topic == "sensor_frame" => {
+            AnyMessage::SensorFrame(f) if topic == topics::SENSOR_FRAME.name() => {
                 current = (f.trial_id, f.phase)
             }
-            AnyMessage::Odometry(o) if topic == "odom" => {
+            AnyMessage::Odometry(o) if topic == topics::ODOM.name() => {
                 let p = (o.pose.pose.position.x, o.pose.pose.position.y);
                 match out.last_mut() {
                     Some((r, ph, pts)) if (*r, *ph) == current => pts.push(p),
@@ -135,7 +135,7 @@ where
         }
     }
     // walls (outer boundary and box faces)
-    let arena = Arena::for_task(task);
+    let arena = Arena::for_reading(task, &bag.info.reading.arena);
     for w in arena.walls() {
         chart.draw_series(LineSeries::new(
             [(w.a.x, w.a.y), (w.b.x, w.b.y)],

@@ -1,9 +1,13 @@
 //! Replaying a recorded trial bag without ROS (`evolver_node replay BAG`):
-//! - [`check`]: re-run the recorded genome with the recorded task and seeds in process and
-//!   compare every message with the bag, keyed by (topic, log time); the first difference
-//!   is reported by run, step, topic and field.
-//! - [`drive`]: feed the bag's recorded sensor frames to a fresh network and compare its
-//!   commands (wheel_cmd, network_activity) with the recorded ones.
+//! - [`check`]: re-run the recorded genome with the recorded task, seeds and reading in
+//!   process and compare every message with the bag, keyed by (topic, log time); the first
+//!   difference is reported by run, step, topic and field.
+//! - [`drive`]: feed the bag's recorded sensor frames to a fresh controller (the shared
+//!   `snn_controller_node::controller::Controller`, with the recorded reading's (low, low)
+//!   mapping) and compare its commands (wheel_cmd, cmd_vel, network_activity) with the
+//!   recorded ones.
+//!
+//! The reading is the bag's `trial.reading` (a bag without it was recorded under `spec`).
 //!
 //! The bag must be self-contained (metadata `trial`, `runs`; attachment `genome.json`), as
 //! [`crate::bag_recorder::BagRecorder`] writes it.
@@ -22,14 +26,16 @@ use std::path::Path;
 
 use arena_sim_node::Task;
 use snn_bag::{BagError, BagReader};
-use snn_controller_node::action::WHEEL_SPEED_MAX;
+use snn_controller_node::controller::Controller;
 use snn_controller_node::genome::{Genome, GenomeError};
 use snn_controller_node::messages::controller_messages;
-use snn_controller_node::network::Network;
-use snn_msgs::AnyMessage;
+use snn_msgs::{topics, AnyMessage};
 
-use crate::bag_recorder::{TrialInfo, TrialMessages, VecSink, GENOME_ATTACHMENT};
-use crate::runner::{evaluate, ROBOT_STEP_NS};
+use crate::bag_recorder::{
+    TrialInfo, TrialMessages, VecSink, CONTROLLER_TOPICS, GENOME_ATTACHMENT, READING_KEY,
+};
+use crate::reading::{Reading, RetestState};
+use crate::runner::{evaluate_in, ROBOT_STEP_NS};
 use crate::EvolverError;
 pub use compare::{first_difference, Difference};
 
@@ -128,6 +134,10 @@ impl RecordedTrial {
             Ok(text) => parse("trial", "complete", text)?,
             Err(_) => true,
         };
+        let reading: Reading = match meta(&m, "trial", READING_KEY) {
+            Ok(text) => parse("trial", READING_KEY, text)?,
+            Err(_) => Reading::spec(),
+        };
         let mut run_starts = Vec::with_capacity(runs);
         for r in 0..runs {
             let key = format!("{r}.start_ns");
@@ -157,6 +167,7 @@ impl RecordedTrial {
             experiment_seed,
             individual,
             source,
+            reading,
         };
         Ok(RecordedTrial {
             info,
@@ -245,7 +256,8 @@ fn trim_to_incomplete_bag(bag: &RecordedTrial, msgs: &mut Vec<(String, u64, AnyM
     msgs.retain(|(t, l, _)| *l < last || (*l == last && at_last.contains(t.as_str())));
 }
 
-/// Re-runs the recorded genome, task and seeds in process and compares every message. An
+/// Re-runs the recorded genome, task and seeds in process under the recorded reading and
+/// compares every message. An
 /// bag of the first runs only is compared with the re-run's messages of those runs. An
 /// incomplete bag (stopped recording) is compared with the re-run's messages up to its
 /// last log time: at that time only the topics the bag holds (the stop may fall between
@@ -253,11 +265,12 @@ fn trim_to_incomplete_bag(bag: &RecordedTrial, msgs: &mut Vec<(String, u64, AnyM
 pub fn check(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
     let i = &bag.info;
     let mut msgs = TrialMessages::new(VecSink::default());
-    evaluate(
+    evaluate_in(
         &i.genome,
         i.task,
         i.experiment_seed,
         i.individual,
+        &i.reading,
         &mut msgs,
     )?;
     let (sink, spans) = msgs.into_parts();
@@ -281,21 +294,26 @@ pub fn check(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
     ))
 }
 
-/// Feeds the recorded sensor frames to a fresh network (reset when the trial id changes)
-/// and compares its wheel_cmd, cmd_vel and network_activity with the recorded ones. Only
-/// frames the bag holds an answer to are stepped.
+/// Feeds the recorded sensor frames to a fresh controller and compares its wheel_cmd,
+/// cmd_vel and network_activity with the recorded ones. A new trial id starts a new trial
+/// of the controller and resets its network, as the evaluation does (under
+/// `retests=kept-state` a retest keeps the network as the previous run left it). Only frames
+/// the bag holds an answer to are stepped.
 pub fn drive(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
-    let mut network = Network::try_new(&bag.info.genome)?;
+    let reading = &bag.info.reading;
+    let mut controller = Controller::try_new(&bag.info.genome, reading.low_low)?;
+    let keep_state = reading.evaluation.retests == RetestState::KeptState;
+    let [wheel_cmd, cmd_vel, network_activity] = CONTROLLER_TOPICS;
     let answered: std::collections::HashSet<u64> = bag
         .messages
         .iter()
-        .filter(|(t, _, _)| t == "wheel_cmd")
+        .filter(|(t, _, _)| t == wheel_cmd)
         .map(|(_, l, _)| *l)
         .collect();
     let recorded: Vec<(String, u64, AnyMessage)> = bag
         .messages
         .iter()
-        .filter(|(t, _, _)| matches!(t.as_str(), "wheel_cmd" | "cmd_vel" | "network_activity"))
+        .filter(|(t, _, _)| CONTROLLER_TOPICS.contains(&t.as_str()))
         .cloned()
         .collect();
     let mut driven = Vec::with_capacity(recorded.len());
@@ -304,27 +322,27 @@ pub fn drive(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
         let AnyMessage::SensorFrame(frame) = m else {
             continue;
         };
-        if topic != "sensor_frame" || !answered.contains(t) {
+        if topic != topics::SENSOR_FRAME.name() || !answered.contains(t) {
             continue;
         }
         if trial_id != Some(frame.trial_id) {
-            network.reset();
+            if trial_id.is_none() || !keep_state {
+                controller.reset();
+            } else {
+                controller.new_trial();
+            }
             trial_id = Some(frame.trial_id);
         }
-        let report = network.robot_step(&frame.network_inputs());
+        let s = controller.step(&frame.network_inputs());
         let c = controller_messages(
-            &report,
+            &s.report,
             frame.step,
-            report.action.wheel_speeds(WHEEL_SPEED_MAX),
+            s.wheels,
             frame.header.stamp.to_nanos(),
         );
-        driven.push(("wheel_cmd".to_string(), *t, c.wheel_cmd.into()));
-        driven.push(("cmd_vel".to_string(), *t, c.cmd_vel.into()));
-        driven.push((
-            "network_activity".to_string(),
-            *t,
-            c.network_activity.into(),
-        ));
+        driven.push((wheel_cmd.to_string(), *t, c.wheel_cmd.into()));
+        driven.push((cmd_vel.to_string(), *t, c.cmd_vel.into()));
+        driven.push((network_activity.to_string(), *t, c.network_activity.into()));
     }
     trim_to_incomplete_bag(bag, &mut driven);
     let compared = recorded.len();

@@ -5,6 +5,7 @@
 use super::*;
 use crate::bag_recorder::{BagRecorder, TrialBag};
 use crate::recorder::Recorder;
+use crate::runner::evaluate;
 use crate::seeds::experiment_rng;
 use snn_controller_node::genome::SynapseType;
 
@@ -16,6 +17,7 @@ fn record(dir: &Path) -> RecordedTrial {
         experiment_seed: 9,
         individual: 1,
         source: "test".into(),
+        reading: crate::reading::Reading::spec(),
     };
     let mut rec = BagRecorder::create(dir, info).unwrap();
     evaluate(&genome, Task::TMaze, 9, 1, &mut rec as &mut dyn Recorder).unwrap();

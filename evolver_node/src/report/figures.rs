@@ -222,7 +222,7 @@ where
         // The step that reaches R1 ends at the new start (§7): cut the path at such jumps.
         let mut points: Vec<(f64, f64)> = Vec::new();
         for s in t.steps.iter().filter(|s| s.phase == phase) {
-            let p = (s.pose.x, s.pose.y);
+            let p = (s.observation.pose.x, s.observation.pose.y);
             if points
                 .last()
                 .is_some_and(|q| (q.0 - p.0).hypot(q.1 - p.1) > 0.2)

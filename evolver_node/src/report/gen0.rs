@@ -17,7 +17,7 @@
 //! assert_eq!(mix.share(OutputPair::LowLow), 0.5);
 //! ```
 
-use arena_sim_node::Task;
+use arena_sim_node::{Observation, Task, TrialStatus};
 use snn_controller_node::action::LowLow;
 use snn_controller_node::genome::Genome;
 use snn_controller_node::network::HIGH_SPIKES;
@@ -134,7 +134,12 @@ pub struct OutputMixRecorder {
 }
 
 impl Recorder for OutputMixRecorder {
-    fn run_start(&mut self, _: &RunStart) -> Result<(), EvolverError> {
+    fn run_start(
+        &mut self,
+        _: &RunStart,
+        _: &Observation,
+        _: &TrialStatus,
+    ) -> Result<(), EvolverError> {
         Ok(())
     }
     fn step(&mut self, record: &StepRecord) -> Result<(), EvolverError> {

@@ -16,6 +16,7 @@
 //! ```
 
 use arena_sim_node::task::in_r1;
+use arena_sim_node::{Observation, TrialStatus};
 
 use crate::recorder::{Recorder, RunStart, StepRecord};
 use crate::runner::RunResult;
@@ -90,13 +91,18 @@ pub struct RouteRecorder {
 }
 
 impl Recorder for RouteRecorder {
-    fn run_start(&mut self, _: &RunStart) -> Result<(), EvolverError> {
+    fn run_start(
+        &mut self,
+        _: &RunStart,
+        _: &Observation,
+        _: &TrialStatus,
+    ) -> Result<(), EvolverError> {
         self.back_in_r1 = false;
         Ok(())
     }
     fn step(&mut self, record: &StepRecord) -> Result<(), EvolverError> {
         // The step that reaches R1 is a phase-1 step, so a phase-2 pose in R1 is a return.
-        self.back_in_r1 |= record.phase == 2 && in_r1(&record.pose);
+        self.back_in_r1 |= record.phase == 2 && in_r1(&record.observation.pose);
         Ok(())
     }
     fn run_end(&mut self, result: &RunResult) -> Result<(), EvolverError> {
@@ -195,7 +201,8 @@ mod tests {
         // Fed the same calls, the route recorder agrees with the runs' own outcomes.
         let mut rec = RouteRecorder::default();
         for (k, (start, end)) in vec.starts.iter().zip(&vec.ends).enumerate() {
-            rec.run_start(start).unwrap();
+            rec.run_start(start, &vec.firsts[k].0, &vec.firsts[k].1)
+                .unwrap();
             for s in vec.steps.iter().filter(|s| s.run == k as u32) {
                 rec.step(s).unwrap();
             }
@@ -210,22 +217,22 @@ mod tests {
 
         // Only a phase-2 pose in R1 counts as a return.
         let mut step = vec.steps[0].clone();
-        step.pose = Pose {
+        step.observation.pose = Pose {
             x: -0.9,
             y: 0.6,
             heading: 0.0,
         };
         let mut rec = RouteRecorder::default();
-        let start = &vec.starts[0];
+        let (start, first) = (&vec.starts[0], vec.firsts[0]);
         step.phase = 1;
-        rec.run_start(start).unwrap();
+        rec.run_start(start, &first.0, &first.1).unwrap();
         rec.step(&step).unwrap();
         rec.run_end(&result(true, true)).unwrap();
         step.phase = 2;
-        rec.run_start(start).unwrap();
+        rec.run_start(start, &first.0, &first.1).unwrap();
         rec.step(&step).unwrap();
         rec.run_end(&result(true, true)).unwrap();
-        rec.run_start(start).unwrap();
+        rec.run_start(start, &first.0, &first.1).unwrap();
         rec.run_end(&result(true, false)).unwrap();
         assert_eq!(
             rec.routes,
