@@ -352,8 +352,8 @@ fn bags_record_and_replay_under_a_reading() {
     let genome = genome.to_str().unwrap();
     let cases = [
         ("tmaze", "lowlow=keep,retests=kept-state", "324"),
-        ("tmaze", "crossbar=narrow,light=unoccluded", "324"),
-        ("phototaxis", "bump=reverse-at-once,noise=relative", "3"),
+        ("tmaze", "light=unoccluded,crossbar=narrow", "324"),
+        ("phototaxis", "noise=relative,bump=reverse-at-once", "3"),
     ];
     for (k, (task, reading, individual)) in cases.into_iter().enumerate() {
         let dir = tmp.path().join(format!("bag{k}"));

@@ -94,6 +94,7 @@ fn model_sources_name_no_dds_clock_or_files() {
     let root = workspace_root();
     let model_files = [
         "snn_controller_node/src/action.rs",
+        "snn_controller_node/src/controller.rs",
         "snn_controller_node/src/messages.rs",
         "snn_controller_node/src/simulate.rs",
         "snn_controller_node/src/genome",
