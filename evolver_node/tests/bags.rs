@@ -340,8 +340,8 @@ fn run_bin(args: &[&str]) -> (bool, String, String) {
 }
 
 /// Bags under a reading (issue 9): `trial --reading R --record DIR` records the evaluation
-/// under R — a (low, low) reading with retests that keep the network's state, and an arena
-/// reading — writes R into the bag's trial metadata, prints the same JSON as the same
+/// under R — a (low, low) reading, arena readings, retests that keep the network's state —
+/// writes R into the bag's trial metadata, prints the same JSON as the same
 /// `trial` without `--record`, and `replay --check --drive` of the bag runs under R and says
 /// identical; `replay --reading` with another reading is refused. The shipped bag, which
 /// names no reading, still replays under `spec` (and `--reading spec` is accepted for it).
@@ -351,8 +351,9 @@ fn bags_record_and_replay_under_a_reading() {
     let genome = long_genome();
     let genome = genome.to_str().unwrap();
     let cases = [
-        ("tmaze", "lowlow=keep,retests=kept-state", "324"),
-        ("tmaze", "light=unoccluded,crossbar=narrow", "324"),
+        ("tmaze", "lowlow=keep", "324"),
+        // run 0 reaches R1: five retests, each going on with the network's state
+        ("tmaze", "ir=4cm,retests=kept-state", "324"),
         ("phototaxis", "noise=relative,bump=reverse-at-once", "3"),
     ];
     for (k, (task, reading, individual)) in cases.into_iter().enumerate() {

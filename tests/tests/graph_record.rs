@@ -232,16 +232,16 @@ fn recording_from_a_frame_only_pair_says_what_is_missing() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// Issue 9, bags under a reading: under a (low, low) reading with retests that keep the
-/// network's state and a narrow cross-bar, the graph recording (the nodes get the reading
-/// with set_genome and start_trial) holds the same messages and the same trial metadata,
+/// Issue 9, bags under a reading: under the 4 cm IR range with retests that keep the
+/// network's state (run 0 reaches R1, so five retests skip set_genome), the graph recording
+/// (the sim gets the reading with start_trial) holds the same messages and the same trial metadata,
 /// `reading` included, as the in-process one, and replays identically under it.
 #[test]
 fn a_graph_recording_under_a_reading_equals_the_in_process_one() {
     if let Err(e) = require_loopback_netns() {
         panic!("{e}");
     }
-    let reading = "lowlow=keep,crossbar=narrow,retests=kept-state";
+    let reading = "ir=4cm,retests=kept-state";
     let genome = workspace().join("bags/tmaze_unipolar_genome.json");
     let trial = [
         "trial",
