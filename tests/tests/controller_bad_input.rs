@@ -20,10 +20,8 @@ use graph_runtime::service::{call_idempotent, Resend};
 use graph_runtime::{GraphNode, GraphOptions};
 use graph_tests::graph::{line_with, pair, STARTUP};
 use graph_tests::{domains, require_loopback_netns};
-use snn_controller_node::action::WHEEL_SPEED_MAX;
 use snn_controller_node::controller::Controller;
 use snn_controller_node::genome::Genome;
-use snn_controller_node::network::Network;
 use snn_msgs::{topics, SensorFrame, SetGenomeRequest, StartTrialRequest};
 
 const NS: &str = "/w0";
@@ -246,9 +244,8 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
         ..SensorFrame::default()
     };
     frame.header.stamp.sec = 4242;
-    let mut fresh = Network::new(&genome);
-    let report = fresh.robot_step(&[0.0, 1.0, 0.25, 0.0, 1.0, 0.5]);
-    let (left, right) = report.action.wheel_speeds(WHEEL_SPEED_MAX);
+    let step = Controller::new(&genome, Default::default()).step(&[0.0, 1.0, 0.25, 0.0, 1.0, 0.5]);
+    let (report, (left, right)) = (step.report, step.wheels);
     let resp = call(&set_genome, request(&old, "unipolar"));
     assert!(resp.accepted, "{resp:?}");
     smol::block_on(async {

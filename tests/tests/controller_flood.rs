@@ -20,9 +20,9 @@ use graph_runtime::{GraphNode, GraphOptions};
 use graph_tests::graph::{bin, graph_args, STARTUP};
 use graph_tests::{domains, require_loopback_netns, Proc};
 use serde::{Deserialize, Serialize};
-use snn_controller_node::action::WHEEL_SPEED_MAX;
+use snn_controller_node::action::LowLow;
+use snn_controller_node::controller::Controller;
 use snn_controller_node::genome::Genome;
-use snn_controller_node::network::Network;
 use snn_msgs::{cdr, topics, RosMessage, RosService, SensorFrame, SetGenome, SetGenomeRequest};
 
 const NS: &str = "/w0";
@@ -190,9 +190,8 @@ fn a_flood_of_malformed_and_oversized_input_leaves_good_frames_answered() {
     assert!(set(&good_request).accepted);
 
     let inputs = [0.9, 0.1, 0.4, 0.0, 0.7, 0.2];
-    let mut fresh = Network::new(&genome);
-    let expected = fresh.robot_step(&inputs);
-    let (left, right) = expected.action.wheel_speeds(WHEEL_SPEED_MAX);
+    let step = Controller::new(&genome, LowLow::default()).step(&inputs);
+    let (expected, (left, right)) = (step.report, step.wheels);
     let good = |k: u32| {
         let mut f = SensorFrame {
             trial_id: 9000 + k,

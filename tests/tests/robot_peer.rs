@@ -16,10 +16,10 @@ use futures::FutureExt;
 use graph_runtime::{GraphNode, GraphOptions};
 use graph_tests::graph::{controller, line_with, strings, STARTUP};
 use graph_tests::{domains, require_loopback_netns, Proc};
-use snn_controller_node::action::WHEEL_SPEED_MAX;
+use snn_controller_node::action::LowLow;
+use snn_controller_node::controller::Controller;
 use snn_controller_node::genome::Genome;
 use snn_controller_node::messages::{controller_messages, inputs_from_standard};
-use snn_controller_node::network::Network;
 use snn_msgs::{topics, SetGenomeRequest};
 
 const NS: &str = "/w0";
@@ -135,16 +135,11 @@ fn a_python_robot_gets_the_commands_the_genome_computes_in_process() {
         2,
         "the NaN lux and the negative range are clamped: {warnings:?}"
     );
-    let mut net = Network::new(&genome);
+    let mut net = Controller::new(&genome, LowLow::default());
     let expected: Vec<[f64; 2]> = (0..COUNT as u64)
         .map(|step| {
-            let report = net.robot_step(&inputs);
-            let m = controller_messages(
-                &report,
-                step,
-                report.action.wheel_speeds(WHEEL_SPEED_MAX),
-                0,
-            );
+            let s = net.step(&inputs);
+            let m = controller_messages(&s.report, step, s.wheels, 0);
             [m.cmd_vel.linear.x, m.cmd_vel.angular.z]
         })
         .collect();
