@@ -36,6 +36,8 @@ pub const TRIAL_HEADER: &str = "trial_header";
 pub const TRIAL: &str = "trial";
 /// Name of the per-run record ([`RunsRecord`]).
 pub const RUNS: &str = "runs";
+/// The key of the reading in the [`TRIAL_HEADER`] and [`TRIAL`] records (absent: `spec`).
+pub const READING: &str = "reading";
 
 /// One MCAP metadata record: keys to values.
 pub type Record = BTreeMap<String, String>;
@@ -111,6 +113,10 @@ pub struct TrialHeader {
     pub source: String,
     /// The robot step, ns (`None`: not recorded).
     pub robot_step_ns: Option<u64>,
+    /// The reading the evaluation ran under, in its text form (key `reading`); `None`:
+    /// `spec`, which is never written, so bags made under MODEL.md's reading (all bags
+    /// from before readings could be recorded) have no such key.
+    pub reading: Option<String>,
 }
 
 impl TrialHeader {
@@ -127,6 +133,9 @@ impl TrialHeader {
         if let Some(ns) = self.robot_step_ns {
             put(&mut m, "robot_step_ns", ns);
         }
+        if let Some(reading) = &self.reading {
+            put(&mut m, READING, reading);
+        }
         m
     }
 
@@ -140,6 +149,7 @@ impl TrialHeader {
             individual: r.required("individual")?,
             source: map.get("source").cloned().unwrap_or_default(),
             robot_step_ns: r.optional("robot_step_ns")?,
+            reading: map.get(READING).cloned(),
         })
     }
 }

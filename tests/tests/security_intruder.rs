@@ -29,7 +29,8 @@ use graph_tests::graph::{line_with, STARTUP};
 use graph_tests::security::{secured_pair, Keystore};
 use graph_tests::{built_binary, domains, require_loopback_netns};
 use snn_controller_node::genome::Genome;
-use snn_controller_node::network::Network;
+use snn_controller_node::action::LowLow;
+use snn_controller_node::controller::Controller;
 use snn_msgs::{
     topics, SensorFrame, SetGenomeRequest, StartTrialRequest, Twist, Vector3, WheelCommand,
 };
@@ -72,7 +73,7 @@ fn request(json: &str, synapse: &str) -> SetGenomeRequest {
 
 /// The in-process lock-step T-maze trial of `genome` with `seed`: (steps, fitness bits, pose bits).
 fn in_process(genome: &Genome, seed: u64) -> (u64, u64, [u64; 3]) {
-    let mut net = Network::new(genome);
+    let mut controller = Controller::new(genome, LowLow::default());
     let start = RunStart {
         task: Task::TMaze,
         experiment_seed: 0,
@@ -81,8 +82,8 @@ fn in_process(genome: &Genome, seed: u64) -> (u64, u64, [u64; 3]) {
         seed,
     };
     let mut rec = VecRecorder::default();
-    let local = run_trial(&mut net, &start, &mut rec).unwrap();
-    let pose = rec.steps.last().unwrap().pose;
+    let local = run_trial(&mut controller, &start, &mut rec).unwrap();
+    let pose = rec.steps.last().unwrap().observation.pose;
     (
         local.steps,
         local.fitness.to_bits(),

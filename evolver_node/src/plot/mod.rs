@@ -135,7 +135,7 @@ where
         }
     }
     // walls (outer boundary and box faces)
-    let arena = Arena::for_task(task);
+    let arena = Arena::for_reading(task, &bag.info.reading.arena);
     for w in arena.walls() {
         chart.draw_series(LineSeries::new(
             [(w.a.x, w.a.y), (w.b.x, w.b.y)],
