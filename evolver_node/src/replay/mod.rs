@@ -20,11 +20,9 @@
 
 mod compare;
 
-use std::collections::BTreeMap;
 use std::fmt;
 use std::path::Path;
 
-use arena_sim_node::Task;
 use snn_bag::{BagError, BagReader};
 use snn_controller_node::controller::Controller;
 use snn_controller_node::genome::{Genome, GenomeError};
@@ -32,10 +30,11 @@ use snn_controller_node::messages::controller_messages;
 use snn_msgs::{topics, AnyMessage};
 
 use crate::bag_recorder::{
-    TrialInfo, TrialMessages, VecSink, CONTROLLER_TOPICS, GENOME_ATTACHMENT, READING_KEY,
+    TrialInfo, TrialMessages, VecSink, CONTROLLER_TOPICS, GENOME_ATTACHMENT,
 };
 use crate::reading::{Reading, RetestState};
 use crate::runner::{evaluate_in, ROBOT_STEP_NS};
+use crate::trial_record::{MetadataError, Record, RunsRecord, TrialRecord, READING, RUNS, TRIAL};
 use crate::EvolverError;
 pub use compare::{first_difference, Difference};
 
@@ -46,15 +45,8 @@ pub enum ReplayError {
     #[error("cannot read the bag")]
     Bag(#[from] BagError),
     /// A metadata value the replay needs is missing or malformed.
-    #[error("bag metadata {record}.{key} is missing or invalid: {reason}")]
-    Metadata {
-        /// Metadata record name.
-        record: &'static str,
-        /// Key in it.
-        key: String,
-        /// What is wrong.
-        reason: String,
-    },
+    #[error(transparent)]
+    Metadata(#[from] MetadataError),
     /// The attached genome is invalid.
     #[error("the bag's genome.json is invalid")]
     Genome(#[from] GenomeError),
@@ -81,73 +73,28 @@ pub struct RecordedTrial {
     pub messages: Vec<(String, u64, AnyMessage)>,
 }
 
-fn meta<'a>(
-    m: &'a BTreeMap<String, BTreeMap<String, String>>,
-    record: &'static str,
-    key: &str,
-) -> Result<&'a str, ReplayError> {
-    m.get(record)
-        .and_then(|r| r.get(key))
-        .map(String::as_str)
-        .ok_or_else(|| ReplayError::Metadata {
-            record,
-            key: key.to_string(),
-            reason: "missing".into(),
-        })
-}
-
-fn parse<T: std::str::FromStr>(
-    record: &'static str,
-    key: &str,
-    text: &str,
-) -> Result<T, ReplayError>
-where
-    T::Err: fmt::Display,
-{
-    text.parse().map_err(|e: T::Err| ReplayError::Metadata {
-        record,
-        key: key.to_string(),
-        reason: e.to_string(),
-    })
-}
-
 impl RecordedTrial {
     /// Reads a bag folder or `.mcap` file.
     pub fn load(path: &Path) -> Result<RecordedTrial, ReplayError> {
         let reader = BagReader::open(path)?;
         let m = reader.metadata()?;
-        let task: Task = parse("trial", "task", meta(&m, "trial", "task")?)?;
-        let experiment_seed = parse(
-            "trial",
-            "experiment_seed",
-            meta(&m, "trial", "experiment_seed")?,
-        )?;
-        let individual = parse("trial", "individual", meta(&m, "trial", "individual")?)?;
-        let fitness = parse("trial", "fitness", meta(&m, "trial", "fitness")?)?;
-        let total_runs: usize = parse("trial", "runs", meta(&m, "trial", "runs")?)?;
-        let runs: usize = match meta(&m, "trial", "recorded_runs") {
-            Ok(text) => parse("trial", "recorded_runs", text)?,
-            Err(_) => total_runs,
+        let none = Record::new();
+        let trial = TrialRecord::from_record(m.get(TRIAL).unwrap_or(&none))?;
+        let run_starts =
+            RunsRecord::from_record(m.get(RUNS).unwrap_or(&none))?.starts(trial.recorded_runs)?;
+        let reading: Reading = match &trial.header.reading {
+            Some(text) => text.parse().map_err(|e: EvolverError| MetadataError {
+                record: TRIAL,
+                key: READING.into(),
+                reason: e.to_string(),
+            })?,
+            None => Reading::spec(),
         };
-        let source = meta(&m, "trial", "source").unwrap_or("").to_string();
-        let complete = match meta(&m, "trial", "complete") {
-            Ok(text) => parse("trial", "complete", text)?,
-            Err(_) => true,
-        };
-        let reading: Reading = match meta(&m, "trial", READING_KEY) {
-            Ok(text) => parse("trial", READING_KEY, text)?,
-            Err(_) => Reading::spec(),
-        };
-        let mut run_starts = Vec::with_capacity(runs);
-        for r in 0..runs {
-            let key = format!("{r}.start_ns");
-            run_starts.push(parse("runs", &key, meta(&m, "runs", &key)?)?);
-        }
         let attachments = reader.attachments()?;
         let genome_text = attachments
             .iter()
             .find(|a| a.name == GENOME_ATTACHMENT)
-            .ok_or_else(|| ReplayError::Metadata {
+            .ok_or_else(|| MetadataError {
                 record: "attachments",
                 key: GENOME_ATTACHMENT.into(),
                 reason: "missing".into(),
@@ -162,19 +109,19 @@ impl RecordedTrial {
             }
         }
         let info = TrialInfo {
-            task,
+            task: trial.header.task,
             genome,
-            experiment_seed,
-            individual,
-            source,
+            experiment_seed: trial.header.experiment_seed,
+            individual: trial.header.individual,
+            source: trial.header.source,
             reading,
         };
         Ok(RecordedTrial {
             info,
             run_starts,
-            total_runs,
-            fitness,
-            complete,
+            total_runs: trial.runs,
+            fitness: trial.fitness,
+            complete: trial.complete,
             messages,
         })
     }

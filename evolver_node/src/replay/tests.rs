@@ -7,6 +7,7 @@ use crate::bag_recorder::{BagRecorder, TrialBag};
 use crate::recorder::Recorder;
 use crate::runner::evaluate;
 use crate::seeds::experiment_rng;
+use arena_sim_node::Task;
 use snn_controller_node::genome::SynapseType;
 
 fn record(dir: &Path) -> RecordedTrial {
