@@ -103,10 +103,23 @@ mod tests {
             Cli::try_parse_from(all).unwrap_err().to_string()
         };
         let e = err(&["--resend-ms", "1"]);
-        assert!(e.contains("--resend-ms") && e.contains("expected 2 ms or more"), "{e}");
+        assert!(
+            e.contains("--resend-ms") && e.contains("expected 2 ms or more"),
+            "{e}"
+        );
         let e = err(&["--period-ms", "0"]);
-        assert!(e.contains("--period-ms") && e.contains("expected 1 ms or more"), "{e}");
-        let ok = Cli::try_parse_from(["arena_sim_node", "run", "--resend-ms", "2", "--period-ms", "1"]);
+        assert!(
+            e.contains("--period-ms") && e.contains("expected 1 ms or more"),
+            "{e}"
+        );
+        let ok = Cli::try_parse_from([
+            "arena_sim_node",
+            "run",
+            "--resend-ms",
+            "2",
+            "--period-ms",
+            "1",
+        ]);
         let ok = ok.unwrap();
         assert_eq!((ok.run_args().resend_ms, ok.run_args().period_ms), (2, 1));
     }

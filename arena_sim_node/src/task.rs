@@ -72,7 +72,6 @@ impl Arena {
             Task::TMaze => Arena::tmaze_with(reading.crossbar_floor(), reading.tmaze_bulb_x()),
         }
     }
-
 }
 
 /// Phototaxis trial length, robot steps (§6).

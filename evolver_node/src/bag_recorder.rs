@@ -474,7 +474,6 @@ pub fn header_record(info: &TrialInfo) -> TrialHeader {
     }
 }
 
-
 /// How a recording ended: the whole evaluation, or stopped (by a signal) inside a run.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Completion {
@@ -624,9 +623,9 @@ impl BagRecorder {
 
     fn check_stop(&self) -> Result<(), EvolverError> {
         match &self.stop {
-            Some(flag) if flag.load(Ordering::SeqCst) => Err(EvolverError::Stopped {
-                what: "recording",
-            }),
+            Some(flag) if flag.load(Ordering::SeqCst) => {
+                Err(EvolverError::Stopped { what: "recording" })
+            }
             _ => Ok(()),
         }
     }

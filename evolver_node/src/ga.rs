@@ -33,8 +33,8 @@ use crate::mutation::{mutate, random_genome, NodeRule};
 use crate::reading::{GensToSolve, Reading};
 use crate::runner::Evaluation;
 use crate::seeds::{experiment_rng, ExperimentRng};
-pub use crate::stats::{better, Individual};
 use crate::stats::GenerationStats;
+pub use crate::stats::{better, Individual};
 use crate::EvolverError;
 
 /// Roulette weight given to a phototaxis controller whose fitness is not positive (§9 says
@@ -75,7 +75,9 @@ pub(crate) fn serialize_display<S: serde::Serializer>(t: &Task, s: S) -> Result<
     s.collect_str(t)
 }
 
-pub(crate) fn deserialize_from_str<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Task, D::Error> {
+pub(crate) fn deserialize_from_str<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> Result<Task, D::Error> {
     let text = String::deserialize(d)?;
     text.parse().map_err(serde::de::Error::custom)
 }

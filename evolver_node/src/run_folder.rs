@@ -209,7 +209,7 @@ impl RunSummary {
             },
             final_stats: ga.stats(),
             under_reading: (!config.reading.is_spec()).then(|| ReadingOutcome {
-                reading: config.reading.clone(),
+                reading: config.reading,
                 first_reached_r1: ga.first_reached_r1(),
                 gens_to_solve: ga.gens_to_solve(),
             }),

@@ -29,7 +29,6 @@ pub fn better(task: Task, a: f64, b: f64) -> bool {
     }
 }
 
-
 /// The population's figures after one generation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GenerationStats {

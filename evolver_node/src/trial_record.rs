@@ -74,7 +74,10 @@ impl Reader<'_> {
     {
         self.map
             .get(key)
-            .map(|text| text.parse().map_err(|e: T::Err| self.error(key, e.to_string())))
+            .map(|text| {
+                text.parse()
+                    .map_err(|e: T::Err| self.error(key, e.to_string()))
+            })
             .transpose()
     }
     fn required<T: FromStr>(&self, key: &str) -> Result<T, MetadataError>
@@ -359,7 +362,10 @@ mod tests {
         assert_eq!(runs.to_record(), map);
         assert_eq!(runs.starts(2).unwrap(), [0, 512_000_000]);
         let e = runs.starts(3).unwrap_err();
-        assert_eq!(e.to_string(), "bag metadata runs.2.start_ns is missing or invalid: missing");
+        assert_eq!(
+            e.to_string(),
+            "bag metadata runs.2.start_ns is missing or invalid: missing"
+        );
     }
 
     /// A `trial` record without the keys older bags lack reads with their defaults; a bad
@@ -374,7 +380,10 @@ mod tests {
             ("runs", "6"),
         ]);
         let t = TrialRecord::from_record(&old).unwrap();
-        assert_eq!((t.recorded_runs, t.complete, t.header.source.as_str()), (6, true, ""));
+        assert_eq!(
+            (t.recorded_runs, t.complete, t.header.source.as_str()),
+            (6, true, "")
+        );
         let mut bad = old.clone();
         bad.insert("complete".into(), "maybe".into());
         let e = TrialRecord::from_record(&bad).unwrap_err();

@@ -229,7 +229,15 @@ fn values_outside_their_range_are_refused_with_the_range() {
         assert!(!o.status.success(), "{args:?} was accepted");
         assert!(err.contains(expected), "{args:?}: {err}");
     };
-    let evolve = ["evolve", "--task", "tmaze", "--synapse", "unipolar", "--out", out];
+    let evolve = [
+        "evolve",
+        "--task",
+        "tmaze",
+        "--synapse",
+        "unipolar",
+        "--out",
+        out,
+    ];
     for option in ["--stall-s", "--reachable-s"] {
         let mut args = evolve.to_vec();
         args.extend([option, "0"]);

@@ -76,7 +76,10 @@ mod tests {
         let e = Cli::try_parse_from(["snn_controller_node", "run", "--period-ms", "0"])
             .unwrap_err()
             .to_string();
-        assert!(e.contains("--period-ms") && e.contains("expected 1 ms or more"), "{e}");
+        assert!(
+            e.contains("--period-ms") && e.contains("expected 1 ms or more"),
+            "{e}"
+        );
         assert!(Cli::try_parse_from(["snn_controller_node", "run", "--period-ms", "1"]).is_ok());
     }
 

@@ -28,9 +28,9 @@ use graph_runtime::{GraphNode, GraphOptions};
 use graph_tests::graph::{line_with, STARTUP};
 use graph_tests::security::{secured_pair, Keystore};
 use graph_tests::{built_binary, domains, require_loopback_netns};
-use snn_controller_node::genome::Genome;
 use snn_controller_node::action::LowLow;
 use snn_controller_node::controller::Controller;
+use snn_controller_node::genome::Genome;
 use snn_msgs::{
     topics, SensorFrame, SetGenomeRequest, StartTrialRequest, Twist, Vector3, WheelCommand,
 };

@@ -11,8 +11,8 @@ use clap::Args;
 use evolver_node::report::readings::{markdown, parse_screen_csv, Screen, Study};
 
 use super::files::write_atomic;
-use evolver_node::run_folder::{RunFolder, StudyFolder, MANIFEST};
 use super::report::{load, Inputs};
+use evolver_node::run_folder::{RunFolder, StudyFolder, MANIFEST};
 
 /// Arguments of `readings`.
 #[derive(Debug, Args)]

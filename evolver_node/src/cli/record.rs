@@ -138,7 +138,7 @@ pub fn evaluate_recorded_with(
         experiment_seed,
         individual,
         source: source.to_string(),
-        reading: reading.clone(),
+        reading: *reading,
     };
     let mut recorder = BagRecorder::create(dir, info)
         .with_context(|| format!("cannot start bag {}", dir.display()))?;
@@ -199,7 +199,7 @@ pub fn record_from_graph(
         experiment_seed,
         individual,
         source: format!("{source} (from the graph, {})", worker.namespace()),
-        reading: reading.clone(),
+        reading: *reading,
     };
     let reason = || {
         signals
@@ -412,7 +412,7 @@ impl EvolveRecording {
             dir,
             task: ga.task,
             seed: ga.seed,
-            reading: ga.reading.clone(),
+            reading: ga.reading,
             best_so_far: None,
             signals,
             rerun,
@@ -438,12 +438,7 @@ impl EvolveRecording {
     pub fn evaluator<E: Evaluator>(&mut self, inner: E) -> RecordingEvaluator<E> {
         let all = (self.mode == RecordMode::All).then(|| {
             let rerun = std::mem::replace(&mut self.rerun, Rerun::InProcess);
-            (
-                self.dir.clone(),
-                self.signals.clone(),
-                rerun,
-                self.reading.clone(),
-            )
+            (self.dir.clone(), self.signals.clone(), rerun, self.reading)
         });
         RecordingEvaluator { inner, all }
     }

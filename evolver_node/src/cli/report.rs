@@ -102,8 +102,8 @@ pub fn load(dir: &Path) -> anyhow::Result<Inputs> {
         let summary = RunSummary::from_json(&text)
             .with_context(|| format!("{} is not a run summary", path.display()))?;
         let csv = fs::read_to_string(run_dir.generations())?;
-        let curve = parse_generations_csv(&csv)
-            .with_context(|| format!("{}", run_dir.path().display()))?;
+        let curve =
+            parse_generations_csv(&csv).with_context(|| format!("{}", run_dir.path().display()))?;
         let timing = fs::read_to_string(run_dir.timing())
             .ok()
             .and_then(|t| RunTiming::from_json(&t).ok());

@@ -299,10 +299,12 @@ fn state(out: &Path, run: &RunSpec) -> anyhow::Result<String> {
     if is_complete(out, run) {
         return Ok("complete".into());
     }
-    Ok(match holder(&claim_path(&StudyFolder::new(out).runs(), &run.name()))? {
-        Some(h) => format!("claimed by {} ({} s ago)", h.by, h.age.as_secs()),
-        None => "todo".into(),
-    })
+    Ok(
+        match holder(&claim_path(&StudyFolder::new(out).runs(), &run.name()))? {
+            Some(h) => format!("claimed by {} ({} s ago)", h.by, h.age.as_secs()),
+            None => "todo".into(),
+        },
+    )
 }
 
 /// `--list`: the selected part of the plan with each run's state; creates nothing.

@@ -21,10 +21,10 @@ use indicatif::{ProgressBar, ProgressStyle};
 use snn_controller_node::genome::Genome;
 
 use super::super::evolve::write_results;
-use evolver_node::run_folder::{RunTiming, StudyFolder};
 use super::super::record::SignalStop;
 use super::claim::{claim_path, clear_left_over, try_claim, Attempt, Claim, ClaimTimes, Owner};
 use super::{cost, is_complete, list, open_replication, ReplicateConfig};
+use evolver_node::run_folder::{RunTiming, StudyFolder};
 
 /// How often a run another process holds is looked at again (at most; the heartbeat when
 /// that is shorter): a stat of two files.
