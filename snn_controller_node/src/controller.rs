@@ -15,13 +15,13 @@
 //! use snn_controller_node::action::LowLow;
 //! use snn_controller_node::controller::Controller;
 //! use snn_controller_node::genome::Genome;
-//! let genome = Genome::from_json(r#"{"version":1,"synapse":"unipolar","hidden":[],
-//!     "connections":[{"from":"i0","to":"o0","weight":1.0}],
+//! let genome = Genome::from_json(r#"{"version":1,"synapse":"unipolar","hidden":[{"excitatory":true}],
+//!     "connections":[{"from":"i0","to":"h0","weight":1.0},{"from":"h0","to":"o0","weight":1.0}],
 //!     "rates":{"mu":0,"tau":0,"omega":0,"psi":0}}"#).unwrap();
 //! let mut c = Controller::new(&genome, LowLow::Forward);
 //! let step = c.step(&[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
 //! assert_eq!(step.report.action.as_str(), "left");
-//! assert_eq!(step.wheels, (1.425, 2.85));
+//! assert_eq!(step.wheels, (1.425, 2.85)); // left: the left wheel at half speed
 //! ```
 
 use crate::action::{Drive, LowLow, WHEEL_SPEED_MAX};

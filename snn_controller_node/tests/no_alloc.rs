@@ -3,8 +3,10 @@
 //! a network is built, thousands of robot steps of every synapse type, in input regimes
 //! that make weights change (unipolar toggles, bipolar steps), must make no allocation.
 //!
-//! One test function only: the allocator counts every thread of the process, so no other
-//! test may run beside it.
+//! The allocator counts every thread of the process, so this is a test without the harness
+//! (`harness = false` in Cargo.toml: `main` below, one thread): libtest's own thread
+//! allocates while a test runs (it prints the test's name), and made the count fail at
+//! random, 2 runs in 12, with 4 allocations in the first window.
 
 use std::alloc::System;
 
@@ -45,7 +47,11 @@ fn genome(synapse: SynapseType, hidden: usize, seed: u64) -> Genome {
     }
 }
 
-#[test]
+fn main() {
+    robot_step_makes_no_allocation();
+    println!("no_alloc: 1 passed, 0 failed");
+}
+
 fn robot_step_makes_no_allocation() {
     // 9 hidden, 3 and 16 with the neuron-major kernel (`new_small`, ≤ 64 neurons) and
     // with the general one (`new_wide`: 2, 1 and 5 bitset words, the last the generic
