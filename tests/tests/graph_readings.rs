@@ -5,7 +5,8 @@
 //! mapping reaches the controller with the genome (`SetGenome.low_low`), the arena's options
 //! reach the simulator with the trial (`StartTrial.reading`), and the retests and "solved"
 //! follow the reading in the evolver. The test also checks that each arena and controller
-//! reading changed the trial (so the reading really travelled).
+//! reading changed the trial (so the reading really travelled). The sim re-sends frames
+//! after 2 ms, so re-sent frames cross run boundaries.
 //!
 //! Real processes, inside a loopback-only namespace (scripts/in-netns.sh); needs the workspace
 //! binaries built (the release ones are used when present).
@@ -49,10 +50,17 @@ fn every_reading_gives_the_same_trial_over_the_graph_as_in_process() {
     if let Err(e) = require_loopback_netns() {
         panic!("{e}");
     }
+    // `--resend-ms 2`: the sim sends a frame again whenever its answer is 2 ms late, which
+    // under load is many steps, so re-sends meet run boundaries. A copy of a run's last
+    // frame that the controller took after the next run's set_genome (the node's select!
+    // picks either when both wait) stepped the new network one step ahead; that fits the
+    // one failure seen (retest 1 of the spec trial: 2835 steps over the graph, 3205 in
+    // process, at load 18). The controller now drops such a copy
+    // (`FrameOutcome::LateDuplicate`).
     let (_sim, _ctl) = pair(
         DOMAIN,
         "/w0",
-        &["--topics", "frame"],
+        &["--topics", "frame", "--resend-ms", "2"],
         &["--topics", "frame"],
     )
     .unwrap();

@@ -31,7 +31,7 @@ use snn_msgs::{
 };
 
 use snn_controller_node::messages::StandardInput;
-use state::{Answer, NodeState, INPUT_TOPICS};
+use state::{Answer, FrameOutcome, NodeState, INPUT_TOPICS};
 
 /// Where the network's inputs come from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -203,16 +203,22 @@ pub fn run(
             match event {
                 Event::Shutdown => break,
                 Event::Frame(frame) if !standard => match controller.on_frame(&frame) {
-                    Some((answer, clamped)) => {
+                    FrameOutcome::Answered(answer, clamped) => {
                         clamped.iter().for_each(|name| {
                             warned.clamped(name, &"reading NaN or outside [0, 1]: clamped")
                         });
                         out.send(answer, true)?;
                         answered += 1;
                     }
-                    None => tracing::warn!(
+                    FrameOutcome::NoGenome => tracing::warn!(
                         step = frame.step,
                         "sensor_frame before any genome: not answered"
+                    ),
+                    FrameOutcome::LateDuplicate => tracing::info!(
+                        trial_id = frame.trial_id,
+                        step = frame.step,
+                        "sensor_frame repeats the last frame answered before set_genome/reset: \
+                         a late re-send, dropped (a new trial needs a new trial_id)"
                     ),
                 },
                 Event::Frame(_) => {}

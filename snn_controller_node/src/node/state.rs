@@ -27,6 +27,24 @@ struct Loaded {
 /// Everything one robot step sends out (wheel_cmd, cmd_vel, network_activity).
 pub type Answer = ControllerMessages;
 
+/// What [`NodeState::on_frame`] did with a frame.
+#[derive(Debug)]
+pub enum FrameOutcome {
+    /// The frame was stepped (or was a repeat of the last one and got its answer again):
+    /// send the answer; the named inputs had to be clamped.
+    Answered(Answer, Vec<&'static str>),
+    /// No genome is loaded yet.
+    NoGenome,
+    /// The frame repeats the last one answered before `set_genome`/`reset`: the simulator
+    /// re-sent it while its answer was late, and DDS delivered the copy after the service
+    /// request (another participant, so no order between them). Stepping it would run the
+    /// new network one step ahead of its trial. A client gives every new trial a new trial
+    /// id, so a real frame of the new trial never has this key; should one do (a second
+    /// `set_genome` or `reset` came with nothing but dropped frames in between), the key is
+    /// forgotten at that second request.
+    LateDuplicate,
+}
+
 /// The names of the six standard inputs, in MODEL.md §1 order.
 pub const INPUT_TOPICS: [&str; 6] = [
     topics::LIGHT_TOPICS[0].name(),
@@ -45,6 +63,13 @@ pub struct NodeState {
     /// (the sim re-sends when an answer is late) gets the same answer, the network is not
     /// stepped twice.
     last: Option<((u32, u64), Answer)>,
+    /// (trial id, step) of the last frame answered before the latest `set_genome` or
+    /// `reset`: a copy of it that comes after is a late re-send of the trial that ended, and
+    /// it is dropped so that it cannot step the new network (see [`FrameOutcome`]).
+    retired: Option<(u32, u64)>,
+    /// Frames were dropped as late re-sends since the latest `set_genome` or `reset`, and
+    /// none was stepped.
+    dropped_since_reset: bool,
     /// Standard mode: the latest reading of each input (§1 order; lux, then metres).
     latest: [Option<f64>; 6],
     /// Standard mode: robot steps run since the last reset.
@@ -156,20 +181,37 @@ impl NodeState {
     }
 
     fn after_reset(&mut self) {
+        self.retired = match (self.dropped_since_reset, &self.last) {
+            (false, Some((key, _))) => Some(*key),
+            (false, None) => self.retired,
+            (true, _) => None,
+        };
+        self.dropped_since_reset = false;
         self.last = None;
         self.standard_steps = 0;
     }
 
-    /// Frame mode: the answer to `frame`, and which inputs had to be clamped. `None` when no
-    /// genome is loaded. A frame equal in (trial id, step) to the last one gets the same answer.
-    pub fn on_frame(&mut self, frame: &SensorFrame) -> Option<(Answer, Vec<&'static str>)> {
+    /// Frame mode: the answer to `frame`, and which inputs had to be clamped. A frame equal
+    /// in (trial id, step) to the last one gets the same answer; one equal to the last frame
+    /// answered before `set_genome`/`reset` is dropped ([`FrameOutcome::LateDuplicate`]).
+    pub fn on_frame(&mut self, frame: &SensorFrame) -> FrameOutcome {
         let key = (frame.trial_id, frame.step);
         if let Some((k, a)) = &self.last {
             if *k == key {
-                return Some((a.clone(), Vec::new()));
+                return FrameOutcome::Answered(a.clone(), Vec::new());
             }
         }
-        let loaded = self.loaded.as_mut()?;
+        if self.retired == Some(key) {
+            self.dropped_since_reset = true;
+            return FrameOutcome::LateDuplicate;
+        }
+        let Some(loaded) = self.loaded.as_mut() else {
+            return FrameOutcome::NoGenome;
+        };
+        // A frame of another key: every late copy of the retired one came before it (one
+        // writer's samples arrive in order).
+        self.retired = None;
+        self.dropped_since_reset = false;
         if loaded.trial != Some(frame.trial_id) {
             loaded.controller.new_trial();
             loaded.trial = Some(frame.trial_id);
@@ -190,7 +232,7 @@ impl NodeState {
             frame.header.stamp.to_nanos(),
         );
         self.last = Some((key, a.clone()));
-        Some((a, clamped))
+        FrameOutcome::Answered(a, clamped)
     }
 
     /// Standard mode: the latest reading of input `index` (§1 order: ls0, ls2, ls5 in lux,
@@ -244,6 +286,13 @@ mod tests {
         }
     }
 
+    fn answered(outcome: FrameOutcome) -> (Answer, Vec<&'static str>) {
+        match outcome {
+            FrameOutcome::Answered(a, clamped) => (a, clamped),
+            other => panic!("not answered: {other:?}"),
+        }
+    }
+
     fn frame(step: u64, light0: f64) -> SensorFrame {
         SensorFrame {
             step,
@@ -253,17 +302,24 @@ mod tests {
         }
     }
 
+    fn in_trial(trial_id: u32, f: SensorFrame) -> SensorFrame {
+        SensorFrame { trial_id, ..f }
+    }
+
     /// The network doc example of MODEL.md §3–§4: light0 = 1 drives o0 high, o1 has no
     /// input → Left: wheels (v_max/2, v_max), v_max = 2.85.
     #[test]
     fn a_frame_is_answered_with_wheels_twist_and_activity_of_that_step() {
         let mut c = NodeState::default();
-        assert!(c.on_frame(&frame(0, 1.0)).is_none(), "no genome yet");
+        assert!(
+            matches!(c.on_frame(&frame(0, 1.0)), FrameOutcome::NoGenome),
+            "no genome yet"
+        );
         assert!(
             c.set_genome(&req(&genome_json("unipolar"), "unipolar"))
                 .accepted
         );
-        let (a, clamped) = c.on_frame(&frame(0, 1.0)).unwrap();
+        let (a, clamped) = answered(c.on_frame(&frame(0, 1.0)));
         assert!(clamped.is_empty());
         assert_eq!(
             (a.wheel_cmd.step, a.wheel_cmd.left, a.wheel_cmd.right),
@@ -289,18 +345,22 @@ mod tests {
         };
         let wheels = |a: Answer| (a.wheel_cmd.left, a.wheel_cmd.right);
         assert!(c.set_genome(&with("")).accepted);
-        assert_eq!(wheels(c.on_frame(&frame(0, 0.0)).unwrap().0), (2.85, 2.85));
+        assert_eq!(wheels(answered(c.on_frame(&frame(0, 0.0))).0), (2.85, 2.85));
         let resp = c.set_genome(&with("stop"));
         assert!(resp.accepted && resp.message.contains("stop"), "{resp:?}");
-        assert_eq!(wheels(c.on_frame(&frame(0, 0.0)).unwrap().0), (0.0, 0.0));
+        // Every run is a new trial with a new trial id (a repeat of trial 1's last frame
+        // would be taken as a late re-send).
+        assert_eq!(
+            wheels(answered(c.on_frame(&in_trial(2, frame(0, 0.0)))).0),
+            (0.0, 0.0)
+        );
         assert!(c.set_genome(&with("keep")).accepted);
-        assert_eq!(wheels(c.on_frame(&frame(0, 1.0)).unwrap().0), (1.425, 2.85));
-        assert_eq!(wheels(c.on_frame(&frame(1, 0.0)).unwrap().0), (1.425, 2.85));
-        let next_trial = SensorFrame {
-            trial_id: 2,
-            ..frame(0, 0.0)
+        let keep = |c: &mut NodeState, trial, step, light0| {
+            wheels(answered(c.on_frame(&in_trial(trial, frame(step, light0)))).0)
         };
-        assert_eq!(wheels(c.on_frame(&next_trial).unwrap().0), (0.0, 0.0));
+        assert_eq!(keep(&mut c, 3, 0, 1.0), (1.425, 2.85));
+        assert_eq!(keep(&mut c, 3, 1, 0.0), (1.425, 2.85));
+        assert_eq!(keep(&mut c, 4, 0, 0.0), (0.0, 0.0));
         let id = c.genome_id().unwrap().to_owned();
         let bad = c.set_genome(&with("halt"));
         assert!(
@@ -314,17 +374,63 @@ mod tests {
     fn a_repeated_frame_gets_the_cached_answer_without_stepping_again() {
         let mut c = NodeState::default();
         c.set_genome(&req(&genome_json("bipolar"), "bipolar"));
-        let first = c.on_frame(&frame(0, 1.0)).unwrap().0;
-        let again = c.on_frame(&frame(0, 1.0)).unwrap().0;
+        let first = answered(c.on_frame(&frame(0, 1.0))).0;
+        let again = answered(c.on_frame(&frame(0, 1.0))).0;
         assert_eq!(first, again);
         let mut fresh = NodeState::default();
         fresh.set_genome(&req(&genome_json("bipolar"), "bipolar"));
         fresh.on_frame(&frame(0, 1.0));
         // step 1 after a duplicate equals step 1 of a controller that never saw the duplicate
         assert_eq!(
-            c.on_frame(&frame(1, 0.5)).unwrap().0,
-            fresh.on_frame(&frame(1, 0.5)).unwrap().0
+            answered(c.on_frame(&frame(1, 0.5))).0,
+            answered(fresh.on_frame(&frame(1, 0.5))).0
         );
+    }
+
+    /// The lock-step flake of graph_readings: a re-send of run r's last frame delivered after
+    /// run r+1's set_genome stepped the new network once before its step 0. Such a copy is
+    /// dropped; the next run is then step for step a fresh controller's. A second set_genome
+    /// with only dropped frames in between forgets the key (a client that reused the id).
+    #[test]
+    fn a_late_copy_of_the_last_frame_before_set_genome_does_not_step_the_new_network() {
+        let genome = req(&genome_json("bipolar"), "bipolar");
+        let mut c = NodeState::default();
+        c.set_genome(&genome);
+        answered(c.on_frame(&frame(0, 1.0)));
+        answered(c.on_frame(&frame(1, 0.7)));
+        c.set_genome(&genome);
+        assert!(matches!(
+            c.on_frame(&frame(1, 0.7)),
+            FrameOutcome::LateDuplicate
+        ));
+        assert!(matches!(
+            c.on_frame(&frame(1, 0.7)),
+            FrameOutcome::LateDuplicate
+        ));
+        let mut fresh = NodeState::default();
+        fresh.set_genome(&genome);
+        for (step, light0) in [(0, 0.9), (1, 0.2), (2, 1.0)] {
+            assert_eq!(
+                answered(c.on_frame(&in_trial(2, frame(step, light0)))).0,
+                answered(fresh.on_frame(&in_trial(2, frame(step, light0)))).0,
+                "step {step}"
+            );
+        }
+        // Retired again at the next set_genome, even after a run with drops in it.
+        c.set_genome(&genome);
+        assert!(matches!(
+            c.on_frame(&in_trial(2, frame(2, 1.0))),
+            FrameOutcome::LateDuplicate
+        ));
+        // A client that reuses the key: dropped until its next set_genome, then stepped.
+        c.set_genome(&genome);
+        answered(c.on_frame(&in_trial(2, frame(2, 1.0))));
+        // `reset` retires the same way.
+        c.reset().unwrap();
+        assert!(matches!(
+            c.on_frame(&in_trial(2, frame(2, 1.0))),
+            FrameOutcome::LateDuplicate
+        ));
     }
 
     #[test]
@@ -360,7 +466,7 @@ mod tests {
         c.set_genome(&req(&genome_json("constant"), "constant"));
         let mut f = frame(0, f64::NAN);
         f.ir = [2.0, -1.0, 0.5];
-        let (_, clamped) = c.on_frame(&f).unwrap();
+        let (_, clamped) = answered(c.on_frame(&f));
         assert_eq!(clamped, ["ls0", "ps0", "ps2"]);
         for k in 0..6 {
             c.on_reading(k, if k == 0 { f64::NAN } else { 0.01 });
