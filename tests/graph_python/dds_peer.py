@@ -21,6 +21,18 @@ and the step of every snn_msgs/NetworkActivity on rt/NS/network_activity. Prints
 first step comes after the match), then {"cmd_vel": [[linear.x, angular.z], ...], "steps": [...]}
 once --count commands came.
 Usage: dds_peer.py --robot --domain 64 --namespace w0 --ranges 0.02,nan,5 --lux 100,2000,0 [--count 40]
+
+Intruder mode (`--intruder`): a participant without DDS Security credentials in namespace NS,
+as rclpy on rmw_cyclonedds would be, for --seconds: it calls set_genome with --genome (the
+rmw_cyclonedds request layout: 8 bytes of client GUID and the sequence number before the
+request, on rq/NS/snn_controller/set_genomeRequest; replies on
+rr/NS/snn_controller/set_genomeReply), publishes snn_msgs/SensorFrame on rt/NS/sensor_frame
+(trial id and header.stamp.sec 4242, so an answer to it is known by its stamp), and forges
+snn_msgs/WheelCommand on rt/NS/wheel_cmd and geometry_msgs/Twist on rt/NS/cmd_vel for every
+step number. Prints one JSON line: the most endpoints of other participants each of its
+writers and readers ever matched, the set_genome replies it got, and how many wheel_cmd
+answers to its own frames it saw.
+Usage: dds_peer.py --intruder --domain 105 --namespace w0 --genome G.json [--seconds 4]
 """
 
 import argparse
@@ -103,7 +115,51 @@ class NetworkActivity(IdlStruct, typename="snn_msgs::msg::dds_::NetworkActivity_
     lrs_synapses: t.uint32
 
 
+@dataclass
+class SensorFrame(IdlStruct, typename="snn_msgs::msg::dds_::SensorFrame_"):
+    header: Header
+    step: t.uint64
+    trial_id: t.uint32
+    phase: t.uint8
+    light: t.array[t.float64, 3]
+    ir: t.array[t.float64, 3]
+    bump_left: bool
+    bump_right: bool
+
+
+@dataclass
+class WheelCommand(IdlStruct, typename="snn_msgs::msg::dds_::WheelCommand_"):
+    header: Header
+    step: t.uint64
+    left: t.float64
+    right: t.float64
+    action: str
+
+
+@dataclass
+class SetGenomeRequest(IdlStruct, typename="snn_msgs::srv::dds_::SetGenome_Request_"):
+    """rmw_cyclonedds' request header (the client GUID's last 8 bytes, the sequence number as
+    high and low halves), then snn_msgs/srv/SetGenome's request."""
+    client_guid: t.array[t.uint8, 8]
+    sequence_high: t.int32
+    sequence_low: t.uint32
+    genome_json: str
+    synapse_type: str
+    low_low: str
+
+
+@dataclass
+class SetGenomeReply(IdlStruct, typename="snn_msgs::srv::dds_::SetGenome_Response_"):
+    client_guid: t.array[t.uint8, 8]
+    sequence_high: t.int32
+    sequence_low: t.uint32
+    accepted: bool
+    message: str
+    genome_id: str
+
+
 RESEND_S = 0.2
+INTRUDER_STAMP = 4242
 
 
 def as_float32(x):
@@ -158,12 +214,66 @@ def robot(args, qos):
     return 0 if len(commands) >= args.count else 1
 
 
+def intruder(args, qos):
+    """The intruder mode (see the module doc)."""
+    ns = args.namespace.strip("/")
+    genome = open(args.genome, encoding="utf-8").read()
+    # Its own wheel_cmd writer and reader must not match each other: only other participants
+    # count in "matched".
+    qos = Qos(*qos, Policy.IgnoreLocal.Participant)
+    dp = DomainParticipant(args.domain)
+    frames = DataWriter(dp, Topic(dp, f"rt/{ns}/sensor_frame", SensorFrame), qos=qos)
+    wheels = DataWriter(dp, Topic(dp, f"rt/{ns}/wheel_cmd", WheelCommand), qos=qos)
+    twists = DataWriter(dp, Topic(dp, f"rt/{ns}/cmd_vel", Twist), qos=qos)
+    requests = DataWriter(dp, Topic(dp, f"rq/{ns}/snn_controller/set_genomeRequest", SetGenomeRequest), qos=qos)
+    replies = DataReader(dp, Topic(dp, f"rr/{ns}/snn_controller/set_genomeReply", SetGenomeReply), qos=qos)
+    answers = DataReader(dp, Topic(dp, f"rt/{ns}/wheel_cmd", WheelCommand), qos=qos)
+    writers = {"sensor_frame": frames, "wheel_cmd": wheels, "cmd_vel": twists, "set_genome_request": requests}
+    readers = {"set_genome_reply": replies, "wheel_cmd": answers}
+    matched = {f"writer {k}": 0 for k in writers} | {f"reader {k}": 0 for k in readers}
+    guid = list(os.getpid().to_bytes(4, "little") + b"intr")
+    got_replies, answered_frames, sent = [], 0, {"frames": 0, "wheel_cmd": 0, "cmd_vel": 0, "set_genome": 0}
+    step, seq = 0, 0
+    start = time.monotonic()
+    next_request = start
+    while time.monotonic() - start < args.seconds:
+        for k, w in writers.items():
+            matched[f"writer {k}"] = max(matched[f"writer {k}"], w.get_publication_matched_status().current_count)
+        for k, r in readers.items():
+            matched[f"reader {k}"] = max(matched[f"reader {k}"], r.get_subscription_matched_status().current_count)
+        stamp = Header(Time(INTRUDER_STAMP, 0), "intruder")
+        frames.write(SensorFrame(stamp, step, INTRUDER_STAMP, 0, [0.5, 0.5, 0.5], [0.1, 0.1, 0.1], False, False))
+        wheels.write(WheelCommand(Header(Time(0, 0), ""), step, 1.0, -1.0, "forged"))
+        twists.write(Twist(Vector3(0.0, 0.0, 0.0), Vector3(0.0, 0.0, 3.0)))
+        sent["frames"] += 1
+        sent["wheel_cmd"] += 1
+        sent["cmd_vel"] += 1
+        if time.monotonic() >= next_request:
+            seq += 1
+            requests.write(SetGenomeRequest(guid, 0, seq, genome, args.synapse, ""))
+            sent["set_genome"] += 1
+            next_request = time.monotonic() + 0.2
+        for r in replies.take(N=16):
+            got_replies.append({"accepted": bool(r.accepted), "message": r.message})
+        answered_frames += sum(1 for a in answers.take(N=64) if a.header.stamp.sec == INTRUDER_STAMP)
+        step = (step + 1) % 4000
+        time.sleep(0.002)
+    report = {"seconds": args.seconds, "sent": sent, "matched": matched, "set_genome_replies": got_replies,
+              "frames_answered": answered_frames}
+    print(json.dumps(report), flush=True)
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--domain", type=int, required=True)
     ap.add_argument("--count", type=int, default=20)
     ap.add_argument("--timeout", type=float, default=20.0)
     ap.add_argument("--robot", action="store_true", help="robot mode against a standard-mode controller")
+    ap.add_argument("--intruder", action="store_true", help="an uncredentialed participant against a worker pair")
+    ap.add_argument("--genome", help="intruder: the genome JSON file its set_genome sends")
+    ap.add_argument("--synapse", default="unipolar", help="intruder: set_genome's synapse_type")
+    ap.add_argument("--seconds", type=float, default=4.0, help="intruder: how long it sends")
     ap.add_argument("--namespace", default="/")
     ap.add_argument("--ranges", default="0.02,0.05,0.07", help="ps0,ps2,ps5 in metres")
     ap.add_argument("--lux", default="100,200,300", help="ls0,ls2,ls5 in lux")
@@ -173,6 +283,10 @@ def main():
               Policy.History.KeepLast(10))
     if args.robot:
         return robot(args, qos)
+    if args.intruder:
+        if not args.genome:
+            ap.error("--intruder needs --genome")
+        return intruder(args, qos)
     start = time.monotonic()
     deadline = start + args.timeout
     dp = DomainParticipant(args.domain)

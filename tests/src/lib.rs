@@ -70,4 +70,6 @@ pub mod domains {
     pub const SECURE_PYTHON: u16 = 105;
     /// DDS Security: lock-step bench with and without security.
     pub const SECURE_BENCH: u16 = 106;
+    /// DDS Security: the Python Cyclone DDS peer against an unsecured pair (the control).
+    pub const SECURE_PYTHON_CONTROL: u16 = 107;
 }
