@@ -7,6 +7,35 @@ use std::process::{Child, Command, ExitStatus, Stdio};
 use std::sync::mpsc::{self, Receiver, RecvTimeoutError};
 use std::time::{Duration, Instant};
 
+/// The threads of process `pid` as `name state wchan` (from /proc; `R` running, `S`
+/// sleeping, `D` in the kernel; wchan is the kernel function a sleeping thread waits in),
+/// `;`-separated, for a timeout's message. Empty where /proc cannot be read.
+pub fn thread_states(pid: u32) -> String {
+    let Ok(tasks) = std::fs::read_dir(format!("/proc/{pid}/task")) else {
+        return String::new();
+    };
+    let mut threads: Vec<String> = tasks
+        .flatten()
+        .map(|task| {
+            let read = |file: &str| {
+                std::fs::read_to_string(task.path().join(file))
+                    .map(|s| s.trim().to_owned())
+                    .unwrap_or_default()
+            };
+            // stat: "tid (comm) state …"; comm may hold spaces, so split after the ')'.
+            let stat = read("stat");
+            let state = stat
+                .rsplit_once(')')
+                .and_then(|(_, rest)| rest.split_whitespace().next())
+                .unwrap_or("?")
+                .to_owned();
+            format!("{} {state} {}", read("comm"), read("wchan"))
+        })
+        .collect();
+    threads.sort();
+    threads.join("; ")
+}
+
 /// What went wrong with a child process.
 #[derive(Debug, thiserror::Error)]
 pub enum ProcError {
@@ -29,7 +58,7 @@ pub enum ProcError {
         reason: String,
     },
     /// No line (or no exit) within the time allowed.
-    #[error("{name}: nothing within {seconds} s while waiting for {waiting_for}")]
+    #[error("{name}: nothing within {seconds} s while waiting for {waiting_for}; its threads then: {threads}")]
     Timeout {
         /// The process' name.
         name: String,
@@ -37,6 +66,9 @@ pub enum ProcError {
         seconds: f64,
         /// What was awaited.
         waiting_for: &'static str,
+        /// Each thread's name, state and kernel wait channel at the timeout
+        /// ([`thread_states`]): tells a process stuck waiting from one busy computing.
+        threads: String,
     },
     /// stdout closed before a line came.
     #[error("{name} closed its stdout (exited?) while a line was expected")]
@@ -182,6 +214,7 @@ impl Proc {
                     name: self.name.clone(),
                     seconds: timeout.as_secs_f64(),
                     waiting_for,
+                    threads: thread_states(self.child.id()),
                 })
             }
             Err(RecvTimeoutError::Disconnected) => {
@@ -233,6 +266,7 @@ impl Proc {
                         name: self.name.clone(),
                         seconds: timeout.as_secs_f64(),
                         waiting_for: "exit",
+                        threads: thread_states(self.child.id()),
                     })
                 }
                 Err(e) => {
@@ -253,5 +287,25 @@ impl Drop for Proc {
             let _ = self.child.kill();
             let _ = self.child.wait();
         }
+    }
+}
+
+#[cfg(test)]
+mod thread_state_tests {
+    use super::thread_states;
+
+    #[test]
+    fn thread_states_lists_every_thread_with_its_state() {
+        let here = thread_states(std::process::id());
+        let threads: Vec<&str> = here.split("; ").collect();
+        assert!(!here.is_empty() && !threads.is_empty(), "{here}");
+        for t in threads {
+            let state = t.split(' ').nth(1).unwrap_or_default();
+            assert!(
+                ["R", "S", "D", "T", "t", "Z", "I"].contains(&state),
+                "{t} in {here}"
+            );
+        }
+        assert_eq!(thread_states(u32::MAX), "", "no such process");
     }
 }
