@@ -13,7 +13,7 @@ mod screen;
 mod trial;
 
 use clap::{Parser, Subcommand};
-use evolver_node::reading::Reading;
+use evolver::reading::Reading;
 
 /// `--reading`: the paper's open choices (docs/model-notes/readings.md).
 #[derive(Debug, Clone, clap::Args)]

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use evolver_node::replay::{check, Outcome, RecordedTrial};
+use evolver_record::replay::{check, Outcome, RecordedTrial};
 
 const BIN: &str = env!("CARGO_BIN_EXE_evolver_node");
 const TIMEOUT: Duration = Duration::from_secs(600);

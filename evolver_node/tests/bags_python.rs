@@ -9,11 +9,11 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use arena_sim_node::{Observation, Task, TrialStatus};
-use evolver_node::bag_recorder::{BagRecorder, TrialInfo};
-use evolver_node::recorder::{Recorder, RunStart, StepRecord, VecRecorder};
-use evolver_node::runner::{evaluate, RunResult};
-use evolver_node::seeds::experiment_rng;
-use evolver_node::EvolverError;
+use evolver::recorder::{Recorder, RunStart, StepRecord, VecRecorder};
+use evolver::runner::{evaluate, RunResult};
+use evolver::seeds::experiment_rng;
+use evolver::EvolverError;
+use evolver_record::bag_recorder::{BagRecorder, TrialInfo};
 use serde_json::Value;
 use snn_controller_node::genome::SynapseType;
 use snn_controller_node::messages::controller_messages;
@@ -69,8 +69,7 @@ fn f(v: &Value) -> f64 {
 /// the final trial_status is done with the run fitness 8000, which the metadata repeats.
 #[test]
 fn trial_bag_reads_back_in_rosbags_and_mcap_ros2_as_the_trial_ran() {
-    let genome =
-        evolver_node::mutation::random_genome(SynapseType::Unipolar, &mut experiment_rng(4));
+    let genome = evolver::mutation::random_genome(SynapseType::Unipolar, &mut experiment_rng(4));
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("trial");
     let info = TrialInfo {
@@ -79,7 +78,7 @@ fn trial_bag_reads_back_in_rosbags_and_mcap_ros2_as_the_trial_ran() {
         experiment_seed: 9,
         individual: 1,
         source: "test".into(),
-        reading: evolver_node::reading::Reading::spec(),
+        reading: evolver::reading::Reading::spec(),
     };
     let mut bag = BagRecorder::create(&dir, info).unwrap();
     let mut vec = VecRecorder::default();

@@ -5,9 +5,9 @@
 
 use std::error::Error;
 
-use evolver_node::error::Chain;
-use evolver_node::replay::{RecordedTrial, ReplayError};
-use evolver_node::EvolverError;
+use evolver::error::Chain;
+use evolver::EvolverError;
+use evolver_record::replay::{RecordedTrial, ReplayError};
 use snn_controller_node::genome::Genome;
 
 /// Each link's message must not contain the next one's; returns the chain as printed.

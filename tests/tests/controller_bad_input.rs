@@ -13,8 +13,8 @@
 use std::time::{Duration, Instant};
 
 use arena_sim_node::Task;
-use evolver_node::recorder::{RunStart, VecRecorder};
-use evolver_node::runner::run_trial;
+use evolver::recorder::{RunStart, VecRecorder};
+use evolver::runner::run_trial;
 use futures::{FutureExt, StreamExt};
 use graph_runtime::service::{call_idempotent, Resend};
 use graph_runtime::{GraphNode, GraphOptions};
@@ -44,7 +44,7 @@ async fn within<T>(limit: Duration, fut: impl std::future::Future<Output = T>) -
 }
 
 /// `fut()` made afresh every 250 ms until it resolves (ros2-client's match waits can miss an
-/// event, see evolver_node::graph::worker), at most `STARTUP`.
+/// event, see evolver_graph::worker), at most `STARTUP`.
 async fn settle<F: std::future::Future<Output = ()>>(what: &str, fut: impl Fn() -> F) {
     let deadline = Instant::now() + STARTUP;
     while within(Duration::from_millis(250), fut()).await.is_none() {

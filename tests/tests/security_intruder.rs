@@ -20,8 +20,8 @@ use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use arena_sim_node::Task;
-use evolver_node::recorder::{RunStart, VecRecorder};
-use evolver_node::runner::run_trial;
+use evolver::recorder::{RunStart, VecRecorder};
+use evolver::runner::run_trial;
 use futures::FutureExt;
 use graph_runtime::service::{call_idempotent, Resend};
 use graph_runtime::{GraphNode, GraphOptions};

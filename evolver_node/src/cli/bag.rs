@@ -3,13 +3,13 @@
 //! inside a record) or a bag whose `.mcap` file was cut readable again: every complete
 //! chunk kept ([`snn_bag::recover`]), metadata.yaml written from what is there, and for a
 //! trial bag the `trial`/`runs` records with `complete = false`
-//! ([`evolver_node::bag_recovery`]). Prints what it kept, as JSON.
+//! ([`evolver_record::bag_recovery`]). Prints what it kept, as JSON.
 
 use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::{Args, Subcommand};
-use evolver_node::bag_recovery::{trial_records, TrialRecords};
+use evolver_record::bag_recovery::{trial_records, TrialRecords};
 use snn_bag::recover::{locate, salvage, write_recovered};
 
 /// Arguments of `bag`.

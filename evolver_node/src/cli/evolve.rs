@@ -5,18 +5,18 @@ use std::path::{Path, PathBuf};
 
 use arena_sim_node::Task;
 use clap::Args;
-use evolver_node::evaluator::{Evaluator, InProcess};
-use evolver_node::ga::{default_generations, Ga, GaConfig};
-use evolver_node::mutation::NodeRule;
-use evolver_node::run_folder::{RunFolder, RunSummary, RunTiming};
-use evolver_node::stats::{GenerationStats, GENERATIONS_CSV_HEADER};
+use evolver::evaluator::{Evaluator, InProcess};
+use evolver::ga::{default_generations, Ga, GaConfig};
+use evolver::mutation::NodeRule;
+use evolver::run_folder::{RunFolder, RunSummary, RunTiming};
+use evolver::stats::{GenerationStats, GENERATIONS_CSV_HEADER};
 use indicatif::{ProgressBar, ProgressStyle};
 use snn_controller_node::genome::SynapseType;
 
 use super::files::{prepare_out_dir, write_atomic};
 use super::record::{EvolveRecording, RecordMode, Rerun};
 use super::ReadingArgs;
-use evolver_node::reading::Reading;
+use evolver::reading::Reading;
 
 /// Where evaluations run: `--backend inprocess` (default) or `--backend graph` over the ROS 2
 /// graph's worker pairs (`--workers /w0,/w1`, graph options as every node takes them).
@@ -52,7 +52,7 @@ impl BackendArgs {
     /// The graph options and worker timeouts of `--backend graph` (logging to stderr set up).
     fn graph_setup(
         &self,
-    ) -> anyhow::Result<(graph_runtime::GraphOptions, evolver_node::graph::Timeouts)> {
+    ) -> anyhow::Result<(graph_runtime::GraphOptions, evolver_graph::Timeouts)> {
         let filter = std::env::var("RUST_LOG")
             .unwrap_or_else(|_| graph_runtime::DEFAULT_LOG_FILTER.to_owned());
         let _ = tracing_subscriber::fmt()
@@ -64,10 +64,10 @@ impl BackendArgs {
             .graph
             .apply(graph_runtime::GraphOptions::new("evolver").with_env(&env));
         let secs = std::time::Duration::from_secs_f64;
-        let timeouts = evolver_node::graph::Timeouts {
+        let timeouts = evolver_graph::Timeouts {
             stall: secs(self.stall_s),
             reachable: secs(self.reachable_s),
-            ..evolver_node::graph::Timeouts::default()
+            ..evolver_graph::Timeouts::default()
         };
         Ok((opts, timeouts))
     }
@@ -79,7 +79,7 @@ impl BackendArgs {
             Backend::Graph => {
                 let (opts, timeouts) = self.graph_setup()?;
                 Ok(Box::new(
-                    evolver_node::graph::GraphEvaluator::connect(&opts, &self.workers, timeouts)?
+                    evolver_graph::GraphEvaluator::connect(&opts, &self.workers, timeouts)?
                         .with_reading(*reading),
                 ))
             }
@@ -88,11 +88,11 @@ impl BackendArgs {
 
     /// The first worker pair of `--workers`, connected as node `node_name` (graph recording
     /// uses one pair).
-    pub fn first_worker(&self, node_name: &str) -> anyhow::Result<evolver_node::graph::Worker> {
+    pub fn first_worker(&self, node_name: &str) -> anyhow::Result<evolver_graph::Worker> {
         let (mut opts, timeouts) = self.graph_setup()?;
         opts.name = node_name.to_owned();
         let ns = self.workers.first().map_or("/", String::as_str);
-        evolver_node::graph::Worker::connect(&opts, ns, timeouts).map_err(anyhow::Error::msg)
+        evolver_graph::Worker::connect(&opts, ns, timeouts).map_err(anyhow::Error::msg)
     }
 }
 

@@ -1,5 +1,5 @@
 //! `evolver_node readings`: READINGS.md, the paper's claims under each reading side by side
-//! ([`evolver_node::report::readings`]). Reads the `spec` study, every study folder under
+//! ([`evolver_report::readings`]). Reads the `spec` study, every study folder under
 //! `--studies` (a folder holding a `replicate` manifest) and the screen's CSV, and writes one
 //! markdown file. Unfinished studies are included with their run counts.
 
@@ -8,11 +8,11 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
 use clap::Args;
-use evolver_node::report::readings::{markdown, parse_screen_csv, Screen, Study};
+use evolver_report::readings::{markdown, parse_screen_csv, Screen, Study};
 
 use super::files::write_atomic;
 use super::report::{load, Inputs};
-use evolver_node::run_folder::{RunFolder, StudyFolder, MANIFEST};
+use evolver::run_folder::{RunFolder, StudyFolder, MANIFEST};
 
 /// Arguments of `readings`.
 #[derive(Debug, Args)]

@@ -18,12 +18,12 @@ use std::sync::Arc;
 
 use anyhow::{bail, Context};
 use arena_sim_node::Task;
-use evolver_node::bag_recorder::{BagRecorder, TrialInfo};
-use evolver_node::evaluator::{Evaluator, Job};
-use evolver_node::ga::{better, Ga, GaConfig};
-use evolver_node::reading::Reading;
-use evolver_node::runner::{evaluate_in, Evaluation};
-use evolver_node::EvolverError;
+use evolver::evaluator::{Evaluator, Job};
+use evolver::ga::{better, Ga, GaConfig};
+use evolver::reading::Reading;
+use evolver::runner::{evaluate_in, Evaluation};
+use evolver::EvolverError;
+use evolver_record::bag_recorder::{BagRecorder, TrialInfo};
 use rayon::prelude::*;
 use signal_hook::consts::{SIGINT, SIGTERM};
 use snn_controller_node::genome::Genome;
@@ -178,12 +178,12 @@ pub fn evaluate_recorded_with(
 }
 
 /// Records the evaluation of `genome` from `worker`'s pair into the bag folder `dir` (see
-/// `evolver_node::graph::record`). With `signals` (inside a [`SignalStop::guard`]), a SIGINT
+/// `evolver_graph::record`). With `signals` (inside a [`SignalStop::guard`]), a SIGINT
 /// or SIGTERM finishes the bag, incomplete, after the run under way, and returns an error
 /// naming the signal. Returns the evaluation and the bag's message count.
 #[allow(clippy::too_many_arguments)]
 pub fn record_from_graph(
-    worker: &mut evolver_node::graph::Worker,
+    worker: &mut evolver_graph::Worker,
     genome: &Genome,
     task: Task,
     experiment_seed: u64,
@@ -208,7 +208,7 @@ pub fn record_from_graph(
             .to_string()
     };
     let stop = signals.map(|s| s.stop.as_ref());
-    let recording = evolver_node::graph::record_bag(worker, dir, &info, stop, reason)
+    let recording = evolver_graph::record_bag(worker, dir, &info, stop, reason)
         .with_context(|| format!("while recording bag {} from the graph", dir.display()))?;
     let summary = recording.summary;
     match recording.evaluation {
@@ -229,7 +229,7 @@ pub enum Rerun {
     /// Re-run in process ([`evaluate_recorded_with`]).
     InProcess,
     /// Re-run on this pair and record what it publishes ([`record_from_graph`]).
-    Graph(Box<evolver_node::graph::Worker>),
+    Graph(Box<evolver_graph::Worker>),
 }
 
 impl std::fmt::Debug for Rerun {
@@ -396,7 +396,7 @@ impl EvolveRecording {
         ga: &GaConfig,
         rerun: Rerun,
     ) -> anyhow::Result<EvolveRecording> {
-        let dir = evolver_node::run_folder::RunFolder::new(out).bags();
+        let dir = evolver::run_folder::RunFolder::new(out).bags();
         let signals = if mode == RecordMode::None {
             None
         } else {

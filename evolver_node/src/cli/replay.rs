@@ -1,7 +1,7 @@
 //! `evolver_node replay BAG`: check a recorded trial by re-running it (`--check`), drive a
 //! fresh controller with its recorded sensor frames (`--drive`), draw its paths
 //! (`--plot OUT.png|svg`), or play it onto the ROS 2 graph at its recorded timing
-//! (`--publish [--rate X] [--topics a,b]`, as `ros2 bag play` does; `evolver_node::graph::play`).
+//! (`--publish [--rate X] [--topics a,b]`, as `ros2 bag play` does; `evolver_graph::play`).
 //! Without an action, `--check` is done.
 
 use std::path::PathBuf;
@@ -9,9 +9,9 @@ use std::time::Duration;
 
 use anyhow::bail;
 use clap::Args;
-use evolver_node::plot::plot_trial;
-use evolver_node::reading::Reading;
-use evolver_node::replay::{check, drive, Outcome, RecordedTrial};
+use evolver::reading::Reading;
+use evolver_record::plot::plot_trial;
+use evolver_record::replay::{check, drive, Outcome, RecordedTrial};
 use indicatif::{ProgressBar, ProgressStyle};
 
 /// Arguments of `replay`.
@@ -130,7 +130,7 @@ fn publish(args: &ReplayArgs, bag: &RecordedTrial) -> anyhow::Result<()> {
         Some(s) => anyhow::bail!("--wait-for-subscribers must be a number of seconds > 0, not {s}"),
         None => None,
     };
-    let report = evolver_node::graph::play::play(
+    let report = evolver_graph::play::play(
         &mut node,
         &bag.messages,
         args.topics.as_deref(),

@@ -13,21 +13,21 @@ use anyhow::{bail, Context};
 use arena_sim_node::geometry::Arena;
 use arena_sim_node::Task;
 use clap::Args;
-use evolver_node::ga::initial_genomes;
-use evolver_node::reading::Reading;
-use evolver_node::recorder::{Recorder, VecRecorder};
-use evolver_node::replicate::ReplicationConfig;
-use evolver_node::report::figures::{self, DrawResult, Trace};
-use evolver_node::report::gen0::{Gen0Sample, LowLowReading, OutputMix, OutputMixRecorder};
-use evolver_node::report::routes::{Phase2Route, RouteCounts, RouteRecorder};
-use evolver_node::report::{parse_generations_csv, RunData};
-use evolver_node::runner::{evaluate_in, Evaluation};
+use evolver::ga::initial_genomes;
+use evolver::reading::Reading;
+use evolver::recorder::{Recorder, VecRecorder};
+use evolver::replicate::ReplicationConfig;
+use evolver::runner::{evaluate_in, Evaluation};
+use evolver_report::figures::{self, DrawResult, Trace};
+use evolver_report::gen0::{Gen0Sample, LowLowReading, OutputMix, OutputMixRecorder};
+use evolver_report::routes::{Phase2Route, RouteCounts, RouteRecorder};
+use evolver_report::{parse_generations_csv, RunData};
 use plotters::prelude::*;
 use rayon::prelude::*;
 use snn_controller_node::genome::{Genome, SynapseType};
 
 use super::files::{load_genome, write_atomic};
-use evolver_node::run_folder::{
+use evolver::run_folder::{
     RunSummary, RunTiming, StudyFolder, CURVES_CSV, FIGURES, MANIFEST, REPORT, RUNS_CSV, SESSIONS,
     SUMMARY,
 };
@@ -529,11 +529,11 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
     write_atomic(&out.join(REPORT), report.as_bytes())?;
     write_atomic(
         &out.join(RUNS_CSV),
-        evolver_node::report::runs_csv(runs).as_bytes(),
+        evolver_report::runs_csv(runs).as_bytes(),
     )?;
     write_atomic(
         &out.join(CURVES_CSV),
-        evolver_node::report::curves_csv(runs, &tasks, &synapses).as_bytes(),
+        evolver_report::curves_csv(runs, &tasks, &synapses).as_bytes(),
     )?;
     let summary = text::summary_json(&inputs, &synapses, &analyses);
     write_atomic(

@@ -1,13 +1,11 @@
 //! The text of REPORT.md and summary.json.
 
 use arena_sim_node::Task;
-use evolver_node::recorder::StepRecord;
-use evolver_node::report::gen0::{Gen0Sample, LowLowReading, OutputMix, OutputPair};
-use evolver_node::report::routes::{Phase2Route, RouteCounts};
-use evolver_node::report::tables::{num, pval, test};
-use evolver_node::report::{
-    claim_verdicts, counts, render_table, tables_json, values, Metric, Sample,
-};
+use evolver::recorder::StepRecord;
+use evolver_report::gen0::{Gen0Sample, LowLowReading, OutputMix, OutputPair};
+use evolver_report::routes::{Phase2Route, RouteCounts};
+use evolver_report::tables::{num, pval, test};
+use evolver_report::{claim_verdicts, counts, render_table, tables_json, values, Metric, Sample};
 use snn_controller_node::genome::SynapseType;
 
 use super::{Inputs, Replayed};

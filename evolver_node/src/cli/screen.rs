@@ -1,5 +1,5 @@
 //! `evolver_node screen`: generation 0 of the paper's study re-created under readings and
-//! compared with the paper's six first-generation figures ([`evolver_node::screen`]).
+//! compared with the paper's six first-generation figures ([`evolver::screen`]).
 //!
 //! Writes to `--out DIR`: `screen.csv` (one line per reading and cell), `screen.md` (the
 //! table, nearest reading first), `populations.csv` (every re-created first population's
@@ -15,8 +15,8 @@ use std::time::Instant;
 use anyhow::{bail, Context};
 use arena_sim_node::Task;
 use clap::Args;
-use evolver_node::reading::Reading;
-use evolver_node::screen::{
+use evolver::reading::Reading;
+use evolver::screen::{
     csv, markdown, CellSummary, Outcome, Population, PopulationFigures, ReadingSummary,
     PAPER_GEN0_BEST,
 };

@@ -7,9 +7,9 @@ use std::path::PathBuf;
 use anyhow::Context;
 use arena_sim_node::Task;
 use clap::Args;
-use evolver_node::reading::Reading;
-use evolver_node::recorder::{CsvPathRecorder, NullRecorder};
-use evolver_node::runner::{evaluate_in, Evaluation};
+use evolver::reading::Reading;
+use evolver::recorder::{CsvPathRecorder, NullRecorder};
+use evolver::runner::{evaluate_in, Evaluation};
 use snn_controller_node::genome::Genome;
 
 use super::evolve::{Backend, BackendArgs};

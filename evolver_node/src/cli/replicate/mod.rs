@@ -37,8 +37,8 @@ use std::time::Duration;
 use anyhow::{bail, Context};
 use arena_sim_node::Task;
 use clap::Args;
-use evolver_node::mutation::NodeRule;
-use evolver_node::replicate::{ReplicationConfig, RunList, RunSpec, Selection, Shard};
+use evolver::mutation::NodeRule;
+use evolver::replicate::{ReplicationConfig, RunList, RunSpec, Selection, Shard};
 use snn_controller_node::genome::SynapseType;
 
 use super::files::temp_sibling;
@@ -48,8 +48,8 @@ use claim::{claim_path, holder, ClaimTimes};
 pub use run::run;
 
 /// The manifest's file name.
-pub use evolver_node::run_folder::MANIFEST;
-use evolver_node::run_folder::{StudyFolder, RUNS};
+pub use evolver::run_folder::MANIFEST;
+use evolver::run_folder::{StudyFolder, RUNS};
 
 /// The environment variable `--array-task` reads the array index from.
 pub const ARRAY_TASK_VAR: &str = "SLURM_ARRAY_TASK_ID";

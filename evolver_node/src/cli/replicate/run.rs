@@ -12,11 +12,11 @@ use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use anyhow::{bail, Context};
 use arena_sim_node::Task;
-use evolver_node::evaluator::Evaluator;
-use evolver_node::ga::Ga;
-use evolver_node::replicate::{CountingEvaluator, RunSpec, SerialEvaluator};
-use evolver_node::runner::Evaluation;
-use evolver_node::EvolverError;
+use evolver::evaluator::Evaluator;
+use evolver::ga::Ga;
+use evolver::replicate::{CountingEvaluator, RunSpec, SerialEvaluator};
+use evolver::runner::Evaluation;
+use evolver::EvolverError;
 use indicatif::{ProgressBar, ProgressStyle};
 use snn_controller_node::genome::Genome;
 
@@ -24,7 +24,7 @@ use super::super::evolve::write_results;
 use super::super::record::SignalStop;
 use super::claim::{claim_path, clear_left_over, try_claim, Attempt, Claim, ClaimTimes, Owner};
 use super::{cost, is_complete, list, open_replication, ReplicateConfig};
-use evolver_node::run_folder::{RunTiming, StudyFolder};
+use evolver::run_folder::{RunTiming, StudyFolder};
 
 /// How often a run another process holds is looked at again (at most; the heartbeat when
 /// that is shorter): a stat of two files.

@@ -1,0 +1,112 @@
+//! Full trials in process: network (21 processing steps per robot step) + sensors +
+//! physics + task rules. Throughput is in robot steps (criterion reports elements/s).
+//!
+//! `cargo bench -p evolver_node --bench trial`
+//!
+//! The network is the GA's random genome (9 hidden, every site occupied with P = 0.5).
+//! With `SNN_BENCH_LOOP=<trials>` (and optionally `SNN_BENCH_CASE=<substring>`) the binary
+//! skips criterion, runs that many trials per case in a plain loop and prints robot steps
+//! per second of CPU time: a driver for `valgrind --tool=callgrind
+//! --toggle-collect='*run_trial*'` too, whose instruction counts stay stable under load.
+
+use std::hint::black_box;
+
+use arena_sim_node::Task;
+use criterion::{Criterion, Throughput};
+use evolver::mutation::random_genome;
+use evolver::recorder::{NullRecorder, RunStart};
+use evolver::runner::run_trial;
+use evolver::seeds::experiment_rng;
+use snn_controller_node::controller::Controller;
+use snn_controller_node::genome::SynapseType;
+
+/// Every case: (id, the trial's start, a controller in its trial-start state, robot steps
+/// of one trial).
+fn cases() -> Vec<(String, RunStart, Controller, u64)> {
+    let mut cases = Vec::new();
+    for task in [Task::Phototaxis, Task::TMaze] {
+        for synapse in SynapseType::ALL {
+            let genome = random_genome(synapse, &mut experiment_rng(5));
+            let start = RunStart {
+                task,
+                experiment_seed: 5,
+                individual: 0,
+                run: 0,
+                seed: 77,
+            };
+            let mut controller = Controller::new(&genome, Default::default());
+            let steps = run_trial(&mut controller, &start, &mut NullRecorder)
+                .unwrap()
+                .steps;
+            controller.reset();
+            let id = format!(
+                "{task}/{synapse}/{}_synapses/{steps}_steps",
+                controller.network().synapse_count()
+            );
+            cases.push((id, start, controller, steps));
+        }
+    }
+    cases
+}
+
+fn bench_trials(c: &mut Criterion) {
+    let mut group = c.benchmark_group("trial");
+    group.sample_size(10);
+    for (id, start, mut controller, steps) in cases() {
+        group.throughput(Throughput::Elements(steps));
+        group.bench_function(id, |b| {
+            b.iter(|| {
+                controller.reset();
+                black_box(run_trial(&mut controller, black_box(&start), &mut NullRecorder).unwrap())
+            })
+        });
+    }
+    group.finish();
+}
+
+/// `SNN_BENCH_LOOP` mode: `trials` trials of every case whose id contains `filter`, with
+/// robot steps per second of this process's CPU time (user + system, from
+/// /proc/self/stat; wall time would count the other processes of a shared machine).
+fn plain_loop(trials: u64, filter: &str) {
+    for (id, start, mut controller, steps) in cases() {
+        if !id.contains(filter) {
+            continue;
+        }
+        let cpu_before = cpu_seconds();
+        for _ in 0..trials {
+            controller.reset();
+            black_box(run_trial(&mut controller, black_box(&start), &mut NullRecorder).unwrap());
+        }
+        let cpu = cpu_seconds() - cpu_before;
+        let rate = (trials * steps) as f64 / cpu;
+        eprintln!("{id}: {trials} trials, {cpu:.2} s CPU, {rate:.0} robot steps/s");
+    }
+}
+
+/// CPU time of this process so far, in seconds (Linux; 0 elsewhere).
+fn cpu_seconds() -> f64 {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    // Fields after the command name (which ends with ')'): utime and stime are the
+    // 12th and 13th, in clock ticks (100 per second on Linux).
+    let fields: Vec<&str> = stat
+        .rsplit_once(')')
+        .map_or(Vec::new(), |(_, rest)| rest.split_whitespace().collect());
+    let ticks = |i: usize| fields.get(i).and_then(|f| f.parse::<f64>().ok());
+    match (ticks(11), ticks(12)) {
+        (Some(user), Some(system)) => (user + system) / 100.0,
+        _ => 0.0,
+    }
+}
+
+fn main() {
+    if let Some(trials) = std::env::var("SNN_BENCH_LOOP")
+        .ok()
+        .and_then(|s| s.parse().ok())
+    {
+        plain_loop(trials, &std::env::var("SNN_BENCH_CASE").unwrap_or_default());
+        return;
+    }
+    let mut c = Criterion::default().configure_from_args();
+    bench_trials(&mut c);
+    c.final_summary();
+}

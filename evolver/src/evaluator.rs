@@ -1,0 +1,144 @@
+//! Where evaluations run: the [`Evaluator`] trait the GA calls, and the in-process backend.
+//!
+//! An evaluation is a pure function of (genome, task, experiment seed, individual id) (§10),
+//! so a backend may run a batch in any order or in parallel; it must return the results in
+//! job order. [`InProcess`] runs a batch on rayon's thread pool; results do not depend on
+//! the number of threads. A later backend can run the same trials over the ROS graph.
+
+use arena_sim_node::Task;
+use rayon::prelude::*;
+use snn_controller_node::genome::Genome;
+
+use crate::reading::Reading;
+use crate::recorder::NullRecorder;
+use crate::runner::{evaluate_in, Evaluation};
+use crate::EvolverError;
+
+/// One evaluation to make.
+#[derive(Debug, Clone, Copy)]
+pub struct Job<'a> {
+    /// The genome.
+    pub genome: &'a Genome,
+    /// The individual's id (feeds the trial seeds).
+    pub individual: u64,
+}
+
+/// A backend that evaluates controllers.
+pub trait Evaluator {
+    /// A short name for logs and summaries ("in-process", "graph", …).
+    fn name(&self) -> &'static str;
+
+    /// Evaluates one controller.
+    fn evaluate(
+        &mut self,
+        genome: &Genome,
+        task: Task,
+        experiment_seed: u64,
+        individual: u64,
+    ) -> Result<Evaluation, EvolverError>;
+
+    /// Evaluates a batch; the result `k` belongs to `jobs[k]`. The default runs the jobs
+    /// one after the other.
+    fn evaluate_batch(
+        &mut self,
+        jobs: &[Job<'_>],
+        task: Task,
+        experiment_seed: u64,
+    ) -> Result<Vec<Evaluation>, EvolverError> {
+        jobs.iter()
+            .map(|j| self.evaluate(j.genome, task, experiment_seed, j.individual))
+            .collect()
+    }
+}
+
+/// Evaluates in this process under a reading, batches in parallel on rayon's global pool
+/// (`RAYON_NUM_THREADS` sets its size).
+///
+/// ```no_run
+/// use evolver::evaluator::{Evaluator, InProcess};
+/// use evolver::reading::Reading;
+/// # let genome: snn_controller_node::genome::Genome = unimplemented!();
+/// let eval = InProcess::new(Reading::spec())
+///     .evaluate(&genome, arena_sim_node::Task::TMaze, 1, 0)
+///     .unwrap();
+/// assert!(eval.runs.len() == 1 || eval.runs.len() == 6);
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct InProcess {
+    /// The reading every evaluation follows.
+    pub reading: Reading,
+}
+
+impl InProcess {
+    /// The in-process backend under `reading`.
+    pub fn new(reading: Reading) -> InProcess {
+        InProcess { reading }
+    }
+}
+
+impl Evaluator for InProcess {
+    fn name(&self) -> &'static str {
+        "in-process"
+    }
+
+    fn evaluate(
+        &mut self,
+        genome: &Genome,
+        task: Task,
+        experiment_seed: u64,
+        individual: u64,
+    ) -> Result<Evaluation, EvolverError> {
+        evaluate_in(
+            genome,
+            task,
+            experiment_seed,
+            individual,
+            &self.reading,
+            &mut NullRecorder,
+        )
+    }
+
+    fn evaluate_batch(
+        &mut self,
+        jobs: &[Job<'_>],
+        task: Task,
+        experiment_seed: u64,
+    ) -> Result<Vec<Evaluation>, EvolverError> {
+        jobs.par_iter()
+            .map(|j| {
+                evaluate_in(
+                    j.genome,
+                    task,
+                    experiment_seed,
+                    j.individual,
+                    &self.reading,
+                    &mut NullRecorder,
+                )
+            })
+            .collect()
+    }
+}
+
+/// A boxed backend is a backend, so a command can choose one at run time.
+impl<E: Evaluator + ?Sized> Evaluator for Box<E> {
+    fn name(&self) -> &'static str {
+        (**self).name()
+    }
+    fn evaluate(
+        &mut self,
+        genome: &Genome,
+        task: Task,
+        experiment_seed: u64,
+        individual: u64,
+    ) -> Result<Evaluation, EvolverError> {
+        (**self).evaluate(genome, task, experiment_seed, individual)
+    }
+    fn evaluate_batch(
+        &mut self,
+        jobs: &[Job<'_>],
+        task: Task,
+        experiment_seed: u64,
+    ) -> Result<Vec<Evaluation>, EvolverError> {
+        (**self).evaluate_batch(jobs, task, experiment_seed)
+    }
+}

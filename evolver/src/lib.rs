@@ -1,0 +1,38 @@
+//! `evolver`: the steady-state genetic algorithm, the trial runner and the paper's study
+//! as a plan (MODEL.md §6–§10). The pure core of the evolver.
+//!
+//! - [`reading`]: the paper's open choices as one typed [`reading::Reading`] (`spec` =
+//!   MODEL.md);
+//! - [`seeds`]: per-trial seeds and the experiment generator (§10);
+//! - [`mutation`]: random genomes and mutation (§8, §8a);
+//! - [`recorder`]: the [`recorder::Recorder`] trait the runner reports every robot step to;
+//! - [`runner`]: one controller's evaluation in process, T-maze retests included (§6, §7);
+//! - [`evaluator`]: the [`evaluator::Evaluator`] trait and its in-process backend;
+//! - [`ga`]: the steady-state GA (§9); [`stats`]: its generation statistics;
+//! - [`screen`]: generation 0 re-created under readings, against the paper's figures;
+//! - [`run_folder`]: the run and study folders' file names, `summary.json` and `timing.json`
+//!   as types;
+//! - [`trial_record`]: a trial bag's metadata records (`trial_header`, `trial`, `runs`) as types;
+//! - [`replicate`]: the paper's study as a plan of runs;
+//! - [`error`]: [`EvolverError`], the one error type of the evolver crates.
+//!
+//! What this crate does NOT know: DDS and the ROS 2 graph (`evolver_graph`), bags and
+//! plots (`evolver_record`), the report (`evolver_report`), command lines, files, clocks
+//! and progress bars (`evolver_node`). Recorders write to any `std::io::Write`; the
+//! purity test (`tests/tests/purity.rs`) checks its dependency tree with `cargo tree`.
+
+pub mod error;
+pub mod evaluator;
+pub mod ga;
+pub mod mutation;
+pub mod reading;
+pub mod recorder;
+pub mod replicate;
+pub mod run_folder;
+pub mod runner;
+pub mod screen;
+pub mod seeds;
+pub mod stats;
+pub mod trial_record;
+
+pub use error::EvolverError;

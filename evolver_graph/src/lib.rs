@@ -1,0 +1,213 @@
+//! `evolver_graph`: the evolver's ROS 2 graph backend. An [`Evaluator`] that makes every run over the ROS 2
+//! graph, through `arena_sim` + `snn_controller` worker pairs in their own namespaces
+//! (`/w0`, `/w1`, …, INTERFACES.md). The §6/§7 logic (which runs, which seeds, retests,
+//! combining run fitnesses, "solved" under the reading) is the in-process runner's own
+//! [`evaluate_with_in`]; only "make one run" differs, so a graph evaluation equals the
+//! in-process one bit for bit under any reading (the simulator runs lock-step; fitness
+//! travels as float64; the nodes get the reading's options with each run).
+//!
+//! A batch is spread over the workers, one thread each; results come back in job order.
+//! A stalled run (a killed controller) is waited out and made again ([`worker::Worker::run`]).
+//!
+//! This is the one evolver crate that is not pure: it talks DDS through `graph_runtime`.
+//! What it does NOT know: the GA (it is one [`Evaluator`] among others), the report, the
+//! command line and its options, progress bars. Recording from the graph writes through
+//! `evolver_record`'s bag writer; replay's `--publish` is [`play`].
+
+pub mod play;
+pub mod record;
+pub mod worker;
+
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use arena_sim_node::Task;
+use graph_runtime::GraphOptions;
+use snn_controller_node::genome::Genome;
+
+use evolver::evaluator::{Evaluator, Job};
+use evolver::reading::{Reading, RetestState};
+use evolver::runner::{evaluate_with_in, Evaluation};
+use evolver::EvolverError;
+pub use record::{record_bag, GraphRecording, RecordStop, Tap};
+pub use worker::{AttemptError, Timeouts, Worker};
+
+const BACKEND: &str = "graph";
+
+/// Evaluates over the graph through one or more worker pairs.
+///
+/// ```no_run
+/// use evolver::evaluator::Evaluator;
+/// use evolver_graph::{GraphEvaluator, Timeouts};
+/// # let genome: snn_controller_node::genome::Genome = unimplemented!();
+/// let opts = graph_runtime::GraphOptions::new("evolver").with_domain_id(Some(7));
+/// let mut graph = GraphEvaluator::connect(&opts, &["/w0".into(), "/w1".into()], Timeouts::default())
+///     .unwrap()
+///     .with_reading("lowlow=stop".parse().unwrap());
+/// let eval = graph.evaluate(&genome, arena_sim_node::Task::TMaze, 1, 0).unwrap();
+/// ```
+pub struct GraphEvaluator {
+    workers: Vec<Worker>,
+    reading: Reading,
+}
+
+impl GraphEvaluator {
+    /// Connects to the pairs in `namespaces` (waits until their services are reachable).
+    pub fn connect(
+        base: &GraphOptions,
+        namespaces: &[String],
+        timeouts: Timeouts,
+    ) -> Result<GraphEvaluator, EvolverError> {
+        let workers = namespaces
+            .iter()
+            .map(|ns| Worker::connect(base, ns, timeouts))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|message| EvolverError::Backend {
+                backend: BACKEND,
+                individual: 0,
+                message,
+            })?;
+        if workers.is_empty() {
+            return Err(EvolverError::Backend {
+                backend: BACKEND,
+                individual: 0,
+                message: "no worker namespaces given".into(),
+            });
+        }
+        Ok(GraphEvaluator {
+            workers,
+            reading: Reading::spec(),
+        })
+    }
+
+    /// Evaluates under `reading` (MODEL.md's, `spec`, unless set): the nodes get its
+    /// (low, low) mapping and arena options with every run, and the retests and "solved"
+    /// follow it as in process.
+    pub fn with_reading(mut self, reading: Reading) -> GraphEvaluator {
+        self.reading = reading;
+        self
+    }
+
+    /// Runs made again after a failure, over all workers.
+    pub fn reruns(&self) -> u64 {
+        self.workers.iter().map(|w| w.reruns).sum()
+    }
+}
+
+fn evaluate_on(
+    worker: &mut Worker,
+    genome: &Genome,
+    task: Task,
+    seed: u64,
+    individual: u64,
+    reading: &Reading,
+) -> Result<Evaluation, EvolverError> {
+    genome
+        .validate()
+        .map_err(|source| EvolverError::Genome { individual, source })?;
+    let json = genome.to_json();
+    let keep_state = reading.evaluation.retests == RetestState::KeptState;
+    let mut restarts = 0;
+    loop {
+        let mut state_lost = false;
+        let result = evaluate_with_in(task, seed, individual, reading.evaluation.solved, |start| {
+            let carried = keep_state && start.run > 0;
+            worker
+                .run(&json, genome, start, reading, carried)
+                .map_err(|e| {
+                    state_lost = matches!(e, AttemptError::StateLost { .. });
+                    EvolverError::Backend {
+                        backend: BACKEND,
+                        individual,
+                        message: format!(
+                            "worker {} run {}: {}",
+                            worker.namespace(),
+                            start.run,
+                            evolver::error::Chain(&e)
+                        ),
+                    }
+                })
+        });
+        // A kept-state retest cannot be made again alone: the whole evaluation is.
+        if state_lost && restarts < worker.timeouts().attempts {
+            restarts += 1;
+            worker.reruns += 1;
+            tracing::warn!(worker = %worker.namespace(), individual, restarts,
+                "a kept-state retest failed: making the evaluation again from run 0");
+            continue;
+        }
+        return result;
+    }
+}
+
+impl Evaluator for GraphEvaluator {
+    fn name(&self) -> &'static str {
+        BACKEND
+    }
+
+    fn evaluate(
+        &mut self,
+        genome: &Genome,
+        task: Task,
+        experiment_seed: u64,
+        individual: u64,
+    ) -> Result<Evaluation, EvolverError> {
+        evaluate_on(
+            &mut self.workers[0],
+            genome,
+            task,
+            experiment_seed,
+            individual,
+            &self.reading,
+        )
+    }
+
+    fn evaluate_batch(
+        &mut self,
+        jobs: &[Job<'_>],
+        task: Task,
+        experiment_seed: u64,
+    ) -> Result<Vec<Evaluation>, EvolverError> {
+        let next = AtomicUsize::new(0);
+        let reading = &self.reading;
+        let results: Vec<Mutex<Option<Result<Evaluation, EvolverError>>>> =
+            jobs.iter().map(|_| Mutex::new(None)).collect();
+        std::thread::scope(|scope| {
+            for worker in &mut self.workers {
+                let (next, results) = (&next, &results);
+                scope.spawn(move || loop {
+                    let k = next.fetch_add(1, Ordering::SeqCst);
+                    let Some(job) = jobs.get(k) else { break };
+                    let r = evaluate_on(
+                        worker,
+                        job.genome,
+                        task,
+                        experiment_seed,
+                        job.individual,
+                        reading,
+                    );
+                    let failed = r.is_err();
+                    if let Ok(mut slot) = results[k].lock() {
+                        *slot = Some(r);
+                    }
+                    if failed {
+                        break;
+                    }
+                });
+            }
+        });
+        results
+            .into_iter()
+            .zip(jobs)
+            .map(|(slot, job)| {
+                slot.into_inner().ok().flatten().unwrap_or_else(|| {
+                    Err(EvolverError::Backend {
+                        backend: BACKEND,
+                        individual: job.individual,
+                        message: "no worker left to run it".into(),
+                    })
+                })
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,604 @@
+//! Recording a trial from the graph, as `ros2 bag record` would: a [`Tap`] subscribes to every
+//! topic of a worker pair's namespace, the worker makes each run of the evaluation in
+//! lock-step, and what arrives is written to a [`MessageSink`] (a bag).
+//!
+//! Each run is started with `trial_id` = its run index, as the in-process recorder numbers
+//! runs ([`evolver_record::bag_recorder`] module docs), so a trial recorded here and the same trial
+//! recorded in process hold the same messages (tests/tests/graph_record.rs checks it). What
+//! the recorder does beyond writing what it receives, and why:
+//! - **order**: DDS keeps each topic's order but not the order across topics, so a run's
+//!   messages are buffered and written step by step in the simulator's, then the
+//!   controller's topic order ([`sim_topics`], [`CONTROLLER_TOPICS`]);
+//! - **log time**: a message's `header.stamp` (run time) plus the run's start on the bag's
+//!   evaluation clock; `cmd_vel` (no header) takes the time of the `wheel_cmd` sent with it;
+//! - **re-sends**: a lock-step frame whose answer is overdue is sent again and answered again
+//!   from the controller's cache; such repeats (same step as the message before) are dropped,
+//!   and the `cmd_vel` sent with a repeated `wheel_cmd` with it;
+//! - **completeness**: a run is kept only when every topic holds exactly one message per
+//!   step, each stamped with its step (a reliable keep-last-10 writer may still overwrite
+//!   what a reader more than ten samples behind has not acknowledged); otherwise
+//!   the run is made again. A run is a pure function of genome and seed, so the repeat
+//!   yields the same messages.
+
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+use futures::future::LocalBoxFuture;
+use futures::stream::{self, LocalBoxStream};
+use futures::{FutureExt, StreamExt};
+use graph_runtime::{GraphError, GraphNode};
+use ros2_client::{Message, Node, QosProfile, Subscription};
+use snn_controller_node::genome::Genome;
+use snn_msgs::topics::{self, TableMessage, TopicVisitor};
+use snn_msgs::{AnyMessage, Topic, TrialStatus};
+
+use super::worker::{run_result, settle, within, AttemptError, Worker};
+use evolver::reading::{Reading, RetestState};
+use evolver::recorder::RunStart;
+use evolver::runner::{evaluate_with_in, Evaluation, RunResult, ROBOT_STEP_NS};
+use evolver::EvolverError;
+use evolver_record::bag_recorder::{
+    finish_bag, sim_topics, Completion, MessageSink, RunSpan, TrialBag, TrialInfo,
+    CONTROLLER_TOPICS,
+};
+use snn_bag::BagSummary;
+
+/// Reader history of a tap's subscriptions: a run's messages wait here until the recorder
+/// reads them, so it must not overflow while the recorder is not scheduled.
+const TAP_DEPTH: usize = 4096;
+
+/// How long a new tap waits for a publisher of every topic of a reachable pair.
+const TAP_MATCH: Duration = Duration::from_secs(15);
+
+/// One tapped topic, whatever its type.
+trait Tapped {
+    fn name(&self) -> &'static str;
+    fn messages(&self) -> LocalBoxStream<'_, AnyMessage>;
+    fn drain(&self) -> usize;
+    fn matched<'a>(&'a self, node: &'a Node) -> LocalBoxFuture<'a, ()>;
+}
+
+struct TapTopic<T: Message> {
+    name: &'static str,
+    sub: Subscription<T>,
+}
+
+impl<T: TableMessage> Tapped for TapTopic<T> {
+    fn name(&self) -> &'static str {
+        self.name
+    }
+    fn messages(&self) -> LocalBoxStream<'_, AnyMessage> {
+        self.sub
+            .async_stream()
+            .filter_map(|r| futures::future::ready(r.ok().map(|(m, _)| m.into())))
+            .boxed_local()
+    }
+    fn drain(&self) -> usize {
+        let mut n = 0;
+        while let Ok(Some(_)) = self.sub.take() {
+            n += 1;
+        }
+        n
+    }
+    fn matched<'a>(&'a self, node: &'a Node) -> LocalBoxFuture<'a, ()> {
+        self.sub.wait_for_publisher(node).boxed_local()
+    }
+}
+
+fn tap<T: TableMessage>(
+    node: &mut GraphNode,
+    topic: &Topic<T>,
+) -> Result<Box<dyn Tapped>, GraphError> {
+    let qos = QosProfile::from(topic.qos())
+        .history(ros2_client::qos::History::KeepLast { depth: TAP_DEPTH });
+    let sub = node.subscription::<T>(topic.name(), T::PACKAGE, T::NAME, &qos)?;
+    Ok(Box::new(TapTopic {
+        name: topic.name(),
+        sub,
+    }))
+}
+
+/// Subscriptions to every topic a lock-step trial publishes (INTERFACES.md), in one
+/// namespace, with the topics' own QoS and a deep reader history.
+pub struct Tap {
+    topics: Vec<Box<dyn Tapped>>,
+}
+
+impl Tap {
+    /// Subscribes `node` to every topic of the table.
+    pub fn subscribe(node: &mut GraphNode) -> Result<Tap, GraphError> {
+        struct Subscribe<'a> {
+            node: &'a mut GraphNode,
+            topics: Vec<Box<dyn Tapped>>,
+        }
+        impl TopicVisitor for Subscribe<'_> {
+            type Error = GraphError;
+            fn visit<T: TableMessage>(&mut self, topic: Topic<T>) -> Result<(), GraphError> {
+                self.topics.push(tap(self.node, &topic)?);
+                Ok(())
+            }
+        }
+        let mut visit = Subscribe {
+            node,
+            topics: Vec::new(),
+        };
+        topics::visit_topics(&mut visit)?;
+        Ok(Tap {
+            topics: visit.topics,
+        })
+    }
+
+    /// Waits until every topic has a matched publisher (the sim with `--topics all` and
+    /// the controller), up to `limit`.
+    pub async fn matched(&self, node: &Node, limit: Duration) -> Result<(), AttemptError> {
+        let deadline = Instant::now() + limit;
+        for t in &self.topics {
+            settle(deadline, limit, "a publisher", || t.matched(node))
+                .await
+                .map_err(|_| AttemptError::NoPublisher {
+                    topic: t.name(),
+                    seconds: limit.as_secs_f64(),
+                })?;
+        }
+        Ok(())
+    }
+
+    /// Discards whatever is queued (leftovers of earlier trials); returns how many.
+    pub fn drain(&self) -> usize {
+        self.topics.iter().map(|t| t.drain()).sum()
+    }
+
+    fn messages(&self) -> LocalBoxStream<'_, (&'static str, AnyMessage)> {
+        stream::select_all(self.topics.iter().map(|t| {
+            let name = t.name();
+            t.messages().map(move |m| (name, m))
+        }))
+        .boxed_local()
+    }
+}
+
+/// A run's messages by topic, in arrival order.
+#[derive(Default)]
+struct Capture {
+    by_topic: BTreeMap<&'static str, Vec<AnyMessage>>,
+}
+
+/// The step a message answers or observes, for spotting lock-step re-sends.
+fn step_of(m: &AnyMessage) -> Option<u64> {
+    match m {
+        AnyMessage::SensorFrame(f) => Some(f.step),
+        AnyMessage::WheelCommand(w) => Some(w.step),
+        AnyMessage::NetworkActivity(a) => Some(a.step),
+        _ => None,
+    }
+}
+
+/// Indices of messages that repeat the step of the message before them.
+fn repeats(msgs: &[AnyMessage]) -> Vec<usize> {
+    (1..msgs.len())
+        .filter(|&i| step_of(&msgs[i]).is_some() && step_of(&msgs[i]) == step_of(&msgs[i - 1]))
+        .collect()
+}
+
+fn without(msgs: &[AnyMessage], drop: &[usize]) -> Vec<AnyMessage> {
+    msgs.iter()
+        .enumerate()
+        .filter(|(i, _)| !drop.contains(i))
+        .map(|(_, m)| m.clone())
+        .collect()
+}
+
+/// One run's messages, complete and in step order: `sim[k]` the observation of step k
+/// (k = 0..=steps), `controller[k]` the answer to it (k < steps).
+struct RunMessages {
+    sim: Vec<Vec<(&'static str, AnyMessage)>>,
+    controller: Vec<Vec<(&'static str, AnyMessage)>>,
+}
+
+impl Capture {
+    fn push(&mut self, topic: &'static str, m: AnyMessage) {
+        self.by_topic.entry(topic).or_default().push(m);
+    }
+
+    /// Topics of a lock-step trial that sent nothing at all this run (a node started with
+    /// `--topics frame` has their publishers but never publishes on them).
+    fn silent_topics(&self) -> Vec<&'static str> {
+        sim_topics(false)
+            .iter()
+            .chain(CONTROLLER_TOPICS.iter())
+            .copied()
+            .filter(|name| self.topic(name).is_empty())
+            .collect()
+    }
+
+    fn topic(&self, name: &str) -> &[AnyMessage] {
+        self.by_topic.get(name).map(Vec::as_slice).unwrap_or(&[])
+    }
+
+    /// Whether every topic has at least as many messages as a complete run of `steps`
+    /// steps needs (cheap: [`Capture::assemble`] is only worth trying then).
+    fn may_be_complete(&self, steps: u64) -> bool {
+        let n = steps as usize;
+        sim_topics(false)
+            .iter()
+            .all(|name| self.topic(name).len() >= n)
+            && sim_topics(true)
+                .iter()
+                .all(|name| self.topic(name).len() > n)
+            && CONTROLLER_TOPICS
+                .iter()
+                .all(|name| self.topic(name).len() >= n)
+    }
+
+    /// The run's messages when every topic is complete for a run of `steps` steps with
+    /// trial id `trial_id`; `Err` says what is missing or wrong.
+    fn assemble(&self, steps: u64, trial_id: u32) -> Result<RunMessages, String> {
+        let mut clean: BTreeMap<&'static str, Vec<AnyMessage>> = BTreeMap::new();
+        for (&name, msgs) in &self.by_topic {
+            clean.insert(name, without(msgs, &repeats(msgs)));
+        }
+        // cmd_vel goes out with each wheel_cmd, repeats included: drop the same ones.
+        let wheel = self.topic(topics::WHEEL_CMD.name());
+        let cmd_vel = self.topic(topics::CMD_VEL.name());
+        if cmd_vel.len() != wheel.len() {
+            return Err(format!(
+                "{} cmd_vel for {} wheel_cmd",
+                cmd_vel.len(),
+                wheel.len()
+            ));
+        }
+        clean.insert(topics::CMD_VEL.name(), without(cmd_vel, &repeats(wheel)));
+        let n = steps as usize;
+        let mut want: BTreeMap<&'static str, usize> = BTreeMap::new();
+        for name in sim_topics(false) {
+            want.insert(name, n);
+        }
+        for name in sim_topics(true) {
+            want.insert(name, n + 1);
+        }
+        for name in CONTROLLER_TOPICS {
+            want.insert(name, n);
+        }
+        for (name, count) in &want {
+            let got = clean.get(name).map_or(0, Vec::len);
+            if got != *count {
+                return Err(format!("{name}: {got} messages, {count} expected"));
+            }
+        }
+        for (name, msgs) in &clean {
+            if !want.contains_key(name) {
+                return Err(format!("unexpected topic {name}"));
+            }
+            for (k, m) in msgs.iter().enumerate() {
+                let stamp_ok = m.stamp_ns().is_none_or(|t| t == k as u64 * ROBOT_STEP_NS);
+                let step_ok = step_of(m).is_none_or(|s| s == k as u64);
+                let id_ok = match m {
+                    AnyMessage::SensorFrame(f) => f.trial_id == trial_id,
+                    AnyMessage::TrialStatus(s) => s.trial_id == trial_id,
+                    _ => true,
+                };
+                if !(stamp_ok && step_ok && id_ok) {
+                    return Err(format!(
+                        "{name} message {k} is not of step {k} of trial {trial_id}"
+                    ));
+                }
+            }
+        }
+        let at = |name: &'static str, k: usize| (name, clean[name][k].clone());
+        let sim = (0..=n)
+            .map(|k| sim_topics(k == n).iter().map(|name| at(name, k)).collect())
+            .collect();
+        let controller = (0..n)
+            .map(|k| CONTROLLER_TOPICS.iter().map(|name| at(name, k)).collect())
+            .collect();
+        Ok(RunMessages { sim, controller })
+    }
+}
+
+/// How long to wait, after the final status, for the rest of a run's messages.
+const SETTLE_AFTER_DONE: Duration = Duration::from_secs(2);
+
+impl Worker {
+    /// One attempt at recording run `start` under `reading`: drain, start the trial as
+    /// `trial_id` = run index (with set_genome unless `genome_json` is `None`, a retest
+    /// going on with the network's state), collect until the final status and every
+    /// message of the run are in.
+    async fn record_attempt(
+        &self,
+        tap: &Tap,
+        genome_json: Option<&str>,
+        genome: &Genome,
+        start: &RunStart,
+        reading: &Reading,
+    ) -> Result<(RunResult, RunMessages), AttemptError> {
+        tap.drain();
+        let trial_id = start.run;
+        let mut incoming = tap.messages();
+        self.begin(genome_json, genome, start, trial_id, reading)
+            .await?;
+        let mut capture = Capture::default();
+        let mut last: Option<TrialStatus> = None;
+        let mut phase2_from = None;
+        let mut last_seen = Instant::now();
+        loop {
+            let limit = if last.is_some() {
+                SETTLE_AFTER_DONE
+            } else {
+                self.timeouts().stall
+            };
+            let left = limit.saturating_sub(last_seen.elapsed());
+            let next = within(left, "the messages of the recorded run", incoming.next()).await;
+            let (topic, msg) = match next {
+                Ok(Some(m)) => m,
+                Ok(None) | Err(_) => {
+                    let Some(s) = &last else {
+                        return Err(AttemptError::Incomplete {
+                            what: "no final status".into(),
+                        });
+                    };
+                    let silent = capture.silent_topics();
+                    if !silent.is_empty() {
+                        return Err(AttemptError::Silent {
+                            topics: silent.join(", "),
+                        });
+                    }
+                    return Err(AttemptError::Incomplete {
+                        what: capture.assemble(s.step, trial_id).err().unwrap_or_default(),
+                    });
+                }
+            };
+            last_seen = Instant::now();
+            if let AnyMessage::TrialStatus(s) = &msg {
+                if s.phase == 2 && phase2_from.is_none() {
+                    phase2_from = Some(s.step);
+                }
+                if s.done {
+                    last = Some(s.clone());
+                }
+            }
+            capture.push(topic, msg);
+            if let Some(s) = last.as_ref().filter(|s| capture.may_be_complete(s.step)) {
+                if let Ok(messages) = capture.assemble(s.step, trial_id) {
+                    let result =
+                        run_result(start, s, phase2_from).ok_or(AttemptError::Incomplete {
+                            what: "no phase-switch status".into(),
+                        })?;
+                    return Ok((result, messages));
+                }
+            }
+        }
+    }
+
+    /// Records the evaluation of `genome` (task, experiment seed, individual, reading as
+    /// [`evolver::runner::evaluate_in`]) from the graph into `sink`, one run after another,
+    /// each made again until it is complete (up to the worker's attempts; a retest under
+    /// `retests=kept-state` goes on from the network's state and is not made again).
+    /// Returns the evaluation and each run's place on the bag's clock. With `stop` set, no
+    /// further run is started; the runs done so far are kept and the error says so.
+    #[allow(clippy::too_many_arguments)]
+    pub fn record(
+        &mut self,
+        genome: &Genome,
+        task: arena_sim_node::Task,
+        experiment_seed: u64,
+        individual: u64,
+        reading: &Reading,
+        sink: &mut dyn MessageSink,
+        stop: Option<&AtomicBool>,
+    ) -> Result<(Evaluation, Vec<RunSpan>), RecordStop> {
+        let backend = |message: String| EvolverError::Backend {
+            backend: "graph",
+            individual,
+            message,
+        };
+        genome.validate().map_err(|source| RecordStop::Failed {
+            error: EvolverError::Genome { individual, source },
+            runs: Vec::new(),
+        })?;
+        let json = genome.to_json();
+        let tap = Tap::subscribe(self.graph_node_mut()).map_err(|e| RecordStop::Failed {
+            error: backend(e.to_string()),
+            runs: Vec::new(),
+        })?;
+        let reachable = self.timeouts().reachable;
+        // The pair is reachable (its services answered), so its publishers are known within
+        // a second or two; a topic without one is a sim started with `--topics frame`.
+        let publishers = reachable.min(TAP_MATCH);
+        smol::block_on(tap.matched(self.graph_node().node(), publishers)).map_err(|e| {
+            RecordStop::Failed {
+                error: backend(e.to_string()),
+                runs: Vec::new(),
+            }
+        })?;
+        let mut spans: Vec<RunSpan> = Vec::new();
+        let mut next_start_ns = 0;
+        let keep_state = reading.evaluation.retests == RetestState::KeptState;
+        let solved = reading.evaluation.solved;
+        let evaluation = evaluate_with_in(task, experiment_seed, individual, solved, |start| {
+            if stop.is_some_and(|s| s.load(Ordering::SeqCst)) {
+                return Err(EvolverError::Stopped { what: "recording" });
+            }
+            let carried = keep_state && start.run > 0;
+            let load = (!carried).then_some(json.as_str());
+            let mut attempt = 1;
+            let (result, messages) = loop {
+                match smol::block_on(self.record_attempt(&tap, load, genome, start, reading)) {
+                    Ok(r) => break r,
+                    Err(e) if !carried && e.retryable() && attempt < self.timeouts().attempts => {
+                        tracing::warn!(worker = %self.namespace(), run = start.run, attempt, error = %evolver::error::Chain(&e),
+                            "recorded run incomplete: making it again");
+                        self.reruns += 1;
+                        attempt += 1;
+                        smol::block_on(tap.matched(self.graph_node().node(), reachable))
+                            .map_err(|e| backend(e.to_string()))?;
+                    }
+                    Err(e) => {
+                        return Err(backend(format!(
+                            "run {}: {}",
+                            start.run,
+                            evolver::error::Chain(&e)
+                        )))
+                    }
+                }
+            };
+            let start_ns = next_start_ns;
+            for (k, step) in messages.sim.into_iter().enumerate() {
+                let t = start_ns + k as u64 * ROBOT_STEP_NS;
+                for (topic, m) in step {
+                    sink.message(topic, t, m)?;
+                }
+                if let Some(answer) = messages.controller.get(k) {
+                    for (topic, m) in answer.iter().cloned() {
+                        sink.message(topic, t, m)?;
+                    }
+                }
+            }
+            next_start_ns = start_ns + (result.steps + 1) * ROBOT_STEP_NS;
+            spans.push(RunSpan {
+                result: result.clone(),
+                start_ns,
+            });
+            Ok(result)
+        });
+        match evaluation {
+            Ok(e) => Ok((e, spans)),
+            Err(EvolverError::Stopped { .. }) => Err(RecordStop::Stopped { runs: spans }),
+            Err(error) => Err(RecordStop::Failed { error, runs: spans }),
+        }
+    }
+}
+
+/// Why [`Worker::record`] ended early, with the runs recorded before it did.
+#[derive(Debug)]
+pub enum RecordStop {
+    /// The stop flag was set between runs.
+    Stopped {
+        /// The runs recorded.
+        runs: Vec<RunSpan>,
+    },
+    /// A run could not be recorded, or the sink failed.
+    Failed {
+        /// What went wrong.
+        error: EvolverError,
+        /// The runs recorded before.
+        runs: Vec<RunSpan>,
+    },
+}
+
+/// A finished graph recording: the bag, and the evaluation unless it was stopped.
+#[derive(Debug)]
+pub struct GraphRecording {
+    /// The evaluation (`None`: stopped between runs; the bag is marked incomplete).
+    pub evaluation: Option<Evaluation>,
+    /// The finished bag.
+    pub summary: BagSummary,
+}
+
+/// Records the evaluation `info` describes from `worker`'s pair into the bag folder `dir`
+/// (topics under the worker's namespace; written as `<dir>.partial/` until finished, with the
+/// same metadata and attachment as an in-process bag, `info.source` naming the graph). When
+/// `stop` is set between runs, the bag is finished with the runs recorded so far and marked
+/// incomplete, stopped by `stop_reason()`. A failed run leaves only `<dir>.partial/`.
+pub fn record_bag(
+    worker: &mut Worker,
+    dir: &Path,
+    info: &TrialInfo,
+    stop: Option<&AtomicBool>,
+    stop_reason: impl Fn() -> String,
+) -> Result<GraphRecording, EvolverError> {
+    let mut bag = TrialBag::start(dir, worker.namespace(), info)?;
+    let recorded = worker.record(
+        &info.genome,
+        info.task,
+        info.experiment_seed,
+        info.individual,
+        &info.reading,
+        &mut bag,
+        stop,
+    );
+    let (evaluation, runs, completion) = match recorded {
+        Ok((evaluation, runs)) => (Some(evaluation), runs, Completion::Complete),
+        Err(RecordStop::Stopped { runs }) => (
+            None,
+            runs,
+            Completion::Stopped {
+                reason: stop_reason(),
+                partial: None,
+            },
+        ),
+        Err(RecordStop::Failed { error, .. }) => return Err(error),
+    };
+    let summary = finish_bag(bag, info, &runs, &[], &completion)?;
+    Ok(GraphRecording {
+        evaluation,
+        summary,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use snn_msgs::{Header, SensorFrame, Time, Twist, WheelCommand};
+
+    fn header(step: u64) -> Header {
+        Header {
+            stamp: Time::from_nanos(step * ROBOT_STEP_NS),
+            ..Header::default()
+        }
+    }
+
+    fn wheel(step: u64) -> AnyMessage {
+        WheelCommand {
+            header: header(step),
+            step,
+            ..WheelCommand::default()
+        }
+        .into()
+    }
+
+    /// A repeated frame and its repeated answer (lock-step re-send) are dropped, and the
+    /// cmd_vel that went out with the repeated wheel_cmd with them.
+    #[test]
+    fn lockstep_resends_are_dropped_with_their_cmd_vel() {
+        let frame = |step| -> AnyMessage {
+            SensorFrame {
+                header: header(step),
+                step,
+                ..SensorFrame::default()
+            }
+            .into()
+        };
+        let twist = |x: f64| -> AnyMessage {
+            let mut t = Twist::default();
+            t.linear.x = x;
+            t.into()
+        };
+        assert_eq!(repeats(&[frame(0), frame(1), frame(1), frame(2)]), vec![2]);
+        let mut c = Capture::default();
+        for m in [wheel(0), wheel(1), wheel(1), wheel(2)] {
+            c.push(topics::WHEEL_CMD.name(), m);
+        }
+        for x in [0.0, 1.0, 1.0, 2.0] {
+            c.push(topics::CMD_VEL.name(), twist(x));
+        }
+        let err = c.assemble(3, 0).err().unwrap_or_default();
+        assert!(err.contains("expected"), "{err}");
+        let wheel_clean = without(
+            c.topic(topics::WHEEL_CMD.name()),
+            &repeats(c.topic(topics::WHEEL_CMD.name())),
+        );
+        assert_eq!(wheel_clean, vec![wheel(0), wheel(1), wheel(2)]);
+    }
+
+    /// A message stamped with another step than its place, or of another trial, is refused.
+    #[test]
+    fn a_capture_with_a_gap_is_not_complete() {
+        let mut c = Capture::default();
+        for m in [wheel(0), wheel(2)] {
+            c.push(topics::WHEEL_CMD.name(), m);
+        }
+        assert!(c.assemble(2, 0).is_err());
+    }
+}

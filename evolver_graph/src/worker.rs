@@ -1,0 +1,508 @@
+//! One worker of the graph backend: an `arena_sim` + `snn_controller` pair in one namespace,
+//! driven through their services and the `trial_status` topic. A run is set_genome (which
+//! also resets the network) → start_trial (lock-step) → `trial_status` until `done`.
+//!
+//! Readings: the (low, low) mapping travels in `SetGenome.low_low`, the arena's options in
+//! `StartTrial.reading`. A T-maze retest under `retests=kept-state` skips set_genome, so the
+//! controller's network goes on from where the previous run left it (a new trial id starts
+//! a fresh wheel mapping there, as a new run does in process).
+//!
+//! Recovery: when a run stalls (no status of the trial for `stall` — a controller was killed,
+//! say), the worker waits for the pair to be reachable again (a restarted process) and makes
+//! the same run again from the start: same genome, same seed ⇒ the same result as an
+//! undisturbed run.
+
+use std::time::{Duration, Instant};
+
+use arena_sim_node::Task;
+use futures::{FutureExt, StreamExt};
+use graph_runtime::service::{call_idempotent, CallError, Resend};
+use graph_runtime::{GraphNode, GraphOptions};
+use ros2_client::{Client, Subscription};
+use snn_controller_node::genome::{Genome, MAX_GENOME_JSON_BYTES};
+use snn_msgs::{
+    topics, SetGenomeRequest, SetGenomeResponse, StartTrialRequest, StartTrialResponse, TrialStatus,
+};
+
+use evolver::reading::Reading;
+use evolver::recorder::RunStart;
+use evolver::runner::RunResult;
+
+/// Timeouts of a worker.
+#[derive(Debug, Clone, Copy)]
+pub struct Timeouts {
+    /// Waiting for the pair's services at start and after a failure.
+    pub reachable: Duration,
+    /// One service call.
+    pub call: Duration,
+    /// No `trial_status` of the running trial for this long ⇒ the run failed.
+    pub stall: Duration,
+    /// Attempts of one run before the evaluation fails.
+    pub attempts: u32,
+}
+
+impl Default for Timeouts {
+    fn default() -> Self {
+        Timeouts {
+            reachable: Duration::from_secs(60),
+            call: Duration::from_secs(2),
+            stall: Duration::from_secs(3),
+            attempts: 5,
+        }
+    }
+}
+
+/// Why one attempt of a run failed.
+#[derive(Debug, thiserror::Error)]
+pub enum AttemptError {
+    /// A service or the status topic did not answer in time.
+    #[error("{what} timed out after {seconds} s")]
+    Timeout {
+        /// What was awaited.
+        what: &'static str,
+        /// The limit.
+        seconds: f64,
+    },
+    /// A node refused a request (not retried: the same request would be refused again).
+    #[error("{service} refused: {message}")]
+    Refused {
+        /// The service.
+        service: &'static str,
+        /// The node's reason.
+        message: String,
+    },
+    /// A recorded run's messages were not all there (see `record`): made again.
+    #[error("the recorded run is incomplete: {what}")]
+    Incomplete {
+        /// What is missing or wrong.
+        what: String,
+    },
+    /// A whole run went by without a message on these topics (not retried: the pair does
+    /// not publish them).
+    #[error("nothing was published on {topics} during the run: record from a pair whose arena_sim and snn_controller run with --topics all")]
+    Silent {
+        /// The topics, comma separated.
+        topics: String,
+    },
+    /// A topic a recording needs has no publisher in the pair's namespace.
+    #[error("no publisher of {topic} in {seconds} s: record from a pair whose arena_sim and snn_controller run with --topics all")]
+    NoPublisher {
+        /// The topic's relative name.
+        topic: &'static str,
+        /// How long it was awaited.
+        seconds: f64,
+    },
+    /// A run that goes on from the previous run's network state (`retests=kept-state`)
+    /// failed: the state it needed is gone, so only the whole evaluation can be made again.
+    #[error("run {run} went on from the previous run's network state and failed ({cause}): the evaluation is made again from run 0")]
+    StateLost {
+        /// The run that failed.
+        run: u32,
+        /// Why.
+        cause: String,
+    },
+    /// DDS reported an error.
+    #[error("{what}: {reason}")]
+    Dds {
+        /// The operation.
+        what: &'static str,
+        /// ros2-client's error.
+        reason: String,
+    },
+}
+
+impl AttemptError {
+    /// Whether trying the same run again can help.
+    pub fn retryable(&self) -> bool {
+        !matches!(
+            self,
+            AttemptError::Refused { .. }
+                | AttemptError::Silent { .. }
+                | AttemptError::NoPublisher { .. }
+                | AttemptError::StateLost { .. }
+        )
+    }
+}
+
+// Field order is drop order: endpoints before the node that owns their participant.
+/// A worker pair's client side.
+pub struct Worker {
+    set_genome: Client<SetGenomeRequest, SetGenomeResponse>,
+    start_trial: Client<StartTrialRequest, StartTrialResponse>,
+    status: Subscription<TrialStatus>,
+    namespace: String,
+    timeouts: Timeouts,
+    next_trial_id: u32,
+    /// Runs that had to be made again (a stalled or unreachable pair).
+    pub reruns: u64,
+    node: GraphNode,
+}
+
+pub(crate) async fn within<T>(
+    limit: Duration,
+    what: &'static str,
+    fut: impl std::future::Future<Output = T>,
+) -> Result<T, AttemptError> {
+    futures::select! {
+        v = fut.fuse() => Ok(v),
+        _ = FutureExt::fuse(smol::Timer::after(limit)) => Err(AttemptError::Timeout { what, seconds: limit.as_secs_f64() }),
+    }
+}
+
+/// How often a wait for a match is made afresh (see [`settle`]).
+const RECHECK: Duration = Duration::from_millis(250);
+
+/// Waits until `wait()` resolves, making the wait afresh every [`RECHECK`] until `deadline`.
+///
+/// ros2-client's `wait_for_service` / `wait_for_publisher` look at the match table once, then
+/// only re-check it when a graph event arrives on a channel of 8 that drops what does not fit.
+/// When a burst of discovery events (every endpoint of two new nodes) comes while the waiting
+/// thread is not scheduled, the one event that mattered can be dropped and the wait never
+/// ends, although the match exists: that was the 60 s "worker pair" flake of the lock-step
+/// test. A fresh wait reads the table again, so a missed event costs at most [`RECHECK`].
+pub(crate) async fn settle<F: std::future::Future<Output = ()>>(
+    deadline: Instant,
+    limit: Duration,
+    what: &'static str,
+    wait: impl Fn() -> F,
+) -> Result<(), AttemptError> {
+    loop {
+        let left = deadline.saturating_duration_since(Instant::now());
+        if left.is_zero() {
+            return Err(AttemptError::Timeout {
+                what,
+                seconds: limit.as_secs_f64(),
+            });
+        }
+        if within(left.min(RECHECK), what, wait()).await.is_ok() {
+            return Ok(());
+        }
+    }
+}
+
+/// The run's result from the statuses of its trial: the final one, and the step of the first
+/// phase-2 status (the T-maze phase switch, = steps in phase 1).
+pub fn run_result(
+    start: &RunStart,
+    last: &TrialStatus,
+    phase2_from: Option<u64>,
+) -> Option<RunResult> {
+    let steps = last.step;
+    let steps_phase1 = match (start.task, last.phase) {
+        (Task::TMaze, 2) => phase2_from?,
+        _ => steps,
+    };
+    Some(RunResult {
+        run: start.run,
+        seed: start.seed,
+        fitness: last.fitness,
+        steps,
+        reached_r1: last.reached_r1,
+        reached_goal: last.reached_goal,
+        steps_phase1,
+        steps_phase2: steps - steps_phase1,
+    })
+}
+
+impl Worker {
+    /// The client side of the pair in `namespace` (node `evolver` there), its services found.
+    pub fn connect(
+        base: &GraphOptions,
+        namespace: &str,
+        timeouts: Timeouts,
+    ) -> Result<Worker, String> {
+        let opts = base.clone().with_namespace(namespace);
+        let mut node = GraphNode::start(&opts).map_err(|e| e.to_string())?;
+        let set_genome = node
+            .client_of(&topics::SET_GENOME)
+            .map_err(|e| e.to_string())?;
+        let start_trial = node
+            .client_of(&topics::START_TRIAL)
+            .map_err(|e| e.to_string())?;
+        let status = node
+            .subscribe_to(&topics::TRIAL_STATUS)
+            .map_err(|e| e.to_string())?;
+        let worker = Worker {
+            set_genome,
+            start_trial,
+            status,
+            namespace: namespace.to_owned(),
+            timeouts,
+            next_trial_id: 0,
+            reruns: 0,
+            node,
+        };
+        smol::block_on(worker.reachable()).map_err(|e| format!("worker {namespace}: {e}"))?;
+        Ok(worker)
+    }
+
+    /// The worker's namespace.
+    pub fn namespace(&self) -> &str {
+        &self.namespace
+    }
+
+    /// The worker's timeouts.
+    pub fn timeouts(&self) -> Timeouts {
+        self.timeouts
+    }
+
+    pub(crate) fn graph_node(&self) -> &GraphNode {
+        &self.node
+    }
+
+    pub(crate) fn graph_node_mut(&mut self) -> &mut GraphNode {
+        &mut self.node
+    }
+
+    async fn reachable(&self) -> Result<(), AttemptError> {
+        let (node, limit) = (self.node.node(), self.timeouts.reachable);
+        let deadline = Instant::now() + limit;
+        settle(deadline, limit, "set_genome service", || {
+            self.set_genome.wait_for_service(node)
+        })
+        .await?;
+        settle(deadline, limit, "start_trial service", || {
+            self.start_trial.wait_for_service(node)
+        })
+        .await?;
+        settle(deadline, limit, "trial_status publisher", || {
+            self.status.wait_for_publisher(node)
+        })
+        .await?;
+        Ok(())
+    }
+
+    /// Makes run `start` of `genome` under `reading`, again after failures: at least
+    /// `attempts` times, and for as long as `reachable` after the first failure. With
+    /// `carried` (a retest under `retests=kept-state`) the genome is not sent again and the
+    /// run goes on from the controller's network state; such a run is not made again, its
+    /// failure is [`AttemptError::StateLost`]. (A killed controller's reader stays
+    /// matched until its participant lease ends, 50 s with rustdds; until then the sim's
+    /// reliable sensor_frame writer has a full send window and its frames are dropped, so a
+    /// restarted controller gets no frame for up to that long.)
+    pub fn run(
+        &mut self,
+        genome_json: &str,
+        genome: &Genome,
+        start: &RunStart,
+        reading: &Reading,
+        carried: bool,
+    ) -> Result<RunResult, AttemptError> {
+        let mut attempt = 1;
+        let mut first_failure: Option<Instant> = None;
+        let load = (!carried).then_some(genome_json);
+        loop {
+            match smol::block_on(self.attempt(load, genome, start, reading)) {
+                Ok(r) => return Ok(r),
+                Err(e) if carried => {
+                    return Err(AttemptError::StateLost {
+                        run: start.run,
+                        cause: e.to_string(),
+                    })
+                }
+                Err(e)
+                    if e.retryable()
+                        && (attempt < self.timeouts.attempts
+                            || first_failure.get_or_insert_with(Instant::now).elapsed()
+                                < self.timeouts.reachable) =>
+                {
+                    first_failure.get_or_insert_with(Instant::now);
+                    tracing::warn!(worker = %self.namespace, individual = start.individual, run = start.run, attempt, error = %evolver::error::Chain(&e),
+                        "run failed: waiting for the worker pair, then making the run again");
+                    self.reruns += 1;
+                    attempt += 1;
+                    smol::block_on(self.reachable())?;
+                }
+                Err(e) => return Err(e),
+            }
+        }
+    }
+
+    /// Starts run `start` of `genome` as trial `trial_id` under `reading`: set_genome (which
+    /// also resets the network; skipped when `genome_json` is `None`, the network going on
+    /// as it is), then start_trial in lock-step.
+    pub(crate) async fn begin(
+        &self,
+        genome_json: Option<&str>,
+        genome: &Genome,
+        start: &RunStart,
+        trial_id: u32,
+        reading: &Reading,
+    ) -> Result<(), AttemptError> {
+        if let Some(json) = genome_json {
+            self.load(json, genome, reading).await?;
+        }
+        self.start(start, trial_id, reading).await
+    }
+
+    /// set_genome with the reading's (low, low) mapping.
+    async fn load(
+        &self,
+        genome_json: &str,
+        genome: &Genome,
+        reading: &Reading,
+    ) -> Result<(), AttemptError> {
+        let call = self.timeouts.call;
+        let req = SetGenomeRequest {
+            genome_json: genome_json.to_owned(),
+            synapse_type: genome.synapse.as_str().to_owned(),
+            low_low: reading.low_low.to_string(),
+        };
+        if req.genome_json.len() > MAX_GENOME_JSON_BYTES {
+            return Err(AttemptError::Refused {
+                service: "set_genome",
+                message: format!(
+                    "the genome JSON is {} bytes, over the {MAX_GENOME_JSON_BYTES} the controller accepts: not sent",
+                    req.genome_json.len()
+                ),
+            });
+        }
+        // Sent again while unanswered: a reply written before the controller matched this
+        // client's reply reader is lost for good (graph_runtime::service), and set_genome with
+        // the same genome means the same twice.
+        let resp = call_idempotent(&self.set_genome, "set_genome", &req, Resend::within(call))
+            .await
+            .map_err(|e| match e {
+                CallError::Unanswered { .. } => AttemptError::Timeout {
+                    what: "set_genome",
+                    seconds: call.as_secs_f64(),
+                },
+                CallError::Dds { reason, .. } => AttemptError::Dds {
+                    what: "set_genome",
+                    reason,
+                },
+            })?;
+        if !resp.accepted {
+            return Err(AttemptError::Refused {
+                service: "set_genome",
+                message: resp.message,
+            });
+        }
+        Ok(())
+    }
+
+    /// start_trial in lock-step with the reading's arena options.
+    async fn start(
+        &self,
+        start: &RunStart,
+        trial_id: u32,
+        reading: &Reading,
+    ) -> Result<(), AttemptError> {
+        let call = self.timeouts.call;
+        let req = StartTrialRequest {
+            task: start.task.as_str().into(),
+            seed: start.seed,
+            trial_id,
+            mode: "lockstep".into(),
+            reading: reading.arena.to_string(),
+        };
+        let resp = within(
+            call,
+            "start_trial",
+            self.start_trial.async_call_service(req),
+        )
+        .await?
+        .map_err(|e| AttemptError::Dds {
+            what: "start_trial",
+            reason: format!("{e:?}"),
+        })?;
+        if !resp.accepted {
+            return Err(AttemptError::Refused {
+                service: "start_trial",
+                message: resp.message,
+            });
+        }
+        Ok(())
+    }
+
+    async fn attempt(
+        &mut self,
+        genome_json: Option<&str>,
+        genome: &Genome,
+        start: &RunStart,
+        reading: &Reading,
+    ) -> Result<RunResult, AttemptError> {
+        self.next_trial_id = self.next_trial_id.wrapping_add(1);
+        let trial_id = self.next_trial_id;
+        let mut statuses = Box::pin(self.status.async_stream());
+        self.begin(genome_json, genome, start, trial_id, reading)
+            .await?;
+        let mut phase2_from = None;
+        let mut last_seen = Instant::now();
+        loop {
+            let left = self.timeouts.stall.saturating_sub(last_seen.elapsed());
+            let next = within(
+                left,
+                "trial_status of the running trial",
+                statuses.select_next_some(),
+            )
+            .await?;
+            let Ok((status, _)) = next else { continue };
+            if status.trial_id != trial_id {
+                continue;
+            }
+            last_seen = Instant::now();
+            if status.phase == 2 && phase2_from.is_none() {
+                phase2_from = Some(status.step);
+            }
+            if status.done {
+                return run_result(start, &status, phase2_from).ok_or(AttemptError::Timeout {
+                    what: "the phase-switch status (missed: the run is made again)",
+                    seconds: 0.0,
+                });
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn start(task: Task) -> RunStart {
+        RunStart {
+            task,
+            experiment_seed: 1,
+            individual: 2,
+            run: 0,
+            seed: 99,
+        }
+    }
+
+    /// §7: a T-maze run that switched phase at step 120 and reached R2 at step 300 took 120
+    /// phase-1 and 180 phase-2 steps; fitness st1 + st2 = 300 travels as float64.
+    #[test]
+    fn the_run_result_follows_from_the_final_status_and_the_phase_switch() {
+        let last = TrialStatus {
+            task: "tmaze".into(),
+            phase: 2,
+            step: 300,
+            fitness: 300.0,
+            reached_r1: true,
+            reached_goal: true,
+            done: true,
+            ..TrialStatus::default()
+        };
+        let r = run_result(&start(Task::TMaze), &last, Some(120)).unwrap();
+        assert_eq!(
+            (r.steps, r.steps_phase1, r.steps_phase2, r.fitness, r.seed),
+            (300, 120, 180, 300.0, 99)
+        );
+        assert!(
+            run_result(&start(Task::TMaze), &last, None).is_none(),
+            "a missed switch is not guessed"
+        );
+        let photo = TrialStatus {
+            phase: 1,
+            step: 8000,
+            fitness: 1234.5,
+            done: true,
+            ..TrialStatus::default()
+        };
+        let r = run_result(&start(Task::Phototaxis), &photo, None).unwrap();
+        assert_eq!(
+            (r.steps_phase1, r.steps_phase2, r.reached_r1),
+            (8000, 0, false)
+        );
+    }
+}

@@ -1,0 +1,300 @@
+//! Replaying a recorded trial bag without ROS (`evolver_node replay BAG`):
+//! - [`check`]: re-run the recorded genome with the recorded task, seeds and reading in
+//!   process and compare every message with the bag, keyed by (topic, log time); the first
+//!   difference is reported by run, step, topic and field.
+//! - [`drive`]: feed the bag's recorded sensor frames to a fresh controller (the shared
+//!   `snn_controller_node::controller::Controller`, with the recorded reading's (low, low)
+//!   mapping) and compare its commands (wheel_cmd, cmd_vel, network_activity) with the
+//!   recorded ones.
+//!
+//! The reading is the bag's `trial.reading` (a bag without it was recorded under `spec`).
+//!
+//! The bag must be self-contained (metadata `trial`, `runs`; attachment `genome.json`), as
+//! [`crate::bag_recorder::BagRecorder`] writes it.
+//!
+//! ```no_run
+//! use evolver_record::replay::{check, RecordedTrial};
+//! let bag = RecordedTrial::load("bags/tmaze_unipolar".as_ref()).unwrap();
+//! println!("{}", check(&bag).unwrap());
+//! ```
+
+mod compare;
+
+use std::fmt;
+use std::path::Path;
+
+use snn_bag::{BagError, BagReader};
+use snn_controller_node::controller::Controller;
+use snn_controller_node::genome::{Genome, GenomeError};
+use snn_controller_node::messages::controller_messages;
+use snn_msgs::{topics, AnyMessage};
+
+use crate::bag_recorder::{
+    TrialInfo, TrialMessages, VecSink, CONTROLLER_TOPICS, GENOME_ATTACHMENT,
+};
+pub use compare::{first_difference, Difference};
+use evolver::reading::{Reading, RetestState};
+use evolver::runner::{evaluate_in, ROBOT_STEP_NS};
+use evolver::trial_record::{MetadataError, Record, RunsRecord, TrialRecord, READING, RUNS, TRIAL};
+use evolver::EvolverError;
+
+/// What can go wrong replaying a bag.
+#[derive(Debug, thiserror::Error)]
+pub enum ReplayError {
+    /// The bag could not be read.
+    #[error("cannot read the bag")]
+    Bag(#[from] BagError),
+    /// A metadata value the replay needs is missing or malformed.
+    #[error(transparent)]
+    Metadata(#[from] MetadataError),
+    /// The attached genome is invalid.
+    #[error("the bag's genome.json is invalid")]
+    Genome(#[from] GenomeError),
+    /// The re-run failed.
+    #[error("re-running the trial failed")]
+    Run(#[from] EvolverError),
+}
+
+/// A recorded trial: what it was (from the metadata) and every message, in file order.
+#[derive(Debug, Clone)]
+pub struct RecordedTrial {
+    /// Task, genome, seeds.
+    pub info: TrialInfo,
+    /// Start of each recorded run, ns, by run index (a bag may hold the first runs only).
+    pub run_starts: Vec<u64>,
+    /// Runs of the evaluation (recorded or not).
+    pub total_runs: usize,
+    /// Fitness recorded in the metadata (of the finished runs when the bag is incomplete).
+    pub fitness: f64,
+    /// Whether the bag holds the whole evaluation (`false`: the recording was stopped, e.g.
+    /// by SIGINT, and the bag holds a prefix of it). Bags without the key are complete.
+    pub complete: bool,
+    /// `(relative topic, log time, message)`; messages of unknown types are skipped.
+    pub messages: Vec<(String, u64, AnyMessage)>,
+}
+
+impl RecordedTrial {
+    /// Reads a bag folder or `.mcap` file.
+    pub fn load(path: &Path) -> Result<RecordedTrial, ReplayError> {
+        let reader = BagReader::open(path)?;
+        let m = reader.metadata()?;
+        let none = Record::new();
+        let trial = TrialRecord::from_record(m.get(TRIAL).unwrap_or(&none))?;
+        let run_starts =
+            RunsRecord::from_record(m.get(RUNS).unwrap_or(&none))?.starts(trial.recorded_runs)?;
+        let reading: Reading = match &trial.header.reading {
+            Some(text) => text.parse().map_err(|e: EvolverError| MetadataError {
+                record: TRIAL,
+                key: READING.into(),
+                reason: e.to_string(),
+            })?,
+            None => Reading::spec(),
+        };
+        let attachments = reader.attachments()?;
+        let genome_text = attachments
+            .iter()
+            .find(|a| a.name == GENOME_ATTACHMENT)
+            .ok_or_else(|| MetadataError {
+                record: "attachments",
+                key: GENOME_ATTACHMENT.into(),
+                reason: "missing".into(),
+            })?;
+        let genome = Genome::from_json(&String::from_utf8_lossy(&genome_text.data))?;
+        let mut messages = Vec::new();
+        for msg in reader.messages()? {
+            let msg = msg?;
+            if let Some(any) = msg.decode_any()? {
+                let topic = msg.topic.rsplit('/').next().unwrap_or("").to_string();
+                messages.push((topic, msg.log_time, any));
+            }
+        }
+        let info = TrialInfo {
+            task: trial.header.task,
+            genome,
+            experiment_seed: trial.header.experiment_seed,
+            individual: trial.header.individual,
+            source: trial.header.source,
+            reading,
+        };
+        Ok(RecordedTrial {
+            info,
+            run_starts,
+            total_runs: trial.runs,
+            fitness: trial.fitness,
+            complete: trial.complete,
+            messages,
+        })
+    }
+
+    /// (run, step) of a log time, from the run starts.
+    pub fn run_step(&self, log_time: u64) -> (u32, u64) {
+        let run = self
+            .run_starts
+            .iter()
+            .rposition(|&s| s <= log_time)
+            .unwrap_or(0);
+        let start = self.run_starts.get(run).copied().unwrap_or(0);
+        (run as u32, (log_time - start.min(log_time)) / ROBOT_STEP_NS)
+    }
+}
+
+/// The outcome of a comparison.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// Every message compared equal.
+    Identical {
+        /// Messages compared.
+        compared: usize,
+    },
+    /// The first (in log time, then topic) message that differs.
+    Differs {
+        /// Run index.
+        run: u32,
+        /// Robot step within the run.
+        step: u64,
+        /// Where and how.
+        difference: Difference,
+    },
+}
+
+impl fmt::Display for Outcome {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Outcome::Identical { compared } => {
+                write!(f, "identical ({compared} messages compared)")
+            }
+            Outcome::Differs {
+                run,
+                step,
+                difference,
+            } => write!(f, "differs at run {run} step {step}: {difference}"),
+        }
+    }
+}
+
+fn locate(bag: &RecordedTrial, found: Option<(u64, Difference)>, compared: usize) -> Outcome {
+    match found {
+        None => Outcome::Identical { compared },
+        Some((t, difference)) => {
+            let (run, step) = bag.run_step(t);
+            Outcome::Differs {
+                run,
+                step,
+                difference,
+            }
+        }
+    }
+}
+
+/// For an incomplete bag (a stopped recording, or one recovered by `bag reindex`): keeps of
+/// `msgs` only what lies up to the bag's last log time, and at that time only the topics the
+/// bag holds (the stop may fall between an observation and its answer, or inside one).
+fn trim_to_incomplete_bag(bag: &RecordedTrial, msgs: &mut Vec<(String, u64, AnyMessage)>) {
+    if bag.complete {
+        return;
+    }
+    let last = bag.messages.iter().map(|(_, l, _)| *l).max().unwrap_or(0);
+    let at_last: std::collections::HashSet<&str> = bag
+        .messages
+        .iter()
+        .filter(|(_, l, _)| *l == last)
+        .map(|(t, _, _)| t.as_str())
+        .collect();
+    msgs.retain(|(t, l, _)| *l < last || (*l == last && at_last.contains(t.as_str())));
+}
+
+/// Re-runs the recorded genome, task and seeds in process under the recorded reading and
+/// compares every message. An
+/// bag of the first runs only is compared with the re-run's messages of those runs. An
+/// incomplete bag (stopped recording) is compared with the re-run's messages up to its
+/// last log time: at that time only the topics the bag holds (the stop may fall between
+/// an observation and its answer).
+pub fn check(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
+    let i = &bag.info;
+    let mut msgs = TrialMessages::new(VecSink::default());
+    evaluate_in(
+        &i.genome,
+        i.task,
+        i.experiment_seed,
+        i.individual,
+        &i.reading,
+        &mut msgs,
+    )?;
+    let (sink, spans) = msgs.into_parts();
+    let mut rerun: Vec<(String, u64, AnyMessage)> = sink
+        .messages
+        .into_iter()
+        .map(|(t, l, m)| (t.to_string(), l, m))
+        .collect();
+    if let Some(next) = spans
+        .get(bag.run_starts.len())
+        .filter(|_| bag.run_starts.len() < bag.total_runs)
+    {
+        rerun.retain(|(_, l, _)| *l < next.start_ns);
+    }
+    trim_to_incomplete_bag(bag, &mut rerun);
+    let compared = bag.messages.len();
+    Ok(locate(
+        bag,
+        first_difference(&bag.messages, &rerun),
+        compared,
+    ))
+}
+
+/// Feeds the recorded sensor frames to a fresh controller and compares its wheel_cmd,
+/// cmd_vel and network_activity with the recorded ones. A new trial id starts a new trial
+/// of the controller and resets its network, as the evaluation does (under
+/// `retests=kept-state` a retest keeps the network as the previous run left it). Only frames
+/// the bag holds an answer to are stepped.
+pub fn drive(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
+    let reading = &bag.info.reading;
+    let mut controller = Controller::try_new(&bag.info.genome, reading.low_low)?;
+    let keep_state = reading.evaluation.retests == RetestState::KeptState;
+    let [wheel_cmd, cmd_vel, network_activity] = CONTROLLER_TOPICS;
+    let answered: std::collections::HashSet<u64> = bag
+        .messages
+        .iter()
+        .filter(|(t, _, _)| t == wheel_cmd)
+        .map(|(_, l, _)| *l)
+        .collect();
+    let recorded: Vec<(String, u64, AnyMessage)> = bag
+        .messages
+        .iter()
+        .filter(|(t, _, _)| CONTROLLER_TOPICS.contains(&t.as_str()))
+        .cloned()
+        .collect();
+    let mut driven = Vec::with_capacity(recorded.len());
+    let mut trial_id = None;
+    for (topic, t, m) in &bag.messages {
+        let AnyMessage::SensorFrame(frame) = m else {
+            continue;
+        };
+        if topic != topics::SENSOR_FRAME.name() || !answered.contains(t) {
+            continue;
+        }
+        if trial_id != Some(frame.trial_id) {
+            if trial_id.is_none() || !keep_state {
+                controller.reset();
+            } else {
+                controller.new_trial();
+            }
+            trial_id = Some(frame.trial_id);
+        }
+        let s = controller.step(&frame.network_inputs());
+        let c = controller_messages(
+            &s.report,
+            frame.step,
+            s.wheels,
+            frame.header.stamp.to_nanos(),
+        );
+        driven.push((wheel_cmd.to_string(), *t, c.wheel_cmd.into()));
+        driven.push((cmd_vel.to_string(), *t, c.cmd_vel.into()));
+        driven.push((network_activity.to_string(), *t, c.network_activity.into()));
+    }
+    trim_to_incomplete_bag(bag, &mut driven);
+    let compared = recorded.len();
+    Ok(locate(bag, first_difference(&recorded, &driven), compared))
+}
+
+#[cfg(test)]
+mod tests;

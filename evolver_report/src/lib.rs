@@ -1,0 +1,336 @@
+//! The replication report (MODEL.md §9): the paper's Tables 1–4 from a replication's runs,
+//! mean (sd) over repeats with two-tailed t-test markers at p < 0.05, the paper's published
+//! values beside them, a verdict on each claim of the text, and the per-generation curves of
+//! Figures 5–8.
+//!
+//! `evolver_report`. Pure: it takes parsed runs ([`RunData`]) and returns text and numbers;
+//! the `report` command reads the files and writes REPORT.md, the CSVs and the figures
+//! ([`figures`]). Also here: the t-tests ([`ttest`]), the generation-0 and phase-2 route
+//! analyses ([`gen0`], [`routes`]) and READINGS.md ([`readings`]).
+//!
+//! What this crate does NOT know: bags, DDS, folders and files, the command line. It depends
+//! on `evolver` (the runner it re-runs controllers with, the GA's statistics) and `plotters`.
+//!
+//! ```
+//! use evolver_report::{Metric, Sample};
+//! let s = Sample::of(&[1.0, 2.0, 3.0]);
+//! assert_eq!((s.n, s.mean, s.sd), (3, 2.0, 1.0));
+//! assert_eq!(Metric::GensToSolve.label(), "Gens. to solve");
+//! ```
+
+pub mod figures;
+pub mod gen0;
+pub mod paper;
+pub mod readings;
+pub mod routes;
+pub mod tables;
+pub mod ttest;
+
+use arena_sim_node::Task;
+use snn_controller_node::genome::SynapseType;
+
+use evolver::ga::better;
+use evolver::stats::GenerationStats;
+use evolver::EvolverError;
+
+pub use tables::{claim_verdicts, render_table, tables_json, Verdict};
+
+/// A column of Tables 1–4.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Metric {
+    /// Final population's best fitness.
+    Best,
+    /// Final population's mean fitness.
+    Mean,
+    /// First generation with a solved controller (over the repeats that solved).
+    GensToSolve,
+    /// Final mean node count (6 + H + 2).
+    Nodes,
+    /// Final mean connectivity, percent.
+    Connectivity,
+    /// Final mean μ.
+    Mu,
+    /// Final mean ψ.
+    Psi,
+    /// Final mean ω.
+    Omega,
+    /// Final mean τ.
+    Tau,
+}
+
+impl Metric {
+    /// The columns of Tables 1 and 3.
+    pub const CONTROLLER: [Metric; 5] = [
+        Metric::Best,
+        Metric::Mean,
+        Metric::GensToSolve,
+        Metric::Nodes,
+        Metric::Connectivity,
+    ];
+    /// The columns of Tables 2 and 4.
+    pub const RATES: [Metric; 4] = [Metric::Mu, Metric::Psi, Metric::Omega, Metric::Tau];
+
+    /// The paper's column heading.
+    pub fn label(self) -> &'static str {
+        match self {
+            Metric::Best => "Best fit",
+            Metric::Mean => "Avg fit",
+            Metric::GensToSolve => "Gens. to solve",
+            Metric::Nodes => "Nodes",
+            Metric::Connectivity => "Connectivity",
+            Metric::Mu => "μ",
+            Metric::Psi => "ψ",
+            Metric::Omega => "ω",
+            Metric::Tau => "τ",
+        }
+    }
+
+    /// Whether `a` is the better value of the pair for this metric on `task`: fitness by the
+    /// task's direction, generations to solve lower, every other column higher (the paper's
+    /// Tables 2 and 4 mark "higher than"; Tables 1 and 3 mark nothing on nodes/connectivity).
+    pub fn a_is_better(self, task: Task, a: f64, b: f64) -> bool {
+        match self {
+            Metric::Best | Metric::Mean => better(task, a, b),
+            Metric::GensToSolve => a < b,
+            _ => a > b,
+        }
+    }
+
+    /// The value of this metric in one run (`None`: gens to solve of a run that never solved).
+    pub fn of(self, run: &RunData) -> Option<f64> {
+        let f = &run.final_stats;
+        Some(match self {
+            Metric::Best => f.best,
+            Metric::Mean => f.mean,
+            Metric::GensToSolve => return run.first_solved.map(|g| g as f64),
+            Metric::Nodes => f.nodes_mean,
+            Metric::Connectivity => f.connectivity_mean,
+            Metric::Mu => f.mu_mean,
+            Metric::Psi => f.psi_mean,
+            Metric::Omega => f.omega_mean,
+            Metric::Tau => f.tau_mean,
+        })
+    }
+}
+
+/// One complete run of a replication, as the report needs it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunData {
+    /// Task.
+    pub task: Task,
+    /// Synapse type.
+    pub synapse: SynapseType,
+    /// Repeat index.
+    pub repeat: u32,
+    /// The run's experiment seed.
+    pub seed: u64,
+    /// First generation with a solved controller.
+    pub first_solved: Option<u64>,
+    /// Final generation's statistics.
+    pub final_stats: GenerationStats,
+    /// Every generation's statistics, 0..=N.
+    pub curve: Vec<GenerationStats>,
+    /// Id of the final best individual (its trials replay with the run's seed).
+    pub best_id: u64,
+    /// Robot steps the run took, if recorded.
+    pub robot_steps: Option<u64>,
+    /// Wall seconds the run took, if recorded.
+    pub wall_seconds: Option<f64>,
+}
+
+/// Mean, sample standard deviation and count.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// Values.
+    pub n: usize,
+    /// Mean (0 for no values).
+    pub mean: f64,
+    /// Sample standard deviation, n − 1 (0 for fewer than two values).
+    pub sd: f64,
+}
+
+impl Sample {
+    /// The sample of `values`.
+    pub fn of(values: &[f64]) -> Sample {
+        let n = values.len();
+        if n == 0 {
+            return Sample {
+                n,
+                mean: 0.0,
+                sd: 0.0,
+            };
+        }
+        let mean = values.iter().sum::<f64>() / n as f64;
+        let sd = if n < 2 {
+            0.0
+        } else {
+            (values.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1) as f64).sqrt()
+        };
+        Sample { n, mean, sd }
+    }
+    /// Standard error of the mean, sd / √n.
+    pub fn se(&self) -> f64 {
+        if self.n == 0 {
+            0.0
+        } else {
+            self.sd / (self.n as f64).sqrt()
+        }
+    }
+}
+
+/// The values of `metric` over the runs of (task, synapse), in run order.
+pub fn values(runs: &[RunData], task: Task, synapse: SynapseType, metric: Metric) -> Vec<f64> {
+    runs.iter()
+        .filter(|r| r.task == task && r.synapse == synapse)
+        .filter_map(|r| metric.of(r))
+        .collect()
+}
+
+/// Repeats of (task, synapse) present, and how many never solved.
+pub fn counts(runs: &[RunData], task: Task, synapse: SynapseType) -> (usize, usize) {
+    let cell: Vec<&RunData> = runs
+        .iter()
+        .filter(|r| r.task == task && r.synapse == synapse)
+        .collect();
+    (
+        cell.len(),
+        cell.iter().filter(|r| r.first_solved.is_none()).count(),
+    )
+}
+
+/// The per-generation statistic a figure panel plots.
+pub type Field = fn(&GenerationStats) -> f64;
+
+/// Per generation: the mean and standard error over the repeats of (task, synapse) of
+/// `field`. Generations beyond the shortest run's curve are left out.
+pub fn curve(
+    runs: &[RunData],
+    task: Task,
+    synapse: SynapseType,
+    field: Field,
+) -> Vec<(u64, Sample)> {
+    let cell: Vec<&RunData> = runs
+        .iter()
+        .filter(|r| r.task == task && r.synapse == synapse)
+        .collect();
+    let len = cell.iter().map(|r| r.curve.len()).min().unwrap_or(0);
+    (0..len)
+        .map(|g| {
+            let vals: Vec<f64> = cell.iter().map(|r| field(&r.curve[g])).collect();
+            (cell[0].curve[g].generation, Sample::of(&vals))
+        })
+        .collect()
+}
+
+/// Parses a `generations.csv` (header, then one row per generation).
+pub fn parse_generations_csv(text: &str) -> Result<Vec<GenerationStats>, EvolverError> {
+    let bad = |line: &str| {
+        EvolverError::Parse {
+        what: "generations.csv row",
+        text: line.chars().take(120).collect(),
+        expected: "generation,best,mean,nodes_mean,connectivity_mean,mu_mean,tau_mean,omega_mean,psi_mean,solved,first_solved",
+    }
+    };
+    let mut rows = Vec::new();
+    for line in text.lines().skip(1).filter(|l| !l.trim().is_empty()) {
+        let f: Vec<&str> = line.split(',').collect();
+        if f.len() != 11 {
+            return Err(bad(line));
+        }
+        let num = |k: usize| f[k].parse::<f64>().map_err(|_| bad(line));
+        let int = |k: usize| f[k].parse::<u64>().map_err(|_| bad(line));
+        rows.push(GenerationStats {
+            generation: int(0)?,
+            best: num(1)?,
+            mean: num(2)?,
+            nodes_mean: num(3)?,
+            connectivity_mean: num(4)?,
+            mu_mean: num(5)?,
+            tau_mean: num(6)?,
+            omega_mean: num(7)?,
+            psi_mean: num(8)?,
+            solved: int(9)? as usize,
+            first_solved: if f[10].is_empty() {
+                None
+            } else {
+                Some(int(10)?)
+            },
+        });
+    }
+    Ok(rows)
+}
+
+/// `curves.csv`: per (task, synapse, generation) the repeat count and the mean and standard
+/// error of every generation statistic.
+pub fn curves_csv(runs: &[RunData], tasks: &[Task], synapses: &[SynapseType]) -> String {
+    let fields: [(&str, Field); 8] = [
+        ("best", |s| s.best),
+        ("mean", |s| s.mean),
+        ("nodes", |s| s.nodes_mean),
+        ("connectivity", |s| s.connectivity_mean),
+        ("mu", |s| s.mu_mean),
+        ("tau", |s| s.tau_mean),
+        ("omega", |s| s.omega_mean),
+        ("psi", |s| s.psi_mean),
+    ];
+    let mut out = String::from("task,synapse,generation,n");
+    for (name, _) in &fields {
+        out.push_str(&format!(",{name}_mean,{name}_se"));
+    }
+    out.push('\n');
+    for &task in tasks {
+        for &synapse in synapses {
+            let columns: Vec<Vec<(u64, Sample)>> = fields
+                .iter()
+                .map(|(_, f)| curve(runs, task, synapse, *f))
+                .collect();
+            for g in 0..columns[0].len() {
+                out.push_str(&format!(
+                    "{task},{synapse},{},{}",
+                    columns[0][g].0, columns[0][g].1.n
+                ));
+                for c in &columns {
+                    out.push_str(&format!(",{},{}", c[g].1.mean, c[g].1.se()));
+                }
+                out.push('\n');
+            }
+        }
+    }
+    out
+}
+
+/// `runs.csv`: one row per run with its final figures.
+pub fn runs_csv(runs: &[RunData]) -> String {
+    let mut out = String::from(
+        "task,synapse,repeat,seed,first_solved,best,mean,nodes,connectivity,mu,tau,omega,psi,best_id,robot_steps,wall_seconds\n",
+    );
+    for r in runs {
+        let f = &r.final_stats;
+        out.push_str(&format!(
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            r.task,
+            r.synapse,
+            r.repeat,
+            r.seed,
+            r.first_solved.map(|g| g.to_string()).unwrap_or_default(),
+            f.best,
+            f.mean,
+            f.nodes_mean,
+            f.connectivity_mean,
+            f.mu_mean,
+            f.tau_mean,
+            f.omega_mean,
+            f.psi_mean,
+            r.best_id,
+            r.robot_steps.map(|s| s.to_string()).unwrap_or_default(),
+            r.wall_seconds
+                .map(|s| format!("{s:.2}"))
+                .unwrap_or_default(),
+        ));
+    }
+    out
+}
+
+#[cfg(test)]
+#[path = "tests.rs"]
+pub(crate) mod tests;
