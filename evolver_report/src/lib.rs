@@ -24,6 +24,7 @@ pub mod paper;
 pub mod readings;
 pub mod routes;
 pub mod tables;
+pub mod text;
 pub mod ttest;
 
 use arena_sim_node::Task;

@@ -1,7 +1,7 @@
 //! The controller as every path runs it: the network and its §4 wheel mapping, one
 //! [`Controller::step`] from the six scaled inputs to the wheel speeds (MODEL.md §1–§4).
 //!
-//! The in-process runner (`evolver_node::runner`), the `snn_controller` node (its
+//! The in-process runner (`evolver::runner`), the `snn_controller` node (its
 //! `state.rs` decodes a message, calls [`Controller::step`], encodes the answer) and
 //! `evolver_node replay --drive` all step this one type, so the tree holds one
 //! spikes → action → wheel speeds mapping. Pure: no DDS, no clock.

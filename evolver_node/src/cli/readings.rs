@@ -11,8 +11,9 @@ use clap::Args;
 use evolver_report::readings::{markdown, parse_screen_csv, Screen, Study};
 
 use super::files::write_atomic;
-use super::report::{load, Inputs};
+use super::report::load;
 use evolver::run_folder::{RunFolder, StudyFolder, MANIFEST};
+use evolver_report::text::Inputs;
 
 /// Arguments of `readings`.
 #[derive(Debug, Args)]

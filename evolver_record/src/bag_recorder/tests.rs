@@ -2,10 +2,12 @@
 //! and a bag of it reads back with its metadata and genome.
 
 use super::*;
+use arena_sim_node::Task;
 use evolver::recorder::VecRecorder;
 use evolver::runner::evaluate;
 use evolver::seeds::experiment_rng;
-use snn_controller_node::genome::SynapseType;
+use snn_controller_node::genome::{Genome, SynapseType};
+use snn_msgs::AnyMessage;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
