@@ -28,6 +28,9 @@ struct Loaded {
 pub type Answer = ControllerMessages;
 
 /// What [`NodeState::on_frame`] did with a frame.
+// The answer is returned by value once per frame and sent at once; boxing it would add an
+// allocation per robot step on the node's hot path for no gain.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug)]
 pub enum FrameOutcome {
     /// The frame was stepped (or was a repeat of the last one and got its answer again):
