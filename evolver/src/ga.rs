@@ -12,7 +12,7 @@
 //! thread count.
 //!
 //! ```no_run
-//! use evolver_node::{evaluator::InProcess, ga::{Ga, GaConfig}, reading::Reading};
+//! use evolver::{evaluator::InProcess, ga::{Ga, GaConfig}, reading::Reading};
 //! use arena_sim_node::Task;
 //! use snn_controller_node::genome::SynapseType;
 //! let config = GaConfig { generations: 10, ..GaConfig::new(Task::Phototaxis, SynapseType::Unipolar) };

@@ -108,7 +108,7 @@ fn new_weight(synapse: SynapseType, rng: &mut impl Rng) -> f64 {
 /// P = 0.5, each legal site occupied with P = 0.5, constant weights U[0, 1], rates U[0, 0.5].
 ///
 /// ```
-/// use evolver_node::{mutation::random_genome, seeds::experiment_rng};
+/// use evolver::{mutation::random_genome, seeds::experiment_rng};
 /// use snn_controller_node::genome::SynapseType;
 /// let g = random_genome(SynapseType::Constant, &mut experiment_rng(1));
 /// assert_eq!(g.hidden_count(), 9);

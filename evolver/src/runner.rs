@@ -15,7 +15,7 @@
 //! plain ones are MODEL.md's reading, `spec`.
 //!
 //! ```no_run
-//! use evolver_node::{recorder::NullRecorder, runner::evaluate};
+//! use evolver::{recorder::NullRecorder, runner::evaluate};
 //! use arena_sim_node::Task;
 //! # let genome: snn_controller_node::genome::Genome = unimplemented!();
 //! let eval = evaluate(&genome, Task::Phototaxis, 42, 0, &mut NullRecorder).unwrap();
