@@ -329,7 +329,6 @@ impl State {
             let c = (pre | pre_prev) & (post | post_prev) & (pre | post);
             let up = c & post & !pre & !self.at_one[w];
             let down = c & pre & !post & !self.at_zero[w];
-            changes += (up | down).count_ones();
             // A step leaves 0 (up) or 1 (down); reaching 1 or 0 is marked below.
             self.at_zero[w] &= !up;
             self.at_one[w] &= !down;
@@ -368,6 +367,9 @@ impl State {
                     let (sign, post) = sign_post[i];
                     signed[i] = sign * new;
                     self.neurons[post as usize].version += 1;
+                    // Every visited bit is a change: counted here, not by a popcount
+                    // (baseline x86-64 has no POPCNT; `count_ones` is ≈ 15 instructions).
+                    changes += 1;
                     bits &= bits - 1;
                 }
             }
