@@ -28,6 +28,7 @@ use arena_sim_node::Task;
 use evolver::recorder::{RunStart, VecRecorder};
 use evolver::runner::run_trial;
 use futures::FutureExt;
+use graph_runtime::ros2_client::{Client, Subscription};
 use graph_runtime::service::{call_idempotent, Resend};
 use graph_runtime::ServiceMappingKind;
 use graph_runtime::{GraphNode, GraphOptions};
@@ -38,7 +39,8 @@ use snn_controller_node::action::LowLow;
 use snn_controller_node::controller::Controller;
 use snn_controller_node::genome::Genome;
 use snn_msgs::{
-    topics, SensorFrame, SetGenomeRequest, StartTrialRequest, Twist, Vector3, WheelCommand,
+    topics, SensorFrame, SetGenomeRequest, SetGenomeResponse, StartTrialRequest,
+    StartTrialResponse, Twist, Vector3, WheelCommand,
 };
 
 const NS: &str = "/w0";
@@ -106,6 +108,59 @@ fn from_line(end: &serde_json::Value) -> (u64, u64, [u64; 3]) {
     )
 }
 
+/// The secured evolver of a test: enclave `/evolver`, node `evolver` in `NS`.
+struct SecuredEvolver {
+    start_trial: Client<StartTrialRequest, StartTrialResponse>,
+    /// What the controller answers, as the evolver sees it.
+    observed: Subscription<WheelCommand>,
+    _set_genome: Client<SetGenomeRequest, SetGenomeResponse>,
+    // Declared after its endpoints, so it is dropped after them.
+    _node: GraphNode,
+}
+
+/// The secured evolver on `domain` with service `mapping`, its set_genome and start_trial
+/// servers matched and `genome` set (accepted) on the controller.
+fn secured_evolver(
+    ks: &Keystore,
+    domain: u16,
+    mapping: ServiceMappingKind,
+    genome: &str,
+) -> SecuredEvolver {
+    let mut opts = GraphOptions::new("evolver")
+        .with_domain_id(Some(domain))
+        .with_namespace(NS)
+        .with_service_mapping(Some(mapping));
+    opts.security = ks.options("/evolver");
+    let mut node = GraphNode::start(&opts).unwrap();
+    let set_genome = node.client_of(&topics::SET_GENOME).unwrap();
+    let start_trial = node.client_of(&topics::START_TRIAL).unwrap();
+    let observed = node.subscribe_to(&topics::WHEEL_CMD).unwrap();
+    smol::block_on(async {
+        settle("set_genome (secured)", || {
+            set_genome.wait_for_service(node.node())
+        })
+        .await;
+        settle("start_trial (secured)", || {
+            start_trial.wait_for_service(node.node())
+        })
+        .await;
+    });
+    let resp = smol::block_on(call_idempotent(
+        &set_genome,
+        "set_genome",
+        &request(genome, "unipolar"),
+        Resend::within(CALL),
+    ))
+    .unwrap();
+    assert!(resp.accepted, "{resp:?}");
+    SecuredEvolver {
+        start_trial,
+        observed,
+        _set_genome: set_genome,
+        _node: node,
+    }
+}
+
 #[test]
 fn an_unsecured_participant_is_never_acted_on() {
     if let Err(e) = require_loopback_netns() {
@@ -122,15 +177,10 @@ fn an_unsecured_participant_is_never_acted_on() {
     )
     .unwrap();
 
-    // The secured evolver: enclave /evolver, node `evolver` in /w0.
-    let mut opts = GraphOptions::new("evolver")
-        .with_domain_id(Some(domain))
-        .with_namespace(NS);
-    opts.security = ks.options("/evolver");
-    let mut node = GraphNode::start(&opts).unwrap();
-    let set_genome = node.client_of(&topics::SET_GENOME).unwrap();
-    let start_trial = node.client_of(&topics::START_TRIAL).unwrap();
-    let observed = node.subscribe_to(&topics::WHEEL_CMD).unwrap();
+    let genome_a = vector("1-unipolar.genome.json");
+    let genome_b = vector("4-unipolar.genome.json");
+    assert_ne!(genome_a, genome_b);
+    let evolver = secured_evolver(&ks, domain, ServiceMappingKind::Enhanced, &genome_a);
 
     // The intruder: no credentials, same domain and namespace.
     let mut intruder = GraphNode::start(
@@ -143,28 +193,6 @@ fn an_unsecured_participant_is_never_acted_on() {
     let forged_frames = intruder.publish_to(&topics::SENSOR_FRAME).unwrap();
     let forged_wheels = intruder.publish_to(&topics::WHEEL_CMD).unwrap();
     let forged_twists = intruder.publish_to(&topics::CMD_VEL).unwrap();
-
-    let genome_a = vector("1-unipolar.genome.json");
-    let genome_b = vector("4-unipolar.genome.json");
-    assert_ne!(genome_a, genome_b);
-    smol::block_on(async {
-        settle("set_genome (secured)", || {
-            set_genome.wait_for_service(node.node())
-        })
-        .await;
-        settle("start_trial (secured)", || {
-            start_trial.wait_for_service(node.node())
-        })
-        .await;
-    });
-    let resp = smol::block_on(call_idempotent(
-        &set_genome,
-        "set_genome",
-        &request(&genome_a, "unipolar"),
-        Resend::within(CALL),
-    ))
-    .unwrap();
-    assert!(resp.accepted, "{resp:?}");
 
     // The intruder never finds the service, and what it sends is never answered.
     let found = smol::block_on(within(
@@ -209,7 +237,7 @@ fn an_unsecured_participant_is_never_acted_on() {
             "the intruder's set_genome was answered: {answer:?}"
         );
     }
-    while let Ok(Some((cmd, _))) = observed.take() {
+    while let Ok(Some((cmd, _))) = evolver.observed.take() {
         assert_ne!(
             cmd.header.stamp.sec, 4242,
             "the controller answered the intruder's frame: {cmd:?}"
@@ -256,7 +284,7 @@ fn an_unsecured_participant_is_never_acted_on() {
     let seed = 77;
     let resp = smol::block_on(within(
         CALL,
-        start_trial.async_call_service(StartTrialRequest {
+        evolver.start_trial.async_call_service(StartTrialRequest {
             task: "tmaze".into(),
             seed,
             trial_id: 1,
@@ -432,40 +460,14 @@ fn the_python_cyclone_peer_without_credentials_is_never_acted_on() {
     let domain = domains::SECURE_PYTHON;
     let ks = Keystore::project(domain, &[NS]);
     let (sim, _ctl) = secured_pair(&ks, domain, NS, &cyclone, &cyclone).unwrap();
-    let mut opts = GraphOptions::new("evolver")
-        .with_domain_id(Some(domain))
-        .with_namespace(NS)
-        .with_service_mapping(Some(ServiceMappingKind::Cyclone));
-    opts.security = ks.options("/evolver");
-    let mut node = GraphNode::start(&opts).unwrap();
-    let set_genome = node.client_of(&topics::SET_GENOME).unwrap();
-    let start_trial = node.client_of(&topics::START_TRIAL).unwrap();
-    let observed = node.subscribe_to(&topics::WHEEL_CMD).unwrap();
-    smol::block_on(async {
-        settle("set_genome (secured)", || {
-            set_genome.wait_for_service(node.node())
-        })
-        .await;
-        settle("start_trial (secured)", || {
-            start_trial.wait_for_service(node.node())
-        })
-        .await;
-    });
-    let resp = smol::block_on(call_idempotent(
-        &set_genome,
-        "set_genome",
-        &request(&genome_a, "unipolar"),
-        Resend::within(CALL),
-    ))
-    .unwrap();
-    assert!(resp.accepted, "{resp:?}");
+    let evolver = secured_evolver(&ks, domain, ServiceMappingKind::Cyclone, &genome_a);
     let (mut peer, _dir) = python_intruder(domain, &genome_b, "8");
     // Give the peer time to come up and send before the trial starts.
     std::thread::sleep(Duration::from_secs(2));
     let seed = 78;
     let resp = smol::block_on(within(
         CALL,
-        start_trial.async_call_service(StartTrialRequest {
+        evolver.start_trial.async_call_service(StartTrialRequest {
             task: "tmaze".into(),
             seed,
             trial_id: 1,
@@ -493,7 +495,7 @@ fn the_python_cyclone_peer_without_credentials_is_never_acted_on() {
             "secured: the peer's {endpoint} matched a secured endpoint: {report}"
         );
     }
-    while let Ok(Some((cmd, _))) = observed.take() {
+    while let Ok(Some((cmd, _))) = evolver.observed.take() {
         assert_ne!(
             cmd.header.stamp.sec, 4242,
             "the controller answered the peer's frame: {cmd:?}"
