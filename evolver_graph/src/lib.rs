@@ -16,6 +16,7 @@
 
 pub mod play;
 pub mod record;
+pub mod tap;
 pub mod worker;
 
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -29,7 +30,8 @@ use evolver::evaluator::{Evaluator, Job};
 use evolver::reading::{Reading, RetestState};
 use evolver::runner::{evaluate_with_in, Evaluation};
 use evolver::EvolverError;
-pub use record::{record_bag, GraphRecording, RecordStop, Tap};
+pub use record::{record_bag, GraphRecording, RecordStop};
+pub use tap::Tap;
 pub use worker::{AttemptError, Timeouts, Worker};
 
 const BACKEND: &str = "graph";

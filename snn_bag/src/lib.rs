@@ -5,13 +5,13 @@
 //! readable again (`evolver_node bag reindex`). The layout follows `shared/notes/bags.md`.
 
 pub mod error;
+pub mod options;
 pub mod reader;
 pub mod recover;
 pub mod writer;
 pub mod yaml;
 
 pub use error::BagError;
+pub use options::{BagOptions, ChunkCompression};
 pub use reader::{BagAttachment, BagMessage, BagReader, ChunkInfo, TopicInfo};
-pub use writer::{
-    BagOptions, BagSummary, BagWriter, Channel, ChunkCompression, ROSBAG2_METADATA_RECORD,
-};
+pub use writer::{BagSummary, BagWriter, Channel, ROSBAG2_METADATA_RECORD};

@@ -24,8 +24,9 @@ pub use mcap::records::Metadata;
 use mcap::records::{AttachmentHeader, Channel, MessageHeader, Record};
 
 use crate::error::BagError;
+use crate::options::BagOptions;
 use crate::reader::BagMessage;
-use crate::writer::{BagOptions, ROSBAG2_METADATA_RECORD};
+use crate::writer::ROSBAG2_METADATA_RECORD;
 use crate::yaml::{BagFacts, TopicRow};
 
 /// Largest uncompressed chunk [`salvage`] decompresses (the writer makes 4 MiB chunks): a
