@@ -134,7 +134,13 @@ pub fn run(opts: &GraphOptions, settings: SimSettings, shutdown: &Shutdown) -> a
         let mut resend = smol::Timer::interval(sim.settings.resend / 2);
         let mut stop = Box::pin(shutdown.wait().fuse());
         loop {
-            let event = futures::select! {
+            // Biased, in this order: a wheel_cmd that is already waiting is taken before a
+            // start_trial request. After a stall the evolver makes the run again; the
+            // controller's answer to the given-up trial's frame was sent before its
+            // set_genome reply, so it is usually here before the new start_trial, and taken
+            // first it can no longer be mistaken for the new trial's answer to the same step
+            // (`wheel_cmd` has no trial id; docs/model-notes/graph.md).
+            let event = futures::select_biased! {
                 w = wheels.select_next_some() => match w {
                     Ok((cmd, _)) => Event::Wheels(cmd),
                     Err(e) => { tracing::warn!(error = ?e, "undecodable wheel_cmd"); continue }
