@@ -7,10 +7,9 @@ use std::sync::Arc;
 use arena_sim_node::Task;
 use snn_controller_node::genome::Genome;
 
-use crate::evaluator::Evaluator;
+use crate::evaluator::{Evaluator, InProcess};
 use crate::reading::Reading;
-use crate::recorder::NullRecorder;
-use crate::runner::{evaluate_in, Evaluation};
+use crate::runner::Evaluation;
 use crate::EvolverError;
 
 /// Evaluates in this thread, one job after the other. Same results as
@@ -49,14 +48,8 @@ impl Evaluator for SerialEvaluator {
         experiment_seed: u64,
         individual: u64,
     ) -> Result<Evaluation, EvolverError> {
-        evaluate_in(
-            genome,
-            task,
-            experiment_seed,
-            individual,
-            &self.reading,
-            &mut NullRecorder,
-        )
+        // One evaluation is the in-process backend's; only batches differ (serial here).
+        InProcess::new(self.reading).evaluate(genome, task, experiment_seed, individual)
     }
 }
 
