@@ -38,13 +38,13 @@ pub enum FrameOutcome {
     Answered(Answer, Vec<&'static str>),
     /// No genome is loaded yet.
     NoGenome,
-    /// The frame belongs to the trial that was running when `set_genome`/`reset` came: the
-    /// simulator re-sent it while its answer was late (or kept sending a trial the evolver
-    /// gave up as stalled), and DDS delivered it after the service request (another
-    /// participant, so no order between them). Stepping it would run the new network ahead
-    /// of its trial. A client gives every new trial a new trial id, so a frame of the new
-    /// trial never has this id; should one do (a second `set_genome` or `reset` came with
-    /// nothing but dropped frames in between), the id is forgotten at that second request.
+    /// The frame repeats the last one answered before `set_genome`/`reset`: the simulator
+    /// re-sent it while its answer was late, and DDS delivered the copy after the service
+    /// request (another participant, so no order between them). Stepping it would run the
+    /// new network one step ahead of its trial. A client gives every new trial a new trial
+    /// id, so a real frame of the new trial never has this key; should one do (a second
+    /// `set_genome` or `reset` came with nothing but dropped frames in between), the key is
+    /// forgotten at that second request.
     LateDuplicate,
 }
 
@@ -66,11 +66,10 @@ pub struct NodeState {
     /// (the sim re-sends when an answer is late) gets the same answer, the network is not
     /// stepped twice.
     last: Option<((u32, u64), Answer)>,
-    /// The trial id of the last frame answered before the latest `set_genome` or `reset`: a
-    /// frame of that trial that comes after is a late re-send of a trial that ended (or was
-    /// given up), and it is dropped so that it cannot step the new network (see
-    /// [`FrameOutcome::LateDuplicate`]).
-    retired: Option<u32>,
+    /// (trial id, step) of the last frame answered before the latest `set_genome` or
+    /// `reset`: a copy of it that comes after is a late re-send of the trial that ended, and
+    /// it is dropped so that it cannot step the new network (see [`FrameOutcome`]).
+    retired: Option<(u32, u64)>,
     /// Frames were dropped as late re-sends since the latest `set_genome` or `reset`, and
     /// none was stepped.
     dropped_since_reset: bool,
@@ -186,7 +185,7 @@ impl NodeState {
 
     fn after_reset(&mut self) {
         self.retired = match (self.dropped_since_reset, &self.last) {
-            (false, Some(((trial, _), _))) => Some(*trial),
+            (false, Some((key, _))) => Some(*key),
             (false, None) => self.retired,
             (true, _) => None,
         };
@@ -197,8 +196,7 @@ impl NodeState {
 
     /// Frame mode: the answer to `frame`, and which inputs had to be clamped. A frame equal
     /// in (trial id, step) to the last one gets the same answer; one equal to the last frame
-    /// answered before `set_genome`/`reset` is dropped, as is any frame of that trial
-    /// ([`FrameOutcome::LateDuplicate`]).
+    /// answered before `set_genome`/`reset` is dropped ([`FrameOutcome::LateDuplicate`]).
     pub fn on_frame(&mut self, frame: &SensorFrame) -> FrameOutcome {
         let key = (frame.trial_id, frame.step);
         if let Some((k, a)) = &self.last {
@@ -206,14 +204,14 @@ impl NodeState {
                 return FrameOutcome::Answered(a.clone(), Vec::new());
             }
         }
-        if self.retired == Some(frame.trial_id) {
+        if self.retired == Some(key) {
             self.dropped_since_reset = true;
             return FrameOutcome::LateDuplicate;
         }
         let Some(loaded) = self.loaded.as_mut() else {
             return FrameOutcome::NoGenome;
         };
-        // A frame of another trial: every late frame of the retired one came before it (one
+        // A frame of another key: every late copy of the retired one came before it (one
         // writer's samples arrive in order).
         self.retired = None;
         self.dropped_since_reset = false;
@@ -394,9 +392,8 @@ mod tests {
 
     /// The lock-step flake of graph_readings: a re-send of run r's last frame delivered after
     /// run r+1's set_genome stepped the new network once before its step 0. Such a copy is
-    /// dropped, as is every later frame of that trial; the next run is then step for step a
-    /// fresh controller's. A second set_genome with only dropped frames in between forgets
-    /// the trial id (a client that reused it).
+    /// dropped; the next run is then step for step a fresh controller's. A second set_genome
+    /// with only dropped frames in between forgets the key (a client that reused the id).
     #[test]
     fn a_late_copy_of_the_last_frame_before_set_genome_does_not_step_the_new_network() {
         let genome = req(&genome_json("bipolar"), "bipolar");
@@ -409,10 +406,8 @@ mod tests {
             c.on_frame(&frame(1, 0.7)),
             FrameOutcome::LateDuplicate
         ));
-        // A later step of the retired trial (a sim still sending a trial the evolver gave up
-        // as stalled) is dropped too.
         assert!(matches!(
-            c.on_frame(&frame(2, 0.7)),
+            c.on_frame(&frame(1, 0.7)),
             FrameOutcome::LateDuplicate
         ));
         let mut fresh = NodeState::default();
@@ -430,7 +425,7 @@ mod tests {
             c.on_frame(&in_trial(2, frame(2, 1.0))),
             FrameOutcome::LateDuplicate
         ));
-        // A client that reuses the trial id: dropped until its next set_genome, then stepped.
+        // A client that reuses the key: dropped until its next set_genome, then stepped.
         c.set_genome(&genome);
         answered(c.on_frame(&in_trial(2, frame(2, 1.0))));
         // `reset` retires the same way.
