@@ -159,9 +159,25 @@ pub fn secured_pair(
     let start = |name: &str, mut args: Vec<String>, enclave: String| {
         args.extend(crate::graph::graph_args(domain, namespace));
         args.extend(["--enclave".to_string(), enclave]);
-        let p = crate::Proc::spawn(name, &crate::graph::bin(name)?, &args, &env_refs(&env))?;
-        p.json_line(crate::graph::STARTUP, "a secured node's ready line")?;
-        Ok::<_, crate::ProcError>(p)
+        let spawn = || crate::Proc::spawn(name, &crate::graph::bin(name)?, &args, &env_refs(&env));
+        let p = spawn()?;
+        match p.json_line(crate::graph::STARTUP, "a secured node's ready line") {
+            Ok(_) => Ok(p),
+            // rustdds 0.15.1 can deadlock a secured participant while it starts (its
+            // discovery thread waits on a lock while holding the security plugins' lock,
+            // which the main and event-loop threads poll every 100 ms: threads seen in
+            // `hrtimer_nanosleep` and `futex_do_wait`, about 1 start in 30 under load;
+            // docs/model-notes/graph.md). A supervisor restarts such a node; so does this,
+            // once, saying so. A second hang fails the test.
+            Err(crate::ProcError::Timeout { threads, .. }) => {
+                eprintln!("{name}: no ready line (threads: {threads}); started again once");
+                drop(p);
+                let p = spawn()?;
+                p.json_line(crate::graph::STARTUP, "a secured node's ready line (again)")?;
+                Ok(p)
+            }
+            Err(e) => Err(e),
+        }
     };
     let sim = start(
         "arena_sim_node",
