@@ -16,20 +16,22 @@ pub fn thread_states(pid: u32) -> String {
     };
     let mut threads: Vec<String> = tasks
         .flatten()
-        .map(|task| {
+        .filter_map(|task| {
             let read = |file: &str| {
-                std::fs::read_to_string(task.path().join(file))
-                    .map(|s| s.trim().to_owned())
-                    .unwrap_or_default()
+                std::fs::read_to_string(task.path().join(file)).map(|s| s.trim().to_owned())
             };
-            // stat: "tid (comm) state …"; comm may hold spaces, so split after the ')'.
-            let stat = read("stat");
+            // stat: "tid (comm) state …"; comm may hold spaces, so split after the ')'. A
+            // thread that ended while it was listed is left out.
+            let stat = read("stat").ok()?;
             let state = stat
                 .rsplit_once(')')
-                .and_then(|(_, rest)| rest.split_whitespace().next())
-                .unwrap_or("?")
+                .and_then(|(_, rest)| rest.split_whitespace().next())?
                 .to_owned();
-            format!("{} {state} {}", read("comm"), read("wchan"))
+            let comm = read("comm").ok()?;
+            Some(format!(
+                "{comm} {state} {}",
+                read("wchan").unwrap_or_default()
+            ))
         })
         .collect();
     threads.sort();
