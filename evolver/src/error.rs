@@ -75,6 +75,28 @@ pub enum EvolverError {
         /// What was stopped (`"recording"`, `"evaluation"`).
         what: &'static str,
     },
+    /// A bag recording stopped on request (a signal): the bag was finished, valid and marked
+    /// incomplete (`complete = false`, `stopped_by`).
+    #[error("stopped by {reason}: bag {} finished with {messages} messages, marked incomplete", dir.display())]
+    BagStopped {
+        /// What stopped it (`"SIGINT"`).
+        reason: String,
+        /// The finished bag folder.
+        dir: PathBuf,
+        /// Messages it holds.
+        messages: u64,
+    },
+    /// Starting, writing or finishing the bag `dir` failed.
+    #[error("{action} bag {}", dir.display())]
+    InBag {
+        /// What was being done (`"cannot start"`, `"while recording"`, `"cannot finish"`).
+        action: &'static str,
+        /// The bag folder.
+        dir: PathBuf,
+        /// Why.
+        #[source]
+        source: Box<EvolverError>,
+    },
     /// What was recorded or re-run does not match what it should repeat (the runner's step
     /// records against the trial they came from, a message against its topic's type).
     #[error("{what}")]

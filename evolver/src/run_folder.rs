@@ -269,15 +269,81 @@ impl RunTiming {
     }
 }
 
+/// One line of a study's `sessions.jsonl` ([`SESSIONS`]): a `replicate` process logs one
+/// after every finished run and one at its end (`final`), so a killed session counts up to
+/// its last run. Compact JSON, keys sorted, one line each; lines of older versions lack the
+/// optional keys and read back as they were written.
+///
+/// ```
+/// use evolver::run_folder::SessionLine;
+/// let old = r#"{"jobs":2,"robot_steps":10,"runs_complete_after":1,"runs_complete_before":0,"runs_total":6,"wall_seconds":1.5}"#;
+/// let line = SessionLine::from_json(old).unwrap();
+/// assert_eq!(line.session, None);
+/// assert_eq!(line.to_json(), old);
+/// ```
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SessionLine {
+    // The fields are declared in the keys' sorted order: that is the order they are written.
+    /// Whether this is the session's last line (absent in the oldest logs).
+    #[serde(rename = "final", default, skip_serializing_if = "Option::is_none")]
+    pub last: Option<bool>,
+    /// The host the session ran on.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub host: Option<String>,
+    /// Runs at a time (`--jobs`).
+    pub jobs: usize,
+    /// Robot steps of the runs this session finished so far.
+    pub robot_steps: u64,
+    /// The run selection, as given (`--runs`, `--shard`, an array task; empty for all).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub runs: Option<String>,
+    /// Complete runs of the plan after this line's run.
+    pub runs_complete_after: usize,
+    /// Complete runs of the plan when the session started.
+    pub runs_complete_before: usize,
+    /// Runs this session selected.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub runs_selected: Option<usize>,
+    /// Runs in the plan.
+    pub runs_total: usize,
+    /// The session's id (start time, pid, host); absent in the oldest logs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub session: Option<String>,
+    /// The session's start, seconds since the Unix epoch.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub started_unix: Option<f64>,
+    /// Wall seconds since the session started.
+    pub wall_seconds: f64,
+}
+
+impl SessionLine {
+    /// The line's text, without its newline.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("a record of plain fields serialises")
+    }
+    /// Reads one line.
+    pub fn from_json(line: &str) -> Result<SessionLine, serde_json::Error> {
+        serde_json::from_str(line)
+    }
+    /// Every line of a log that reads as a [`SessionLine`] (a torn last line of a killed
+    /// process is left out).
+    pub fn parse_log(text: &str) -> Vec<SessionLine> {
+        text.lines()
+            .filter_map(|l| Self::from_json(l).ok())
+            .collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// Every committed summary.json and timing.json reads and re-writes byte for byte.
+    /// Every committed summary.json, timing.json and sessions.jsonl line reads and re-writes
+    /// byte for byte.
     #[test]
     fn committed_run_records_round_trip_byte_for_byte() {
         let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../results");
-        let mut seen = (0, 0, 0);
+        let mut seen = (0, 0, 0, 0);
         let mut stack = vec![root];
         while let Some(dir) = stack.pop() {
             for e in std::fs::read_dir(&dir).unwrap() {
@@ -296,6 +362,12 @@ mod tests {
                     assert_eq!(s.to_json(), text, "{}", p.display());
                     seen.0 += 1;
                     seen.2 += usize::from(s.under_reading.is_some());
+                } else if name == SESSIONS {
+                    for line in text.lines() {
+                        let l = SessionLine::from_json(line).unwrap();
+                        assert_eq!(l.to_json(), line, "{}", p.display());
+                    }
+                    seen.3 += 1;
                 } else if in_run && name == TIMING {
                     let t = RunTiming::from_json(&text).unwrap();
                     assert_eq!(t.to_json(), text, "{}", p.display());
@@ -303,6 +375,9 @@ mod tests {
                 }
             }
         }
-        assert!(seen.0 >= 180 && seen.1 >= 180 && seen.2 > 0, "{seen:?}");
+        assert!(
+            seen.0 >= 180 && seen.1 >= 180 && seen.2 > 0 && seen.3 >= 3,
+            "{seen:?}"
+        );
     }
 }

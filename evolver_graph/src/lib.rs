@@ -30,7 +30,7 @@ use evolver::evaluator::{Evaluator, Job};
 use evolver::reading::{Reading, RetestState};
 use evolver::runner::{evaluate_with_in, Evaluation};
 use evolver::EvolverError;
-pub use record::{record_bag, GraphRecording, RecordStop};
+pub use record::{record_bag, RecordStop};
 pub use tap::Tap;
 pub use worker::{AttemptError, Timeouts, Worker};
 

@@ -40,7 +40,7 @@ use evolver_record::bag_recorder::{
     finish_bag, sim_topics, Completion, MessageSink, RunSpan, TrialBag, TrialInfo,
     CONTROLLER_TOPICS,
 };
-use snn_bag::BagSummary;
+use evolver_record::rerun::{in_bag, RecordedBag, RecordingStop, Rerun};
 
 /// How long a new tap waits for a publisher of every topic of a reachable pair.
 const TAP_MATCH: Duration = Duration::from_secs(15);
@@ -373,28 +373,21 @@ pub enum RecordStop {
     },
 }
 
-/// A finished graph recording: the bag, and the evaluation unless it was stopped.
-#[derive(Debug)]
-pub struct GraphRecording {
-    /// The evaluation (`None`: stopped between runs; the bag is marked incomplete).
-    pub evaluation: Option<Evaluation>,
-    /// The finished bag.
-    pub summary: BagSummary,
-}
-
 /// Records the evaluation `info` describes from `worker`'s pair into the bag folder `dir`
 /// (topics under the worker's namespace; written as `<dir>.partial/` until finished, with the
-/// same metadata and attachment as an in-process bag, `info.source` naming the graph). When
-/// `stop` is set between runs, the bag is finished with the runs recorded so far and marked
-/// incomplete, stopped by `stop_reason()`. A failed run leaves only `<dir>.partial/`.
+/// same metadata and attachment as an in-process bag; `info.source` gets "(from the graph,
+/// NAMESPACE)" appended). When `stop`'s flag is set between runs, the bag is finished with
+/// the runs recorded so far, marked incomplete, and [`EvolverError::BagStopped`] says so. A
+/// failed run leaves only `<dir>.partial/`.
 pub fn record_bag(
     worker: &mut Worker,
     dir: &Path,
-    info: &TrialInfo,
-    stop: Option<&AtomicBool>,
-    stop_reason: impl Fn() -> String,
-) -> Result<GraphRecording, EvolverError> {
-    let mut bag = TrialBag::start(dir, worker.namespace(), info)?;
+    mut info: TrialInfo,
+    stop: Option<&dyn RecordingStop>,
+) -> Result<RecordedBag, EvolverError> {
+    info.source = format!("{} (from the graph, {})", info.source, worker.namespace());
+    let about = |action| move |e| in_bag(action, dir, e);
+    let mut bag = TrialBag::start(dir, worker.namespace(), &info).map_err(about("cannot start"))?;
     let recorded = worker.record(
         &info.genome,
         info.task,
@@ -402,89 +395,54 @@ pub fn record_bag(
         info.individual,
         &info.reading,
         &mut bag,
-        stop,
+        stop.map(|s| s.flag().as_ref()),
     );
+    let reason = || {
+        stop.and_then(|s| s.caught())
+            .unwrap_or("signal")
+            .to_string()
+    };
     let (evaluation, runs, completion) = match recorded {
         Ok((evaluation, runs)) => (Some(evaluation), runs, Completion::Complete),
         Err(RecordStop::Stopped { runs }) => (
             None,
             runs,
             Completion::Stopped {
-                reason: stop_reason(),
+                reason: reason(),
                 partial: None,
             },
         ),
-        Err(RecordStop::Failed { error, .. }) => return Err(error),
+        Err(RecordStop::Failed { error, .. }) => return Err(in_bag("while recording", dir, error)),
     };
-    let summary = finish_bag(bag, info, &runs, &[], &completion)?;
-    Ok(GraphRecording {
-        evaluation,
-        summary,
-    })
+    let summary =
+        finish_bag(bag, &info, &runs, &[], &completion).map_err(about("cannot finish"))?;
+    match evaluation {
+        Some(evaluation) => Ok(RecordedBag {
+            evaluation,
+            message_count: summary.message_count,
+        }),
+        None => Err(EvolverError::BagStopped {
+            reason: reason(),
+            dir: summary.dir,
+            messages: summary.message_count,
+        }),
+    }
+}
+
+/// A worker pair as a backend that `evolve --record` re-runs evaluations on.
+impl Rerun for Worker {
+    fn record(
+        &mut self,
+        info: TrialInfo,
+        dir: &Path,
+        stop: Option<&dyn RecordingStop>,
+    ) -> Result<RecordedBag, EvolverError> {
+        record_bag(self, dir, info, stop)
+    }
+    fn describe(&self) -> String {
+        format!("Graph({})", self.namespace())
+    }
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use snn_msgs::{Header, SensorFrame, Time, Twist, WheelCommand};
-
-    fn header(step: u64) -> Header {
-        Header {
-            stamp: Time::from_nanos(step * ROBOT_STEP_NS),
-            ..Header::default()
-        }
-    }
-
-    fn wheel(step: u64) -> AnyMessage {
-        WheelCommand {
-            header: header(step),
-            step,
-            ..WheelCommand::default()
-        }
-        .into()
-    }
-
-    /// A repeated frame and its repeated answer (lock-step re-send) are dropped, and the
-    /// cmd_vel that went out with the repeated wheel_cmd with them.
-    #[test]
-    fn lockstep_resends_are_dropped_with_their_cmd_vel() {
-        let frame = |step| -> AnyMessage {
-            SensorFrame {
-                header: header(step),
-                step,
-                ..SensorFrame::default()
-            }
-            .into()
-        };
-        let twist = |x: f64| -> AnyMessage {
-            let mut t = Twist::default();
-            t.linear.x = x;
-            t.into()
-        };
-        assert_eq!(repeats(&[frame(0), frame(1), frame(1), frame(2)]), vec![2]);
-        let mut c = Capture::default();
-        for m in [wheel(0), wheel(1), wheel(1), wheel(2)] {
-            c.push(topics::WHEEL_CMD.name(), m);
-        }
-        for x in [0.0, 1.0, 1.0, 2.0] {
-            c.push(topics::CMD_VEL.name(), twist(x));
-        }
-        let err = c.assemble(3, 0).err().unwrap_or_default();
-        assert!(err.contains("expected"), "{err}");
-        let wheel_clean = without(
-            c.topic(topics::WHEEL_CMD.name()),
-            &repeats(c.topic(topics::WHEEL_CMD.name())),
-        );
-        assert_eq!(wheel_clean, vec![wheel(0), wheel(1), wheel(2)]);
-    }
-
-    /// A message stamped with another step than its place, or of another trial, is refused.
-    #[test]
-    fn a_capture_with_a_gap_is_not_complete() {
-        let mut c = Capture::default();
-        for m in [wheel(0), wheel(2)] {
-            c.push(topics::WHEEL_CMD.name(), m);
-        }
-        assert!(c.assemble(2, 0).is_err());
-    }
-}
+mod tests;

@@ -6,7 +6,9 @@
 //! - [`bag_recovery`]: the `trial`/`runs` records `bag reindex` rebuilds for a recovered bag;
 //! - [`replay`]: `--check` and `--drive` against a bag, under the reading it was recorded
 //!   under;
-//! - [`plot`]: the arena and the recorded paths (Figure 9 style).
+//! - [`plot`]: the arena and the recorded paths (Figure 9 style);
+//! - [`rerun`]: re-running an evaluation into a bag (`trial --record`, `evolve --record`),
+//!   in process or on a [`rerun::Rerun`] backend, stopped cleanly by a [`rerun::RecordingStop`].
 //!
 //! What this crate does NOT know: DDS and the ROS 2 graph (`snn_msgs` without its `dds`
 //! feature; `replay --publish` is `evolver_graph::play`), the GA's loop, the report,
@@ -17,3 +19,4 @@ pub mod bag_recorder;
 pub mod bag_recovery;
 pub mod plot;
 pub mod replay;
+pub mod rerun;

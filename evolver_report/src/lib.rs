@@ -22,7 +22,9 @@ pub mod figures;
 pub mod gen0;
 pub mod paper;
 pub mod readings;
+pub mod reruns;
 pub mod routes;
+pub mod sessions;
 pub mod tables;
 pub mod text;
 pub mod ttest;
@@ -137,6 +139,13 @@ pub struct RunData {
     pub robot_steps: Option<u64>,
     /// Wall seconds the run took, if recorded.
     pub wall_seconds: Option<f64>,
+}
+
+impl RunData {
+    /// The run's folder name (`evolver::replicate::run_name`).
+    pub fn name(&self) -> String {
+        evolver::replicate::run_name(self.task, self.synapse, self.repeat)
+    }
 }
 
 /// Mean, sample standard deviation and count.

@@ -229,10 +229,21 @@ pub struct RunSpec {
     pub ga: GaConfig,
 }
 
+/// A run's directory name: `<task>-<synapse>-<repeat, two digits at least>`.
+///
+/// ```
+/// use arena_sim_node::Task;
+/// use snn_controller_node::genome::SynapseType;
+/// assert_eq!(evolver::replicate::run_name(Task::TMaze, SynapseType::Bipolar, 3), "tmaze-bipolar-03");
+/// ```
+pub fn run_name(task: Task, synapse: SynapseType, repeat: u32) -> String {
+    format!("{task}-{synapse}-{repeat:02}")
+}
+
 impl RunSpec {
-    /// The run's directory name: `<task>-<synapse>-<repeat, two digits at least>`.
+    /// The run's directory name ([`run_name`]).
     pub fn name(&self) -> String {
-        format!("{}-{}-{:02}", self.task, self.synapse, self.repeat)
+        run_name(self.task, self.synapse, self.repeat)
     }
 
     /// Evaluations the run makes: the population, then two per generation.

@@ -2,6 +2,7 @@
 //! writes `generations.csv`, `best_genome.json`, `population.json` and `summary.json`.
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use arena_sim_node::Task;
 use clap::Args;
@@ -14,9 +15,11 @@ use indicatif::{ProgressBar, ProgressStyle};
 use snn_controller_node::genome::SynapseType;
 
 use super::files::{prepare_out_dir, write_atomic};
-use super::record::{EvolveRecording, RecordMode, Rerun};
+use super::record::{record_mode_parser, SignalStop};
 use super::ReadingArgs;
 use evolver::reading::Reading;
+use evolver_record::rerun::evolve::{EvolveRecording, RecordMode};
+use evolver_record::rerun::{RecordingStop, RerunOn};
 
 /// Where evaluations run: `--backend inprocess` (default) or `--backend graph` over the ROS 2
 /// graph's worker pairs (`--workers /w0,/w1`, graph options as every node takes them).
@@ -132,7 +135,7 @@ pub struct EvolveArgs {
     pub backend: BackendArgs,
     /// Record evaluations as bags under OUT/bags/ (re-run in process): none, best (the final
     /// best), improvements (each new best-so-far), all (every evaluation: big).
-    #[arg(long, value_enum, default_value_t = RecordMode::None)]
+    #[arg(long, value_parser = record_mode_parser(), default_value_t = RecordMode::None)]
     pub record: RecordMode,
     /// The reading of the paper's open choices.
     #[command(flatten)]
@@ -212,11 +215,20 @@ fn run_with<E: Evaluator>(config: EvolveConfig, evaluator: E) -> anyhow::Result<
     let bar = progress(config.ga.generations);
     bar.set_message("evaluating generation 0");
     let rerun = if config.backend.backend == Backend::Graph && config.record != RecordMode::None {
-        Rerun::Graph(Box::new(config.backend.first_worker("evolver_recorder")?))
+        RerunOn::Backend(Box::new(config.backend.first_worker("evolver_recorder")?))
     } else {
-        Rerun::InProcess
+        RerunOn::InProcess
     };
-    let mut recording = EvolveRecording::new(config.record, out, &config.ga, rerun)?;
+    let bags = RunFolder::new(out).bags();
+    let stop: Option<Arc<dyn RecordingStop>> = if config.record == RecordMode::None {
+        None
+    } else {
+        Some(Arc::new(SignalStop::install()?))
+    };
+    if config.record == RecordMode::All {
+        eprintln!("warning: --record all writes one bag per evaluation into {} (several GB for a full run)", bags.display());
+    }
+    let mut recording = EvolveRecording::new(config.record, bags, &config.ga, rerun, stop)?;
     let mut ga = Ga::new(config.ga.clone(), recording.evaluator(evaluator))?;
     recording.after_generation(&ga)?;
     let mut rows = vec![ga.stats().csv_row()];
@@ -233,7 +245,7 @@ fn run_with<E: Evaluator>(config: EvolveConfig, evaluator: E) -> anyhow::Result<
     }
     bar.finish();
     write_results(out, &ga, &rows, None)?;
-    recording.finish(&ga)
+    Ok(recording.finish(&ga)?)
 }
 
 /// Writes what a finished run leaves in the run folder `out` (`run_folder`):

@@ -252,7 +252,7 @@ pub fn run(config: ScreenConfig) -> anyhow::Result<()> {
         let pop = &populations[c.population];
         (
             screened[c.reading].to_string(),
-            format!("{}-{}-{:02}", pop.task, pop.synapse.as_str(), pop.repeat),
+            evolver::replicate::run_name(pop.task, pop.synapse, pop.repeat),
             pop.seed,
         )
     };

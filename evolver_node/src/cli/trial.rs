@@ -14,7 +14,9 @@ use snn_controller_node::genome::Genome;
 
 use super::evolve::{Backend, BackendArgs};
 use super::files::load_genome;
+use super::record::SignalStop;
 use super::ReadingArgs;
+use evolver_record::rerun::{arm, record_in_process, trial_info, RecordRuns};
 
 /// Arguments of `trial`.
 #[derive(Debug, Args)]
@@ -106,45 +108,36 @@ pub fn report(config: &TrialConfig, eval: &Evaluation) -> serde_json::Value {
 /// Runs the trial and prints its JSON on stdout.
 pub fn run(config: TrialConfig) -> anyhow::Result<()> {
     if let Some(dir) = &config.record {
-        if config.backend.backend == Backend::Graph {
-            let mut worker = config.backend.first_worker("evolver")?;
-            let signals = super::record::SignalStop::install()?;
-            let _recording = signals.guard();
-            let (eval, messages) = super::record::record_from_graph(
-                &mut worker,
+        let signals = SignalStop::install()?;
+        let _armed = arm(&signals);
+        let info = |source: &str| {
+            trial_info(
                 &config.genome,
                 config.task,
                 config.seed,
                 config.individual,
                 &config.reading,
-                dir,
-                "evolver_node trial --backend graph --record",
-                Some(&signals),
-            )?;
-            eprintln!(
-                "recorded {messages} messages from the graph to {}",
-                dir.display()
-            );
-            super::say(format_args!(
-                "{}",
-                serde_json::to_string_pretty(&report(&config, &eval))?
-            ));
-            return Ok(());
-        }
-        let source = "evolver_node trial --record (in process)";
-        let (eval, messages) = super::record::evaluate_recorded(
-            &config.genome,
-            config.task,
-            config.seed,
-            config.individual,
-            &config.reading,
-            dir,
-            source,
-        )?;
-        eprintln!("recorded {messages} messages to {}", dir.display());
+                source.to_string(),
+            )
+        };
+        let (bag, from) = if config.backend.backend == Backend::Graph {
+            let mut worker = config.backend.first_worker("evolver")?;
+            let info = info("evolver_node trial --backend graph --record");
+            let bag = evolver_graph::record_bag(&mut worker, dir, info, Some(&signals))?;
+            (bag, " from the graph")
+        } else {
+            let info = info("evolver_node trial --record (in process)");
+            let bag = record_in_process(info, dir, Some(&signals), RecordRuns::All)?;
+            (bag, "")
+        };
+        eprintln!(
+            "recorded {} messages{from} to {}",
+            bag.message_count,
+            dir.display()
+        );
         super::say(format_args!(
             "{}",
-            serde_json::to_string_pretty(&report(&config, &eval))?
+            serde_json::to_string_pretty(&report(&config, &bag.evaluation))?
         ));
         return Ok(());
     }

@@ -1,16 +1,18 @@
 //! SIGINT and SIGTERM while a bag is being written: flags only (signal-hook, no logic in
-//! the handler), on only inside a [`SignalStop::guard`]; see the [`super`] module docs.
+//! the handler), on only while armed ([`SignalStop::guard`], or `evolver_record::rerun::arm`
+//! through [`RecordingStop`]); see the [`super`] module docs.
 
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 
 use anyhow::Context;
+use evolver_record::rerun::RecordingStop;
 use signal_hook::consts::{SIGINT, SIGTERM};
 
 /// Flags set by SIGINT / SIGTERM while a bag is being written.
 #[derive(Debug, Clone)]
 pub struct SignalStop {
-    pub(super) stop: Arc<AtomicBool>,
+    stop: Arc<AtomicBool>,
     which: Arc<AtomicUsize>,
     idle: Arc<AtomicBool>,
 }
@@ -63,5 +65,17 @@ pub struct RecordingGuard<'a>(&'a SignalStop);
 impl Drop for RecordingGuard<'_> {
     fn drop(&mut self) {
         self.0.idle.store(true, Ordering::SeqCst);
+    }
+}
+
+impl RecordingStop for SignalStop {
+    fn flag(&self) -> &Arc<AtomicBool> {
+        &self.stop
+    }
+    fn caught(&self) -> Option<&'static str> {
+        SignalStop::caught(self)
+    }
+    fn set_armed(&self, armed: bool) {
+        self.idle.store(!armed, Ordering::SeqCst);
     }
 }

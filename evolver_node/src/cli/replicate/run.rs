@@ -24,7 +24,7 @@ use super::super::evolve::write_results;
 use super::super::record::SignalStop;
 use super::claim::{claim_path, clear_left_over, try_claim, Attempt, Claim, ClaimTimes, Owner};
 use super::{cost, is_complete, list, open_replication, ReplicateConfig};
-use evolver::run_folder::{RunTiming, StudyFolder};
+use evolver::run_folder::{RunTiming, SessionLine, StudyFolder};
 
 /// How often a run another process holds is looked at again (at most; the heartbeat when
 /// that is shorter): a stat of two files.
@@ -147,13 +147,21 @@ pub fn run(config: ReplicateConfig) -> anyhow::Result<()> {
     let owner = &shared.owner;
     let session_id = format!("{}-{}-{}", since_epoch.as_secs(), owner.pid, owner.host);
     let log_session = |done: usize, steps: u64, last: bool| -> anyhow::Result<()> {
-        let line = serde_json::json!({
-            "session": session_id, "final": last, "host": owner.host, "runs": config.selection,
-            "started_unix": since_epoch.as_secs_f64(),
-            "runs_total": total, "runs_selected": selected,
-            "runs_complete_before": already, "runs_complete_after": done,
-            "jobs": config.jobs, "wall_seconds": started.elapsed().as_secs_f64(), "robot_steps": steps,
-        });
+        let line = SessionLine {
+            last: Some(last),
+            host: Some(owner.host.clone()),
+            jobs: config.jobs,
+            robot_steps: steps,
+            runs: Some(config.selection.clone()),
+            runs_complete_after: done,
+            runs_complete_before: already,
+            runs_selected: Some(selected),
+            runs_total: total,
+            session: Some(session_id.clone()),
+            started_unix: Some(since_epoch.as_secs_f64()),
+            wall_seconds: started.elapsed().as_secs_f64(),
+        }
+        .to_json();
         // One write of a whole line with O_APPEND: lines of processes sharing the log do
         // not interleave.
         let mut log = fs::OpenOptions::new()

@@ -6,7 +6,6 @@
 //! generation-0 table re-creates the first phototaxis repeats' random networks.
 
 mod load;
-mod reruns;
 
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -21,13 +20,15 @@ use evolver_report::RunData;
 use plotters::prelude::*;
 use snn_controller_node::genome::SynapseType;
 
-use super::files::write_atomic;
-use evolver::run_folder::{CURVES_CSV, FIGURES, MANIFEST, REPORT, RUNS_CSV, SESSIONS, SUMMARY};
+use super::files::{load_genome, write_atomic};
+use evolver::run_folder::{
+    StudyFolder, CURVES_CSV, FIGURES, MANIFEST, REPORT, RUNS_CSV, SESSIONS, SUMMARY,
+};
 
 use evolver_report::text::{self};
 
+use evolver_report::reruns::{phototaxis_gen0, replay_best, tmaze_routes, BestGenome};
 pub use load::load;
-use reruns::{phototaxis_gen0, replay_best, tmaze_routes};
 
 /// Arguments of `report`.
 #[derive(Debug, Args)]
@@ -128,6 +129,9 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
         )?;
     }
     let synapses = inputs.config.synapses.clone();
+    let study = StudyFolder::new(dir);
+    let best_genome: &BestGenome<'_> =
+        &|run| Ok(load_genome(&study.run(&run.name()).best_genome())?);
     let tasks = inputs.config.parsed_tasks()?;
     let figures_dir = out.join(FIGURES);
     fs::create_dir_all(&figures_dir)
@@ -166,7 +170,7 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
         )?;
     }
     let replayed = if tasks.contains(&Task::TMaze) {
-        replay_best(dir, &inputs, &synapses)?
+        replay_best(&best_genome, &inputs, &synapses)?
     } else {
         Vec::new()
     };
@@ -223,7 +227,7 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
         }
     }
     let routes = if tasks.contains(&Task::TMaze) {
-        tmaze_routes(dir, &inputs, &synapses)?
+        tmaze_routes(&best_genome, &inputs, &synapses)?
     } else {
         Vec::new()
     };

@@ -1,54 +1,97 @@
 //! What the report re-runs in process: the best T-maze controllers (Figures 9 and 10), every
 //! T-maze repeat's final best (the phase-2 routes) and the first phototaxis repeats'
-//! generation 0.
+//! generation 0. Each re-run is checked against what its run recorded, so the figures and
+//! analyses show the controllers the study made.
+//!
+//! The final best genomes come from the caller (a [`BestGenome`]: the `report` command reads
+//! them from the run folders); this module reads no file.
 
-use std::path::Path;
-
-use anyhow::bail;
 use arena_sim_node::Task;
 use evolver::ga::initial_genomes;
 use evolver::reading::Reading;
 use evolver::recorder::{Recorder, VecRecorder};
 use evolver::runner::{evaluate_in, Evaluation};
-use evolver_report::gen0::{Gen0Sample, LowLowReading, OutputMix, OutputMixRecorder};
-use evolver_report::routes::{Phase2Route, RouteCounts, RouteRecorder};
-use evolver_report::RunData;
+use evolver::EvolverError;
 use rayon::prelude::*;
 use snn_controller_node::genome::{Genome, SynapseType};
 
-use super::super::files::load_genome;
-use evolver::run_folder::StudyFolder;
+use crate::gen0::{Gen0Sample, LowLowReading, OutputMix, OutputMixRecorder};
+use crate::routes::{Phase2Route, RouteCounts, RouteRecorder};
+use crate::text::{Inputs, Replayed};
+use crate::RunData;
 
-use evolver_report::text::{Inputs, Replayed};
+/// Gives the final best genome of a run (`best_genome.json` of its folder).
+pub type BestGenome<'a> =
+    dyn Fn(&RunData) -> Result<Genome, Box<dyn std::error::Error + Send + Sync>> + Sync + 'a;
+
+/// A re-run the report makes did not repeat its run, or could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum RerunError {
+    /// The final best genome of a run could not be had.
+    #[error("the final best genome of {run}")]
+    Genome {
+        /// The run (`tmaze-bipolar-03`).
+        run: String,
+        /// Why.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
+    /// The final best controller's re-run gave another fitness than its run recorded.
+    #[error(
+        "{run}: re-running the best controller gave fitness {got} but the run recorded {recorded}"
+    )]
+    Fitness {
+        /// The run.
+        run: String,
+        /// The re-run's fitness.
+        got: f64,
+        /// The run's.
+        recorded: f64,
+    },
+    /// A re-created generation 0 does not hold a solver exactly when its run says so.
+    #[error("{run}: its re-created generation 0 {holds} a solver, but the run recorded first solved {first_solved:?}")]
+    Gen0 {
+        /// The run.
+        run: String,
+        /// `"holds"` or `"holds no"`.
+        holds: &'static str,
+        /// The run's first solved generation.
+        first_solved: Option<u64>,
+    },
+    /// The evaluation failed.
+    #[error(transparent)]
+    Evolver(#[from] EvolverError),
+}
 
 /// Re-runs the final best controller of `run` with its own trial seeds into `recorder`,
 /// and checks that the re-run gives the fitness the GA recorded.
-pub(super) fn rerun_best(
-    dir: &Path,
+pub fn rerun_best(
+    best_genome: &BestGenome<'_>,
     run: &RunData,
     reading: &Reading,
     recorder: &mut dyn Recorder,
-) -> anyhow::Result<(Evaluation, Genome)> {
-    let name = format!("{}-{}-{:02}", run.task, run.synapse, run.repeat);
-    let path = StudyFolder::new(dir).run(&name).best_genome();
-    let genome = load_genome(&path)?;
+) -> Result<(Evaluation, Genome), RerunError> {
+    let genome = best_genome(run).map_err(|source| RerunError::Genome {
+        run: run.name(),
+        source,
+    })?;
     let evaluation = evaluate_in(&genome, run.task, run.seed, run.best_id, reading, recorder)?;
     if evaluation.fitness != run.final_stats.best {
-        bail!(
-            "{name}: re-running the best controller gave fitness {} but the run recorded {}",
-            evaluation.fitness,
-            run.final_stats.best
-        );
+        return Err(RerunError::Fitness {
+            run: run.name(),
+            got: evaluation.fitness,
+            recorded: run.final_stats.best,
+        });
     }
     Ok((evaluation, genome))
 }
 
 /// Re-runs the final best controller of the best T-maze repeat of each synapse type.
-pub(super) fn replay_best(
-    dir: &Path,
+pub fn replay_best(
+    best_genome: &BestGenome<'_>,
     inputs: &Inputs,
     synapses: &[SynapseType],
-) -> anyhow::Result<Vec<Replayed>> {
+) -> Result<Vec<Replayed>, RerunError> {
     let mut out = Vec::new();
     for &s in synapses {
         let best = inputs
@@ -58,7 +101,8 @@ pub(super) fn replay_best(
             .min_by(|a, b| a.final_stats.best.total_cmp(&b.final_stats.best));
         let Some(run) = best else { continue };
         let mut recorder = VecRecorder::default();
-        let (evaluation, genome) = rerun_best(dir, run, &inputs.config.reading, &mut recorder)?;
+        let (evaluation, genome) =
+            rerun_best(best_genome, run, &inputs.config.reading, &mut recorder)?;
         out.push(Replayed {
             run: run.clone(),
             evaluation,
@@ -71,11 +115,11 @@ pub(super) fn replay_best(
 
 /// The phase-2 routes of the final best controller of every T-maze repeat, per synapse
 /// type (re-run in parallel, each with its own trial seeds).
-pub(super) fn tmaze_routes(
-    dir: &Path,
+pub fn tmaze_routes(
+    best_genome: &BestGenome<'_>,
     inputs: &Inputs,
     synapses: &[SynapseType],
-) -> anyhow::Result<Vec<(SynapseType, RouteCounts)>> {
+) -> Result<Vec<(SynapseType, RouteCounts)>, RerunError> {
     let cells: Vec<&RunData> = inputs
         .runs
         .iter()
@@ -85,10 +129,10 @@ pub(super) fn tmaze_routes(
         .par_iter()
         .map(|run| {
             let mut recorder = RouteRecorder::default();
-            rerun_best(dir, run, &inputs.config.reading, &mut recorder)?;
+            rerun_best(best_genome, run, &inputs.config.reading, &mut recorder)?;
             Ok((run.synapse, recorder.routes))
         })
-        .collect::<anyhow::Result<_>>()?;
+        .collect::<Result<_, RerunError>>()?;
     Ok(synapses
         .iter()
         .map(|&s| {
@@ -102,16 +146,16 @@ pub(super) fn tmaze_routes(
 }
 
 /// Phototaxis repeats per synapse type whose generation 0 the report re-creates.
-pub(super) const GEN0_REPEATS: usize = 3;
+pub const GEN0_REPEATS: usize = 3;
 
 /// Generation 0 of the first [`GEN0_REPEATS`] phototaxis repeats of each type, re-created
 /// (same genomes, same trial seeds) and re-run in parallel, with the output pairs of every
-/// step, and re-run again under each other reading of (low, low). Checks that a repeat's generation 0 holds a solver exactly when its run says it
-/// was solved at generation 0.
-pub(super) fn phototaxis_gen0(
+/// step, and re-run again under each other reading of (low, low). Checks that a repeat's
+/// generation 0 holds a solver exactly when its run says it was solved at generation 0.
+pub fn phototaxis_gen0(
     inputs: &Inputs,
     synapses: &[SynapseType],
-) -> anyhow::Result<Vec<(SynapseType, Gen0Sample)>> {
+) -> Result<Vec<(SynapseType, Gen0Sample)>, RerunError> {
     let population = inputs.config.population;
     let mut out = Vec::new();
     for &s in synapses {
@@ -144,15 +188,14 @@ pub(super) fn phototaxis_gen0(
                     }
                     Ok((e, recorder.mix, under))
                 })
-                .collect::<anyhow::Result<_>>()?;
+                .collect::<Result<_, EvolverError>>()?;
             let solved = results.iter().any(|(e, _, _)| e.solved);
             if solved != (run.first_solved == Some(0)) {
-                bail!(
-                    "phototaxis-{s}-{:02}: its re-created generation 0 {} a solver, but the run recorded first solved {:?}",
-                    run.repeat,
-                    if solved { "holds" } else { "holds no" },
-                    run.first_solved
-                );
+                return Err(RerunError::Gen0 {
+                    run: run.name(),
+                    holds: if solved { "holds" } else { "holds no" },
+                    first_solved: run.first_solved,
+                });
             }
             sample.repeats += 1;
             for (e, mix, under) in &results {

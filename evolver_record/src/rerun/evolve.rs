@@ -1,0 +1,311 @@
+//! `evolve --record MODE`: which evaluations of a GA run become bags under `OUT/bags/`, and
+//! when they are re-run ([`EvolveRecording`], [`RecordingEvaluator`]).
+
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
+use std::sync::Arc;
+
+use arena_sim_node::Task;
+use evolver::evaluator::{Evaluator, Job};
+use evolver::ga::{better, Ga, GaConfig};
+use evolver::reading::Reading;
+use evolver::runner::Evaluation;
+use evolver::EvolverError;
+use rayon::prelude::*;
+use snn_controller_node::genome::Genome;
+
+use super::{arm, record_in_process, trial_info, RecordRuns, RecordingStop, RerunOn};
+
+/// Which evaluations `evolve` records.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum RecordMode {
+    /// No bags.
+    #[default]
+    None,
+    /// The final best individual's evaluation, re-run after the GA ends: `best_ind<ID>`.
+    Best,
+    /// Each time the best-so-far improves (generation 0 included): `gen<G>_ind<ID>`.
+    Improvements,
+    /// Every evaluation, re-run after its batch: `ind<ID>` (big: a T-maze bag with retests
+    /// is a few MB, and an experiment makes thousands of evaluations).
+    All,
+}
+
+impl RecordMode {
+    /// Every mode, in order.
+    pub const ALL: [RecordMode; 4] = [
+        RecordMode::None,
+        RecordMode::Best,
+        RecordMode::Improvements,
+        RecordMode::All,
+    ];
+
+    /// What the mode records, for `--help`.
+    pub fn describe(self) -> &'static str {
+        match self {
+            RecordMode::None => "No bags",
+            RecordMode::Best => {
+                "The final best individual's evaluation, re-run after the GA ends: `best_ind<ID>`"
+            }
+            RecordMode::Improvements => {
+                "Each time the best-so-far improves (generation 0 included): `gen<G>_ind<ID>`"
+            }
+            RecordMode::All => {
+                "Every evaluation, re-run after its batch: `ind<ID>` (big: a T-maze bag with \
+                 retests is a few MB, and an experiment makes thousands of evaluations)"
+            }
+        }
+    }
+
+    /// The spelling.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            RecordMode::None => "none",
+            RecordMode::Best => "best",
+            RecordMode::Improvements => "improvements",
+            RecordMode::All => "all",
+        }
+    }
+}
+
+impl std::fmt::Display for RecordMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+impl FromStr for RecordMode {
+    type Err = EvolverError;
+    fn from_str(text: &str) -> Result<RecordMode, EvolverError> {
+        RecordMode::ALL
+            .into_iter()
+            .find(|m| m.as_str() == text)
+            .ok_or_else(|| EvolverError::Parse {
+                what: "record mode",
+                text: text.to_string(),
+                expected: "none, best, improvements or all",
+            })
+    }
+}
+
+/// Records `genome`'s job into `dir` on `rerun`, with the bag's source naming `mode`.
+#[allow(clippy::too_many_arguments)]
+fn record_one(
+    rerun: &mut RerunOn,
+    genome: &Genome,
+    task: Task,
+    seed: u64,
+    individual: u64,
+    reading: &Reading,
+    dir: &Path,
+    mode: RecordMode,
+    stop: Option<&dyn RecordingStop>,
+) -> Result<(), EvolverError> {
+    match rerun {
+        RerunOn::Backend(backend) => {
+            let source = format!("evolver_node evolve --backend graph --record {mode}");
+            let info = trial_info(genome, task, seed, individual, reading, source);
+            backend.record(info, dir, stop)?;
+        }
+        RerunOn::InProcess => {
+            record_in_process(
+                in_process_info(genome, task, seed, individual, reading, mode),
+                dir,
+                stop,
+                RecordRuns::All,
+            )?;
+        }
+    }
+    Ok(())
+}
+
+/// The description of an in-process re-run's bag.
+fn in_process_info(
+    genome: &Genome,
+    task: Task,
+    seed: u64,
+    individual: u64,
+    reading: &Reading,
+    mode: RecordMode,
+) -> crate::bag_recorder::TrialInfo {
+    let source = format!("evolver_node evolve --record {mode} (in process, re-run)");
+    trial_info(genome, task, seed, individual, reading, source)
+}
+
+/// What `evolve` records and where; see [`RecordMode`].
+pub struct EvolveRecording {
+    mode: RecordMode,
+    dir: PathBuf,
+    task: Task,
+    seed: u64,
+    reading: Reading,
+    best_so_far: Option<f64>,
+    stop: Option<Arc<dyn RecordingStop>>,
+    rerun: RerunOn,
+}
+
+impl EvolveRecording {
+    /// Prepares `bags` (the run folder's bags folder; unless `mode` is none); bags are re-run
+    /// as `rerun` says, each under `stop` (armed for the recording).
+    pub fn new(
+        mode: RecordMode,
+        bags: PathBuf,
+        ga: &GaConfig,
+        rerun: RerunOn,
+        stop: Option<Arc<dyn RecordingStop>>,
+    ) -> Result<EvolveRecording, EvolverError> {
+        if mode != RecordMode::None {
+            std::fs::create_dir_all(&bags).map_err(|source| EvolverError::Record {
+                recorder: "bag",
+                path: Some(bags.clone()),
+                source,
+            })?;
+        }
+        Ok(EvolveRecording {
+            mode,
+            dir: bags,
+            task: ga.task,
+            seed: ga.seed,
+            reading: ga.reading,
+            best_so_far: None,
+            stop,
+            rerun,
+        })
+    }
+
+    /// The bags folder.
+    pub fn dir(&self) -> &Path {
+        &self.dir
+    }
+
+    fn record(&mut self, genome: &Genome, individual: u64, name: &str) -> Result<(), EvolverError> {
+        let stop = self.stop.as_deref();
+        let _armed = stop.map(arm);
+        record_one(
+            &mut self.rerun,
+            genome,
+            self.task,
+            self.seed,
+            individual,
+            &self.reading,
+            &self.dir.join(name),
+            self.mode,
+            stop,
+        )
+    }
+
+    /// Wraps the GA's evaluator so that `--record all` records every evaluation (the
+    /// backend re-run, if any, moves into the wrapper).
+    pub fn evaluator<E: Evaluator>(&mut self, inner: E) -> RecordingEvaluator<E> {
+        let all = (self.mode == RecordMode::All).then(|| {
+            let rerun = std::mem::replace(&mut self.rerun, RerunOn::InProcess);
+            EveryJob {
+                dir: self.dir.clone(),
+                stop: self.stop.clone(),
+                rerun,
+                reading: self.reading,
+            }
+        });
+        RecordingEvaluator { inner, all }
+    }
+
+    /// Call after generation 0 and after every step: records a new best-so-far.
+    pub fn after_generation<E: Evaluator>(&mut self, ga: &Ga<E>) -> Result<(), EvolverError> {
+        let best = ga.best();
+        let improved = self
+            .best_so_far
+            .is_none_or(|b| better(self.task, best.evaluation.fitness, b));
+        if improved {
+            self.best_so_far = Some(best.evaluation.fitness);
+            if self.mode == RecordMode::Improvements {
+                let name = format!("gen{:05}_ind{}", ga.generation(), best.id);
+                self.record(&best.genome, best.id, &name)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Call after the GA ends: `--record best` records the final best.
+    pub fn finish<E: Evaluator>(&mut self, ga: &Ga<E>) -> Result<(), EvolverError> {
+        if self.mode == RecordMode::Best {
+            let best = ga.best();
+            self.record(&best.genome, best.id, &format!("best_ind{}", best.id))?;
+        }
+        Ok(())
+    }
+}
+
+/// What `--record all` needs to record every job of a batch.
+struct EveryJob {
+    dir: PathBuf,
+    stop: Option<Arc<dyn RecordingStop>>,
+    rerun: RerunOn,
+    reading: Reading,
+}
+
+/// An [`Evaluator`] that passes every batch to `inner` and, for `--record all`, then
+/// re-runs each job into its own bag: in process in parallel, or one after another on a
+/// backend.
+pub struct RecordingEvaluator<E> {
+    inner: E,
+    all: Option<EveryJob>,
+}
+
+impl<E: Evaluator> RecordingEvaluator<E> {
+    fn record(&mut self, jobs: &[Job<'_>], task: Task, seed: u64) -> Result<(), EvolverError> {
+        let Some(every) = &mut self.all else {
+            return Ok(());
+        };
+        let stop = every.stop.as_deref();
+        let _armed = stop.map(arm);
+        let (dir, reading) = (&every.dir, &every.reading);
+        let bag = |j: &Job<'_>| dir.join(format!("ind{:06}", j.individual));
+        match &mut every.rerun {
+            RerunOn::InProcess => jobs.par_iter().try_for_each(|j| {
+                let info =
+                    in_process_info(j.genome, task, seed, j.individual, reading, RecordMode::All);
+                record_in_process(info, &bag(j), stop, RecordRuns::All).map(|_| ())
+            }),
+            rerun => jobs.iter().try_for_each(|j| {
+                record_one(
+                    rerun,
+                    j.genome,
+                    task,
+                    seed,
+                    j.individual,
+                    reading,
+                    &bag(j),
+                    RecordMode::All,
+                    stop,
+                )
+            }),
+        }
+    }
+}
+
+impl<E: Evaluator> Evaluator for RecordingEvaluator<E> {
+    fn name(&self) -> &'static str {
+        self.inner.name()
+    }
+    fn evaluate(
+        &mut self,
+        genome: &Genome,
+        task: Task,
+        seed: u64,
+        individual: u64,
+    ) -> Result<Evaluation, EvolverError> {
+        let eval = self.inner.evaluate(genome, task, seed, individual)?;
+        self.record(&[Job { genome, individual }], task, seed)?;
+        Ok(eval)
+    }
+    fn evaluate_batch(
+        &mut self,
+        jobs: &[Job<'_>],
+        task: Task,
+        seed: u64,
+    ) -> Result<Vec<Evaluation>, EvolverError> {
+        let evals = self.inner.evaluate_batch(jobs, task, seed)?;
+        self.record(jobs, task, seed)?;
+        Ok(evals)
+    }
+}
