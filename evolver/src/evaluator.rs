@@ -5,6 +5,9 @@
 //! job order. [`InProcess`] runs a batch on rayon's thread pool; results do not depend on
 //! the number of threads. A later backend can run the same trials over the ROS graph.
 
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
 use arena_sim_node::Task;
 use rayon::prelude::*;
 use snn_controller_node::genome::Genome;
@@ -140,5 +143,55 @@ impl<E: Evaluator + ?Sized> Evaluator for Box<E> {
         experiment_seed: u64,
     ) -> Result<Vec<Evaluation>, EvolverError> {
         (**self).evaluate_batch(jobs, task, experiment_seed)
+    }
+}
+
+/// An evaluator that fails with [`EvolverError::Stopped`] once `stop` is set, so that a run
+/// stops within one evaluation (the first generation alone is a population of evaluations).
+/// Until then it is `inner`, evaluation for evaluation.
+///
+/// ```
+/// use std::sync::{atomic::{AtomicBool, Ordering}, Arc};
+/// use evolver::evaluator::{Evaluator, InProcess, StopOnFlag};
+/// use evolver::{mutation::random_genome, seeds::experiment_rng};
+/// use snn_controller_node::genome::SynapseType;
+/// let stop = Arc::new(AtomicBool::new(false));
+/// let mut e = StopOnFlag::new(InProcess::new(evolver::reading::Reading::spec()), Arc::clone(&stop));
+/// let genome = random_genome(SynapseType::Constant, &mut experiment_rng(1));
+/// assert!(e.evaluate(&genome, arena_sim_node::Task::Phototaxis, 1, 0).is_ok());
+/// stop.store(true, Ordering::SeqCst);
+/// let stopped = e.evaluate(&genome, arena_sim_node::Task::Phototaxis, 1, 0);
+/// assert!(matches!(stopped, Err(evolver::EvolverError::Stopped { .. })));
+/// ```
+#[derive(Debug)]
+pub struct StopOnFlag<E> {
+    inner: E,
+    stop: Arc<AtomicBool>,
+}
+
+impl<E> StopOnFlag<E> {
+    /// Wraps `inner`; evaluations fail once `stop` is set.
+    pub fn new(inner: E, stop: Arc<AtomicBool>) -> StopOnFlag<E> {
+        StopOnFlag { inner, stop }
+    }
+}
+
+impl<E: Evaluator> Evaluator for StopOnFlag<E> {
+    fn name(&self) -> &'static str {
+        self.inner.name()
+    }
+
+    fn evaluate(
+        &mut self,
+        genome: &Genome,
+        task: Task,
+        experiment_seed: u64,
+        individual: u64,
+    ) -> Result<Evaluation, EvolverError> {
+        if self.stop.load(Ordering::SeqCst) {
+            return Err(EvolverError::Stopped { what: "evaluation" });
+        }
+        self.inner
+            .evaluate(genome, task, experiment_seed, individual)
     }
 }

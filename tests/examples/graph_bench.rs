@@ -22,10 +22,10 @@
 
 use std::time::{Duration, Instant};
 
-use futures::FutureExt;
 use graph_runtime::{GraphNode, GraphOptions};
 use graph_tests::graph::{line_with, pair};
 use graph_tests::require_loopback_netns;
+use graph_tests::wait::within;
 use snn_msgs::{topics, SetGenomeRequest, StartTrialRequest};
 
 const NS: &str = "/bench";
@@ -60,13 +60,6 @@ fn parse_args() -> Result<Args, String> {
         }
     }
     Ok(a)
-}
-
-async fn within<T>(limit: Duration, fut: impl std::future::Future<Output = T>) -> Option<T> {
-    futures::select! {
-        v = fut.fuse() => Some(v),
-        _ = FutureExt::fuse(smol::Timer::after(limit)) => None,
-    }
 }
 
 fn rss_kib() -> Option<u64> {

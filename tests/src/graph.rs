@@ -60,6 +60,19 @@ pub fn assert_same_generations(in_process: &std::path::Path, other: &std::path::
     );
 }
 
+/// The path of the spec vector `name` (snn_controller_node/tests/vectors/).
+pub fn vector_path(name: &str) -> PathBuf {
+    workspace()
+        .join("snn_controller_node/tests/vectors")
+        .join(name)
+}
+
+/// The text of the spec vector `name` (a genome JSON).
+pub fn vector(name: &str) -> String {
+    let path = vector_path(name);
+    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
 /// The workspace's root folder (where `bags/` and `Cargo.toml` are).
 pub fn workspace() -> PathBuf {
     PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/.."))

@@ -10,6 +10,7 @@ pub mod graph;
 mod netns;
 mod process;
 pub mod security;
+pub mod wait;
 
 pub use netns::{require_loopback_netns, NetnsError};
 pub use process::{built_binary, Proc, ProcError};

@@ -15,10 +15,12 @@ use std::time::{Duration, Instant};
 use arena_sim_node::Task;
 use evolver::recorder::{RunStart, VecRecorder};
 use evolver::runner::run_trial;
-use futures::{FutureExt, StreamExt};
+use futures::StreamExt;
 use graph_runtime::service::{call_idempotent, Resend};
 use graph_runtime::{GraphNode, GraphOptions};
+use graph_tests::graph::vector;
 use graph_tests::graph::{line_with, pair, STARTUP};
+use graph_tests::wait::{settle, within};
 use graph_tests::{domains, require_loopback_netns};
 use snn_controller_node::controller::Controller;
 use snn_controller_node::genome::Genome;
@@ -27,33 +29,6 @@ use snn_msgs::{topics, SensorFrame, SetGenomeRequest, StartTrialRequest};
 const NS: &str = "/w0";
 /// A service call's limit, copies sent again included (graph_runtime::service::Resend).
 const CALL: Duration = Duration::from_secs(10);
-
-fn vector(name: &str) -> String {
-    let path = format!(
-        "{}/../snn_controller_node/tests/vectors/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
-}
-
-async fn within<T>(limit: Duration, fut: impl std::future::Future<Output = T>) -> Option<T> {
-    futures::select! {
-        v = fut.fuse() => Some(v),
-        _ = FutureExt::fuse(smol::Timer::after(limit)) => None,
-    }
-}
-
-/// `fut()` made afresh every 250 ms until it resolves (ros2-client's match waits can miss an
-/// event, see evolver_graph::worker), at most `STARTUP`.
-async fn settle<F: std::future::Future<Output = ()>>(what: &str, fut: impl Fn() -> F) {
-    let deadline = Instant::now() + STARTUP;
-    while within(Duration::from_millis(250), fut()).await.is_none() {
-        assert!(
-            Instant::now() < deadline,
-            "{what} not matched within {STARTUP:?}"
-        );
-    }
-}
 
 #[test]
 fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_running() {

@@ -14,10 +14,11 @@
 
 use std::time::{Duration, Instant};
 
-use futures::{FutureExt, StreamExt};
+use futures::StreamExt;
 use graph_runtime::service::{call_idempotent, Resend};
 use graph_runtime::{GraphNode, GraphOptions};
 use graph_tests::graph::{bin, graph_args, STARTUP};
+use graph_tests::wait::within;
 use graph_tests::{domains, require_loopback_netns, Proc};
 use serde::{Deserialize, Serialize};
 use snn_controller_node::action::LowLow;
@@ -110,13 +111,6 @@ fn bad_request(i: usize, g: &mut Bytes, valid: &[u8]) -> Vec<u8> {
             let json = body(&SetGenomeRequest::default());
             [&json[..4], &u32::MAX.to_le_bytes()].concat()
         }
-    }
-}
-
-async fn within<T>(limit: Duration, fut: impl std::future::Future<Output = T>) -> Option<T> {
-    futures::select! {
-        v = fut.fuse() => Some(v),
-        _ = FutureExt::fuse(smol::Timer::after(limit)) => None,
     }
 }
 

@@ -27,13 +27,14 @@ use std::time::{Duration, Instant};
 use arena_sim_node::Task;
 use evolver::recorder::{RunStart, VecRecorder};
 use evolver::runner::run_trial;
-use futures::FutureExt;
 use graph_runtime::ros2_client::{Client, Subscription};
 use graph_runtime::service::{call_idempotent, Resend};
 use graph_runtime::ServiceMappingKind;
 use graph_runtime::{GraphNode, GraphOptions};
-use graph_tests::graph::{line_with, pair, STARTUP};
+use graph_tests::graph::vector;
+use graph_tests::graph::{line_with, pair};
 use graph_tests::security::{secured_pair, Keystore};
+use graph_tests::wait::{settle, within};
 use graph_tests::{built_binary, domains, require_loopback_netns, Proc};
 use snn_controller_node::action::LowLow;
 use snn_controller_node::controller::Controller;
@@ -45,31 +46,6 @@ use snn_msgs::{
 
 const NS: &str = "/w0";
 const CALL: Duration = Duration::from_secs(20);
-
-fn vector(name: &str) -> String {
-    let path = format!(
-        "{}/../snn_controller_node/tests/vectors/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
-}
-
-async fn within<T>(limit: Duration, fut: impl std::future::Future<Output = T>) -> Option<T> {
-    futures::select! {
-        v = fut.fuse() => Some(v),
-        _ = FutureExt::fuse(smol::Timer::after(limit)) => None,
-    }
-}
-
-async fn settle<F: std::future::Future<Output = ()>>(what: &str, fut: impl Fn() -> F) {
-    let deadline = Instant::now() + STARTUP;
-    while within(Duration::from_millis(250), fut()).await.is_none() {
-        assert!(
-            Instant::now() < deadline,
-            "{what} not matched within {STARTUP:?}"
-        );
-    }
-}
 
 fn request(json: &str, synapse: &str) -> SetGenomeRequest {
     SetGenomeRequest {
@@ -116,6 +92,25 @@ struct SecuredEvolver {
     _set_genome: Client<SetGenomeRequest, SetGenomeResponse>,
     // Declared after its endpoints, so it is dropped after them.
     _node: GraphNode,
+}
+
+impl SecuredEvolver {
+    /// Starts lock-step T-maze trial 1 with `seed` on the sim and checks it was accepted.
+    fn start_lockstep(&self, seed: u64) {
+        let resp = smol::block_on(within(
+            CALL,
+            self.start_trial.async_call_service(StartTrialRequest {
+                task: "tmaze".into(),
+                seed,
+                trial_id: 1,
+                mode: "lockstep".into(),
+                reading: String::new(),
+            }),
+        ))
+        .expect("start_trial answered")
+        .unwrap();
+        assert!(resp.accepted, "{resp:?}");
+    }
 }
 
 /// The secured evolver on `domain` with service `mapping`, its set_genome and start_trial
@@ -282,19 +277,7 @@ fn an_unsecured_participant_is_never_acted_on() {
         })
     };
     let seed = 77;
-    let resp = smol::block_on(within(
-        CALL,
-        evolver.start_trial.async_call_service(StartTrialRequest {
-            task: "tmaze".into(),
-            seed,
-            trial_id: 1,
-            mode: "lockstep".into(),
-            reading: String::new(),
-        }),
-    ))
-    .expect("start_trial answered")
-    .unwrap();
-    assert!(resp.accepted, "{resp:?}");
+    evolver.start_lockstep(seed);
     let end = line_with(&sim, "trial_end", Duration::from_secs(120), "trial_end").unwrap();
     stop.store(true, Ordering::Relaxed);
     forger.join().unwrap();
@@ -465,19 +448,7 @@ fn the_python_cyclone_peer_without_credentials_is_never_acted_on() {
     // Give the peer time to come up and send before the trial starts.
     std::thread::sleep(Duration::from_secs(2));
     let seed = 78;
-    let resp = smol::block_on(within(
-        CALL,
-        evolver.start_trial.async_call_service(StartTrialRequest {
-            task: "tmaze".into(),
-            seed,
-            trial_id: 1,
-            mode: "lockstep".into(),
-            reading: String::new(),
-        }),
-    ))
-    .expect("start_trial answered")
-    .unwrap();
-    assert!(resp.accepted, "{resp:?}");
+    evolver.start_lockstep(seed);
     let end = line_with(&sim, "trial_end", Duration::from_secs(120), "trial_end").unwrap();
     let report = report_of(&mut peer, 8);
     assert_eq!(

@@ -19,18 +19,11 @@ use graph_runtime::rustdds::{
 };
 use graph_runtime::{participant, qos, GraphOptions};
 use graph_tests::graph::controller;
+use graph_tests::graph::vector;
 use graph_tests::{domains, require_loopback_netns};
 use snn_msgs::{SetGenomeRequest, SetGenomeResponse};
 
 const NS: &str = "/race";
-
-fn vector(name: &str) -> String {
-    let path = format!(
-        "{}/../snn_controller_node/tests/vectors/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
-}
 
 #[test]
 fn a_reply_written_before_the_client_reply_reader_matched_still_arrives() {

@@ -11,14 +11,12 @@ use std::sync::{mpsc, Arc, Mutex};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use anyhow::{bail, Context};
-use arena_sim_node::Task;
-use evolver::evaluator::Evaluator;
+use evolver::evaluator::StopOnFlag;
 use evolver::ga::Ga;
 use evolver::replicate::{CountingEvaluator, RunSpec, SerialEvaluator};
-use evolver::runner::Evaluation;
 use evolver::EvolverError;
+use evolver_record::rerun::RecordingStop;
 use indicatif::{ProgressBar, ProgressStyle};
-use snn_controller_node::genome::Genome;
 
 use super::super::evolve::write_results;
 use super::super::record::SignalStop;
@@ -379,10 +377,10 @@ fn make_run(
     fs::create_dir_all(&partial).with_context(|| format!("cannot create {}", partial.display()))?;
     let mut guard = Partial(Some(partial.clone()));
     let per_evaluation = cost(run) / run.evaluations().max(1);
-    let stoppable = Stoppable {
-        inner: SerialEvaluator::new(run.ga.reading),
-        signals: shared.signals.clone(),
-    };
+    let stoppable = StopOnFlag::new(
+        SerialEvaluator::new(run.ga.reading),
+        Arc::clone(shared.signals.flag()),
+    );
     let evaluator = CountingEvaluator::new(stoppable);
     let counts = evaluator.counts();
     let interrupted = || {
@@ -394,7 +392,7 @@ fn make_run(
             None
         }
     };
-    // A signal fails the evaluation in progress (see `Stoppable`): that error is the stop.
+    // A signal fails the evaluation in progress (see `StopOnFlag`): that error is the stop.
     let stopped = |e: EvolverError| match interrupted() {
         Some(why) => Ok(Made::Dropped(why)),
         None => Err(anyhow::Error::from(e)),
@@ -438,34 +436,6 @@ fn make_run(
         line: format!("{wall:.0} s, best {:.1}, first solved {first}", stats.best),
         steps,
     })
-}
-
-/// An evaluator that fails once SIGINT or SIGTERM came, so that a run stops within one
-/// evaluation (the first generation alone is a population of evaluations). Until then it is
-/// `inner`, evaluation for evaluation.
-struct Stoppable<E> {
-    inner: E,
-    signals: SignalStop,
-}
-
-impl<E: Evaluator> Evaluator for Stoppable<E> {
-    fn name(&self) -> &'static str {
-        self.inner.name()
-    }
-
-    fn evaluate(
-        &mut self,
-        genome: &Genome,
-        task: Task,
-        experiment_seed: u64,
-        individual: u64,
-    ) -> Result<Evaluation, EvolverError> {
-        if self.signals.caught().is_some() {
-            return Err(EvolverError::Stopped { what: "evaluation" });
-        }
-        self.inner
-            .evaluate(genome, task, experiment_seed, individual)
-    }
 }
 
 /// Makes a rename in `dir` durable (best effort: not every filesystem syncs directories).
