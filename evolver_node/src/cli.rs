@@ -87,3 +87,12 @@ pub fn say(text: impl std::fmt::Display) {
         std::process::exit(1);
     }
 }
+
+/// A progress bar of `len` steps drawn with the indicatif `template` (the commands' one
+/// look: a 30-column bar of `=>`).
+pub fn progress_bar(len: u64, template: &str) -> indicatif::ProgressBar {
+    let style = indicatif::ProgressStyle::with_template(template)
+        .unwrap_or_else(|_| indicatif::ProgressStyle::default_bar())
+        .progress_chars("=> ");
+    indicatif::ProgressBar::new(len).with_style(style)
+}

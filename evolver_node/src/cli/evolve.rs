@@ -11,7 +11,7 @@ use evolver::ga::{default_generations, Ga, GaConfig};
 use evolver::mutation::NodeRule;
 use evolver::run_folder::{RunFolder, RunSummary, RunTiming};
 use evolver::stats::{GenerationStats, GENERATIONS_CSV_HEADER};
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::ProgressBar;
 use snn_controller_node::genome::SynapseType;
 
 use super::files::{prepare_out_dir, write_atomic};
@@ -177,12 +177,7 @@ impl EvolveArgs {
 }
 
 fn progress(total: u64) -> ProgressBar {
-    let bar = ProgressBar::new(total);
-    let style = ProgressStyle::with_template("{elapsed_precise} [{bar:30}] gen {pos}/{len} {msg}")
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> ");
-    bar.set_style(style);
-    bar
+    super::progress_bar(total, "{elapsed_precise} [{bar:30}] gen {pos}/{len} {msg}")
 }
 
 fn message(s: &GenerationStats) -> String {

@@ -12,7 +12,6 @@ use clap::Args;
 use evolver::reading::Reading;
 use evolver_record::plot::plot_trial;
 use evolver_record::replay::{check, drive, Outcome, RecordedTrial};
-use indicatif::{ProgressBar, ProgressStyle};
 
 /// Arguments of `replay`.
 #[derive(Debug, Args)]
@@ -116,12 +115,9 @@ fn publish(args: &ReplayArgs, bag: &RecordedTrial) -> anyhow::Result<()> {
             .with_namespace(&args.namespace),
     );
     let mut node = graph_runtime::GraphNode::start(&opts)?;
-    let bar = ProgressBar::new(0).with_style(
-        ProgressStyle::with_template(
-            "{prefix} [{bar:30}] {pos}/{len} messages, {elapsed} elapsed, ETA {eta}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
+    let bar = super::progress_bar(
+        0,
+        "{prefix} [{bar:30}] {pos}/{len} messages, {elapsed} elapsed, ETA {eta}",
     );
     bar.set_prefix("publish");
     let delay = Duration::from_secs_f64(args.delay);

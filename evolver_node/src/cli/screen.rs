@@ -20,7 +20,6 @@ use evolver::screen::{
     csv, markdown, CellSummary, Outcome, Population, PopulationFigures, ReadingSummary,
     PAPER_GEN0_BEST,
 };
-use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use super::files::write_atomic;
@@ -299,15 +298,11 @@ pub fn run(config: ScreenConfig) -> anyhow::Result<()> {
         )
     };
     write_progress()?;
-    let bar = ProgressBar::new(evaluations as u64);
-    bar.set_position(((chunks.len() - todo.len()) * config.population) as u64);
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:30}] {pos}/{len} evaluations, eta {eta}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
+    let bar = super::progress_bar(
+        evaluations as u64,
+        "{elapsed_precise} [{bar:30}] {pos}/{len} evaluations, eta {eta}",
     );
+    bar.set_position(((chunks.len() - todo.len()) * config.population) as u64);
     // Without a terminal the bar is hidden: a line every 2 % instead.
     let plain = !std::io::stderr().is_terminal();
     let finished = std::sync::atomic::AtomicUsize::new(chunks.len() - todo.len());

@@ -16,7 +16,6 @@ use evolver::ga::Ga;
 use evolver::replicate::{CountingEvaluator, RunSpec, SerialEvaluator};
 use evolver::EvolverError;
 use evolver_record::rerun::RecordingStop;
-use indicatif::{ProgressBar, ProgressStyle};
 
 use super::super::evolve::write_results;
 use super::super::record::SignalStop;
@@ -169,13 +168,10 @@ pub fn run(config: ReplicateConfig) -> anyhow::Result<()> {
         log.write_all(format!("{line}\n").as_bytes())?;
         Ok(())
     };
-    let bar = ProgressBar::new(total_cost.max(1));
-    let style = ProgressStyle::with_template(
+    let bar = super::super::progress_bar(
+        total_cost.max(1),
         "{elapsed_precise} [{bar:30}] {percent}% ETA {eta_precise} {msg}",
-    )
-    .unwrap_or_else(|_| ProgressStyle::default_bar())
-    .progress_chars("=> ");
-    bar.set_style(style);
+    );
     let (mut done, mut running, mut failed, mut steps, mut progress) =
         (already, 0usize, Vec::new(), 0u64, 0u64);
     let status =
