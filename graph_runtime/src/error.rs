@@ -91,4 +91,12 @@ pub enum GraphError {
         /// What is wrong, naming the file.
         reason: String,
     },
+    /// A publish failed other than by blocking (see `publish_or_drop`).
+    #[error("publishing {topic}: {reason}")]
+    Publish {
+        /// The topic.
+        topic: String,
+        /// What the writer said.
+        reason: String,
+    },
 }

@@ -22,6 +22,7 @@
 pub mod cli;
 mod discovery;
 mod error;
+mod logging;
 mod node;
 mod options;
 pub mod permissions;
@@ -36,6 +37,7 @@ pub use discovery::{
     parse_domain_id, DiscoveryRange, EnvSettings, ServiceMappingKind, MAX_DOMAIN_ID,
 };
 pub use error::GraphError;
+pub use logging::{init_logging, publish_or_drop};
 pub use node::{context, participant, resolve_name, GraphNode};
 pub use options::GraphOptions;
 pub use ros_args::{parse_parameter_value, split_ros_args, RosArgs};

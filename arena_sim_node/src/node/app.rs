@@ -5,7 +5,7 @@ use std::process::ExitCode;
 use std::time::Duration;
 
 use graph_runtime::cli::{parse_node_cli, NodeCliError};
-use graph_runtime::{EnvSettings, Shutdown, DEFAULT_LOG_FILTER};
+use graph_runtime::{EnvSettings, Shutdown};
 
 use super::SimSettings;
 use crate::cli::Cli;
@@ -31,7 +31,7 @@ fn run() -> anyhow::Result<()> {
             Err(NodeCliError::Clap(e)) => e.exit(),
             Err(e) => return Err(e.into()),
         };
-    init_logging(ros.log_level.as_deref());
+    graph_runtime::init_logging(ros.log_level.as_deref());
     let shutdown = Shutdown::on_signals()?;
     let args = cli.run_args();
     let settings = SimSettings {
@@ -41,18 +41,4 @@ fn run() -> anyhow::Result<()> {
         topics: args.topics,
     };
     super::run(&opts, settings, &shutdown)
-}
-
-/// `RUST_LOG` if set, else `--ros-args --log-level`, else the graph default filter.
-pub fn init_logging(ros_level: Option<&str>) {
-    let filter = std::env::var("RUST_LOG")
-        .ok()
-        .unwrap_or_else(|| match ros_level {
-            Some(level) => format!("{level},rustdds=off,ros2_client=error"),
-            None => DEFAULT_LOG_FILTER.to_owned(),
-        });
-    let _ = tracing_subscriber::fmt()
-        .with_env_filter(tracing_subscriber::EnvFilter::new(filter))
-        .with_writer(std::io::stderr)
-        .try_init();
 }

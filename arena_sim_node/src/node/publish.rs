@@ -2,9 +2,9 @@
 //! from the library's [`arena_sim_node::messages::sensor_messages`] (one encoding for the node
 //! and the in-process bag recorder); this file only chooses topics and publishes.
 
-use anyhow::anyhow;
 use arena_sim_node::messages::sensor_messages;
 use arena_sim_node::{Trial, ROBOT_STEP_SECONDS};
+use graph_runtime::publish_or_drop;
 use graph_runtime::GraphNode;
 use ros2_client::Publisher;
 use snn_msgs::topics;
@@ -41,28 +41,6 @@ pub struct Outputs {
 /// many steps between (so a subscriber sees progress; the evolver's stall limit is seconds).
 pub const FRAME_STATUS_EVERY: u64 = 64;
 
-/// Publishes `m`; a write that would block is dropped with a warning, not an error: a reliable
-/// writer blocks when a reader it still counts as matched stopped acknowledging (a killed
-/// controller, until its lease ends), and the node must outlive that (lock-step re-sends the
-/// frame; the evolver re-makes a stalled run).
-fn publish<M: serde::Serialize + std::fmt::Debug>(
-    p: &Publisher<M>,
-    m: M,
-    topic: &str,
-) -> anyhow::Result<()> {
-    match p.publish(m) {
-        Ok(()) => Ok(()),
-        Err(ros2_client::WriteError::WouldBlock { .. }) => {
-            tracing::warn!(
-                topic,
-                "publish would block (a matched reader stopped acknowledging): message dropped"
-            );
-            Ok(())
-        }
-        Err(e) => Err(anyhow!("publishing {topic}: {e}")),
-    }
-}
-
 impl Outputs {
     /// Creates every publisher on `node`.
     pub fn new(node: &mut GraphNode, set: TopicSet) -> anyhow::Result<Outputs> {
@@ -95,18 +73,18 @@ impl Outputs {
         let obs = trial.observation();
         let m = sensor_messages(obs, &trial.status(), trial_id, obs.step * STEP_NS);
         if self.set == TopicSet::All {
-            publish(&self.clock, m.clock, "clock")?;
-            publish(&self.odom, m.odom, "odom")?;
+            publish_or_drop(&self.clock, m.clock, "clock")?;
+            publish_or_drop(&self.odom, m.odom, "odom")?;
         }
         if !trial.is_done() {
             if self.set == TopicSet::All {
                 for (k, (range, lux)) in m.ps.into_iter().zip(m.ls).enumerate() {
-                    publish(&self.ps[k], range, "ps")?;
-                    publish(&self.ls[k], lux, "ls")?;
+                    publish_or_drop(&self.ps[k], range, "ps")?;
+                    publish_or_drop(&self.ls[k], lux, "ls")?;
                 }
-                publish(&self.bumper, m.bumper, "bumper")?;
+                publish_or_drop(&self.bumper, m.bumper, "bumper")?;
             }
-            publish(&self.frame, m.sensor_frame, "sensor_frame")?;
+            publish_or_drop(&self.frame, m.sensor_frame, "sensor_frame")?;
         }
         // With every topic, a status per step (INTERFACES.md). With the frame set only what a
         // client needs: the first phase-2 status (its step = steps in phase 1), the final one,
@@ -118,7 +96,7 @@ impl Outputs {
             || obs.step % FRAME_STATUS_EVERY == 0;
         if wanted {
             self.status_phase.set(obs.phase);
-            publish(&self.status, m.trial_status, "trial_status")?;
+            publish_or_drop(&self.status, m.trial_status, "trial_status")?;
         }
         Ok(())
     }
@@ -127,6 +105,10 @@ impl Outputs {
     pub fn resend_frame(&self, trial_id: u32, trial: &Trial) -> anyhow::Result<()> {
         let obs = trial.observation();
         let m = sensor_messages(obs, &trial.status(), trial_id, obs.step * STEP_NS);
-        publish(&self.frame, m.sensor_frame, "sensor_frame")
+        Ok(publish_or_drop(
+            &self.frame,
+            m.sensor_frame,
+            "sensor_frame",
+        )?)
     }
 }

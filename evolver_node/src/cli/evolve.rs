@@ -56,12 +56,7 @@ impl BackendArgs {
     fn graph_setup(
         &self,
     ) -> anyhow::Result<(graph_runtime::GraphOptions, evolver_graph::Timeouts)> {
-        let filter = std::env::var("RUST_LOG")
-            .unwrap_or_else(|_| graph_runtime::DEFAULT_LOG_FILTER.to_owned());
-        let _ = tracing_subscriber::fmt()
-            .with_env_filter(tracing_subscriber::EnvFilter::new(filter))
-            .with_writer(std::io::stderr)
-            .try_init();
+        graph_runtime::init_logging(None);
         let env = graph_runtime::EnvSettings::from_process()?;
         let opts = self
             .graph

@@ -6,7 +6,7 @@ use std::time::Duration;
 
 use anyhow::Context as _;
 use graph_runtime::cli::GraphArgs;
-use graph_runtime::{EnvSettings, GraphOptions, RosArgs, Shutdown, DEFAULT_LOG_FILTER};
+use graph_runtime::{EnvSettings, GraphOptions, RosArgs, Shutdown};
 use snn_controller_node::genome::Genome;
 use snn_msgs::SetGenomeRequest;
 
@@ -45,7 +45,7 @@ pub fn split_args() -> anyhow::Result<(Vec<String>, RosArgs)> {
 
 /// Runs the node until SIGINT/SIGTERM.
 pub fn run(args: &RunArgs, ros: &RosArgs) -> anyhow::Result<()> {
-    init_logging(ros.log_level.as_deref());
+    graph_runtime::init_logging(ros.log_level.as_deref());
     let env = EnvSettings::from_process()?;
     let opts = args.graph.apply(
         GraphOptions::new("snn_controller")
@@ -75,17 +75,4 @@ pub fn run(args: &RunArgs, ros: &RosArgs) -> anyhow::Result<()> {
         controller,
         &shutdown,
     )
-}
-
-fn init_logging(ros_level: Option<&str>) {
-    let filter = std::env::var("RUST_LOG")
-        .ok()
-        .unwrap_or_else(|| match ros_level {
-            Some(level) => format!("{level},rustdds=off,ros2_client=error"),
-            None => DEFAULT_LOG_FILTER.to_owned(),
-        });
-    let _ = tracing_subscriber::fmt()
-        .with_env_filter(tracing_subscriber::EnvFilter::new(filter))
-        .with_writer(std::io::stderr)
-        .try_init();
 }

@@ -18,7 +18,6 @@ pub mod state;
 
 use std::time::Duration;
 
-use anyhow::anyhow;
 use futures::stream::{self, StreamExt};
 use futures::FutureExt;
 use graph_runtime::service::reply;
@@ -30,6 +29,7 @@ use snn_msgs::{
     TriggerResponse, Twist, WheelCommand,
 };
 
+use graph_runtime::publish_or_drop;
 use snn_controller_node::messages::StandardInput;
 use state::{Answer, FrameOutcome, NodeState, INPUT_TOPICS};
 
@@ -74,36 +74,19 @@ impl Outputs {
     fn send(&self, a: Answer, frame_mode: bool) -> anyhow::Result<()> {
         let all = self.set == OutputSet::All;
         if frame_mode {
-            publish(&self.wheel_cmd, a.wheel_cmd, topics::WHEEL_CMD.name())?;
+            publish_or_drop(&self.wheel_cmd, a.wheel_cmd, topics::WHEEL_CMD.name())?;
         }
         if all || !frame_mode {
-            publish(&self.cmd_vel, a.cmd_vel, topics::CMD_VEL.name())?;
+            publish_or_drop(&self.cmd_vel, a.cmd_vel, topics::CMD_VEL.name())?;
         }
         if all {
-            publish(
+            publish_or_drop(
                 &self.activity,
                 a.network_activity,
                 topics::NETWORK_ACTIVITY.name(),
             )?;
         }
         Ok(())
-    }
-}
-
-/// Publishes `m`; a write that would block is dropped with a warning, not an error: a reliable
-/// writer blocks when a reader it still counts as matched stopped acknowledging (a killed
-/// simulator, until its lease ends), and the node must outlive that (the sim re-sends frames).
-fn publish<M: serde::Serialize>(p: &Publisher<M>, m: M, topic: &str) -> anyhow::Result<()> {
-    match p.publish(m) {
-        Ok(()) => Ok(()),
-        Err(ros2_client::WriteError::WouldBlock { .. }) => {
-            tracing::warn!(
-                topic,
-                "publish would block (a matched reader stopped acknowledging): message dropped"
-            );
-            Ok(())
-        }
-        Err(e) => Err(anyhow!("publishing {topic}: {e}")),
     }
 }
 
