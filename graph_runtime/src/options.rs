@@ -131,11 +131,7 @@ impl GraphOptions {
 
     /// The last value given for parameter `name`.
     pub fn parameter(&self, name: &str) -> Option<&ParameterValue> {
-        self.parameters
-            .iter()
-            .rev()
-            .find(|(n, _)| n == name)
-            .map(|(_, v)| v)
+        crate::ros_args::last_parameter(&self.parameters, name)
     }
 }
 

@@ -39,12 +39,21 @@ pub struct RosArgs {
 impl RosArgs {
     /// The last value given for parameter `name`.
     pub fn parameter(&self, name: &str) -> Option<&ParameterValue> {
-        self.parameters
-            .iter()
-            .rev()
-            .find(|(n, _)| n == name)
-            .map(|(_, v)| v)
+        last_parameter(&self.parameters, name)
     }
+}
+
+/// The last value of parameter `name` in `parameters` (a later `-p name:=value` wins, as in
+/// rcl).
+pub(crate) fn last_parameter<'a>(
+    parameters: &'a [(String, ParameterValue)],
+    name: &str,
+) -> Option<&'a ParameterValue> {
+    parameters
+        .iter()
+        .rev()
+        .find(|(n, _)| n == name)
+        .map(|(_, v)| v)
 }
 
 /// Splits `args` (without the program name) into the program's own arguments and the parsed
