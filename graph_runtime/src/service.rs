@@ -26,7 +26,6 @@
 
 use std::time::{Duration, Instant};
 
-use futures::FutureExt;
 use ros2_client::service::RmwRequestId;
 use ros2_client::{Client, Message, Server};
 
@@ -93,6 +92,7 @@ where
     let start = Instant::now();
     let mut wait = resend.first;
     let mut copies = 0;
+    let mut sent: Vec<RmwRequestId> = Vec::new();
     loop {
         let left = resend.limit.saturating_sub(start.elapsed());
         if left.is_zero() {
@@ -110,20 +110,50 @@ where
                 reason: format!("sending the request: {e:?}"),
             })?;
         copies += 1;
-        let answer = futures::select! {
-            r = client.async_receive_response(id).fuse() => Some(r),
-            _ = FutureExt::fuse(smol::Timer::after(wait.min(left))) => None,
-        };
+        sent.push(id);
+        let answer = answer_to_any(client, &sent, wait.min(left))
+            .await
+            .map_err(|e| CallError::Dds {
+                service: service.to_owned(),
+                reason: format!("reading the answer: {e:?}"),
+            })?;
         match answer {
-            Some(Ok(response)) => return Ok(response),
-            Some(Err(e)) => {
-                return Err(CallError::Dds {
-                    service: service.to_owned(),
-                    reason: format!("reading the answer: {e:?}"),
-                })
-            }
+            Some(response) => return Ok(response),
             None => wait = (wait * 2).min(resend.longest),
         }
+    }
+}
+
+/// How often [`answer_to_any`] looks for an answer (ros2-client's own wait takes only the
+/// answer to one request id, and drops the others').
+const ANSWER_POLL: Duration = Duration::from_millis(1);
+
+/// The answer to any of the requests `ids` that arrives within `limit`, or `None`. Answers to
+/// other requests are dropped, as ros2-client's `async_receive_response` drops them. Any copy
+/// will do: a copy whose delivery took longer than the wait before the next one (a large
+/// request on a loaded machine, whose fragments are repaired) is still answered, and the
+/// answer is taken.
+async fn answer_to_any<Req, Resp>(
+    client: &Client<Req, Resp>,
+    ids: &[RmwRequestId],
+    limit: Duration,
+) -> ros2_client::ReadResult<Option<Resp>>
+where
+    Req: Message + 'static,
+    Resp: Message + 'static,
+{
+    let deadline = Instant::now() + limit;
+    loop {
+        while let Some((id, response)) = client.receive_response()? {
+            if ids.contains(&id) {
+                return Ok(Some(response));
+            }
+        }
+        let now = Instant::now();
+        if now >= deadline {
+            return Ok(None);
+        }
+        smol::Timer::after(ANSWER_POLL.min(deadline - now)).await;
     }
 }
 

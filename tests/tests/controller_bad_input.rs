@@ -27,8 +27,10 @@ use snn_controller_node::genome::Genome;
 use snn_msgs::{topics, SensorFrame, SetGenomeRequest, StartTrialRequest};
 
 const NS: &str = "/w0";
-/// A service call's limit, copies sent again included (graph_runtime::service::Resend).
-const CALL: Duration = Duration::from_secs(10);
+/// A service call's limit, copies sent again included (graph_runtime::service::Resend): a
+/// bound on liveness, not a speed. At load 10-12 the 1.5 MB request's first copy once took
+/// 10.5 s to arrive while the 10 MB request's fragments were being repaired.
+const CALL: Duration = Duration::from_secs(30);
 
 #[test]
 fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_running() {
