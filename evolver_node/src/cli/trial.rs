@@ -18,9 +18,10 @@ use super::record::SignalStop;
 use super::ReadingArgs;
 use evolver_record::rerun::{arm, record_in_process, trial_info, RecordRuns};
 
-/// Arguments of `trial`.
+/// The evaluation `trial` and `record` make: a genome on a task, with the seeds of one
+/// individual of one experiment (§10).
 #[derive(Debug, Args)]
-pub struct TrialArgs {
+pub struct JobArgs {
     /// The task: phototaxis or tmaze.
     #[arg(long)]
     pub task: Task,
@@ -33,6 +34,14 @@ pub struct TrialArgs {
     /// Individual id (as in the GA; feeds the trial seeds).
     #[arg(long, default_value_t = 0)]
     pub individual: u64,
+}
+
+/// Arguments of `trial`.
+#[derive(Debug, Args)]
+pub struct TrialArgs {
+    /// The evaluation.
+    #[command(flatten)]
+    pub job: JobArgs,
     /// Write the path as CSV (step,run,phase,x,y,heading,action) to this file.
     #[arg(long)]
     pub path: Option<PathBuf>,
@@ -65,7 +74,7 @@ pub struct TrialConfig {
 impl TrialArgs {
     /// Loads and validates the genome.
     pub fn validate(self) -> anyhow::Result<TrialConfig> {
-        let genome = load_genome(&self.genome)?;
+        let genome = load_genome(&self.job.genome)?;
         if self.record.is_some() && self.path.is_some() {
             anyhow::bail!("--record and --path both record the trial: choose one");
         }
@@ -74,10 +83,10 @@ impl TrialArgs {
             anyhow::bail!("--path records in process only: drop it with --backend graph (record the graph with a bag instead)");
         }
         Ok(TrialConfig {
-            task: self.task,
+            task: self.job.task,
             genome,
-            seed: self.seed,
-            individual: self.individual,
+            seed: self.job.seed,
+            individual: self.job.individual,
             path: self.path,
             backend: self.backend,
             record: self.record,
@@ -88,19 +97,38 @@ impl TrialArgs {
 
 /// The JSON printed by `trial`.
 pub fn report(config: &TrialConfig, eval: &Evaluation) -> serde_json::Value {
+    evaluation_json(
+        config.task,
+        &config.genome,
+        config.seed,
+        config.individual,
+        &config.reading,
+        eval,
+    )
+}
+
+/// The JSON `trial` and `record` print for an evaluation of `genome`.
+pub fn evaluation_json(
+    task: Task,
+    genome: &Genome,
+    seed: u64,
+    individual: u64,
+    reading: &Reading,
+    eval: &Evaluation,
+) -> serde_json::Value {
     let mut json = serde_json::json!({
-        "task": config.task.as_str(),
-        "synapse": config.genome.synapse.as_str(),
-        "seed": config.seed,
-        "individual": config.individual,
+        "task": task.as_str(),
+        "synapse": genome.synapse.as_str(),
+        "seed": seed,
+        "individual": individual,
         "fitness": eval.fitness,
         "solved": eval.solved,
         "steps": eval.steps(),
         "runs": eval.runs,
     });
-    if !config.reading.is_spec() {
+    if !reading.is_spec() {
         // Under MODEL.md's reading the JSON stays as it was before readings existed.
-        json["reading"] = serde_json::json!(config.reading);
+        json["reading"] = serde_json::json!(reading);
     }
     json
 }
@@ -204,9 +232,9 @@ mod tests {
         let Command::Trial(args) = cli.command else {
             panic!("not trial")
         };
-        assert_eq!(args.task, Task::TMaze);
-        assert_eq!(args.seed, 7);
-        assert_eq!(args.individual, 0);
+        assert_eq!(args.job.task, Task::TMaze);
+        assert_eq!(args.job.seed, 7);
+        assert_eq!(args.job.individual, 0);
         assert_eq!(args.path, Some(PathBuf::from("p.csv")));
     }
 

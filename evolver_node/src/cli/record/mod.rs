@@ -13,13 +13,14 @@ mod signals;
 
 use std::path::PathBuf;
 
-use arena_sim_node::Task;
 use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
 use evolver::reading::Reading;
 use evolver_record::rerun::evolve::RecordMode;
 use evolver_record::rerun::{arm, record_in_process, trial_info, RecordRuns};
 
 pub use signals::SignalStop;
+
+use super::trial::{evaluation_json, JobArgs};
 
 /// `--record`'s parser: the modes with their help, as clap's `value_enum` would list them.
 pub fn record_mode_parser() -> impl TypedValueParser<Value = RecordMode> {
@@ -37,18 +38,9 @@ pub fn record_runs_parser() -> impl TypedValueParser<Value = RecordRuns> {
 /// runs (a T-maze bag of run 0 alone is a sixth of the whole evaluation's).
 #[derive(Debug, clap::Args)]
 pub struct RecordArgs {
-    /// The task: phototaxis or tmaze.
-    #[arg(long)]
-    pub task: Task,
-    /// Genome JSON file.
-    #[arg(long)]
-    pub genome: PathBuf,
-    /// Experiment seed (with the individual id it sets every trial seed, §10).
-    #[arg(long)]
-    pub seed: u64,
-    /// Individual id (as in the GA; feeds the trial seeds).
-    #[arg(long, default_value_t = 0)]
-    pub individual: u64,
+    /// The evaluation.
+    #[command(flatten)]
+    pub job: JobArgs,
     /// Runs whose messages are written: all, or first (run 0 only).
     #[arg(long, value_parser = record_runs_parser(), default_value_t = RecordRuns::All)]
     pub runs: RecordRuns,
@@ -58,30 +50,34 @@ pub struct RecordArgs {
 
 /// Runs `record`: prints the evaluation as `trial` does (JSON) after the bag is finished.
 pub fn run(args: RecordArgs) -> anyhow::Result<()> {
-    let genome = super::files::load_genome(&args.genome)?;
+    let job = &args.job;
+    let genome = super::files::load_genome(&job.genome)?;
     let signals = SignalStop::install()?;
     let _armed = arm(&signals);
     let source = format!("evolver_node record --runs {} (in process)", args.runs);
+    let reading = Reading::spec();
     let info = trial_info(
         &genome,
-        args.task,
-        args.seed,
-        args.individual,
-        &Reading::spec(),
+        job.task,
+        job.seed,
+        job.individual,
+        &reading,
         source,
     );
     let bag = record_in_process(info, &args.dir, Some(&signals), args.runs)?;
-    let eval = bag.evaluation;
     eprintln!(
         "recorded {} messages to {}",
         bag.message_count,
         args.dir.display()
     );
-    let report = serde_json::json!({
-        "task": args.task.as_str(), "synapse": genome.synapse.as_str(), "seed": args.seed,
-        "individual": args.individual, "fitness": eval.fitness, "solved": eval.solved,
-        "steps": eval.steps(), "runs": eval.runs,
-    });
+    let report = evaluation_json(
+        job.task,
+        &genome,
+        job.seed,
+        job.individual,
+        &reading,
+        &bag.evaluation,
+    );
     super::say(format_args!("{}", serde_json::to_string_pretty(&report)?));
     Ok(())
 }
