@@ -4,6 +4,7 @@
 mod bag;
 mod evolve;
 mod files;
+mod job;
 mod readings;
 mod record;
 mod replay;

@@ -3,7 +3,8 @@
 
 use std::fmt;
 
-use crate::network::HIGH_SPIKES;
+/// An output is high if it spiked at least this often in a robot step (§4: more than half of 21).
+pub const HIGH_SPIKES: u32 = 11;
 
 /// Wheel speed v_max in rad/s (MODEL.md §5 decision): 2.85 rad/s = 0.0584 m/s with the
 /// 0.0205 m wheel radius. Calibrated so that the scripted reference pilot, driving with the

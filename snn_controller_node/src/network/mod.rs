@@ -56,8 +56,8 @@ pub const UNIPOLAR_HRS: f64 = 0.1;
 pub const BIPOLAR_START: f64 = 0.5;
 /// Processing steps per robot step (§4).
 pub const STEPS_PER_ROBOT_STEP: u32 = 21;
-/// An output is high if it spiked at least this often in a robot step (§4: more than half of 21).
-pub const HIGH_SPIKES: u32 = 11;
+// The §4 threshold of an output's spikes: the action mapping's (`action.rs`), named here too.
+pub use crate::action::HIGH_SPIKES;
 
 /// What one robot step produced (MODEL.md §4).
 #[derive(Debug, Clone, Copy, PartialEq)]

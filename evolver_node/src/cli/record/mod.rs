@@ -20,7 +20,7 @@ use evolver_record::rerun::{arm, record_in_process, trial_info, RecordRuns};
 
 pub use signals::SignalStop;
 
-use super::trial::{evaluation_json, JobArgs};
+use super::job::{evaluation_json, JobArgs};
 
 /// `--record`'s parser: the modes with their help, as clap's `value_enum` would list them.
 pub fn record_mode_parser() -> impl TypedValueParser<Value = RecordMode> {
