@@ -12,8 +12,11 @@
 
 use super::topology::InSpan;
 
-/// Entries of a neuron's input-sum cache (a power of two).
-const CACHE: usize = 64;
+/// Entries of a neuron's input-sum cache (a power of two; 128 since issue 10 part 5:
+/// unipolar sums miss less than with 64, at 3 KB per neuron).
+const CACHE: usize = 128;
+/// The cache index: the top log2(CACHE) bits of the key's hash.
+const INDEX_SHIFT: u32 = 64 - CACHE.trailing_zeros();
 
 /// Entries of padding after the last synapse in the per-synapse weight arrays that
 /// [`Inputs`] reads, so that every neuron's window of 64 synapses from its first one is
@@ -110,7 +113,8 @@ impl Inputs<'_> {
         };
         let key = (bits, if unipolar { lrs } else { n.version });
         let hash = (bits ^ key.1.rotate_left(32)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
-        let entry = &mut n.cache[(hash >> 32) as usize % CACHE];
+        // The top bits of the product depend on every bit of the key (as in `small`).
+        let entry = &mut n.cache[(hash >> INDEX_SHIFT) as usize % CACHE];
         if entry.key == key {
             return entry.sum;
         }
