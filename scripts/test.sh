@@ -80,11 +80,12 @@ rm -rf "$out"
 echo "== the study as a Slurm job array (one-node cluster on 127.0.0.1)"
 step "slurm" scripts/slurm/test.sh
 
-echo "== lint (rustfmt, clippy with warnings as errors, documentation links)"
+echo "== lint (rustfmt, clippy with warnings as errors, documentation links, no circle between files)"
 step "rustfmt" cargo fmt --all --check
 step "clippy" cargo clippy --workspace --all-targets --locked --offline "${features[@]}" -- -D warnings
 step "clippy (default features)" cargo clippy -p graph_runtime --all-targets --locked --offline -- -D warnings
 step "links" python3 scripts/check_links.py
+step "circles" python3 scripts/check_circles.py
 
 if ((${#failed[@]})); then
   echo "== FAILED steps: ${failed[*]}" >&2

@@ -16,8 +16,9 @@
 //! `sign_post` are padded to whole words, so that a bit position indexes a fixed
 //! 64-entry window with no bounds check.
 
-use super::sum::{bit, Inputs, Neuron, WINDOW};
+use super::sum::{bit, Inputs, Neuron};
 use super::topology::Topology;
+use super::topology::WINDOW;
 use super::{A, B, BIPOLAR_START, C, DELTA_W, M_THETA, UNIPOLAR_HRS, UNIPOLAR_LRS};
 use crate::genome::{SynapseType, INPUTS, OUTPUTS};
 

@@ -10,18 +10,13 @@
 //! pattern plus the LRS bits of the synapses that arrived, and a toggle needs no
 //! invalidation; bipolar keys carry a per-neuron version bumped on a weight change.
 
-use super::topology::InSpan;
+use super::topology::{InSpan, WINDOW};
 
 /// Entries of a neuron's input-sum cache (a power of two; 128 since issue 10 part 5:
 /// unipolar sums miss less than with 64, at 3 KB per neuron).
 const CACHE: usize = 128;
 /// The cache index: the top log2(CACHE) bits of the key's hash.
 const INDEX_SHIFT: u32 = 64 - CACHE.trailing_zeros();
-
-/// Entries of padding after the last synapse in the per-synapse weight arrays that
-/// [`Inputs`] reads, so that every neuron's window of 64 synapses from its first one is
-/// in bounds and the miss loop indexes a fixed-size array (no bounds check per arrival).
-pub(super) const WINDOW: usize = 64;
 
 /// One cached input sum: key (arrival bits over a neuron's incoming synapses, and the
 /// LRS bits of those (unipolar) or the neuron's weight version (bipolar)) and its sum. Key (0, _) never enters: it means empty.

@@ -8,8 +8,12 @@
 //! of the synapses with that delay: every bitset operation of a step is a fixed number
 //! of whole-word operations.
 
-use super::sum::WINDOW;
 use crate::genome::{is_legal_site, Genome, NodeRef, SynapseType, INPUTS, OUTPUTS};
+
+/// Entries of padding after the last synapse in the per-synapse weight arrays that the sums
+/// (`sum::Inputs`) read, so that every neuron's window of 64 synapses from its first one is
+/// in bounds and the miss loop indexes a fixed-size array (no bounds check per arrival).
+pub(super) const WINDOW: usize = 64;
 
 /// Where neuron k's incoming synapses are in storage order: `lo..lo + len`; for
 /// len ≤ 64 their bits in a bitset are `(word, word + 1) >> offset & mask` (mask = 0
