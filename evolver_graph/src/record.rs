@@ -40,7 +40,7 @@ use evolver_record::bag_recorder::{
     finish_bag, sim_topics, Completion, MessageSink, RunSpan, TrialBag, TrialInfo,
     CONTROLLER_TOPICS,
 };
-use evolver_record::rerun::{in_bag, RecordedBag, RecordingStop, Rerun};
+use evolver_record::rerun::{in_bag, stop_reason, RecordedBag, RecordingStop, Rerun};
 
 /// How long a new tap waits for a publisher of every topic of a reachable pair.
 const TAP_MATCH: Duration = Duration::from_secs(15);
@@ -397,11 +397,7 @@ pub fn record_bag(
         &mut bag,
         stop.map(|s| s.flag().as_ref()),
     );
-    let reason = || {
-        stop.and_then(|s| s.caught())
-            .unwrap_or("signal")
-            .to_string()
-    };
+    let reason = || stop_reason(stop).to_string();
     let (evaluation, runs, completion) = match recorded {
         Ok((evaluation, runs)) => (Some(evaluation), runs, Completion::Complete),
         Err(RecordStop::Stopped { runs }) => (

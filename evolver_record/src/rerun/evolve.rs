@@ -108,28 +108,27 @@ fn record_one(
             backend.record(info, dir, stop)?;
         }
         RerunOn::InProcess => {
-            record_in_process(
-                in_process_info(genome, task, seed, individual, reading, mode),
-                dir,
-                stop,
-                RecordRuns::All,
-            )?;
+            record_here(genome, task, seed, individual, reading, dir, mode, stop)?;
         }
     }
     Ok(())
 }
 
-/// The description of an in-process re-run's bag.
-fn in_process_info(
+/// Records `genome`'s job into `dir` in process, with the bag's source naming `mode`.
+#[allow(clippy::too_many_arguments)]
+fn record_here(
     genome: &Genome,
     task: Task,
     seed: u64,
     individual: u64,
     reading: &Reading,
+    dir: &Path,
     mode: RecordMode,
-) -> crate::bag_recorder::TrialInfo {
+    stop: Option<&dyn RecordingStop>,
+) -> Result<(), EvolverError> {
     let source = format!("evolver_node evolve --record {mode} (in process, re-run)");
-    trial_info(genome, task, seed, individual, reading, source)
+    let info = trial_info(genome, task, seed, individual, reading, source);
+    record_in_process(info, dir, stop, RecordRuns::All).map(|_| ())
 }
 
 /// What `evolve` records and where; see [`RecordMode`].
@@ -262,9 +261,9 @@ impl<E: Evaluator> RecordingEvaluator<E> {
         let bag = |j: &Job<'_>| dir.join(format!("ind{:06}", j.individual));
         match &mut every.rerun {
             RerunOn::InProcess => jobs.par_iter().try_for_each(|j| {
-                let info =
-                    in_process_info(j.genome, task, seed, j.individual, reading, RecordMode::All);
-                record_in_process(info, &bag(j), stop, RecordRuns::All).map(|_| ())
+                let (genome, individual) = (j.genome, j.individual);
+                let mode = RecordMode::All;
+                record_here(genome, task, seed, individual, reading, &bag(j), mode, stop)
             }),
             rerun => jobs.iter().try_for_each(|j| {
                 record_one(

@@ -40,6 +40,12 @@ pub trait RecordingStop: Send + Sync {
     fn set_armed(&self, armed: bool);
 }
 
+/// What stopped a recording under `stop`, for the bag and the error: the caught signal's
+/// name, or "signal" when the flag was set otherwise.
+pub fn stop_reason(stop: Option<&dyn RecordingStop>) -> &'static str {
+    stop.and_then(|s| s.caught()).unwrap_or("signal")
+}
+
 /// Arms `stop` until the returned guard is dropped.
 pub fn arm(stop: &dyn RecordingStop) -> Armed<'_> {
     stop.set_armed(true);
@@ -151,7 +157,7 @@ pub fn record_in_process(
             })
         }
         Err(EvolverError::Stopped { .. }) => {
-            let reason = stop.and_then(|s| s.caught()).unwrap_or("signal");
+            let reason = stop_reason(stop);
             let summary = recorder
                 .finish_stopped(reason)
                 .map_err(about("cannot finish"))?;
