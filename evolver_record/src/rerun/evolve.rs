@@ -172,11 +172,6 @@ impl EvolveRecording {
         })
     }
 
-    /// The bags folder.
-    pub fn dir(&self) -> &Path {
-        &self.dir
-    }
-
     fn record(&mut self, genome: &Genome, individual: u64, name: &str) -> Result<(), EvolverError> {
         let stop = self.stop.as_deref();
         let _armed = stop.map(arm);
