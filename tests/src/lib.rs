@@ -1,6 +1,7 @@
 //! Helpers for the workspace tests that start the graph's processes: the loopback-only network
 //! namespace check every DDS test begins with ([`require_loopback_netns`]), and a child process
-//! guard that kills on drop and reads JSON lines with timeouts ([`Proc`]).
+//! guard that kills on drop and reads JSON lines with timeouts ([`Proc`]), and a time limit on
+//! each test binary that turns a hang into a diagnosed failure ([`watchdog`]).
 //!
 //! The binaries under test are found in the cargo target directory (`target/<profile>/` and
 //! `target/<profile>/examples/`), so build them first:
@@ -11,6 +12,7 @@ mod netns;
 mod process;
 pub mod security;
 pub mod wait;
+pub mod watchdog;
 
 pub use netns::{require_loopback_netns, NetnsError};
 pub use process::{built_binary, Proc, ProcError};

@@ -45,8 +45,10 @@ pub fn interface_names(proc_net_dev: &str) -> Vec<String> {
         .collect()
 }
 
-/// Ok when the only interface is a working `lo`; otherwise says what to do.
+/// Ok when the only interface is a working `lo`; otherwise says what to do. Also arms the
+/// binary's time limit ([`crate::watchdog::arm`]): every DDS test starts here.
 pub fn require_loopback_netns() -> Result<(), NetnsError> {
+    crate::watchdog::arm();
     let text =
         std::fs::read_to_string("/proc/self/net/dev").map_err(|e| NetnsError::Unreadable {
             reason: e.to_string(),
