@@ -98,7 +98,8 @@ fn create_err<E: std::fmt::Debug>(what: impl Into<String>) -> impl FnOnce(E) -> 
 pub struct GraphNode {
     // Always `Some` until `drop`, which drops the node first: that stops the spinner.
     node: Option<Node>,
-    context: Context,
+    // Always `Some` until `drop`, which drops it last (with it, usually, the participant).
+    context: Option<Context>,
     service_mapping: ServiceMapping,
     spinner: Option<JoinHandle<()>>,
 }
@@ -117,17 +118,29 @@ impl GraphNode {
             .map_err(create_err(format!("node {}", name.fully_qualified_name())))?;
         let spinner = node.spinner().map_err(create_err("spinner"))?;
         let thread_name = format!("spin {}", name.fully_qualified_name());
+        // ros2-client 0.12.1's `Spinner::spin` creates its two readers (ros_discovery_info,
+        // clock) in its first poll, before its first await. A topic created on this thread
+        // meanwhile can deadlock a secured participant: rustdds 0.15.1's `create_topic` takes
+        // the participant's lock and then the security plugins', while creating a reader
+        // takes the plugins' and then the participant's (`check_create_datareader(..,
+        // dp.domain_id(), ..)`). So `start` returns only after that first poll, and every
+        // endpoint the caller creates comes after the spinner's
+        // (docs/model-notes/graph.md, "Two rustdds deadlocks").
+        let (first_polled, spinner_ready) = std::sync::mpsc::channel();
         let handle = std::thread::Builder::new()
             .name(thread_name)
             .spawn(move || {
-                if let Err(e) = smol::block_on(spinner.spin()) {
+                let spin = SignalFirstPoll::new(spinner.spin(), first_polled);
+                if let Err(e) = smol::block_on(spin) {
                     tracing::error!(error = ?e, "node spinner stopped with an error");
                 }
             })
             .map_err(create_err("spinner thread"))?;
+        // An error means the spinner thread ended before its first poll (it logged why).
+        let _ = spinner_ready.recv();
         Ok(GraphNode {
             node: Some(node),
-            context,
+            context: Some(context),
             service_mapping: opts.service_mapping.to_ros(),
             spinner: Some(handle),
         })
@@ -145,7 +158,9 @@ impl GraphNode {
 
     /// The context (its participant is this node's own).
     pub fn context(&self) -> &Context {
-        &self.context
+        self.context
+            .as_ref()
+            .expect("context is present until drop")
     }
 
     /// The absolute name of `relative` in this node's namespace.
@@ -244,15 +259,80 @@ impl GraphNode {
     }
 }
 
+/// How long dropping a [`GraphNode`] may take before it is left to finish (or not) on its own.
+pub const SHUTDOWN_LIMIT: std::time::Duration = std::time::Duration::from_secs(10);
+
 impl Drop for GraphNode {
+    /// Stops the spinner (dropping the node signals it: ros2-client's `Drop for Node`), joins
+    /// it and drops the context, whose participant then joins its own threads; all on a
+    /// thread of its own, waited for at most [`SHUTDOWN_LIMIT`]. rustdds 0.15.1 can deadlock
+    /// a secured participant's discovery and event-loop threads (the discovery thread holds
+    /// the discovery database's write lock while it waits for room in the channel that the
+    /// event loop, waiting for that lock, would drain: docs/model-notes/graph.md), and its
+    /// drop then never returns; such a participant is left behind, with a warning, rather than
+    /// hanging whoever drops it.
     fn drop(&mut self) {
-        // Dropping the node signals its spinner to stop (ros2-client's `Drop for Node`).
-        drop(self.node.take());
-        if let Some(handle) = self.spinner.take() {
-            if handle.join().is_err() {
-                tracing::error!("node spinner thread panicked");
+        let node = self.node.take();
+        let spinner = self.spinner.take();
+        let context = self.context.take();
+        let (done, finished) = std::sync::mpsc::channel();
+        let shutdown = move || {
+            drop(node);
+            if let Some(handle) = spinner {
+                if handle.join().is_err() {
+                    tracing::error!("node spinner thread panicked");
+                }
             }
+            drop(context);
+            let _ = done.send(());
+        };
+        match std::thread::Builder::new()
+            .name("node shutdown".into())
+            .spawn(shutdown)
+        {
+            Ok(_) => {
+                if finished.recv_timeout(SHUTDOWN_LIMIT).is_err() {
+                    tracing::warn!(
+                        limit_s = SHUTDOWN_LIMIT.as_secs(),
+                        "the DDS participant did not shut down in time (a rustdds deadlock); \
+                         left behind"
+                    );
+                }
+            }
+            Err(e) => tracing::error!(error = %e, "no thread to shut the node down on"),
         }
+    }
+}
+
+/// A future that sends one message on `signal` once its first poll has returned: to know when
+/// a future has done the work before its first await (ros2-client's spinner creating its
+/// readers).
+struct SignalFirstPoll<F> {
+    inner: std::pin::Pin<Box<F>>,
+    signal: Option<std::sync::mpsc::Sender<()>>,
+}
+
+impl<F: std::future::Future> SignalFirstPoll<F> {
+    fn new(inner: F, signal: std::sync::mpsc::Sender<()>) -> Self {
+        SignalFirstPoll {
+            inner: Box::pin(inner),
+            signal: Some(signal),
+        }
+    }
+}
+
+impl<F: std::future::Future> std::future::Future for SignalFirstPoll<F> {
+    type Output = F::Output;
+
+    fn poll(
+        mut self: std::pin::Pin<&mut Self>,
+        cx: &mut std::task::Context<'_>,
+    ) -> std::task::Poll<F::Output> {
+        let out = self.inner.as_mut().poll(cx);
+        if let Some(signal) = self.signal.take() {
+            let _ = signal.send(());
+        }
+        out
     }
 }
 
@@ -286,6 +366,7 @@ pub fn resolve_name(namespace: &str, relative: &str) -> Result<Name, GraphError>
 mod tests {
     use super::*;
     use ros2_client::NodeName;
+    use std::future::Future;
 
     #[test]
     fn names_resolve_to_ros_2_dds_topic_names() {
@@ -310,5 +391,37 @@ mod tests {
             "rr/snn_controller/set_genomeReply"
         );
         assert!(resolve_name("/w0", "bad name").is_err());
+    }
+
+    #[test]
+    fn the_first_poll_is_signalled_after_it_returned_and_only_once() {
+        use std::sync::atomic::{AtomicU32, Ordering};
+        use std::sync::Arc;
+        let polls = Arc::new(AtomicU32::new(0));
+        let (tx, rx) = std::sync::mpsc::channel();
+        let counted = polls.clone();
+        // Pending twice, then ready: three polls.
+        let fut = futures::future::poll_fn(move |cx| {
+            let n = counted.fetch_add(1, Ordering::SeqCst) + 1;
+            if n < 3 {
+                cx.waker().wake_by_ref();
+                std::task::Poll::Pending
+            } else {
+                std::task::Poll::Ready(n)
+            }
+        });
+        let mut wrapped = SignalFirstPoll::new(fut, tx);
+        let waker = futures::task::noop_waker();
+        let mut cx = std::task::Context::from_waker(&waker);
+        assert!(rx.try_recv().is_err(), "signalled before any poll");
+        assert!(std::pin::Pin::new(&mut wrapped).poll(&mut cx).is_pending());
+        assert_eq!(polls.load(Ordering::SeqCst), 1);
+        rx.try_recv().expect("signalled after the first poll");
+        assert!(std::pin::Pin::new(&mut wrapped).poll(&mut cx).is_pending());
+        assert_eq!(
+            std::pin::Pin::new(&mut wrapped).poll(&mut cx),
+            std::task::Poll::Ready(3)
+        );
+        assert!(rx.try_recv().is_err(), "signalled more than once");
     }
 }

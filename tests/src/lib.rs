@@ -15,7 +15,7 @@ pub mod wait;
 pub mod watchdog;
 
 pub use netns::{require_loopback_netns, NetnsError};
-pub use process::{built_binary, Proc, ProcError};
+pub use process::{built_binary, thread_states, Proc, ProcError};
 
 /// ROS domain ids used by this crate's tests, one per test so they never cross-talk even when
 /// cargo runs them in parallel (ports are 7400 + 250·id, ids ≤ 232). Ids 40–59 belong to the

@@ -15,7 +15,7 @@ use std::process::Command;
 use std::sync::OnceLock;
 use std::time::Duration;
 
-use crate::process::thread_states;
+use crate::thread_states;
 
 /// The default limit of one test binary: ~4.6 times the slowest binary in CI (graph_record,
 /// 130 s in a debug build on 2 loaded cores).
