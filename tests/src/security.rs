@@ -163,12 +163,11 @@ pub fn secured_pair(
         let p = spawn()?;
         match p.json_line(crate::graph::STARTUP, "a secured node's ready line") {
             Ok(_) => Ok(p),
-            // rustdds 0.15.1 can deadlock a secured participant while it starts (its
-            // discovery thread waits on a lock while holding the security plugins' lock,
-            // which the main and event-loop threads poll every 100 ms: threads seen in
-            // `hrtimer_nanosleep` and `futex_do_wait`, about 1 start in 30 under load;
-            // docs/model-notes/graph.md). A supervisor restarts such a node; so does this,
-            // once, saying so. A second hang fails the test.
+            // rustdds 0.15.1 could deadlock a secured participant while it started (about 1
+            // start in 30 under load: a lock-order deadlock between the spinner's first
+            // reader and the first topic, which GraphNode::start now avoids; see "Two rustdds
+            // deadlocks" in docs/model-notes/graph.md). A supervisor would restart such a node;
+            // so does this, once, saying so, as a guard. A second hang fails the test.
             Err(crate::ProcError::Timeout { threads, .. }) => {
                 eprintln!("{name}: no ready line (threads: {threads}); started again once");
                 drop(p);
