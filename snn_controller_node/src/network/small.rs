@@ -31,8 +31,11 @@ pub(super) const MAX_NEURONS: usize = 64;
 /// Processing steps whose input-neuron spikes are computed ahead in one go (at most).
 const INPUT_TRAIN: usize = 32;
 
-/// Entries of a neuron's input-sum cache (a power of two).
-const CACHE: usize = 64;
+/// Entries of a neuron's input-sum cache (a power of two; 128 since issue 10 part 6, as
+/// `sum.rs`: constant networks' sums miss less than with 64, at 3 KB per neuron).
+const CACHE: usize = 128;
+/// The cache index: the top log2(CACHE) bits of the key's hash.
+const INDEX_SHIFT: u32 = 64 - CACHE.trailing_zeros();
 
 const CONSTANT: u8 = 0;
 const BIPOLAR: u8 = 1;
@@ -261,7 +264,7 @@ impl State {
                 };
                 let hash = (arrived ^ key1.rotate_left(32)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
                 // The top bits of the product depend on every bit of the key.
-                let entry = &mut p.cache[(hash >> 58) as usize % CACHE];
+                let entry = &mut p.cache[(hash >> INDEX_SHIFT) as usize % CACHE];
                 if entry.key == (arrived, key1) {
                     entry.sum
                 } else {
