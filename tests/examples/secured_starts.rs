@@ -94,12 +94,8 @@ fn main() {
                 println!("round {round}: not done after {} s", limit.as_secs());
                 let pid = std::process::id();
                 println!("threads: {}", graph_tests::thread_states(pid));
-                if let Ok(out) = std::process::Command::new("gdb")
-                    .args(["-p", &pid.to_string(), "-batch", "-nx"])
-                    .args(["-ex", "set pagination off", "-ex", "thread apply all bt"])
-                    .output()
-                {
-                    println!("{}", String::from_utf8_lossy(&out.stdout));
+                if let Some(backtraces) = graph_tests::watchdog::gdb_backtraces(pid) {
+                    println!("{backtraces}");
                 }
                 std::process::exit(2);
             }

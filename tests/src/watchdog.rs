@@ -110,8 +110,9 @@ fn command_line(pid: u32) -> String {
         .unwrap_or_default()
 }
 
-/// Every thread's backtrace by `gdb -batch` (None when gdb is not installed or fails).
-fn gdb_backtraces(pid: u32) -> Option<String> {
+/// Every thread's backtrace of process `pid` by `gdb -batch` (None when gdb is not installed
+/// or fails).
+pub fn gdb_backtraces(pid: u32) -> Option<String> {
     let out = Command::new("timeout")
         .args(["60", "gdb", "-p", &pid.to_string(), "-batch", "-nx"])
         .args(["-ex", "set pagination off", "-ex", "thread apply all bt"])
