@@ -6,6 +6,9 @@
   build of this checkout, so run it from the repository root). Without ROS use
   scripts/run_graph.sh, which starts the same processes.
   The evolver evolves over the pair (`evolve backend graph`) and writes results to `out`.
+  Both nodes of the pair run on one CPU (`pin`, a launch prefix): a lock-step trial is one
+  round trip per robot step, and a pair spread over two CPUs ran at about half the rate
+  (docs/model-notes/graph.md, "One CPU per worker pair"); pin:="" leaves it to the OS.
 -->
 <launch>
   <arg name="task" default="tmaze" description="phototaxis | tmaze"/>
@@ -17,11 +20,12 @@
   <arg name="seed" default="1"/>
   <arg name="out" default="results/launch-$(var task)-$(var synapse)"/>
   <arg name="bin_dir" default="$(env PWD)/target/release"/>
+  <arg name="pin" default="taskset -c 0" description="launch prefix of the pair's two nodes; empty: not pinned"/>
 
   <executable cmd="$(var bin_dir)/arena_sim_node --mode $(var mode) --ros-args -r __ns:=$(var namespace) -r __node:=arena_sim -p task:=$(var task) -p mode:=$(var mode)"
-              name="arena_sim" output="screen"/>
+              name="arena_sim" output="screen" launch-prefix="$(var pin)"/>
   <executable cmd="$(var bin_dir)/snn_controller_node run --ros-args -r __ns:=$(var namespace) -r __node:=snn_controller -p synapse:=$(var synapse)"
-              name="snn_controller" output="screen"/>
+              name="snn_controller" output="screen" launch-prefix="$(var pin)"/>
   <executable cmd="$(var bin_dir)/evolver_node evolve --backend graph --workers $(var namespace) --task $(var task) --synapse $(var synapse) --population $(var population) --generations $(var generations) --seed $(var seed) --out $(var out) --force"
               name="evolver" output="screen"/>
 </launch>

@@ -4,23 +4,27 @@
 # `evolver_node evolve --backend graph` over them, and stops every process it started
 # (SIGTERM, then waits) when the evolver ends, on Ctrl-C, on SIGTERM, or on any error.
 #
-#   scripts/run_graph.sh [--workers N] [--profile release|debug] [--topics frame|all] -- EVOLVE_ARGS...
+#   scripts/run_graph.sh [--workers N] [--profile release|debug] [--topics frame|all] [--no-pin] -- EVOLVE_ARGS...
 #   e.g. scripts/run_graph.sh --workers 2 -- --task tmaze --synapse unipolar --population 20 --generations 20 --out results/x
 #
+# Each worker pair runs on one CPU (pair k on CPU k mod the CPUs allowed here, scripts/cpus.sh:
+# about twice the lock-step rate of a pair spread over two CPUs); --no-pin leaves it to the OS.
 # Domain: $ROS_DOMAIN_ID (default 0). DDS stays on 127.0.0.1 unless
 # ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET is exported. Builds the binaries if they are missing.
 # Logs of the nodes go to $LOG_DIR (default: a temp dir, printed).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-workers=1 profile=release topics=frame
+source scripts/cpus.sh
+workers=1 profile=release topics=frame pin=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --workers) workers="$2"; shift 2 ;;
     --profile) profile="$2"; shift 2 ;;
     --topics) topics="$2"; shift 2 ;;
+    --no-pin) pin=0; shift ;;
     --) shift; break ;;
-    -h|--help) sed -n '2,12p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
     *) echo "run_graph.sh: unknown option $1 (evolver arguments go after --)" >&2; exit 64 ;;
   esac
 done
@@ -73,12 +77,14 @@ ns_list=()
 for ((k = 0; k < workers; k++)); do
   ns="/w$k"; ns_list+=("$ns")
   ros=(--domain-id "$domain" --ros-args -r "__ns:=$ns")
-  "$target/arena_sim_node" --topics "$topics" "${ros[@]}" >"$log_dir/sim$k.out" 2>"$log_dir/sim$k.err" &
+  mapfile -t on_cpu < <(pin_prefix "$pin" "$k")
+  ${on_cpu[@]+"${on_cpu[@]}"} "$target/arena_sim_node" --topics "$topics" "${ros[@]}" >"$log_dir/sim$k.out" 2>"$log_dir/sim$k.err" &
   pids+=($!); wait_ready "$log_dir/sim$k.out" $!
-  "$target/snn_controller_node" run --topics "$topics" "${ros[@]}" >"$log_dir/ctl$k.out" 2>"$log_dir/ctl$k.err" &
+  ${on_cpu[@]+"${on_cpu[@]}"} "$target/snn_controller_node" run --topics "$topics" "${ros[@]}" >"$log_dir/ctl$k.out" 2>"$log_dir/ctl$k.err" &
   pids+=($!); wait_ready "$log_dir/ctl$k.out" $!
 done
-echo "== $workers worker pair(s) in ${ns_list[*]} on domain $domain (logs: $log_dir)"
+pinned="not pinned"; [[ -n "$(pin_prefix "$pin" 0)" ]] && pinned="one CPU each"
+echo "== $workers worker pair(s) in ${ns_list[*]} on domain $domain, $pinned (logs: $log_dir)"
 
 workers_arg="$(IFS=,; echo "${ns_list[*]}")"
 # In the background so `wait` returns on a signal and the traps run at once.

@@ -4,19 +4,24 @@
 # a node that dies is started again in its namespace (the evolver re-makes the run it lost),
 # until Ctrl-C / SIGTERM, which stops every node cleanly.
 #
-#   scripts/workers.sh N [--profile release|debug] [--topics frame|all]
+#   scripts/workers.sh N [--profile release|debug] [--topics frame|all] [--no-pin]
+#
+# Pair k runs on one CPU, k mod the CPUs allowed here (scripts/cpus.sh); --no-pin leaves it to
+# the OS.
 #
 # Domain: $ROS_DOMAIN_ID (default 0); DDS on 127.0.0.1 unless ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET.
 # Logs: $LOG_DIR (default: a temp dir, printed).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-[[ $# -ge 1 && "$1" =~ ^[1-9][0-9]*$ ]] || { sed -n '2,10p' "$0"; exit 64; }
+[[ $# -ge 1 && "$1" =~ ^[1-9][0-9]*$ ]] || { sed -n '2,13p' "$0"; exit 64; }
+source scripts/cpus.sh
 workers="$1"; shift
-profile=release topics=frame
+profile=release topics=frame pin=1
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --profile) profile="$2"; shift 2 ;;
     --topics) topics="$2"; shift 2 ;;
+    --no-pin) pin=0; shift ;;
     *) echo "workers.sh: unknown option $1" >&2; exit 64 ;;
   esac
 done
@@ -27,11 +32,12 @@ mkdir -p "$log_dir"
 
 declare -A pid
 start() { # start KIND K
-  local kind="$1" k="$2" ros=(--domain-id "$domain" --ros-args -r "__ns:=/w$2")
+  local kind="$1" k="$2" ros=(--domain-id "$domain" --ros-args -r "__ns:=/w$2") on_cpu
+  mapfile -t on_cpu < <(pin_prefix "$pin" "$k")
   if [[ "$kind" == sim ]]; then
-    "$target/arena_sim_node" --topics "$topics" "${ros[@]}" >>"$log_dir/sim$k.out" 2>>"$log_dir/sim$k.err" &
+    ${on_cpu[@]+"${on_cpu[@]}"} "$target/arena_sim_node" --topics "$topics" "${ros[@]}" >>"$log_dir/sim$k.out" 2>>"$log_dir/sim$k.err" &
   else
-    "$target/snn_controller_node" run --topics "$topics" "${ros[@]}" >>"$log_dir/ctl$k.out" 2>>"$log_dir/ctl$k.err" &
+    ${on_cpu[@]+"${on_cpu[@]}"} "$target/snn_controller_node" run --topics "$topics" "${ros[@]}" >>"$log_dir/ctl$k.out" 2>>"$log_dir/ctl$k.err" &
   fi
   pid["$kind$k"]=$!
 }

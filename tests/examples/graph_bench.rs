@@ -15,6 +15,10 @@
 //! cargo build --release -p graph_tests --example graph_bench
 //! scripts/in-netns.sh target/release/examples/graph_bench --topics frame --trials 6 --realtime-steps 150
 //! ```
+//! `--cpus LIST` (e.g. `0`) pins every thread of both nodes to those CPUs (`taskset -a -p -c`)
+//! once they are up, as `scripts/run_graph.sh` and `scripts/workers.sh` run each pair: on this
+//! VM a pair on one CPU runs about twice the lock-step rate of a pair left on two
+//! (docs/model-notes/graph.md, "One CPU per worker pair").
 //! Prints one JSON object. `--secure 1` (build with `--features graph_tests/security` and the
 //! node binaries with `--features graph_runtime/security`) runs the same under DDS Security
 //! enforced: the project keystore (scripts/security/project_keystore.sh), each process in
@@ -36,6 +40,7 @@ struct Args {
     realtime_steps: u64,
     domain: u16,
     secure: bool,
+    cpus: Option<String>,
 }
 
 fn parse_args() -> Result<Args, String> {
@@ -45,6 +50,7 @@ fn parse_args() -> Result<Args, String> {
         realtime_steps: 150,
         domain: 90,
         secure: false,
+        cpus: None,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -56,7 +62,8 @@ fn parse_args() -> Result<Args, String> {
             "--realtime-steps" => a.realtime_steps = value.parse().map_err(bad)?,
             "--domain" => a.domain = value.parse().map_err(bad)?,
             "--secure" => a.secure = value == "1" || value == "true",
-            other => return Err(format!("unknown option {other}: --topics frame|all --trials N --realtime-steps N --domain D --secure 0|1")),
+            "--cpus" => a.cpus = Some(value),
+            other => return Err(format!("unknown option {other}: --topics frame|all --trials N --realtime-steps N --domain D --secure 0|1 --cpus LIST")),
         }
     }
     Ok(a)
@@ -109,6 +116,22 @@ fn secured(_: &Args) -> Result<Setup, Box<dyn std::error::Error>> {
     Err("--secure 1 needs graph_bench built with --features graph_tests/security".into())
 }
 
+/// Pins every thread of process `pid` to the CPUs `list` (taskset's list syntax).
+fn pin(pid: u32, list: &str) -> Result<(), String> {
+    let out = std::process::Command::new("taskset")
+        .args(["-a", "-p", "-c", list, &pid.to_string()])
+        .output()
+        .map_err(|e| format!("taskset (util-linux) could not be run: {e}"))?;
+    if out.status.success() {
+        Ok(())
+    } else {
+        Err(format!(
+            "taskset -a -p -c {list} {pid}: {}",
+            String::from_utf8_lossy(&out.stderr).trim()
+        ))
+    }
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     require_loopback_netns()?;
     let args = parse_args()?;
@@ -122,6 +145,11 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .with_namespace(NS);
         (sim, ctl, opts, None)
     };
+    if let Some(cpus) = &args.cpus {
+        for p in [&sim, &ctl] {
+            pin(p.pid(), cpus)?;
+        }
+    }
     let mut node = GraphNode::start(&opts)?;
     let set_genome = node.client_of(&topics::SET_GENOME)?;
     let start_trial = node.client_of(&topics::START_TRIAL)?;
@@ -226,6 +254,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let report = serde_json::json!({
         "topics": t,
         "secure": args.secure,
+        "cpus": args.cpus,
         "lockstep": {
             "trials": args.trials, "steps": steps, "seconds": seconds,
             "steps_per_s": steps as f64 / seconds,

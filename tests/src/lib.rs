@@ -59,6 +59,8 @@ pub mod domains {
     pub const FLOOD: u16 = 68;
     /// `evolve --discovery subnet` with its worker pair in another network namespace.
     pub const OTHER_HOST: u16 = 69;
+    /// `scripts/workers.sh` pins each worker pair to one CPU (and `--no-pin`: the next id).
+    pub const PINNED: u16 = 71;
     /// DDS Security: two secured participants talk, an unsecured one hears nothing.
     pub const SECURE_TALK: u16 = 100;
     /// DDS Security: `evolve --backend graph` over a secured worker pair.
