@@ -323,20 +323,27 @@ impl State {
     #[inline(always)]
     fn bipolar<const W: usize>(&mut self, topo: &Topology, now: usize, prev: usize) -> u32 {
         let words = if W == 0 { topo.words } else { W };
+        // Every array sliced to its length once, so that with W fixed the word loop
+        // below indexes without bounds checks.
+        let (pre, pre_prev) = (&self.ring[now..now + words], &self.ring[prev..prev + words]);
+        let (post, post_prev) = (&self.post_now[..words], &self.post_prev[..words]);
+        let (at_one, at_zero) = (&mut self.at_one[..words], &mut self.at_zero[..words]);
+        let weights = &mut self.weight[..words * 64];
+        let signeds = &mut self.signed[..words * 64];
+        let sign_posts = &topo.sign_post[..words * 64];
+        let neurons = &mut self.neurons[..];
         let mut changes = 0;
         for w in 0..words {
-            let (pre, pre_prev) = (self.ring[now + w], self.ring[prev + w]);
-            let (post, post_prev) = (self.post_now[w], self.post_prev[w]);
-            let c = (pre | pre_prev) & (post | post_prev) & (pre | post);
-            let up = c & post & !pre & !self.at_one[w];
-            let down = c & pre & !post & !self.at_zero[w];
+            let c = (pre[w] | pre_prev[w]) & (post[w] | post_prev[w]) & (pre[w] | post[w]);
+            let up = c & post[w] & !pre[w] & !at_one[w];
+            let down = c & pre[w] & !post[w] & !at_zero[w];
             // A step leaves 0 (up) or 1 (down); reaching 1 or 0 is marked below.
-            self.at_zero[w] &= !up;
-            self.at_one[w] &= !down;
+            at_zero[w] &= !up;
+            at_one[w] &= !down;
             let base = w * 64;
-            let weight = window_mut(&mut self.weight, base);
-            let signed = window_mut(&mut self.signed, base);
-            let sign_post: &[(f64, u32); 64] = topo.sign_post[base..base + 64]
+            let weight = window_mut(weights, base);
+            let signed = window_mut(signeds, base);
+            let sign_post: &[(f64, u32); 64] = sign_posts[base..base + 64]
                 .try_into()
                 .expect("sign_post is padded to whole words");
             for (mut bits, up) in [(up, true), (down, false)] {
@@ -359,15 +366,15 @@ impl State {
                         }
                     };
                     if up && new == 1.0 {
-                        self.at_one[w] |= 1 << i;
+                        at_one[w] |= 1 << i;
                     }
                     if !up && new == 0.0 {
-                        self.at_zero[w] |= 1 << i;
+                        at_zero[w] |= 1 << i;
                     }
                     weight[i] = new;
-                    let (sign, post) = sign_post[i];
+                    let (sign, post_neuron) = sign_post[i];
                     signed[i] = sign * new;
-                    self.neurons[post as usize].version += 1;
+                    neurons[post_neuron as usize].version += 1;
                     // Every visited bit is a change: counted here, not by a popcount
                     // (baseline x86-64 has no POPCNT; `count_ones` is ≈ 15 instructions).
                     changes += 1;
@@ -394,12 +401,26 @@ impl State {
             return stats;
         }
         let n = topo.synapses();
-        let stats = match topo.synapse {
-            SynapseType::Unipolar => sum_stats((0..n).map(|s| match bit(&self.lrs, s) {
-                true => UNIPOLAR_LRS,
-                false => UNIPOLAR_HRS,
-            })),
-            _ => sum_stats(self.weight[..n].iter().copied()),
+        // The sum in storage order, and the count of w > 0.5 in a pass of its own, which
+        // (for a slice) vectorises.
+        let (sum, lrs) = match topo.synapse {
+            SynapseType::Unipolar => (
+                ordered_sum((0..n).map(|s| match bit(&self.lrs, s) {
+                    true => UNIPOLAR_LRS,
+                    false => UNIPOLAR_HRS,
+                })),
+                // LRS (0.9) is w > 0.5, HRS (0.1) not; the plane is zero past synapse n.
+                self.lrs.iter().map(|w| w.count_ones()).sum(),
+            ),
+            _ => {
+                let weights = &self.weight[..n];
+                let lrs = weights.iter().filter(|&&w| w > 0.5).count();
+                (ordered_sum(weights.iter().copied()), lrs as u32)
+            }
+        };
+        let stats = match n {
+            0 => (0.0, 0),
+            _ => (sum / n as f64, lrs),
         };
         self.stats = Some(stats);
         stats
@@ -453,16 +474,8 @@ fn mask(b: bool) -> u64 {
     u64::from(b).wrapping_neg()
 }
 
-/// (Σ w in storage order / count, count of w > 0.5); (0, 0) without synapses.
-fn sum_stats(weights: impl Iterator<Item = f64>) -> (f64, u32) {
-    let (mut sum, mut count, mut lrs) = (0.0, 0u32, 0u32);
-    for w in weights {
-        sum += w;
-        count += 1;
-        lrs += u32::from(w > 0.5);
-    }
-    if count == 0 {
-        return (0.0, 0);
-    }
-    (sum / f64::from(count), lrs)
+/// Σ w from 0.0 in the iterator's order (the reported mean weight sums in storage order,
+/// see [`crate::network::StepReport::mean_weight`]).
+fn ordered_sum(weights: impl Iterator<Item = f64>) -> f64 {
+    weights.fold(0.0, |sum, w| sum + w)
 }
