@@ -405,10 +405,7 @@ impl State {
         // (for a slice) vectorises.
         let (sum, lrs) = match topo.synapse {
             SynapseType::Unipolar => (
-                ordered_sum((0..n).map(|s| match bit(&self.lrs, s) {
-                    true => UNIPOLAR_LRS,
-                    false => UNIPOLAR_HRS,
-                })),
+                unipolar_sum(&self.lrs, n),
                 // LRS (0.9) is w > 0.5, HRS (0.1) not; the plane is zero past synapse n.
                 self.lrs.iter().map(|w| w.count_ones()).sum(),
             ),
@@ -472,6 +469,18 @@ fn window_mut(padded: &mut [f64], base: usize) -> &mut [f64; 64] {
 #[inline(always)]
 fn mask(b: bool) -> u64 {
     u64::from(b).wrapping_neg()
+}
+
+/// Σ w from 0.0 in storage order over the `n` unipolar synapses, w chosen by the LRS
+/// bit; word by word, so that a bit is a shift of a word already loaded.
+fn unipolar_sum(lrs: &[u64], n: usize) -> f64 {
+    let mut sum = 0.0;
+    for (w, &bits) in lrs[..n.div_ceil(64)].iter().enumerate() {
+        for b in 0..(n - w * 64).min(64) {
+            sum += [UNIPOLAR_HRS, UNIPOLAR_LRS][(bits >> b & 1) as usize];
+        }
+    }
+    sum
 }
 
 /// Σ w from 0.0 in the iterator's order (the reported mean weight sums in storage order,
