@@ -87,10 +87,14 @@ impl State {
                 lrs[s / 64] |= 1 << (s % 64);
             }
         }
+        let mut neurons = vec![Neuron::START; topo.neurons];
+        for (n, span) in neurons.iter_mut().zip(&topo.spans) {
+            n.load_lrs(&lrs, span);
+        }
         State {
             t: 0,
             inputs: [0.0; INPUTS],
-            neurons: vec![Neuron::START; topo.neurons],
+            neurons,
             signed: (weight.iter().zip(&topo.sign).map(|(w, s)| s * w))
                 .chain([0.0; WINDOW])
                 .collect(),
@@ -301,6 +305,7 @@ impl State {
             &mut self.c1[..words],
             &mut self.lrs[..words],
         );
+        let sign_posts = &topo.sign_post[..words * 64];
         let mut changes = 0;
         for w in 0..words {
             let c = (pre[w] | pre_prev[w]) & (post[w] | post_prev[w]) & (pre[w] | post[w]);
@@ -309,7 +314,22 @@ impl State {
             c0[w] = !b0 & (c | b1);
             c1[w] = (c & (b1 ^ b0)) | (!c & b1 & b0);
             lrs[w] ^= toggle;
-            changes += toggle.count_ones();
+            // The postsynaptic neurons' copies of their LRS bits follow each toggle,
+            // and each is counted here (baseline x86-64 has no POPCNT).
+            let base = w * 64;
+            let sign_post: &[(f64, u32); 64] = sign_posts[base..base + 64]
+                .try_into()
+                .expect("sign_post is padded to whole words");
+            let mut bits = toggle;
+            while bits != 0 {
+                let i = bits.trailing_zeros() as usize % 64;
+                let k = sign_post[i].1 as usize;
+                if let (Some(n), Some(span)) = (self.neurons.get_mut(k), topo.spans.get(k)) {
+                    n.toggle_lrs(base + i - span.lo as usize);
+                }
+                changes += 1;
+                bits &= bits - 1;
+            }
         }
         changes
     }

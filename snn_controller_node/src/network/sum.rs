@@ -36,6 +36,11 @@ pub(super) struct Neuron {
     /// Bipolar: counts changes of k's incoming weights; part of the cache key, so a
     /// change makes every cached sum stale without touching the cache.
     pub version: u64,
+    /// Unipolar: the LRS bits of k's incoming synapses (as they sit in the LRS plane
+    /// from k's first synapse on, see [`Neuron::load_lrs`]), read by every lookup; the
+    /// plane changes only on a toggle, so a copy here saves extracting them at every
+    /// step.
+    lrs: u64,
     /// Direct-mapped cache of recent input sums, indexed by a hash of the key.
     cache: [Entry; CACHE],
 }
@@ -51,8 +56,25 @@ impl Neuron {
         m: 0.0,
         last_spike: u64::MAX,
         version: 0,
+        lrs: 0,
         cache: [EMPTY; CACHE],
     };
+
+    /// Flips the copied LRS bit of k's incoming synapse number `r` (from its first).
+    #[inline(always)]
+    pub fn toggle_lrs(&mut self, r: usize) {
+        self.lrs ^= 1u64.wrapping_shl(r as u32);
+    }
+
+    /// Copies the LRS bits of the synapses `span` (k's incoming ones) from the LRS plane
+    /// `lrs` (padded by one zero word); to be called for every neuron whenever the
+    /// plane changed.
+    #[inline]
+    pub fn load_lrs(&mut self, lrs: &[u64], span: &InSpan) {
+        if span.len <= 64 {
+            self.lrs = extract(lrs, span);
+        }
+    }
 }
 
 /// The bits of a neuron's incoming synapses (at most 64) in a bitset padded by one
@@ -78,8 +100,9 @@ pub(super) fn bit(bits: &[u64], s: usize) -> bool {
 }
 
 /// Where a neuron's inputs come from: `arrivals` (synapses with a spike arriving now)
-/// and, for unipolar networks, `lrs` (synapses in the LRS), both padded by one word;
-/// `signed` the signed weights (bipolar, constant) or `states` the signed HRS and LRS
+/// and, for unipolar networks, `lrs` (synapses in the LRS; read only for a neuron with
+/// more than 64 incoming synapses, the others keep a copy of their bits), both padded
+/// by one word; `signed` the signed weights (bipolar, constant) or `states` the signed HRS and LRS
 /// weights (unipolar), all in storage order and padded by [`WINDOW`] entries.
 pub(super) struct Inputs<'a> {
     pub arrivals: &'a [u64],
@@ -101,11 +124,7 @@ impl Inputs<'_> {
         if bits == 0 {
             return 0.0;
         }
-        let lrs = if unipolar {
-            extract(self.lrs, span) & bits
-        } else {
-            0
-        };
+        let lrs = if unipolar { n.lrs & bits } else { 0 };
         let key = (bits, if unipolar { lrs } else { n.version });
         let hash = (bits ^ key.1.rotate_left(32)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
         // The top bits of the product depend on every bit of the key (as in `small`).
