@@ -229,15 +229,17 @@ impl State {
         let now = (t as usize & ring_mask) * words;
         let prev = (t.wrapping_sub(1) as usize & ring_mask) * words;
 
-        // §3.1 Input: spikes sent at t − d arrive now.
-        let arrivals = &mut self.arrivals[..words];
-        arrivals.fill(0);
-        for (&d, mask) in topo.delays.iter().zip(topo.delay_masks.chunks_exact(words)) {
-            let slot = (t.wrapping_sub(u64::from(d)) as usize & ring_mask) * words;
-            let sent = &self.ring[slot..slot + words];
-            for w in 0..words {
-                arrivals[w] |= mask[w] & sent[w];
-            }
+        // §3.1 Input: spikes sent at t − d arrive now. With W fixed they are gathered in
+        // registers and stored once.
+        let (delays, masks) = (&topo.delays[..], &topo.delay_masks[..]);
+        if W > 0 {
+            let mut arrived = [0u64; W];
+            gather_arrivals(&mut arrived, delays, masks, &self.ring, t, ring_mask);
+            self.arrivals[..W].copy_from_slice(&arrived);
+        } else {
+            let arrived = &mut self.arrivals[..words];
+            arrived.fill(0);
+            gather_arrivals(arrived, delays, masks, &self.ring, t, ring_mask);
         }
 
         // §3.1–§3.4 per neuron: input, membrane, spike, send. The input neurons are
@@ -475,6 +477,28 @@ fn update(n: &mut Neuron, current: f64, t: u64) -> u64 {
     n.m = if spiked { C } else { v };
     n.last_spike = if spiked { t } else { n.last_spike };
     mask(spiked)
+}
+
+/// ORs into `arrived` (one bitset, zero on entry) the synapses of each delay d in
+/// `delays` (their bitsets in `masks`) whose presynaptic neuron spiked at t − d (ring
+/// slot t − d mod its length, `ring_mask` + 1).
+#[inline(always)]
+fn gather_arrivals(
+    arrived: &mut [u64],
+    delays: &[u32],
+    masks: &[u64],
+    ring: &[u64],
+    t: u64,
+    ring_mask: usize,
+) {
+    let words = arrived.len();
+    for (&d, mask) in delays.iter().zip(masks.chunks_exact(words)) {
+        let slot = (t.wrapping_sub(u64::from(d)) as usize & ring_mask) * words;
+        let sent = &ring[slot..slot + words];
+        for w in 0..words {
+            arrived[w] |= mask[w] & sent[w];
+        }
+    }
 }
 
 /// The 64 entries of a per-synapse array (padded to whole words) of word `base / 64`.
