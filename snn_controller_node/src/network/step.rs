@@ -243,11 +243,19 @@ impl State {
         }
 
         // §3.1–§3.4 per neuron: input, membrane, spike, send. The input neurons are
-        // done: their spikes are sent by one table row.
-        let slot = &mut self.ring[now..now + words];
+        // done: their spikes are sent by one table row. With W fixed, the spikes sent
+        // now and the synapses whose post spiked now are gathered in registers (`sent`,
+        // `post_spiked`) and stored once below; else in place.
+        let (mut sent, mut post_spiked) = ([0u64; W], [0u64; W]);
+        let (slot, post_now): (&mut [u64], &mut [u64]) = if W > 0 {
+            (&mut sent, &mut post_spiked)
+        } else {
+            let post_now = &mut self.post_now[..words];
+            post_now.fill(0);
+            (&mut self.ring[now..now + words], post_now)
+        };
         let sent_by_inputs = usize::from(input_spikes) * words;
         slot.copy_from_slice(&topo.input_out[sent_by_inputs..sent_by_inputs + words]);
-        let post_now = &mut self.post_now[..words];
         let neurons = &mut self.neurons[INPUTS..];
         let out = &topo.out[INPUTS * words..];
         let inputs = Inputs {
@@ -272,6 +280,12 @@ impl State {
                 }
             }
         }
+        if W > 0 {
+            self.ring[now..now + W].copy_from_slice(&sent);
+            if K != CONSTANT {
+                self.post_now[..W].copy_from_slice(&post_spiked);
+            }
+        }
         let first_output = topo.neurons - OUTPUTS;
         let output_spiked = [
             self.neurons[first_output].last_spike == t,
@@ -288,7 +302,6 @@ impl State {
         // §3.6 Decay: LS = 3 now becomes "spiked at the previous step".
         if K != CONSTANT {
             std::mem::swap(&mut self.post_now, &mut self.post_prev);
-            self.post_now.fill(0);
         }
         self.t += 1;
         (output_spiked, changes)
