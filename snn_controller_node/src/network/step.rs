@@ -26,6 +26,10 @@ use crate::genome::{SynapseType, INPUTS, OUTPUTS};
 /// a robot step is 21).
 const INPUT_TRAIN: usize = 32;
 
+/// The largest word count W that the step is monomorphised for (a power of two: up to
+/// 256 synapses, most of the GA's networks).
+pub(super) const MAX_FIXED_WORDS: usize = 4;
+
 /// Synapse kinds as const-generic parameters.
 const CONSTANT: u8 = 0;
 const BIPOLAR: u8 = 1;
@@ -51,7 +55,8 @@ pub(super) struct State {
     /// (kept for plastic networks only).
     post_now: Vec<u64>,
     post_prev: Vec<u64>,
-    /// Synapses with a spike arriving at this step (and one zero word of padding).
+    /// Synapses with a spike arriving at this step (and one zero word of padding);
+    /// only with W = 0 (with W fixed they are a local of the step).
     arrivals: Vec<u64>,
     /// Unipolar S_c as two bit planes (S_c = c0 + 2·c1, never 4: that toggles) and
     /// the LRS plane (w = 0.9 where set), padded by one zero word.
@@ -230,17 +235,19 @@ impl State {
         let prev = (t.wrapping_sub(1) as usize & ring_mask) * words;
 
         // §3.1 Input: spikes sent at t − d arrive now. With W fixed they are gathered in
-        // registers and stored once.
+        // registers, in an array of a fixed length that every neuron's two words are
+        // within (so that reading them needs no bounds check, see `sum::extract`).
         let (delays, masks) = (&topo.delays[..], &topo.delay_masks[..]);
-        if W > 0 {
-            let mut arrived = [0u64; W];
-            gather_arrivals(&mut arrived, delays, masks, &self.ring, t, ring_mask);
-            self.arrivals[..W].copy_from_slice(&arrived);
+        let mut fixed = [0u64; MAX_FIXED_WORDS + 1];
+        let arrivals: &[u64] = if W > 0 {
+            gather_arrivals(&mut fixed[..W], delays, masks, &self.ring, t, ring_mask);
+            &fixed
         } else {
             let arrived = &mut self.arrivals[..words];
             arrived.fill(0);
             gather_arrivals(arrived, delays, masks, &self.ring, t, ring_mask);
-        }
+            &self.arrivals
+        };
 
         // §3.1–§3.4 per neuron: input, membrane, spike, send. The input neurons are
         // done: their spikes are sent by one table row. With W fixed, the spikes sent
@@ -259,7 +266,8 @@ impl State {
         let neurons = &mut self.neurons[INPUTS..];
         let out = &topo.out[INPUTS * words..];
         let inputs = Inputs {
-            arrivals: &self.arrivals,
+            arrivals,
+            fixed: W > 0,
             lrs: &self.lrs,
             signed: &self.signed,
             states: &topo.signed_states,

@@ -10,6 +10,7 @@
 //! pattern plus the LRS bits of the synapses that arrived, and a toggle needs no
 //! invalidation; bipolar keys carry a per-neuron version bumped on a weight change.
 
+use super::step::MAX_FIXED_WORDS;
 use super::topology::{InSpan, WINDOW};
 
 /// Entries of a neuron's input-sum cache (a power of two; 128 since issue 10 part 5:
@@ -72,16 +73,22 @@ impl Neuron {
     #[inline]
     pub fn load_lrs(&mut self, lrs: &[u64], span: &InSpan) {
         if span.len <= 64 {
-            self.lrs = extract(lrs, span);
+            self.lrs = extract(lrs, span, false);
         }
     }
 }
 
 /// The bits of a neuron's incoming synapses (at most 64) in a bitset padded by one
-/// zero word.
+/// zero word; with `fixed`, one of MAX_FIXED_WORDS + 1 words or more (see
+/// [`Inputs::fixed`]).
 #[inline(always)]
-fn extract(bits: &[u64], span: &InSpan) -> u64 {
-    let word = span.word as usize;
+fn extract(bits: &[u64], span: &InSpan, fixed: bool) -> u64 {
+    // With `fixed`, every word index is below MAX_FIXED_WORDS: the remainder changes
+    // nothing and shows the compiler both reads in bounds.
+    let word = match fixed {
+        true => span.word as usize % MAX_FIXED_WORDS,
+        false => span.word as usize,
+    };
     let pair = (u128::from(bits[word + 1]) << 64) | u128::from(bits[word]);
     (pair >> (span.offset & 63)) as u64 & span.mask
 }
@@ -106,6 +113,9 @@ pub(super) fn bit(bits: &[u64], s: usize) -> bool {
 /// weights (unipolar), all in storage order and padded by [`WINDOW`] entries.
 pub(super) struct Inputs<'a> {
     pub arrivals: &'a [u64],
+    /// The step's word count W is fixed (≤ [`MAX_FIXED_WORDS`]), and `arrivals` has
+    /// MAX_FIXED_WORDS + 1 words.
+    pub fixed: bool,
     pub lrs: &'a [u64],
     pub signed: &'a [f64],
     pub states: &'a [[f64; 2]],
@@ -120,7 +130,7 @@ impl Inputs<'_> {
         if len > 64 {
             return self.wide(unipolar, lo, len);
         }
-        let bits = extract(self.arrivals, span);
+        let bits = extract(self.arrivals, span, self.fixed);
         if bits == 0 {
             return 0.0;
         }
