@@ -2,6 +2,7 @@
 //! response curve, the light irradiance and its map to [0, 1], and the sensor noise.
 
 use std::f64::consts::PI;
+use std::sync::LazyLock;
 
 use parry2d_f64::na::Vector2;
 use rand::Rng;
@@ -69,6 +70,10 @@ impl SensorMount {
         -pu + (pu * pu - pp + BODY_RADIUS * BODY_RADIUS).sqrt()
     }
 }
+
+/// [`SensorMount::shell_offset`] of each of [`MOUNTS`], computed once (sensing needs them
+/// at every robot step; the same values bit for bit).
+static SHELL_OFFSETS: LazyLock<[f64; 3]> = LazyLock::new(|| MOUNTS.map(|m| m.shell_offset()));
 
 /// Sensor values scaled to [0, 1] as fed to the network, plus the bump flags.
 ///
@@ -189,7 +194,8 @@ pub fn sense_clean_in(arena: &Arena, pose: &Pose, reading: &ArenaReading) -> ([f
     let bulb = arena.bulb();
     let mut light = [0.0; 3];
     let mut ir = [0.0; 3];
-    for (k, m) in MOUNTS.iter().enumerate() {
+    let shells = &*SHELL_OFFSETS;
+    for (k, (m, &shell)) in MOUNTS.iter().zip(shells).enumerate() {
         let p = pose.position() + Vector2::new(c * m.x - s * m.y, s * m.x + c * m.y);
         let a = pose.heading + m.axis;
         let u = Vector2::new(a.cos(), a.sin());
@@ -199,7 +205,6 @@ pub fn sense_clean_in(arena: &Arena, pose: &Pose, reading: &ArenaReading) -> ([f
         if cos_phi > 0.0 && !(occluded && arena.line_blocked(p, bulb)) {
             light[k] = light_scaled(irradiance(d, cos_phi));
         }
-        let shell = m.shell_offset();
         let hit = arena.ray_distance(p + u * shell, u, range);
         ir[k] = ir_scaled_in(reading.ir_range, hit);
     }
