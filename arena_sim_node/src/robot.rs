@@ -127,20 +127,36 @@ impl WheelSpeeds {
 /// `w` (exact arc, so the sub-step count does not change the path, only the collision
 /// checks).
 pub fn integrate(pose: Pose, v: f64, w: f64, dt: f64) -> Pose {
+    integrate_from(pose, pose.heading.sin_cos(), v, w, dt).0
+}
+
+/// [`integrate`] given `(sin, cos)` of the pose's heading; also returns the heading the
+/// arc ends at before it is wrapped, with its `(sin, cos)`, so that a following step
+/// from there (the usual case: no wrap) need not compute them again.
+pub(crate) fn integrate_from(
+    pose: Pose,
+    (sin_th, cos_th): (f64, f64),
+    v: f64,
+    w: f64,
+    dt: f64,
+) -> (Pose, (f64, (f64, f64))) {
     let th = pose.heading;
     let dth = w * dt;
     if dth.abs() < 1e-12 {
-        return Pose {
-            x: pose.x + v * dt * th.cos(),
-            y: pose.y + v * dt * th.sin(),
+        let next = Pose {
+            x: pose.x + v * dt * cos_th,
+            y: pose.y + v * dt * sin_th,
             heading: th,
         };
+        return (next, (th, (sin_th, cos_th)));
     }
     let r = v / w;
     let th2 = th + dth;
-    Pose::new(
-        pose.x + r * (th2.sin() - th.sin()),
-        pose.y - r * (th2.cos() - th.cos()),
+    let (sin_th2, cos_th2) = th2.sin_cos();
+    let next = Pose::new(
+        pose.x + r * (sin_th2 - sin_th),
+        pose.y - r * (cos_th2 - cos_th),
         th2,
-    )
+    );
+    (next, (th2, (sin_th2, cos_th2)))
 }

@@ -188,9 +188,18 @@ pub fn sense_clean(arena: &Arena, pose: &Pose) -> ([f64; 3], [f64; 3]) {
 /// Noise-free light and IR values at `pose` under `reading` (its light occlusion and IR
 /// range): `(light, ir)` in network order.
 pub fn sense_clean_in(arena: &Arena, pose: &Pose, reading: &ArenaReading) -> ([f64; 3], [f64; 3]) {
+    sense_clean_with(arena, pose, pose.heading.sin_cos(), reading)
+}
+
+/// [`sense_clean_in`] given `(sin, cos)` of the pose's heading.
+fn sense_clean_with(
+    arena: &Arena,
+    pose: &Pose,
+    (s, c): (f64, f64),
+    reading: &ArenaReading,
+) -> ([f64; 3], [f64; 3]) {
     let occluded = reading.light == Occlusion::Occluded;
     let range = ir_range(reading.ir_range);
-    let (s, c) = pose.heading.sin_cos();
     let bulb = arena.bulb();
     let mut light = [0.0; 3];
     let mut ir = [0.0; 3];
@@ -225,7 +234,18 @@ pub fn sense_in<R: Rng>(
     reading: &ArenaReading,
     rng: &mut R,
 ) -> SensorReadings {
-    let (mut light, mut ir) = sense_clean_in(arena, pose, reading);
+    sense_with(arena, pose, pose.heading.sin_cos(), reading, rng)
+}
+
+/// [`sense_in`] given `(sin, cos)` of the pose's heading.
+pub(crate) fn sense_with<R: Rng>(
+    arena: &Arena,
+    pose: &Pose,
+    heading_trig: (f64, f64),
+    reading: &ArenaReading,
+    rng: &mut R,
+) -> SensorReadings {
+    let (mut light, mut ir) = sense_clean_with(arena, pose, heading_trig, reading);
     for v in &mut light {
         *v = noisy(reading.noise, *v, LIGHT_NOISE, rng);
     }

@@ -7,10 +7,10 @@ use rand_chacha::ChaCha8Rng;
 use crate::geometry::Arena;
 use crate::reading::{ArenaReading, BumpRule};
 use crate::robot::{
-    integrate, wrap_angle, Pose, WheelSpeeds, BODY_RADIUS, REVERSE_PER_STEP, REVERSE_STEPS,
+    integrate_from, wrap_angle, Pose, WheelSpeeds, BODY_RADIUS, REVERSE_PER_STEP, REVERSE_STEPS,
     ROBOT_STEP_SECONDS, SUB_STEPS,
 };
-use crate::sensors::{sense_in, SensorReadings};
+use crate::sensors::{sense_with, SensorReadings};
 use crate::task::{sample_start, Task};
 
 /// Contacts within this angle of dead ahead fire both bump sensors, rad.
@@ -51,6 +51,10 @@ pub struct World {
     reverse_blocked: bool,
     rng: ChaCha8Rng,
     reading: ArenaReading,
+    /// The last heading whose `(sin, cos)` was computed (its bits) and those: a robot
+    /// step ends where its last sub-step's arc ended, and sensing and the next step
+    /// start there.
+    trig: (u64, (f64, f64)),
 }
 
 impl World {
@@ -68,6 +72,7 @@ impl World {
             reverse_blocked: false,
             rng,
             reading,
+            trig: (pose.heading.to_bits(), pose.heading.sin_cos()),
         }
     }
 
@@ -106,6 +111,14 @@ impl World {
         pose
     }
 
+    /// `(sin, cos)` of the robot's heading: the last computed if it is still the heading.
+    fn heading_trig(&self) -> (f64, f64) {
+        match self.trig {
+            (bits, trig) if bits == self.pose.heading.to_bits() => trig,
+            _ => self.pose.heading.sin_cos(),
+        }
+    }
+
     /// Whether the body at `p` would overlap a wall.
     #[inline]
     fn overlaps(&self, p: &Pose) -> bool {
@@ -114,7 +127,8 @@ impl World {
 
     /// Senses at the current pose (six noise draws, §5).
     pub fn sense(&mut self) -> SensorReadings {
-        sense_in(&self.arena, &self.pose, &self.reading, &mut self.rng)
+        let trig = self.heading_trig();
+        sense_with(&self.arena, &self.pose, trig, &self.reading, &mut self.rng)
     }
 
     /// Moves one robot step (64 ms in [`SUB_STEPS`] sub-steps), applying the bump rule.
@@ -125,14 +139,22 @@ impl World {
         let (v, w) = wheels.sanitised().body_velocity();
         let dt = ROBOT_STEP_SECONDS / f64::from(SUB_STEPS);
         let mut p = self.pose;
+        let mut trig = self.heading_trig();
         for _ in 0..SUB_STEPS {
-            let next = integrate(p, v, w, dt);
+            let (next, (end, end_trig)) = integrate_from(p, trig, v, w, dt);
             if self.overlaps(&next) {
                 return self.bump(&next);
             }
+            // The next sub-step starts at the arc's end: its sine and cosine are known
+            // unless the heading was wrapped there.
+            trig = match next.heading.to_bits() == end.to_bits() {
+                true => end_trig,
+                false => next.heading.sin_cos(),
+            };
             p = next;
         }
         self.pose = p;
+        self.trig = (p.heading.to_bits(), trig);
         MoveReport {
             velocity: (v, w),
             ..MoveReport::default()
