@@ -240,7 +240,11 @@ impl State {
         let (delays, masks) = (&topo.delays[..], &topo.delay_masks[..]);
         let mut fixed = [0u64; MAX_FIXED_WORDS + 1];
         let arrivals: &[u64] = if W > 0 {
-            gather_arrivals(&mut fixed[..W], delays, masks, &self.ring, t, ring_mask);
+            // Gathered in an array of its own, which stays in registers (`fixed` is read
+            // through a reference, so writes to it would be stores).
+            let mut arrived = [0u64; W];
+            gather_arrivals(&mut arrived, delays, masks, &self.ring, t, ring_mask);
+            fixed[..W].copy_from_slice(&arrived);
             &fixed
         } else {
             let arrived = &mut self.arrivals[..words];
