@@ -18,17 +18,13 @@
 
 use super::sum::{bit, Inputs, Neuron};
 use super::topology::Topology;
-use super::topology::WINDOW;
+use super::topology::{MAX_FIXED_WORDS, WINDOW};
 use super::{A, B, BIPOLAR_START, C, DELTA_W, M_THETA, UNIPOLAR_HRS, UNIPOLAR_LRS};
 use crate::genome::{SynapseType, INPUTS, OUTPUTS};
 
 /// Processing steps whose input-neuron spikes are computed ahead in one go (at most;
 /// a robot step is 21).
 const INPUT_TRAIN: usize = 32;
-
-/// The largest word count W that the step is monomorphised for (a power of two: up to
-/// 256 synapses, most of the GA's networks).
-pub(super) const MAX_FIXED_WORDS: usize = 4;
 
 /// Synapse kinds as const-generic parameters.
 const CONSTANT: u8 = 0;

@@ -10,8 +10,7 @@
 //! pattern plus the LRS bits of the synapses that arrived, and a toggle needs no
 //! invalidation; bipolar keys carry a per-neuron version bumped on a weight change.
 
-use super::step::MAX_FIXED_WORDS;
-use super::topology::{InSpan, WINDOW};
+use super::topology::{InSpan, MAX_FIXED_WORDS, WINDOW};
 
 /// Entries of a neuron's input-sum cache (a power of two; 128 since issue 10 part 5:
 /// unipolar sums miss less than with 64, at 3 KB per neuron).

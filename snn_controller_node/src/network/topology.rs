@@ -15,6 +15,10 @@ use crate::genome::{is_legal_site, Genome, NodeRef, SynapseType, INPUTS, OUTPUTS
 /// in bounds and the miss loop indexes a fixed-size array (no bounds check per arrival).
 pub(super) const WINDOW: usize = 64;
 
+/// The largest word count W that the step is monomorphised for (a power of two: up to
+/// 256 synapses, most of the GA's networks).
+pub(super) const MAX_FIXED_WORDS: usize = 4;
+
 /// Where neuron k's incoming synapses are in storage order: `lo..lo + len`; for
 /// len ≤ 64 their bits in a bitset are `(word, word + 1) >> offset & mask` (mask = 0
 /// without incoming synapses).
