@@ -13,6 +13,14 @@ use crate::robot::{
 use crate::sensors::{sense_with, SensorReadings};
 use crate::task::{sample_start, Task};
 
+/// `(sin, cos)` of `heading`: `known`'s if it was computed for these bits, else anew.
+fn sin_cos_reusing(heading: f64, (bits, trig): (u64, (f64, f64))) -> (f64, f64) {
+    match bits == heading.to_bits() {
+        true => trig,
+        false => heading.sin_cos(),
+    }
+}
+
 /// Contacts within this angle of dead ahead fire both bump sensors, rad.
 pub const HEAD_ON_TOLERANCE: f64 = 1e-9;
 
@@ -113,10 +121,7 @@ impl World {
 
     /// `(sin, cos)` of the robot's heading: the last computed if it is still the heading.
     fn heading_trig(&self) -> (f64, f64) {
-        match self.trig {
-            (bits, trig) if bits == self.pose.heading.to_bits() => trig,
-            _ => self.pose.heading.sin_cos(),
-        }
+        sin_cos_reusing(self.pose.heading, self.trig)
     }
 
     /// Whether the body at `p` would overlap a wall.
@@ -147,10 +152,7 @@ impl World {
             }
             // The next sub-step starts at the arc's end: its sine and cosine are known
             // unless the heading was wrapped there.
-            trig = match next.heading.to_bits() == end.to_bits() {
-                true => end_trig,
-                false => next.heading.sin_cos(),
-            };
+            trig = sin_cos_reusing(next.heading, (end.to_bits(), end_trig));
             p = next;
         }
         self.pose = p;

@@ -67,8 +67,8 @@ impl Neuron {
     }
 
     /// Copies the LRS bits of the synapses `span` (k's incoming ones) from the LRS plane
-    /// `lrs` (padded by one zero word); to be called for every neuron whenever the
-    /// plane changed.
+    /// `lrs` (padded by one zero word), at the trial start; after that each toggle
+    /// flips its bit ([`Neuron::toggle_lrs`]).
     #[inline]
     pub fn load_lrs(&mut self, lrs: &[u64], span: &InSpan) {
         if span.len <= 64 {
