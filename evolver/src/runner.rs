@@ -108,11 +108,15 @@ pub fn run_trial_in(
         let before = trial.observation();
         let (phase, sensors) = (before.phase, before.sensors);
         let inputs = sensors.network_inputs();
-        let answer = controller.step(&inputs);
-        let (left, right) = answer.wheels;
+        // The network's weight statistics only where a recorder takes them.
+        let answer = wants_steps.then(|| controller.step(&inputs));
+        let (left, right) = match &answer {
+            Some(answer) => answer.wheels,
+            None => controller.step_wheels(&inputs),
+        };
         let wheels = WheelSpeeds { left, right };
         let observation = *trial.step(wheels);
-        if wants_steps {
+        if let Some(answer) = answer {
             let record = StepRecord {
                 run: start.run,
                 phase,

@@ -75,6 +75,14 @@ impl Controller {
         ControllerStep { report, wheels }
     }
 
+    /// [`Controller::step`] without the network's weight statistics: the wheel speeds
+    /// only, for a caller that records nothing (the evolver's trials; see
+    /// [`Network::robot_step_counts`]). The same state afterwards, bit for bit.
+    pub fn step_wheels(&mut self, inputs: &[f64; 6]) -> (f64, f64) {
+        let counts = self.network.robot_step_counts(inputs);
+        self.drive.wheels(counts.action, counts.output_spikes)
+    }
+
     /// A new trial starts: the wheel mapping starts afresh (nothing driven yet), the
     /// network keeps its state.
     pub fn new_trial(&mut self) {
@@ -132,5 +140,19 @@ mod tests {
         c.reset();
         let mut fresh = Controller::new(&genome(), LowLow::Keep);
         assert_eq!(c.step(&LIGHT), fresh.step(&LIGHT));
+    }
+
+    /// Driving without the weight statistics gives the same wheels and leaves the
+    /// same network: a recorded step after it reports what a fully reported run does.
+    #[test]
+    fn driving_only_is_the_step_without_its_statistics() {
+        let (mut full, mut lean) = (
+            Controller::new(&genome(), LowLow::Keep),
+            Controller::new(&genome(), LowLow::Keep),
+        );
+        for inputs in [LIGHT, DARK, LIGHT, LIGHT, DARK] {
+            assert_eq!(lean.step_wheels(&inputs), full.step(&inputs).wheels);
+        }
+        assert_eq!(lean.step(&LIGHT), full.step(&LIGHT));
     }
 }

@@ -179,3 +179,40 @@ fn section3_reset_restores_trial_start() {
         assert_eq!(first, again, "{synapse}");
     }
 }
+
+/// A run that skips the weight statistics (`robot_step_counts`, the evolver's unrecorded
+/// trials) steps the same network: the same counts at every step, and the statistics
+/// asked for at the end are those of a run that reported every step.
+#[test]
+fn counts_only_steps_the_same_network() {
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for synapse in SynapseType::ALL {
+        for seed in 0..4 {
+            let g = random_genome(seed, synapse, 9, 0.5);
+            let (mut reported, mut counted) = (Network::new(&g), Network::new(&g));
+            let (mut changes, mut last) = (0, None);
+            for _ in 0..200 {
+                let row: [f64; 6] = std::array::from_fn(|_| rng.random());
+                let (r, c) = (reported.robot_step(&row), counted.robot_step_counts(&row));
+                assert_eq!(
+                    (r.action, r.output_spikes, r.weight_changes),
+                    (c.action, c.output_spikes, c.weight_changes),
+                    "{synapse} seed {seed}"
+                );
+                changes += c.weight_changes;
+                last = Some(r);
+            }
+            let last = last.expect("200 steps");
+            let (mean, lrs) = counted.weight_stats();
+            assert_eq!(
+                (mean.to_bits(), lrs),
+                (last.mean_weight.to_bits(), last.lrs_synapses),
+                "{synapse} seed {seed}"
+            );
+            assert_eq!(counted.robot_step(&[0.5; 6]), reported.robot_step(&[0.5; 6]));
+            if synapse != SynapseType::Constant {
+                assert!(changes > 0, "{synapse} seed {seed}: the weights moved");
+            }
+        }
+    }
+}

@@ -75,6 +75,17 @@ pub struct StepReport {
     pub lrs_synapses: u32,
 }
 
+/// What one robot step produced, without the weight statistics of [`StepReport`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepCounts {
+    /// The action chosen from the output spike counts.
+    pub action: Action,
+    /// Spikes of outputs o0 and o1 during the 21 processing steps.
+    pub output_spikes: [u32; 2],
+    /// Unipolar toggles plus bipolar steps that changed w, during this robot step.
+    pub weight_changes: u32,
+}
+
 /// A running network: the genome's structure plus §3 state.
 ///
 /// ```
@@ -179,29 +190,54 @@ impl Network {
         self.state = Kernel::new(&self.topo, self.choice);
     }
 
-    /// One robot step: 21 processing steps with the same scaled inputs (§3, §4).
+    /// One robot step: 21 processing steps with the same scaled inputs (§3, §4), and
+    /// the weight statistics after it.
     pub fn robot_step(&mut self, inputs: &[f64; 6]) -> StepReport {
-        let ((output_spikes, weight_changes), (mean_weight, lrs_synapses)) = match &mut self.state {
+        let StepCounts {
+            action,
+            output_spikes,
+            weight_changes,
+        } = self.robot_step_counts(inputs);
+        let (mean_weight, lrs_synapses) = self.weight_stats();
+        StepReport {
+            action,
+            output_spikes,
+            mean_weight,
+            weight_changes,
+            lrs_synapses,
+        }
+    }
+
+    /// [`Network::robot_step`] without the weight statistics, which cost a pass over
+    /// the synapses whenever a weight changed: for a caller that only drives (the
+    /// evolver's unrecorded trials). The same state afterwards, bit for bit.
+    pub fn robot_step_counts(&mut self, inputs: &[f64; 6]) -> StepCounts {
+        let (output_spikes, weight_changes) = match &mut self.state {
             Kernel::Small(state) => {
                 state.set_inputs(inputs);
-                let run = state.run(self.topo.synapse, STEPS_PER_ROBOT_STEP);
-                (run, state.weight_stats(self.topo.synapse))
+                state.run(self.topo.synapse, STEPS_PER_ROBOT_STEP)
             }
             Kernel::Wide(state) => {
                 state.set_inputs(inputs);
-                let run = state.run(&self.topo, STEPS_PER_ROBOT_STEP);
-                (run, state.weight_stats(&self.topo))
+                state.run(&self.topo, STEPS_PER_ROBOT_STEP)
             }
         };
-        StepReport {
+        StepCounts {
             action: Action::from_outputs(
                 output_spikes[0] >= HIGH_SPIKES,
                 output_spikes[1] >= HIGH_SPIKES,
             ),
             output_spikes,
-            mean_weight,
             weight_changes,
-            lrs_synapses,
+        }
+    }
+
+    /// (mean weight, synapses with w > 0.5) now, as [`StepReport`] gives them; kept
+    /// until a weight changes.
+    pub fn weight_stats(&mut self) -> (f64, u32) {
+        match &mut self.state {
+            Kernel::Small(state) => state.weight_stats(self.topo.synapse),
+            Kernel::Wide(state) => state.weight_stats(&self.topo),
         }
     }
 
