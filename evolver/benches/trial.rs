@@ -1,13 +1,15 @@
 //! Full trials in process: network (21 processing steps per robot step) + sensors +
 //! physics + task rules. Throughput is in robot steps (criterion reports elements/s).
 //!
-//! `cargo bench -p evolver_node --bench trial`
+//! `cargo bench -p evolver --bench trial`
 //!
-//! The network is the GA's random genome (9 hidden, every site occupied with P = 0.5).
-//! With `SNN_BENCH_LOOP=<trials>` (and optionally `SNN_BENCH_CASE=<substring>`) the binary
-//! skips criterion, runs that many trials per case in a plain loop and prints robot steps
-//! per second of CPU time: a driver for `valgrind --tool=callgrind
-//! --toggle-collect='*run_trial*'` too, whose instruction counts stay stable under load.
+//! The network is the GA's random genome (9 hidden, every site occupied with P = 0.5), or
+//! with `SNN_BENCH_GENOME=<genome.json>` that genome (a run's `best_genome.json`: the
+//! study's evolved networks). With `SNN_BENCH_LOOP=<trials>` (and optionally
+//! `SNN_BENCH_CASE=<substring>`) the binary skips criterion, runs that many trials per case
+//! in a plain loop and prints robot steps per second of CPU time: a driver for `valgrind
+//! --tool=callgrind --toggle-collect='*run_trial*'` too, whose instruction counts stay
+//! stable under load.
 
 use std::hint::black_box;
 
@@ -18,15 +20,35 @@ use evolver::recorder::{NullRecorder, RunStart};
 use evolver::runner::run_trial;
 use evolver::seeds::experiment_rng;
 use snn_controller_node::controller::Controller;
-use snn_controller_node::genome::SynapseType;
+use snn_controller_node::genome::{Genome, SynapseType};
+
+/// The genomes to run: the GA's random genome of each synapse type, or the one in the
+/// JSON file `SNN_BENCH_GENOME` names (an evolved one, such as a run's
+/// `best_genome.json`: the study's networks rather than random ones).
+fn genomes() -> Vec<Genome> {
+    match std::env::var_os("SNN_BENCH_GENOME") {
+        Some(path) => {
+            let path = std::path::PathBuf::from(path);
+            let text = std::fs::read_to_string(&path)
+                .unwrap_or_else(|e| panic!("SNN_BENCH_GENOME {}: {e}", path.display()));
+            let genome = Genome::from_json(&text)
+                .unwrap_or_else(|e| panic!("SNN_BENCH_GENOME {}: {e}", path.display()));
+            vec![genome]
+        }
+        None => SynapseType::ALL
+            .into_iter()
+            .map(|synapse| random_genome(synapse, &mut experiment_rng(5)))
+            .collect(),
+    }
+}
 
 /// Every case: (id, the trial's start, a controller in its trial-start state, robot steps
 /// of one trial).
 fn cases() -> Vec<(String, RunStart, Controller, u64)> {
     let mut cases = Vec::new();
     for task in [Task::Phototaxis, Task::TMaze] {
-        for synapse in SynapseType::ALL {
-            let genome = random_genome(synapse, &mut experiment_rng(5));
+        for genome in genomes() {
+            let synapse = genome.synapse;
             let start = RunStart {
                 task,
                 experiment_seed: 5,

@@ -277,7 +277,7 @@ impl State {
             .zip(out.chunks_exact(words))
             .zip(topo.inc[INPUTS * words..].chunks_exact(words));
         for (n, ((span, out), inc)) in neurons.iter_mut().zip(wiring) {
-            let current = inputs.current(K == UNIPOLAR, span, n);
+            let current = inputs.current(K == UNIPOLAR, K != BIPOLAR, span, n);
             let spiked = update(n, current, t);
             for w in 0..words {
                 slot[w] |= out[w] & spiked;
@@ -374,7 +374,6 @@ impl State {
         let weights = &mut self.weight[..words * 64];
         let signeds = &mut self.signed[..words * 64];
         let sign_posts = &topo.sign_post[..words * 64];
-        let neurons = &mut self.neurons[..];
         let mut changes = 0;
         for w in 0..words {
             let c = (pre[w] | pre_prev[w]) & (post[w] | post_prev[w]) & (pre[w] | post[w]);
@@ -415,9 +414,7 @@ impl State {
                         at_zero[w] |= 1 << i;
                     }
                     weight[i] = new;
-                    let (sign, post_neuron) = sign_post[i];
-                    signed[i] = sign * new;
-                    neurons[post_neuron as usize].version += 1;
+                    signed[i] = sign_post[i].0 * new;
                     // Every visited bit is a change: counted here, not by a popcount
                     // (baseline x86-64 has no POPCNT; `count_ones` is ≈ 15 instructions).
                     changes += 1;

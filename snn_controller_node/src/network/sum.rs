@@ -8,7 +8,9 @@
 //! weights the sum depends on the arrival pattern only, so it can be cached; unipolar
 //! weights are one of two values chosen by the LRS bit, so there the key is the arrival
 //! pattern plus the LRS bits of the synapses that arrived, and a toggle needs no
-//! invalidation; bipolar keys carry a per-neuron version bumped on a weight change.
+//! invalidation. Bipolar sums are not cached: a bipolar post's weights move at nearly
+//! every step in trials, so a cache keyed with a weight version hit only 31–39 % of
+//! lookups and cost more than it saved (docs/model-notes/network.md, part 10).
 
 use super::topology::{InSpan, MAX_FIXED_WORDS, WINDOW};
 
@@ -19,7 +21,8 @@ const CACHE: usize = 128;
 const INDEX_SHIFT: u32 = 64 - CACHE.trailing_zeros();
 
 /// One cached input sum: key (arrival bits over a neuron's incoming synapses, and the
-/// LRS bits of those (unipolar) or the neuron's weight version (bipolar)) and its sum. Key (0, _) never enters: it means empty.
+/// LRS bits of those (unipolar) or 0 (constant)) and its sum. Key (0, _) never enters:
+/// it means empty.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Entry {
     key: (u64, u64),
@@ -33,9 +36,6 @@ pub(super) struct Neuron {
     pub m: f64,
     /// Step of the last spike (u64::MAX: never), for LS and the outputs.
     pub last_spike: u64,
-    /// Bipolar: counts changes of k's incoming weights; part of the cache key, so a
-    /// change makes every cached sum stale without touching the cache.
-    pub version: u64,
     /// Unipolar: the LRS bits of k's incoming synapses (as they sit in the LRS plane
     /// from k's first synapse on, see [`Neuron::load_lrs`]), read by every lookup; the
     /// plane changes only on a toggle, so a copy here saves extracting them at every
@@ -55,7 +55,6 @@ impl Neuron {
     pub const START: Neuron = Neuron {
         m: 0.0,
         last_spike: u64::MAX,
-        version: 0,
         lrs: 0,
         cache: [EMPTY; CACHE],
     };
@@ -121,10 +120,11 @@ pub(super) struct Inputs<'a> {
 }
 
 impl Inputs<'_> {
-    /// I_k for the neuron whose incoming synapses are `span`; `unipolar` is a
-    /// constant at every (inlined) call.
+    /// I_k for the neuron whose incoming synapses are `span`; `unipolar` (weights from
+    /// the LRS bits) and `cached` (look the sum up in the neuron's cache: constant and
+    /// unipolar, not bipolar) are constants at every (inlined) call.
     #[inline(always)]
-    pub fn current(&self, unipolar: bool, span: &InSpan, n: &mut Neuron) -> f64 {
+    pub fn current(&self, unipolar: bool, cached: bool, span: &InSpan, n: &mut Neuron) -> f64 {
         let (lo, len) = (span.lo as usize, span.len as usize);
         if len > 64 {
             return self.wide(unipolar, lo, len);
@@ -133,31 +133,43 @@ impl Inputs<'_> {
         if bits == 0 {
             return 0.0;
         }
+        if !cached {
+            return self.signed_sum(lo, bits);
+        }
         let lrs = if unipolar { n.lrs & bits } else { 0 };
-        let key = (bits, if unipolar { lrs } else { n.version });
+        let key = (bits, lrs);
         let hash = (bits ^ key.1.rotate_left(32)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
         // The top bits of the product depend on every bit of the key (as in `small`).
         let entry = &mut n.cache[(hash >> INDEX_SHIFT) as usize % CACHE];
         if entry.key == key {
             return entry.sum;
         }
-        let mut current = 0.0;
-        let mut arrived = bits;
-        if unipolar {
+        let current = if unipolar {
             let states: &[[f64; 2]; WINDOW] = window(self.states, lo);
+            let (mut current, mut arrived) = (0.0, bits);
             while arrived != 0 {
                 let i = arrived.trailing_zeros() as usize % WINDOW;
                 current += states[i][(lrs >> i & 1) as usize];
                 arrived &= arrived - 1;
             }
+            current
         } else {
-            let signed: &[f64; WINDOW] = window(self.signed, lo);
-            while arrived != 0 {
-                current += signed[arrived.trailing_zeros() as usize % WINDOW];
-                arrived &= arrived - 1;
-            }
-        }
+            self.signed_sum(lo, bits)
+        };
         *entry = Entry { key, sum: current };
+        current
+    }
+
+    /// Σ signed weight over the arrived synapses `bits` (from the neuron's first, `lo`),
+    /// in ascending order from 0.0.
+    #[inline(always)]
+    fn signed_sum(&self, lo: usize, bits: u64) -> f64 {
+        let signed: &[f64; WINDOW] = window(self.signed, lo);
+        let (mut current, mut arrived) = (0.0, bits);
+        while arrived != 0 {
+            current += signed[arrived.trailing_zeros() as usize % WINDOW];
+            arrived &= arrived - 1;
+        }
         current
     }
 
