@@ -103,12 +103,16 @@ fn plain_loop(steps: usize, filter: &str) {
         if !id.contains(filter) {
             continue;
         }
-        let mut spikes = 0u64;
+        let (mut spikes, mut changes) = (0u64, 0u64);
         for k in 0..steps {
             let report = net.robot_step(black_box(&rows[k & 63]));
             spikes += u64::from(report.output_spikes[0] + report.output_spikes[1]);
+            changes += u64::from(report.weight_changes);
         }
-        eprintln!("{id}: {steps} robot steps, {spikes} output spikes");
+        let per_step = changes as f64 / steps.max(1) as f64;
+        eprintln!(
+            "{id}: {steps} robot steps, {spikes} output spikes, {per_step:.2} weight changes per robot step"
+        );
     }
 }
 
