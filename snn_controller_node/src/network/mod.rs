@@ -16,13 +16,14 @@
 //! is monomorphised for 1–4 bitset words and per synapse type (`step`), and each
 //! neuron's input sum comes from a small cache keyed by its arrival pattern (`sum`).
 //! The input neurons, which see s_k alone, are stepped ahead for the whole robot step
-//! and only until their spikes become periodic (`step::State::input_trains`).
+//! and only until their spikes become periodic (`input`).
 //! Constant networks of at most 64 neurons run a neuron-major kernel
 //! instead (`small`): neuron sets are one word, hidden → hidden spikes in flight are two
 //! rings of diagonals, and nothing fans out over synapses.
 //! `tests/reference/` holds a plain implementation; a property test checks both agree
 //! bit for bit.
 
+mod input;
 mod small;
 mod step;
 mod sum;

@@ -21,15 +21,13 @@
 //! - Input sums: the ordered sum over the arrived presynaptic neurons (ascending index =
 //!   §3.1's order), from a per-post cache keyed as in `sum`.
 
+use super::input::{input_train, membrane_step, INPUT_TRAIN};
 use super::topology::Topology;
-use super::{A, B, BIPOLAR_START, C, DELTA_W, M_THETA, UNIPOLAR_HRS, UNIPOLAR_LRS};
+use super::{BIPOLAR_START, DELTA_W, UNIPOLAR_HRS, UNIPOLAR_LRS};
 use crate::genome::{SynapseType, INPUTS, OUTPUTS};
 
 /// Largest network this kernel runs.
 pub(super) const MAX_NEURONS: usize = 64;
-
-/// Processing steps whose input-neuron spikes are computed ahead in one go (at most).
-const INPUT_TRAIN: usize = 32;
 
 /// Entries of a neuron's input-sum cache (a power of two; 128 since issue 10 part 6, as
 /// `sum.rs`: constant networks' sums miss less than with 64, at 3 KB per neuron).
@@ -203,38 +201,12 @@ impl State {
         (spikes, changes)
     }
 
-    /// The input neurons ahead of the rest, as `step::State::input_trains` (see there):
-    /// simulated until their second spike, then read off the period.
+    /// The input neurons ahead of the rest for the next `steps` processing steps (see
+    /// `input`): element r holds the inputs that spike at step t + r (bit k: input k).
     fn input_trains(&mut self, steps: usize) -> [u8; INPUT_TRAIN] {
         let mut trains = [0u8; INPUT_TRAIN];
         for (k, (m, &s_k)) in self.m_in.iter_mut().zip(&self.inputs).enumerate() {
-            let bit = 1u8 << k;
-            let mut since_first = [0.0f64; INPUT_TRAIN];
-            let mut first = None;
-            let mut r = 0;
-            while r < steps {
-                let spiked = update(m, s_k) != 0;
-                match (spiked, first) {
-                    (true, Some(f)) => {
-                        let p = r - f;
-                        for train in trains[r..steps].iter_mut().step_by(p) {
-                            *train |= bit;
-                        }
-                        let after_last = (steps - 1 - r) % p;
-                        *m = since_first[after_last];
-                        break;
-                    }
-                    (true, None) => {
-                        first = Some(r);
-                        trains[r] |= bit;
-                    }
-                    (false, _) => {}
-                }
-                if let Some(f) = first {
-                    since_first[r - f] = *m;
-                }
-                r += 1;
-            }
+            input_train(m, s_k, steps, 1 << k, &mut trains);
         }
         trains
     }
@@ -450,11 +422,7 @@ impl State {
 /// `step::update`; the clamp is `f64::max` bit for bit since m is never −0.0).
 #[inline(always)]
 fn update(m: &mut f64, current: f64) -> u64 {
-    let v = *m + ((current + A) - B * *m);
-    let v = if v > 0.0 { v } else { 0.0 };
-    let spiked = v > M_THETA;
-    *m = if spiked { C } else { v };
-    mask(u64::from(spiked))
+    mask(u64::from(membrane_step(m, current)))
 }
 
 /// All ones if `b` is 1, 0 if it is 0.

@@ -16,15 +16,12 @@
 //! `sign_post` are padded to whole words, so that a bit position indexes a fixed
 //! 64-entry window with no bounds check.
 
+use super::input::{input_train, membrane_step, INPUT_TRAIN};
 use super::sum::{bit, Inputs, Neuron};
 use super::topology::Topology;
 use super::topology::{MAX_FIXED_WORDS, WINDOW};
-use super::{A, B, BIPOLAR_START, C, DELTA_W, M_THETA, UNIPOLAR_HRS, UNIPOLAR_LRS};
+use super::{BIPOLAR_START, DELTA_W, UNIPOLAR_HRS, UNIPOLAR_LRS};
 use crate::genome::{SynapseType, INPUTS, OUTPUTS};
-
-/// Processing steps whose input-neuron spikes are computed ahead in one go (at most;
-/// a robot step is 21).
-const INPUT_TRAIN: usize = 32;
 
 /// Synapse kinds as const-generic parameters.
 const CONSTANT: u8 = 0;
@@ -163,15 +160,8 @@ impl State {
     }
 
     /// §3.1–§3.3 of the input neurons for the next `steps` (≤ [`INPUT_TRAIN`]) processing
-    /// steps, ahead of the others: their input is s_k and nothing else, so their
-    /// membranes and spikes do not depend on the rest of the network. Element r holds
-    /// the inputs that spike at step t + r (bit k: input k).
-    ///
-    /// A spike resets m to exactly C, so from one spike on the membrane repeats the same
-    /// values with the same input: once an input neuron has spiked twice, at f and f + p,
-    /// it spikes every p steps, and its membrane r steps after f is the one simulated
-    /// (r mod p) steps after f. So each input neuron is simulated only until its second
-    /// spike (about 6 of 21 steps); the rest is read off, bit for bit the same.
+    /// steps, ahead of the others (see `input`). Element r holds the inputs that spike
+    /// at step t + r (bit k: input k).
     fn input_trains(&mut self, steps: usize) -> [u8; INPUT_TRAIN] {
         let mut trains = [0u8; INPUT_TRAIN];
         let t = self.t;
@@ -180,36 +170,8 @@ impl State {
             .zip(&self.inputs)
             .enumerate()
         {
-            let bit = 1u8 << k;
-            // Membranes after the first spike at `first`: since_first[j] at first + j.
-            let mut since_first = [0.0f64; INPUT_TRAIN];
-            let mut first = None;
-            let mut r = 0;
-            while r < steps {
-                let spiked = update(n, s_k, t + r as u64) != 0;
-                match (spiked, first) {
-                    (true, Some(f)) => {
-                        // Second spike: period p = r − f from here on.
-                        let p = r - f;
-                        for train in trains[r..steps].iter_mut().step_by(p) {
-                            *train |= bit;
-                        }
-                        let after_last = (steps - 1 - r) % p;
-                        let last = steps - 1 - after_last;
-                        n.m = since_first[after_last];
-                        n.last_spike = t + last as u64;
-                        break;
-                    }
-                    (true, None) => {
-                        first = Some(r);
-                        trains[r] |= bit;
-                    }
-                    (false, _) => {}
-                }
-                if let Some(f) = first {
-                    since_first[r - f] = n.m;
-                }
-                r += 1;
+            if let Some(last) = input_train(&mut n.m, s_k, steps, 1 << k, &mut trains) {
+                n.last_spike = t + last as u64;
             }
         }
         trains
@@ -487,12 +449,7 @@ impl State {
 /// reset. Returns all ones if it spiked, else 0.
 #[inline(always)]
 fn update(n: &mut Neuron, current: f64, t: u64) -> u64 {
-    let v = n.m + ((current + A) - B * n.m);
-    // max(v, 0) (NaN → 0): m is never −0.0 (it starts +0.0, C = +0.0, and a sum is
-    // −0.0 only if both terms are), so this is f64::max bit for bit, in one maxsd.
-    let v = if v > 0.0 { v } else { 0.0 };
-    let spiked = v > M_THETA;
-    n.m = if spiked { C } else { v };
+    let spiked = membrane_step(&mut n.m, current);
     n.last_spike = if spiked { t } else { n.last_spike };
     mask(spiked)
 }
