@@ -7,6 +7,11 @@
 //! several times faster than parry's general BVH query for so few edges (measured in
 //! `benches/world.rs`). [`Arena::ray_distance_parry`] answers the same ray query through
 //! parry and the tests check that both agree.
+//!
+//! Each wall also keeps its direction, squared length and bounding box ([`Edge`]), so a
+//! query first skips the walls whose box is clearly out of its reach (by more than
+//! [`SLACK`], far above any rounding): the answers are those of testing every wall,
+//! bit for bit (`tests/sensors.rs` checks them against a plain loop).
 
 use parry2d_f64::na::{Isometry2, Point2, Vector2};
 use parry2d_f64::query::{Ray, RayCast};
@@ -21,6 +26,71 @@ pub struct Wall {
     pub a: Point2<f64>,
     /// Second end.
     pub b: Point2<f64>,
+}
+
+/// Margin, m, by which a wall's bounding box must miss a query's reach to be skipped:
+/// rounding in the queries is ~1e-16 m on coordinates of ~1 m.
+const SLACK: f64 = 1e-9;
+
+/// A wall as the queries read it: its first end, direction `b − a`, squared length and
+/// bounding box.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Edge {
+    a: Point2<f64>,
+    e: Vector2<f64>,
+    len2: f64,
+    lo: Point2<f64>,
+    hi: Point2<f64>,
+}
+
+impl Edge {
+    fn new(w: &Wall) -> Edge {
+        let e = w.b - w.a;
+        Edge {
+            a: w.a,
+            e,
+            len2: e.norm_squared(),
+            lo: Point2::new(w.a.x.min(w.b.x), w.a.y.min(w.b.y)),
+            hi: Point2::new(w.a.x.max(w.b.x), w.a.y.max(w.b.y)),
+        }
+    }
+
+    /// Whether every point of the wall is more than `reach` + [`SLACK`] from `p` along x
+    /// or along y (so farther than `reach`, whatever the rounding).
+    #[inline(always)]
+    fn beyond(&self, p: Point2<f64>, reach: f64) -> bool {
+        let r = reach + SLACK;
+        p.x < self.lo.x - r || p.x > self.hi.x + r || p.y < self.lo.y - r || p.y > self.hi.y + r
+    }
+
+    /// Whether the wall's bounding box and the box from `lo` to `hi` are more than
+    /// [`SLACK`] apart.
+    #[inline(always)]
+    fn apart(&self, lo: Point2<f64>, hi: Point2<f64>) -> bool {
+        hi.x < self.lo.x - SLACK
+            || lo.x > self.hi.x + SLACK
+            || hi.y < self.lo.y - SLACK
+            || lo.y > self.hi.y + SLACK
+    }
+
+    /// Squared distance from `p` to the wall and the wall point nearest to `p`
+    /// ([`Wall::closest_point`]).
+    #[inline(always)]
+    fn nearest(&self, p: Point2<f64>) -> (f64, Point2<f64>) {
+        let s = if self.len2 > 0.0 {
+            ((p - self.a).dot(&self.e) / self.len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        let c = self.a + self.e * s;
+        ((p - c).norm_squared(), c)
+    }
+
+    /// [`Wall::intersect`].
+    #[inline(always)]
+    fn intersect(&self, o: Point2<f64>, d: Vector2<f64>) -> Option<f64> {
+        line_hit(self.a, self.e, o, d)
+    }
 }
 
 /// 2D cross product (z of the 3D cross product).
@@ -46,20 +116,26 @@ impl Wall {
     /// Where the line `o + t·d` meets this wall: `(t, s)` with `s ∈ [0, 1]` along the wall,
     /// or `None` when parallel or missing the wall.
     #[inline]
-    fn intersect(&self, o: Point2<f64>, d: Vector2<f64>) -> Option<f64> {
-        let e = self.b - self.a;
-        let den = cross(d, e);
-        if den.abs() < 1e-15 {
-            return None;
-        }
-        let ao = self.a - o;
-        let t = cross(ao, e) / den;
-        let s = cross(ao, d) / den;
-        if (0.0..=1.0).contains(&s) {
-            Some(t)
-        } else {
-            None
-        }
+    pub fn intersect(&self, o: Point2<f64>, d: Vector2<f64>) -> Option<f64> {
+        line_hit(self.a, self.b - self.a, o, d)
+    }
+}
+
+/// Where the line `o + t·d` meets the wall from `a` along `e`: `t`, if it meets it at
+/// `a + s·e` with `s ∈ [0, 1]` and is not parallel to it.
+#[inline(always)]
+fn line_hit(a: Point2<f64>, e: Vector2<f64>, o: Point2<f64>, d: Vector2<f64>) -> Option<f64> {
+    let den = cross(d, e);
+    if den.abs() < 1e-15 {
+        return None;
+    }
+    let ao = a - o;
+    let t = cross(ao, e) / den;
+    let s = cross(ao, d) / den;
+    if (0.0..=1.0).contains(&s) {
+        Some(t)
+    } else {
+        None
     }
 }
 
@@ -82,6 +158,8 @@ pub struct Arena {
     outer: Polyline,
     obstacles: Vec<(Isometry2<f64>, Cuboid)>,
     walls: Vec<Wall>,
+    /// `walls` as the queries read them.
+    edges: Vec<Edge>,
     bulb: Point2<f64>,
 }
 
@@ -157,6 +235,7 @@ impl Arena {
         Arena {
             outer,
             obstacles,
+            edges: walls.iter().map(Edge::new).collect(),
             walls,
             bulb,
         }
@@ -176,14 +255,23 @@ impl Arena {
     #[inline]
     pub fn nearest_wall(&self, p: Point2<f64>) -> (f64, Point2<f64>) {
         let mut best = (f64::INFINITY, p);
-        for w in &self.walls {
-            let c = w.closest_point(p);
-            let d2 = (p - c).norm_squared();
+        for edge in &self.edges {
+            let (d2, c) = edge.nearest(p);
             if d2 < best.0 {
                 best = (d2, c);
             }
         }
         (best.0.sqrt(), best.1)
+    }
+
+    /// Whether a wall lies closer than `radius` to `p`: `nearest_wall(p).0 < radius`, with
+    /// the walls clearly out of reach skipped (a square root is monotonic, so the
+    /// nearest is closer than `radius` exactly when one of them is).
+    #[inline]
+    pub fn wall_within(&self, p: Point2<f64>, radius: f64) -> bool {
+        self.edges
+            .iter()
+            .any(|edge| !edge.beyond(p, radius) && edge.nearest(p).0.sqrt() < radius)
     }
 
     /// Whether `p` lies in the open floor (even-odd rule over all wall edges: inside the
@@ -205,16 +293,22 @@ impl Arena {
     /// Whether a disc of `radius` centred at `p` lies on the floor without touching a wall
     /// closer than `radius` (touching exactly is allowed).
     pub fn disc_clear(&self, p: Point2<f64>, radius: f64) -> bool {
-        self.is_free(p) && self.nearest_wall(p).0 >= radius
+        self.is_free(p) && !self.wall_within(p, radius)
     }
 
     /// Distance along the unit direction `dir` from `origin` to the first wall, if within
     /// `max`.
     #[inline]
     pub fn ray_distance(&self, origin: Point2<f64>, dir: Vector2<f64>, max: f64) -> Option<f64> {
+        // A wall whose every point is farther than max·|dir| is hit, if at all, beyond
+        // max: skipped, it leaves the answer as it is (|dir| ≤ |x| + |y|).
+        let reach = max * (dir.x.abs() + dir.y.abs());
         let mut best = f64::INFINITY;
-        for w in &self.walls {
-            if let Some(t) = w.intersect(origin, dir) {
+        for edge in &self.edges {
+            if edge.beyond(origin, reach) {
+                continue;
+            }
+            if let Some(t) = edge.intersect(origin, dir) {
                 if t >= 0.0 && t < best {
                     best = t;
                 }
@@ -247,9 +341,14 @@ impl Arena {
     #[inline]
     pub fn line_blocked(&self, from: Point2<f64>, to: Point2<f64>) -> bool {
         let d = to - from;
-        self.walls.iter().any(|w| {
-            w.intersect(from, d)
-                .is_some_and(|t| (0.0..1.0 - 1e-9).contains(&t))
+        // A crossing lies in both segments' boxes.
+        let lo = Point2::new(from.x.min(to.x), from.y.min(to.y));
+        let hi = Point2::new(from.x.max(to.x), from.y.max(to.y));
+        self.edges.iter().any(|edge| {
+            !edge.apart(lo, hi)
+                && edge
+                    .intersect(from, d)
+                    .is_some_and(|t| (0.0..1.0 - 1e-9).contains(&t))
         })
     }
 }

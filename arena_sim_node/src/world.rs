@@ -127,7 +127,7 @@ impl World {
     /// Whether the body at `p` would overlap a wall.
     #[inline]
     fn overlaps(&self, p: &Pose) -> bool {
-        self.arena.nearest_wall(Point2::new(p.x, p.y)).0 < BODY_RADIUS
+        self.arena.wall_within(Point2::new(p.x, p.y), BODY_RADIUS)
     }
 
     /// Senses at the current pose (six noise draws, §5).

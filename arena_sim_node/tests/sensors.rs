@@ -162,3 +162,65 @@ proptest! {
         }
     }
 }
+
+/// The wall queries as a plain loop over every wall ([`Wall`]'s own tests), which the
+/// arena's queries, skipping the walls out of reach, must answer bit for bit.
+mod plain {
+    use arena_sim_node::geometry::Arena;
+    use parry2d_f64::na::{Point2, Vector2};
+
+    pub fn nearest_wall(arena: &Arena, p: Point2<f64>) -> (f64, Point2<f64>) {
+        let mut best = (f64::INFINITY, p);
+        for w in arena.walls() {
+            let c = w.closest_point(p);
+            let d2 = (p - c).norm_squared();
+            if d2 < best.0 {
+                best = (d2, c);
+            }
+        }
+        (best.0.sqrt(), best.1)
+    }
+
+    pub fn ray_distance(arena: &Arena, o: Point2<f64>, d: Vector2<f64>, max: f64) -> Option<f64> {
+        let hits = arena.walls().iter().filter_map(|w| w.intersect(o, d));
+        let best = hits.filter(|&t| t >= 0.0).fold(f64::INFINITY, f64::min);
+        (best <= max).then_some(best)
+    }
+
+    pub fn line_blocked(arena: &Arena, from: Point2<f64>, to: Point2<f64>) -> bool {
+        let d = to - from;
+        let hits = arena.walls().iter().filter_map(|w| w.intersect(from, d));
+        hits.into_iter().any(|t| (0.0..1.0 - 1e-9).contains(&t))
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(4000))]
+
+    /// Skipping the walls out of reach changes no answer, to the bit: near walls, at
+    /// corners and far from everything, in both arenas, for short and long reaches.
+    #[test]
+    fn queries_that_skip_walls_answer_as_every_wall_does(
+        x in -1.1f64..1.1, y in -1.1f64..1.1, a in -PI..PI, r in 0.0f64..0.2,
+        tmaze in any::<bool>(),
+    ) {
+        let arena = if tmaze { Arena::tmaze() } else { Arena::phototaxis() };
+        let p = Point2::new(x, y);
+        let (d, c) = plain::nearest_wall(&arena, p);
+        let (got_d, got_c) = arena.nearest_wall(p);
+        prop_assert_eq!((got_d.to_bits(), got_c), (d.to_bits(), c));
+        prop_assert_eq!(arena.wall_within(p, r), d < r);
+        prop_assert_eq!(arena.wall_within(p, d), false, "exactly at the distance");
+        let dir = Vector2::new(a.cos(), a.sin());
+        for max in [0.0, 0.04, 0.07 + r, 3.0] {
+            let want = plain::ray_distance(&arena, p, dir, max).map(f64::to_bits);
+            prop_assert_eq!(arena.ray_distance(p, dir, max).map(f64::to_bits), want);
+            prop_assert_eq!(arena.ray_distance(p, dir * 2.5, max).map(f64::to_bits),
+                plain::ray_distance(&arena, p, dir * 2.5, max).map(f64::to_bits));
+        }
+        let to = arena.bulb();
+        prop_assert_eq!(arena.line_blocked(p, to), plain::line_blocked(&arena, p, to));
+        let near = p + dir * r;
+        prop_assert_eq!(arena.line_blocked(p, near), plain::line_blocked(&arena, p, near));
+    }
+}
