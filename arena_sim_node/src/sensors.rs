@@ -188,14 +188,25 @@ pub fn sense_clean(arena: &Arena, pose: &Pose) -> ([f64; 3], [f64; 3]) {
 /// Noise-free light and IR values at `pose` under `reading` (its light occlusion and IR
 /// range): `(light, ir)` in network order.
 pub fn sense_clean_in(arena: &Arena, pose: &Pose, reading: &ArenaReading) -> ([f64; 3], [f64; 3]) {
-    sense_clean_with(arena, pose, pose.heading.sin_cos(), reading)
+    let axes = sensor_axes(pose.heading);
+    sense_clean_with(arena, pose, pose.heading.sin_cos(), &axes, reading)
 }
 
-/// [`sense_clean_in`] given `(sin, cos)` of the pose's heading.
+/// The unit axis of each of [`MOUNTS`] at `heading`: (cos, sin) of heading + axis.
+pub(crate) fn sensor_axes(heading: f64) -> [Vector2<f64>; 3] {
+    MOUNTS.map(|m| {
+        let a = heading + m.axis;
+        Vector2::new(a.cos(), a.sin())
+    })
+}
+
+/// [`sense_clean_in`] given `(sin, cos)` of the pose's heading and the [`sensor_axes`]
+/// at it.
 fn sense_clean_with(
     arena: &Arena,
     pose: &Pose,
     (s, c): (f64, f64),
+    axes: &[Vector2<f64>; 3],
     reading: &ArenaReading,
 ) -> ([f64; 3], [f64; 3]) {
     let occluded = reading.light == Occlusion::Occluded;
@@ -204,10 +215,8 @@ fn sense_clean_with(
     let mut light = [0.0; 3];
     let mut ir = [0.0; 3];
     let shells = &*SHELL_OFFSETS;
-    for (k, (m, &shell)) in MOUNTS.iter().zip(shells).enumerate() {
+    for (k, ((m, &shell), &u)) in MOUNTS.iter().zip(shells).zip(axes).enumerate() {
         let p = pose.position() + Vector2::new(c * m.x - s * m.y, s * m.x + c * m.y);
-        let a = pose.heading + m.axis;
-        let u = Vector2::new(a.cos(), a.sin());
         let to_bulb = bulb - p;
         let d = to_bulb.norm();
         let cos_phi = if d > 0.0 { u.dot(&to_bulb) / d } else { 1.0 };
@@ -234,18 +243,20 @@ pub fn sense_in<R: Rng>(
     reading: &ArenaReading,
     rng: &mut R,
 ) -> SensorReadings {
-    sense_with(arena, pose, pose.heading.sin_cos(), reading, rng)
+    let axes = sensor_axes(pose.heading);
+    sense_with(arena, pose, pose.heading.sin_cos(), &axes, reading, rng)
 }
 
-/// [`sense_in`] given `(sin, cos)` of the pose's heading.
+/// [`sense_in`] given `(sin, cos)` of the pose's heading and the [`sensor_axes`] at it.
 pub(crate) fn sense_with<R: Rng>(
     arena: &Arena,
     pose: &Pose,
     heading_trig: (f64, f64),
+    axes: &[Vector2<f64>; 3],
     reading: &ArenaReading,
     rng: &mut R,
 ) -> SensorReadings {
-    let (mut light, mut ir) = sense_clean_with(arena, pose, heading_trig, reading);
+    let (mut light, mut ir) = sense_clean_with(arena, pose, heading_trig, axes, reading);
     for v in &mut light {
         *v = noisy(reading.noise, *v, LIGHT_NOISE, rng);
     }

@@ -1,7 +1,7 @@
 //! The physical world of one trial: an arena, the robot's pose, the bump-reversal state
 //! and the trial's RNG (MODEL.md §5). Moves the robot one robot step at a time.
 
-use parry2d_f64::na::Point2;
+use parry2d_f64::na::{Point2, Vector2};
 use rand_chacha::ChaCha8Rng;
 
 use crate::geometry::Arena;
@@ -10,7 +10,7 @@ use crate::robot::{
     integrate_from, wrap_angle, Pose, WheelSpeeds, BODY_RADIUS, REVERSE_PER_STEP, REVERSE_STEPS,
     ROBOT_STEP_SECONDS, SUB_STEPS,
 };
-use crate::sensors::{sense_with, SensorReadings};
+use crate::sensors::{sense_with, sensor_axes, SensorReadings};
 use crate::task::{sample_start, Task};
 
 /// `(sin, cos)` of `heading`: `known`'s if it was computed for these bits, else anew.
@@ -63,6 +63,9 @@ pub struct World {
     /// step ends where its last sub-step's arc ended, and sensing and the next step
     /// start there.
     trig: (u64, (f64, f64)),
+    /// The last heading sensed at (its bits) and the sensor axes there: a robot that
+    /// drives straight keeps its heading from one robot step to the next.
+    axes: (u64, [Vector2<f64>; 3]),
 }
 
 impl World {
@@ -81,6 +84,7 @@ impl World {
             rng,
             reading,
             trig: (pose.heading.to_bits(), pose.heading.sin_cos()),
+            axes: (pose.heading.to_bits(), sensor_axes(pose.heading)),
         }
     }
 
@@ -133,7 +137,12 @@ impl World {
     /// Senses at the current pose (six noise draws, §5).
     pub fn sense(&mut self) -> SensorReadings {
         let trig = self.heading_trig();
-        sense_with(&self.arena, &self.pose, trig, &self.reading, &mut self.rng)
+        let heading = self.pose.heading;
+        if self.axes.0 != heading.to_bits() {
+            self.axes = (heading.to_bits(), sensor_axes(heading));
+        }
+        let axes = &self.axes.1;
+        sense_with(&self.arena, &self.pose, trig, axes, &self.reading, &mut self.rng)
     }
 
     /// Moves one robot step (64 ms in [`SUB_STEPS`] sub-steps), applying the bump rule.
