@@ -163,6 +163,24 @@ proptest! {
     }
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 6, ..ProptestConfig::default() })]
+
+    /// Delays past 63 (100–120 hidden neurons, so almost surely a hidden → hidden synapse
+    /// 64 or more positions apart) with few synapses: at most 4 bitset words, but a ring
+    /// longer than the fixed-word step's 64 slots, so the general step.
+    #[test]
+    fn fast_equals_reference_long_delays(
+        seed in any::<u64>(),
+        synapse in synapse_type(),
+        hidden in 100usize..=120,
+        density in 0.004..=0.015f64,
+        rows in proptest::collection::vec(input_row(), 1..4),
+    ) {
+        check_same(&random_genome(seed, synapse, hidden, density), &rows)?;
+    }
+}
+
 /// §3 "reset only at the start of a trial": after reset a network behaves like a new one.
 #[test]
 fn section3_reset_restores_trial_start() {

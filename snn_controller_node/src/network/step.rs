@@ -19,7 +19,7 @@
 use super::input::{input_train, membrane_step, INPUT_TRAIN};
 use super::sum::{bit, Inputs, Neuron};
 use super::topology::Topology;
-use super::topology::{MAX_FIXED_WORDS, WINDOW};
+use super::topology::{FIXED_RING, MAX_FIXED_WORDS, WINDOW};
 use super::{BIPOLAR_START, DELTA_W, UNIPOLAR_HRS, UNIPOLAR_LRS};
 use crate::genome::{SynapseType, INPUTS, OUTPUTS};
 
@@ -42,7 +42,7 @@ pub(super) struct State {
     weight: Vec<f64>,
     signed: Vec<f64>,
     /// `ring[slot·words..]`: synapses whose presynaptic neuron spiked at step
-    /// slot (mod ring length). Holds the spikes in flight.
+    /// slot (mod the ring's slots, `Topology::ring_slots`). Holds the spikes in flight.
     ring: Vec<u64>,
     /// Synapses whose postsynaptic neuron spiked at this step / the previous step
     /// (kept for plastic networks only).
@@ -97,7 +97,7 @@ impl State {
                 .chain([0.0; WINDOW])
                 .collect(),
             weight,
-            ring: vec![0; topo.ring * words],
+            ring: vec![0; topo.ring_slots() * words],
             post_now: vec![0; words],
             post_prev: vec![0; words],
             arrivals: vec![0; words + 1],
@@ -126,7 +126,7 @@ impl State {
     }
 
     fn run_kind<const K: u8>(&mut self, topo: &Topology, steps: u32) -> ([u32; 2], u32) {
-        match topo.words {
+        match if topo.fixed() { topo.words } else { 0 } {
             1 => self.run_words::<1, K>(topo, steps),
             2 => self.run_words::<2, K>(topo, steps),
             3 => self.run_words::<3, K>(topo, steps),
@@ -187,7 +187,10 @@ impl State {
         input_spikes: u8,
     ) -> ([bool; 2], u32) {
         let words = if W == 0 { topo.words } else { W };
-        let ring_mask = topo.ring - 1;
+        // With W fixed, the ring has FIXED_RING slots: sliced to that length once, its
+        // slots' indices are within it without a check each.
+        let ring_mask = ring_slots::<W>(topo) - 1;
+        let ring_len = (ring_mask + 1) * words;
         let t = self.t;
         let now = (t as usize & ring_mask) * words;
         let prev = (t.wrapping_sub(1) as usize & ring_mask) * words;
@@ -201,7 +204,8 @@ impl State {
             // Gathered in an array of its own, which stays in registers (`fixed` is read
             // through a reference, so writes to it would be stores).
             let mut arrived = [0u64; W];
-            gather_arrivals(&mut arrived, delays, masks, &self.ring, t, ring_mask);
+            let ring = &self.ring[..ring_len];
+            gather_arrivals(&mut arrived, delays, masks, ring, t, ring_mask);
             fixed[..W].copy_from_slice(&arrived);
             &fixed
         } else {
@@ -251,7 +255,7 @@ impl State {
             }
         }
         if W > 0 {
-            self.ring[now..now + W].copy_from_slice(&sent);
+            self.ring[..ring_len][now..now + W].copy_from_slice(&sent);
             if K != CONSTANT {
                 self.post_now[..W].copy_from_slice(&post_spiked);
             }
@@ -283,7 +287,8 @@ impl State {
     #[inline(always)]
     fn unipolar<const W: usize>(&mut self, topo: &Topology, now: usize, prev: usize) -> u32 {
         let words = if W == 0 { topo.words } else { W };
-        let (pre, pre_prev) = (&self.ring[now..now + words], &self.ring[prev..prev + words]);
+        let ring = &self.ring[..ring_slots::<W>(topo) * words];
+        let (pre, pre_prev) = (&ring[now..now + words], &ring[prev..prev + words]);
         let (post, post_prev) = (&self.post_now[..words], &self.post_prev[..words]);
         let (c0, c1, lrs) = (
             &mut self.c0[..words],
@@ -330,7 +335,8 @@ impl State {
         let words = if W == 0 { topo.words } else { W };
         // Every array sliced to its length once, so that with W fixed the word loop
         // below indexes without bounds checks.
-        let (pre, pre_prev) = (&self.ring[now..now + words], &self.ring[prev..prev + words]);
+        let ring = &self.ring[..ring_slots::<W>(topo) * words];
+        let (pre, pre_prev) = (&ring[now..now + words], &ring[prev..prev + words]);
         let (post, post_prev) = (&self.post_now[..words], &self.post_prev[..words]);
         let (at_one, at_zero) = (&mut self.at_one[..words], &mut self.at_zero[..words]);
         let weights = &mut self.weight[..words * 64];
@@ -473,6 +479,17 @@ fn gather_arrivals(
         for w in 0..words {
             arrived[w] |= mask[w] & sent[w];
         }
+    }
+}
+
+/// Slots of the ring for the step with W words: [`FIXED_RING`] with W fixed (a constant,
+/// so that slot indices are seen to be in bounds), else the topology's.
+#[inline(always)]
+fn ring_slots<const W: usize>(topo: &Topology) -> usize {
+    if W > 0 {
+        FIXED_RING
+    } else {
+        topo.ring_slots()
     }
 }
 

@@ -19,6 +19,27 @@ pub(super) const WINDOW: usize = 64;
 /// 256 synapses, most of the GA's networks).
 pub(super) const MAX_FIXED_WORDS: usize = 4;
 
+/// The ring slots of a step with W fixed (a power of two: delays up to 63, so up to 64
+/// hidden neurons): a fixed length lets every slot index be shown in bounds.
+pub(super) const FIXED_RING: usize = 64;
+
+impl Topology {
+    /// Whether the step runs monomorphised for this network's word count: at most
+    /// [`MAX_FIXED_WORDS`] words and a ring of at most [`FIXED_RING`] slots.
+    pub fn fixed(&self) -> bool {
+        self.words <= MAX_FIXED_WORDS && self.ring <= FIXED_RING
+    }
+
+    /// Ring slots the step keeps: [`FIXED_RING`] when [`Topology::fixed`], else `ring`.
+    pub fn ring_slots(&self) -> usize {
+        if self.fixed() {
+            FIXED_RING
+        } else {
+            self.ring
+        }
+    }
+}
+
 /// Where neuron k's incoming synapses are in storage order: `lo..lo + len`; for
 /// len ≤ 64 their bits in a bitset are `(word, word + 1) >> offset & mask` (mask = 0
 /// without incoming synapses).
