@@ -14,7 +14,8 @@
 //! whole-word bit operations, and the unipolar counter S_c ∈ 0..3 is two bit planes;
 //! unipolar weights are read from the LRS plane, so a toggle is a bit flip. The step
 //! is monomorphised for 1–4 bitset words and per synapse type (`step`), and each
-//! neuron's input sum comes from a small cache keyed by its arrival pattern (`sum`).
+//! neuron's input sum sums only the synapses that arrived, from a small cache keyed by
+//! the arrival pattern for constant and unipolar networks (`sum`).
 //! The input neurons, which see s_k alone, are stepped ahead for the whole robot step
 //! and only until their spikes become periodic (`input`).
 //! Constant networks of at most 64 neurons run a neuron-major kernel
