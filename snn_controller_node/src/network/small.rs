@@ -19,7 +19,9 @@
 //!   terms all-ones or zero; unipolar S_c and LRS are per-post bit planes, bipolar
 //!   `at_one` / `at_zero` as in `step`.
 //! - Input sums: the ordered sum over the arrived presynaptic neurons (ascending index =
-//!   §3.1's order), from a per-post cache keyed as in `sum`.
+//!   §3.1's order), from a per-post cache keyed by the arrival pattern and the LRS bits
+//!   (unipolar) or a per-post weight version (bipolar; plastic networks run here only in
+//!   the tests that check both kernels).
 
 use super::input::{input_train, membrane_step, INPUT_TRAIN};
 use super::topology::Topology;
