@@ -34,7 +34,7 @@ pub enum Action {
 
 impl Action {
     /// §4: (high, high) → forward, (high, low) → left, (low, high) → right,
-    /// (low, low) → forward [decision].
+    /// (low, low) → forward \[decision\].
     pub fn from_outputs(high0: bool, high1: bool) -> Action {
         match (high0, high1) {
             (true, false) => Action::Left,
