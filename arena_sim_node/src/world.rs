@@ -142,7 +142,14 @@ impl World {
             self.axes = (heading.to_bits(), sensor_axes(heading));
         }
         let axes = &self.axes.1;
-        sense_with(&self.arena, &self.pose, trig, axes, &self.reading, &mut self.rng)
+        sense_with(
+            &self.arena,
+            &self.pose,
+            trig,
+            axes,
+            &self.reading,
+            &mut self.rng,
+        )
     }
 
     /// Moves one robot step (64 ms in [`SUB_STEPS`] sub-steps), applying the bump rule.

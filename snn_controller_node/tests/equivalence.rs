@@ -227,7 +227,10 @@ fn counts_only_steps_the_same_network() {
                 (last.mean_weight.to_bits(), last.lrs_synapses),
                 "{synapse} seed {seed}"
             );
-            assert_eq!(counted.robot_step(&[0.5; 6]), reported.robot_step(&[0.5; 6]));
+            assert_eq!(
+                counted.robot_step(&[0.5; 6]),
+                reported.robot_step(&[0.5; 6])
+            );
             if synapse != SynapseType::Constant {
                 assert!(changes > 0, "{synapse} seed {seed}: the weights moved");
             }
