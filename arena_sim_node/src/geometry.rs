@@ -8,9 +8,9 @@
 //! `benches/world.rs`). [`Arena::ray_distance_parry`] answers the same ray query through
 //! parry and the tests check that both agree.
 //!
-//! Each wall also keeps its direction, squared length and bounding box ([`Edge`]), so a
+//! Each wall also keeps its direction, squared length and bounding box (`Edge`), so a
 //! query first skips the walls whose box is clearly out of its reach (by more than
-//! [`SLACK`], far above any rounding): the answers are those of testing every wall,
+//! `SLACK`, far above any rounding): the answers are those of testing every wall,
 //! bit for bit (`tests/sensors.rs` checks them against a plain loop).
 
 use parry2d_f64::na::{Isometry2, Point2, Vector2};
@@ -77,12 +77,7 @@ impl Edge {
     /// ([`Wall::closest_point`]).
     #[inline(always)]
     fn nearest(&self, p: Point2<f64>) -> (f64, Point2<f64>) {
-        let s = if self.len2 > 0.0 {
-            ((p - self.a).dot(&self.e) / self.len2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let c = self.a + self.e * s;
+        let c = segment_point_nearest(self.a, self.e, self.len2, p);
         ((p - c).norm_squared(), c)
     }
 
@@ -104,13 +99,7 @@ impl Wall {
     #[inline]
     pub fn closest_point(&self, p: Point2<f64>) -> Point2<f64> {
         let e = self.b - self.a;
-        let len2 = e.norm_squared();
-        let s = if len2 > 0.0 {
-            ((p - self.a).dot(&e) / len2).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        self.a + e * s
+        segment_point_nearest(self.a, e, e.norm_squared(), p)
     }
 
     /// Where the line `o + t·d` meets this wall: `(t, s)` with `s ∈ [0, 1]` along the wall,
@@ -119,6 +108,22 @@ impl Wall {
     pub fn intersect(&self, o: Point2<f64>, d: Vector2<f64>) -> Option<f64> {
         line_hit(self.a, self.b - self.a, o, d)
     }
+}
+
+/// The point of the wall from `a` along `e` (squared length `len2`) nearest to `p`.
+#[inline(always)]
+fn segment_point_nearest(
+    a: Point2<f64>,
+    e: Vector2<f64>,
+    len2: f64,
+    p: Point2<f64>,
+) -> Point2<f64> {
+    let s = if len2 > 0.0 {
+        ((p - a).dot(&e) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    a + e * s
 }
 
 /// Where the line `o + t·d` meets the wall from `a` along `e`: `t`, if it meets it at

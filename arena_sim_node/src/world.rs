@@ -13,7 +13,8 @@ use crate::robot::{
 use crate::sensors::{sense_with, sensor_axes, SensorReadings};
 use crate::task::{sample_start, Task};
 
-/// `(sin, cos)` of `heading`: `known`'s if it was computed for these bits, else anew.
+/// `(sin, cos)` of `heading`: `trig` if `bits` are the heading's (it was computed for
+/// them), else anew.
 fn sin_cos_reusing(heading: f64, (bits, trig): (u64, (f64, f64))) -> (f64, f64) {
     match bits == heading.to_bits() {
         true => trig,

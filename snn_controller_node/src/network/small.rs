@@ -420,8 +420,8 @@ impl State {
     }
 }
 
-/// §3.2–§3.3 for one neuron with input `current`; all ones if it spiked, else 0 (as
-/// `step::update`; the clamp is `f64::max` bit for bit since m is never −0.0).
+/// §3.2–§3.3 for one neuron with input `current` ([`membrane_step`]); all ones if it
+/// spiked, else 0.
 #[inline(always)]
 fn update(m: &mut f64, current: f64) -> u64 {
     mask(u64::from(membrane_step(m, current)))
