@@ -181,6 +181,22 @@ proptest! {
     }
 }
 
+/// Unipolar neurons whose input sums do not fit the cache's one-word key (more than 32
+/// incoming synapses, so summed uncached) next to ones that do, on both sides of the
+/// 64-synapse window, with inputs that make the LRS toggle: every reading equals the
+/// reference's.
+#[test]
+fn unipolar_neurons_past_the_cache_key_sum_as_the_reference() {
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    for (hidden, density) in [(28, 0.95), (40, 0.9)] {
+        let g = random_genome(hidden as u64, SynapseType::Unipolar, hidden, density);
+        let rows: Vec<[f64; 6]> = (0..12)
+            .map(|_| std::array::from_fn(|_| rng.random()))
+            .collect();
+        check_same(&g, &rows).unwrap_or_else(|e| panic!("H = {hidden}: {e}"));
+    }
+}
+
 /// §3 "reset only at the start of a trial": after reset a network behaves like a new one.
 #[test]
 fn section3_reset_restores_trial_start() {

@@ -8,24 +8,29 @@
 //! weights the sum depends on the arrival pattern only, so it can be cached; unipolar
 //! weights are one of two values chosen by the LRS bit, so there the key is the arrival
 //! pattern plus the LRS bits of the synapses that arrived, and a toggle needs no
-//! invalidation. Bipolar sums are not cached: a bipolar post's weights move at nearly
+//! invalidation. Both fit one word: the arrival bits of a neuron's (at most 64) synapses,
+//! and for unipolar neurons of at most [`KEYED_UNIPOLAR`] synapses the LRS bits above them;
+//! a unipolar neuron with more (only with H > 24) sums uncached. Bipolar sums are not cached: a bipolar post's weights move at nearly
 //! every step in trials, so a cache keyed with a weight version hit only 31–39 % of
 //! lookups and cost more than it saved (docs/model-notes/network.md, part 10).
 
 use super::topology::{InSpan, MAX_FIXED_WORDS, WINDOW};
 
 /// Entries of a neuron's input-sum cache (a power of two; 128 since issue 10 part 5:
-/// unipolar sums miss less than with 64, at 3 KB per neuron).
+/// unipolar sums miss less than with 64, at 2 KB per neuron).
 const CACHE: usize = 128;
 /// The cache index: the top log2(CACHE) bits of the key's hash.
 const INDEX_SHIFT: u32 = 64 - CACHE.trailing_zeros();
+/// The most incoming synapses of a unipolar neuron whose sums are cached: its key holds
+/// the arrival bits in the low half and their LRS bits in the high half of one word.
+pub(super) const KEYED_UNIPOLAR: usize = 32;
 
-/// One cached input sum: key (arrival bits over a neuron's incoming synapses, and the
-/// LRS bits of those (unipolar) or 0 (constant)) and its sum. Key (0, _) never enters:
-/// it means empty.
+/// One cached input sum: key (arrival bits over a neuron's incoming synapses, and for
+/// unipolar neurons the LRS bits of those, shifted up by [`KEYED_UNIPOLAR`]) and its sum.
+/// Key 0 never enters (a lookup has an arrival): it means empty.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Entry {
-    key: (u64, u64),
+    key: u64,
     sum: f64,
 }
 
@@ -45,10 +50,7 @@ pub(super) struct Neuron {
     cache: [Entry; CACHE],
 }
 
-const EMPTY: Entry = Entry {
-    key: (0, 0),
-    sum: 0.0,
-};
+const EMPTY: Entry = Entry { key: 0, sum: 0.0 };
 
 impl Neuron {
     /// Trial start: m = 0, never spiked, empty cache.
@@ -126,8 +128,9 @@ impl Inputs<'_> {
     #[inline(always)]
     pub fn current(&self, unipolar: bool, cached: bool, span: &InSpan, n: &mut Neuron) -> f64 {
         let (lo, len) = (span.lo as usize, span.len as usize);
-        if len > 64 {
-            return self.wide(unipolar, lo, len);
+        // One bound for both: a unipolar key holds at most KEYED_UNIPOLAR synapses.
+        if len > if unipolar { KEYED_UNIPOLAR } else { 64 } {
+            return self.uncached(unipolar, span, n);
         }
         let bits = extract(self.arrivals, span, self.fixed);
         if bits == 0 {
@@ -137,26 +140,50 @@ impl Inputs<'_> {
             return self.signed_sum(lo, bits);
         }
         let lrs = if unipolar { n.lrs & bits } else { 0 };
-        let key = (bits, lrs);
-        let hash = (bits ^ key.1.rotate_left(32)).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        let key = bits | lrs << KEYED_UNIPOLAR;
         // The top bits of the product depend on every bit of the key (as in `small`).
+        let hash = key.wrapping_mul(0x9E37_79B9_7F4A_7C15);
         let entry = &mut n.cache[(hash >> INDEX_SHIFT) as usize % CACHE];
         if entry.key == key {
             return entry.sum;
         }
         let current = if unipolar {
-            let states: &[[f64; 2]; WINDOW] = window(self.states, lo);
-            let (mut current, mut arrived) = (0.0, bits);
-            while arrived != 0 {
-                let i = arrived.trailing_zeros() as usize % WINDOW;
-                current += states[i][(lrs >> i & 1) as usize];
-                arrived &= arrived - 1;
-            }
-            current
+            self.states_sum(lo, bits, lrs)
         } else {
             self.signed_sum(lo, bits)
         };
         *entry = Entry { key, sum: current };
+        current
+    }
+
+    /// I_k of a neuron whose key would not fit a word: a unipolar one of more than
+    /// [`KEYED_UNIPOLAR`] synapses, or any of more than 64.
+    #[cold]
+    #[inline(never)]
+    fn uncached(&self, unipolar: bool, span: &InSpan, n: &Neuron) -> f64 {
+        let (lo, len) = (span.lo as usize, span.len as usize);
+        if len > 64 {
+            return self.wide(unipolar, lo, len);
+        }
+        let bits = extract(self.arrivals, span, self.fixed);
+        if unipolar {
+            self.states_sum(lo, bits, n.lrs & bits)
+        } else {
+            self.signed_sum(lo, bits)
+        }
+    }
+
+    /// Σ unipolar signed weight (HRS or LRS as `lrs` says) over the arrived synapses
+    /// `bits` (from the neuron's first, `lo`), in ascending order from 0.0.
+    #[inline(always)]
+    fn states_sum(&self, lo: usize, bits: u64, lrs: u64) -> f64 {
+        let states: &[[f64; 2]; WINDOW] = window(self.states, lo);
+        let (mut current, mut arrived) = (0.0, bits);
+        while arrived != 0 {
+            let i = arrived.trailing_zeros() as usize % WINDOW;
+            current += states[i][(lrs >> i & 1) as usize];
+            arrived &= arrived - 1;
+        }
         current
     }
 
