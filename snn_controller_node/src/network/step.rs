@@ -17,7 +17,7 @@
 //! 64-entry window with no bounds check.
 
 use super::input::{input_train, membrane_step, INPUT_TRAIN};
-use super::sum::{bit, Inputs, Neuron};
+use super::sum::{bit, key_fits, Inputs, Neuron};
 use super::topology::Topology;
 use super::topology::{FIXED_RING, MAX_FIXED_WORDS, WINDOW};
 use super::{BIPOLAR_START, DELTA_W, UNIPOLAR_HRS, UNIPOLAR_LRS};
@@ -126,7 +126,10 @@ impl State {
     }
 
     fn run_kind<const K: u8>(&mut self, topo: &Topology, steps: u32) -> ([u32; 2], u32) {
-        match if topo.fixed() { topo.words } else { 0 } {
+        // With W fixed the step does not check each neuron's span against its sum's key
+        // (`Inputs::fixed`): networks with a neuron too wide for it take the general step.
+        let fixed = topo.fixed() && key_fits(K == UNIPOLAR, topo.widest);
+        match if fixed { topo.words } else { 0 } {
             1 => self.run_words::<1, K>(topo, steps),
             2 => self.run_words::<2, K>(topo, steps),
             3 => self.run_words::<3, K>(topo, steps),

@@ -25,6 +25,13 @@ const INDEX_SHIFT: u32 = 64 - CACHE.trailing_zeros();
 /// the arrival bits in the low half and their LRS bits in the high half of one word.
 pub(super) const KEYED_UNIPOLAR: usize = 32;
 
+/// Whether the sums of a neuron of `len` incoming synapses take the one-word key (and
+/// the 64-bit arrival window): a unipolar key holds at most [`KEYED_UNIPOLAR`] synapses.
+#[inline(always)]
+pub(super) fn key_fits(unipolar: bool, len: usize) -> bool {
+    len <= if unipolar { KEYED_UNIPOLAR } else { 64 }
+}
+
 /// One cached input sum: key (arrival bits over a neuron's incoming synapses, and for
 /// unipolar neurons the LRS bits of those, shifted up by [`KEYED_UNIPOLAR`]) and its sum.
 /// Key 0 never enters (a lookup has an arrival): it means empty.
@@ -113,8 +120,9 @@ pub(super) fn bit(bits: &[u64], s: usize) -> bool {
 /// weights (unipolar), all in storage order and padded by [`WINDOW`] entries.
 pub(super) struct Inputs<'a> {
     pub arrivals: &'a [u64],
-    /// The step's word count W is fixed (≤ [`MAX_FIXED_WORDS`]), and `arrivals` has
-    /// MAX_FIXED_WORDS + 1 words.
+    /// The step's word count W is fixed (≤ [`MAX_FIXED_WORDS`]), `arrivals` has
+    /// MAX_FIXED_WORDS + 1 words, and every neuron's sum fits its one-word key (the step
+    /// takes W fixed only then, see [`key_fits`]).
     pub fixed: bool,
     pub lrs: &'a [u64],
     pub signed: &'a [f64],
@@ -128,8 +136,7 @@ impl Inputs<'_> {
     #[inline(always)]
     pub fn current(&self, unipolar: bool, cached: bool, span: &InSpan, n: &mut Neuron) -> f64 {
         let (lo, len) = (span.lo as usize, span.len as usize);
-        // One bound for both: a unipolar key holds at most KEYED_UNIPOLAR synapses.
-        if len > if unipolar { KEYED_UNIPOLAR } else { 64 } {
+        if !self.fixed && !key_fits(unipolar, len) {
             return self.uncached(unipolar, span, n);
         }
         let bits = extract(self.arrivals, span, self.fixed);

@@ -73,6 +73,8 @@ pub(super) struct Topology {
     pub sign_post: Vec<(f64, u32)>,
     /// Per neuron, its incoming synapses.
     pub spans: Vec<InSpan>,
+    /// The most incoming synapses of any neuron.
+    pub widest: usize,
     /// `out[k·words..]`: the synapses whose presynaptic neuron is k.
     pub out: Vec<u64>,
     /// `input_out[mask·words..]` for each of the 64 sets `mask` of input neurons (bit
@@ -202,6 +204,7 @@ impl Topology {
                 .collect(),
             sign,
             genome_weight: syn.iter().map(|s| s.3).collect(),
+            widest: spans.iter().map(|s| s.len as usize).max().unwrap_or(0),
             spans,
             out,
             input_out,
