@@ -143,257 +143,48 @@ impl State {
         topo: &Topology,
         steps: u32,
     ) -> ([u32; 2], u32) {
+        let words = if W == 0 { topo.words } else { W };
+        let (input_neurons, neurons) = self.neurons.split_at_mut(INPUTS);
+        let mut run = Run::<W, K> {
+            topo,
+            t: self.t,
+            neurons,
+            ring: &mut self.ring[..ring_slots::<W>(topo) * words],
+            post_now: &mut self.post_now[..words],
+            post_prev: &mut self.post_prev[..words],
+            arrivals: &mut self.arrivals,
+            c0: &mut self.c0[..words],
+            c1: &mut self.c1[..words],
+            lrs: &mut self.lrs,
+            at_one: &mut self.at_one[..words],
+            at_zero: &mut self.at_zero[..words],
+            weight: &mut self.weight,
+            signed: &mut self.signed,
+        };
         let (mut spikes, mut changes) = ([0u32; 2], 0);
         let mut done = 0;
         while done < steps {
             let chunk = (steps - done).min(INPUT_TRAIN as u32) as usize;
-            let trains = self.input_trains(chunk);
+            let trains = input_trains(input_neurons, &self.inputs, run.t, chunk);
             for &input_spikes in &trains[..chunk] {
-                let (s, c) = self.step::<W, K>(topo, input_spikes);
+                let (s, c) = run.step(input_spikes);
                 spikes[0] += u32::from(s[0]);
                 spikes[1] += u32::from(s[1]);
                 changes += c;
             }
             done += chunk as u32;
         }
+        let ran = run.t - self.t;
+        self.t = run.t;
+        // Each step swapped the run's two post planes (see `Run::step`): after an odd
+        // number of steps the one the last step wrote is `self.post_now`'s.
+        if K != CONSTANT && ran % 2 == 1 {
+            std::mem::swap(&mut self.post_now, &mut self.post_prev);
+        }
         if changes > 0 {
             self.stats = None;
         }
         (spikes, changes)
-    }
-
-    /// §3.1–§3.3 of the input neurons for the next `steps` (≤ [`INPUT_TRAIN`]) processing
-    /// steps, ahead of the others (see `input`). Element r holds the inputs that spike
-    /// at step t + r (bit k: input k).
-    fn input_trains(&mut self, steps: usize) -> [u8; INPUT_TRAIN] {
-        let mut trains = [0u8; INPUT_TRAIN];
-        let t = self.t;
-        for (k, (n, &s_k)) in self.neurons[..INPUTS]
-            .iter_mut()
-            .zip(&self.inputs)
-            .enumerate()
-        {
-            if let Some(last) = input_train(&mut n.m, s_k, steps, 1 << k, &mut trains) {
-                n.last_spike = t + last as u64;
-            }
-        }
-        trains
-    }
-
-    /// One processing step, §3.1–§3.6 in order, with the input neurons already
-    /// updated (`input_spikes`: those that spike now, see [`State::input_trains`]).
-    /// Returns whether o0, o1 spiked and the number of weight changes.
-    #[inline(always)]
-    fn step<const W: usize, const K: u8>(
-        &mut self,
-        topo: &Topology,
-        input_spikes: u8,
-    ) -> ([bool; 2], u32) {
-        let words = if W == 0 { topo.words } else { W };
-        // With W fixed, the ring has FIXED_RING slots: sliced to that length once, its
-        // slots' indices are within it without a check each.
-        let ring_mask = ring_slots::<W>(topo) - 1;
-        let ring_len = (ring_mask + 1) * words;
-        let t = self.t;
-        let now = (t as usize & ring_mask) * words;
-        let prev = (t.wrapping_sub(1) as usize & ring_mask) * words;
-
-        // §3.1 Input: spikes sent at t − d arrive now. With W fixed they are gathered in
-        // registers, in an array of a fixed length that every neuron's two words are
-        // within (so that reading them needs no bounds check, see `sum::extract`).
-        let (delays, masks) = (&topo.delays[..], &topo.delay_masks[..]);
-        let mut fixed = [0u64; MAX_FIXED_WORDS + 1];
-        let arrivals: &[u64] = if W > 0 {
-            // Gathered in an array of its own, which stays in registers (`fixed` is read
-            // through a reference, so writes to it would be stores).
-            let mut arrived = [0u64; W];
-            let ring = &self.ring[..ring_len];
-            gather_arrivals(&mut arrived, delays, masks, ring, t, ring_mask);
-            fixed[..W].copy_from_slice(&arrived);
-            &fixed
-        } else {
-            let arrived = &mut self.arrivals[..words];
-            arrived.fill(0);
-            gather_arrivals(arrived, delays, masks, &self.ring, t, ring_mask);
-            &self.arrivals
-        };
-
-        // §3.1–§3.4 per neuron: input, membrane, spike, send. The input neurons are
-        // done: their spikes are sent by one table row. With W fixed, the spikes sent
-        // now and the synapses whose post spiked now are gathered in registers (`sent`,
-        // `post_spiked`) and stored once below; else in place.
-        let (mut sent, mut post_spiked) = ([0u64; W], [0u64; W]);
-        let (slot, post_now): (&mut [u64], &mut [u64]) = if W > 0 {
-            (&mut sent, &mut post_spiked)
-        } else {
-            let post_now = &mut self.post_now[..words];
-            post_now.fill(0);
-            (&mut self.ring[now..now + words], post_now)
-        };
-        let sent_by_inputs = usize::from(input_spikes) * words;
-        slot.copy_from_slice(&topo.input_out[sent_by_inputs..sent_by_inputs + words]);
-        let neurons = &mut self.neurons[INPUTS..];
-        let out = &topo.out[INPUTS * words..];
-        let inputs = Inputs {
-            arrivals,
-            fixed: W > 0,
-            lrs: &self.lrs,
-            signed: &self.signed,
-            states: &topo.signed_states,
-        };
-        let wiring = topo.spans[INPUTS..]
-            .iter()
-            .zip(out.chunks_exact(words))
-            .zip(topo.inc[INPUTS * words..].chunks_exact(words));
-        for (n, ((span, out), inc)) in neurons.iter_mut().zip(wiring) {
-            let current = inputs.current(K == UNIPOLAR, K != BIPOLAR, span, n);
-            let spiked = update(n, current, t);
-            for w in 0..words {
-                slot[w] |= out[w] & spiked;
-            }
-            if K != CONSTANT {
-                for w in 0..words {
-                    post_now[w] |= inc[w] & spiked;
-                }
-            }
-        }
-        if W > 0 {
-            self.ring[..ring_len][now..now + W].copy_from_slice(&sent);
-            if K != CONSTANT {
-                self.post_now[..W].copy_from_slice(&post_spiked);
-            }
-        }
-        let first_output = topo.neurons - OUTPUTS;
-        let output_spiked = [
-            self.neurons[first_output].last_spike == t,
-            self.neurons[first_output + 1].last_spike == t,
-        ];
-
-        // §3.5 Plasticity.
-        let changes = match K {
-            UNIPOLAR => self.unipolar::<W>(topo, now, prev),
-            BIPOLAR => self.bipolar::<W>(topo, now, prev),
-            _ => 0,
-        };
-
-        // §3.6 Decay: LS = 3 now becomes "spiked at the previous step".
-        if K != CONSTANT {
-            std::mem::swap(&mut self.post_now, &mut self.post_prev);
-        }
-        self.t += 1;
-        (output_spiked, changes)
-    }
-
-    /// §3.5 unipolar: S_c + 1 on coincidence, else max(S_c − 1, 0); at S_n = 4 toggle
-    /// 0.9 ↔ 0.1 and S_c ← 0. S_c = c0 + 2·c1 as bit planes. Coincidence LS_i + LS_j >
-    /// 4 ⇔ both spiked at t or t − 1 and at least one at t.
-    #[inline(always)]
-    fn unipolar<const W: usize>(&mut self, topo: &Topology, now: usize, prev: usize) -> u32 {
-        let words = if W == 0 { topo.words } else { W };
-        let ring = &self.ring[..ring_slots::<W>(topo) * words];
-        let (pre, pre_prev) = (&ring[now..now + words], &ring[prev..prev + words]);
-        let (post, post_prev) = (&self.post_now[..words], &self.post_prev[..words]);
-        let (c0, c1, lrs) = (
-            &mut self.c0[..words],
-            &mut self.c1[..words],
-            &mut self.lrs[..words],
-        );
-        let sign_posts = &topo.sign_post[..words * 64];
-        let mut changes = 0;
-        for w in 0..words {
-            let c = (pre[w] | pre_prev[w]) & (post[w] | post_prev[w]) & (pre[w] | post[w]);
-            let (b0, b1) = (c0[w], c1[w]);
-            let toggle = c & b0 & b1;
-            c0[w] = !b0 & (c | b1);
-            c1[w] = (c & (b1 ^ b0)) | (!c & b1 & b0);
-            lrs[w] ^= toggle;
-            // The postsynaptic neurons' copies of their LRS bits follow each toggle,
-            // and each is counted here (baseline x86-64 has no POPCNT).
-            let base = w * 64;
-            let sign_post: &[(f64, u32); 64] = sign_posts[base..base + 64]
-                .try_into()
-                .expect("sign_post is padded to whole words");
-            let mut bits = toggle;
-            while bits != 0 {
-                let i = bits.trailing_zeros() as usize % 64;
-                let k = sign_post[i].1 as usize;
-                if let (Some(n), Some(span)) = (self.neurons.get_mut(k), topo.spans.get(k)) {
-                    n.toggle_lrs(base + i - span.lo as usize);
-                }
-                changes += 1;
-                bits &= bits - 1;
-            }
-        }
-        changes
-    }
-
-    /// §3.5 bipolar: on coincidence, +Δw if LS_j > LS_i (post spiked now, pre the step
-    /// before), −Δw if LS_i > LS_j, none if equal; clamp to [0, 1]. A step changes w
-    /// unless it is clamped back to where it was, which happens exactly at w = 1 (+Δw)
-    /// and w = 0 (−Δw): those synapses are masked out by `at_one` / `at_zero`, so every
-    /// step that is taken is a change. Per-synapse arrays are padded to whole words, so
-    /// a bit indexes a 64-entry window without a bounds check.
-    #[inline(always)]
-    fn bipolar<const W: usize>(&mut self, topo: &Topology, now: usize, prev: usize) -> u32 {
-        let words = if W == 0 { topo.words } else { W };
-        // Every array sliced to its length once, so that with W fixed the word loop
-        // below indexes without bounds checks.
-        let ring = &self.ring[..ring_slots::<W>(topo) * words];
-        let (pre, pre_prev) = (&ring[now..now + words], &ring[prev..prev + words]);
-        let (post, post_prev) = (&self.post_now[..words], &self.post_prev[..words]);
-        let (at_one, at_zero) = (&mut self.at_one[..words], &mut self.at_zero[..words]);
-        let weights = &mut self.weight[..words * 64];
-        let signeds = &mut self.signed[..words * 64];
-        let sign_posts = &topo.sign_post[..words * 64];
-        let mut changes = 0;
-        for w in 0..words {
-            let c = (pre[w] | pre_prev[w]) & (post[w] | post_prev[w]) & (pre[w] | post[w]);
-            let up = c & post[w] & !pre[w] & !at_one[w];
-            let down = c & pre[w] & !post[w] & !at_zero[w];
-            // A step leaves 0 (up) or 1 (down); reaching 1 or 0 is marked below.
-            at_zero[w] &= !up;
-            at_one[w] &= !down;
-            let base = w * 64;
-            let weight = window_mut(weights, base);
-            let signed = window_mut(signeds, base);
-            let sign_post: &[(f64, u32); 64] = sign_posts[base..base + 64]
-                .try_into()
-                .expect("sign_post is padded to whole words");
-            for (mut bits, up) in [(up, true), (down, false)] {
-                while bits != 0 {
-                    let i = bits.trailing_zeros() as usize % 64;
-                    // clamp(w ± Δw, 0, 1) with one bound: w + Δw > 0, w − Δw < 1.
-                    let new = if up {
-                        let x = weight[i] + DELTA_W;
-                        if x < 1.0 {
-                            x
-                        } else {
-                            1.0
-                        }
-                    } else {
-                        let x = weight[i] - DELTA_W;
-                        if x > 0.0 {
-                            x
-                        } else {
-                            0.0
-                        }
-                    };
-                    if up && new == 1.0 {
-                        at_one[w] |= 1 << i;
-                    }
-                    if !up && new == 0.0 {
-                        at_zero[w] |= 1 << i;
-                    }
-                    weight[i] = new;
-                    signed[i] = sign_post[i].0 * new;
-                    // Every visited bit is a change: counted here, not by a popcount
-                    // (baseline x86-64 has no POPCNT; `count_ones` is ≈ 15 instructions).
-                    changes += 1;
-                    bits &= bits - 1;
-                }
-            }
-        }
-        changes
     }
 
     /// Weight of synapse `s` now.
@@ -451,6 +242,257 @@ impl State {
     /// Unipolar S_c of synapse `s` (0 for the other types).
     pub fn counter(&self, s: usize) -> u8 {
         u8::from(bit(&self.c0, s)) + 2 * u8::from(bit(&self.c1, s))
+    }
+}
+
+/// §3.1–§3.3 of the input neurons for the next `steps` (≤ [`INPUT_TRAIN`]) processing
+/// steps from step `t`, ahead of the others (see `input`). Element r holds the inputs that
+/// spike at step t + r (bit k: input k).
+fn input_trains(
+    input_neurons: &mut [Neuron],
+    inputs: &[f64; INPUTS],
+    t: u64,
+    steps: usize,
+) -> [u8; INPUT_TRAIN] {
+    let mut trains = [0u8; INPUT_TRAIN];
+    for (k, (n, &s_k)) in input_neurons.iter_mut().zip(inputs).enumerate() {
+        if let Some(last) = input_train(&mut n.m, s_k, steps, 1 << k, &mut trains) {
+            n.last_spike = t + last as u64;
+        }
+    }
+    trains
+}
+
+/// A run of processing steps: the state's arrays, each borrowed and sliced to its length
+/// once per run (so that with W fixed the steps index them without a bounds check or a
+/// reload), and the step count `t`, written back when the run ends.
+struct Run<'a, const W: usize, const K: u8> {
+    topo: &'a Topology,
+    t: u64,
+    /// The hidden and output neurons (the input neurons' trains are computed ahead).
+    neurons: &'a mut [Neuron],
+    ring: &'a mut [u64],
+    /// The post planes of this step and the previous one (see [`State`]); each step
+    /// swaps the two references.
+    post_now: &'a mut [u64],
+    post_prev: &'a mut [u64],
+    arrivals: &'a mut [u64],
+    c0: &'a mut [u64],
+    c1: &'a mut [u64],
+    /// The whole LRS plane, padded by one word (`Inputs::lrs`).
+    lrs: &'a mut [u64],
+    at_one: &'a mut [u64],
+    at_zero: &'a mut [u64],
+    weight: &'a mut [f64],
+    signed: &'a mut [f64],
+}
+
+impl<const W: usize, const K: u8> Run<'_, W, K> {
+    /// One processing step, §3.1–§3.6 in order, with the input neurons already
+    /// updated (`input_spikes`: those that spike now, see [`input_trains`]).
+    /// Returns whether o0, o1 spiked and the number of weight changes.
+    #[inline(always)]
+    fn step(&mut self, input_spikes: u8) -> ([bool; 2], u32) {
+        let topo = self.topo;
+        let words = if W == 0 { topo.words } else { W };
+        let ring_mask = ring_slots::<W>(topo) - 1;
+        let t = self.t;
+        let now = (t as usize & ring_mask) * words;
+        let prev = (t.wrapping_sub(1) as usize & ring_mask) * words;
+
+        // §3.1 Input: spikes sent at t − d arrive now. With W fixed they are gathered in
+        // registers, in an array of a fixed length that every neuron's two words are
+        // within (so that reading them needs no bounds check, see `sum::extract`).
+        let (delays, masks) = (&topo.delays[..], &topo.delay_masks[..]);
+        let mut fixed = [0u64; MAX_FIXED_WORDS + 1];
+        let arrivals: &[u64] = if W > 0 {
+            // Gathered in an array of its own, which stays in registers (`fixed` is read
+            // through a reference, so writes to it would be stores).
+            let mut arrived = [0u64; W];
+            gather_arrivals(&mut arrived, delays, masks, self.ring, t, ring_mask);
+            fixed[..W].copy_from_slice(&arrived);
+            &fixed
+        } else {
+            let arrived = &mut self.arrivals[..words];
+            arrived.fill(0);
+            gather_arrivals(arrived, delays, masks, self.ring, t, ring_mask);
+            self.arrivals
+        };
+
+        // §3.1–§3.4 per neuron: input, membrane, spike, send. The input neurons are
+        // done: their spikes are sent by one table row. With W fixed, the spikes sent
+        // now and the synapses whose post spiked now are gathered in registers (`sent`,
+        // `post_spiked`) and stored once below; else in place.
+        let (mut sent, mut post_spiked) = ([0u64; W], [0u64; W]);
+        let (slot, post_now): (&mut [u64], &mut [u64]) = if W > 0 {
+            (&mut sent, &mut post_spiked)
+        } else {
+            self.post_now.fill(0);
+            (&mut self.ring[now..now + words], &mut *self.post_now)
+        };
+        let sent_by_inputs = usize::from(input_spikes) * words;
+        slot.copy_from_slice(&topo.input_out[sent_by_inputs..sent_by_inputs + words]);
+        let out = &topo.out[INPUTS * words..];
+        let inputs = Inputs {
+            arrivals,
+            fixed: W > 0,
+            lrs: self.lrs,
+            signed: self.signed,
+            states: &topo.signed_states,
+        };
+        let wiring = topo.spans[INPUTS..]
+            .iter()
+            .zip(out.chunks_exact(words))
+            .zip(topo.inc[INPUTS * words..].chunks_exact(words));
+        for (n, ((span, out), inc)) in self.neurons.iter_mut().zip(wiring) {
+            let current = inputs.current(K == UNIPOLAR, K != BIPOLAR, span, n);
+            let spiked = update(n, current, t);
+            for w in 0..words {
+                slot[w] |= out[w] & spiked;
+            }
+            if K != CONSTANT {
+                for w in 0..words {
+                    post_now[w] |= inc[w] & spiked;
+                }
+            }
+        }
+        if W > 0 {
+            self.ring[now..now + W].copy_from_slice(&sent);
+            if K != CONSTANT {
+                self.post_now[..W].copy_from_slice(&post_spiked);
+            }
+        }
+        let first_output = topo.neurons - OUTPUTS - INPUTS;
+        let output_spiked = [
+            self.neurons[first_output].last_spike == t,
+            self.neurons[first_output + 1].last_spike == t,
+        ];
+
+        // §3.5 Plasticity.
+        let changes = match K {
+            UNIPOLAR => self.unipolar(now, prev),
+            BIPOLAR => self.bipolar(now, prev),
+            _ => 0,
+        };
+
+        // §3.6 Decay: LS = 3 now becomes "spiked at the previous step".
+        if K != CONSTANT {
+            std::mem::swap(&mut self.post_now, &mut self.post_prev);
+        }
+        self.t += 1;
+        (output_spiked, changes)
+    }
+
+    /// §3.5 unipolar: S_c + 1 on coincidence, else max(S_c − 1, 0); at S_n = 4 toggle
+    /// 0.9 ↔ 0.1 and S_c ← 0. S_c = c0 + 2·c1 as bit planes. Coincidence LS_i + LS_j >
+    /// 4 ⇔ both spiked at t or t − 1 and at least one at t.
+    #[inline(always)]
+    fn unipolar(&mut self, now: usize, prev: usize) -> u32 {
+        let topo = self.topo;
+        let words = if W == 0 { topo.words } else { W };
+        let (pre, pre_prev) = (&self.ring[now..now + words], &self.ring[prev..prev + words]);
+        let (post, post_prev) = (&self.post_now[..words], &self.post_prev[..words]);
+        let (c0, c1, lrs) = (
+            &mut self.c0[..words],
+            &mut self.c1[..words],
+            &mut self.lrs[..words],
+        );
+        let sign_posts = &topo.sign_post[..words * 64];
+        let mut changes = 0;
+        for w in 0..words {
+            let c = (pre[w] | pre_prev[w]) & (post[w] | post_prev[w]) & (pre[w] | post[w]);
+            let (b0, b1) = (c0[w], c1[w]);
+            let toggle = c & b0 & b1;
+            c0[w] = !b0 & (c | b1);
+            c1[w] = (c & (b1 ^ b0)) | (!c & b1 & b0);
+            lrs[w] ^= toggle;
+            // The postsynaptic neurons' copies of their LRS bits follow each toggle,
+            // and each is counted here (baseline x86-64 has no POPCNT).
+            let base = w * 64;
+            let sign_post: &[(f64, u32); 64] = sign_posts[base..base + 64]
+                .try_into()
+                .expect("sign_post is padded to whole words");
+            let mut bits = toggle;
+            while bits != 0 {
+                let i = bits.trailing_zeros() as usize % 64;
+                let k = sign_post[i].1 as usize;
+                // (A post is never an input neuron.)
+                let n = self.neurons.get_mut(k.wrapping_sub(INPUTS));
+                if let (Some(n), Some(span)) = (n, topo.spans.get(k)) {
+                    n.toggle_lrs(base + i - span.lo as usize);
+                }
+                changes += 1;
+                bits &= bits - 1;
+            }
+        }
+        changes
+    }
+
+    /// §3.5 bipolar: on coincidence, +Δw if LS_j > LS_i (post spiked now, pre the step
+    /// before), −Δw if LS_i > LS_j, none if equal; clamp to [0, 1]. A step changes w
+    /// unless it is clamped back to where it was, which happens exactly at w = 1 (+Δw)
+    /// and w = 0 (−Δw): those synapses are masked out by `at_one` / `at_zero`, so every
+    /// step that is taken is a change. Per-synapse arrays are padded to whole words, so
+    /// a bit indexes a 64-entry window without a bounds check.
+    #[inline(always)]
+    fn bipolar(&mut self, now: usize, prev: usize) -> u32 {
+        let topo = self.topo;
+        let words = if W == 0 { topo.words } else { W };
+        let (pre, pre_prev) = (&self.ring[now..now + words], &self.ring[prev..prev + words]);
+        let (post, post_prev) = (&self.post_now[..words], &self.post_prev[..words]);
+        let (at_one, at_zero) = (&mut self.at_one[..words], &mut self.at_zero[..words]);
+        let weights = &mut self.weight[..words * 64];
+        let signeds = &mut self.signed[..words * 64];
+        let sign_posts = &topo.sign_post[..words * 64];
+        let mut changes = 0;
+        for w in 0..words {
+            let c = (pre[w] | pre_prev[w]) & (post[w] | post_prev[w]) & (pre[w] | post[w]);
+            let up = c & post[w] & !pre[w] & !at_one[w];
+            let down = c & pre[w] & !post[w] & !at_zero[w];
+            // A step leaves 0 (up) or 1 (down); reaching 1 or 0 is marked below.
+            at_zero[w] &= !up;
+            at_one[w] &= !down;
+            let base = w * 64;
+            let weight = window_mut(weights, base);
+            let signed = window_mut(signeds, base);
+            let sign_post: &[(f64, u32); 64] = sign_posts[base..base + 64]
+                .try_into()
+                .expect("sign_post is padded to whole words");
+            for (mut bits, up) in [(up, true), (down, false)] {
+                while bits != 0 {
+                    let i = bits.trailing_zeros() as usize % 64;
+                    // clamp(w ± Δw, 0, 1) with one bound: w + Δw > 0, w − Δw < 1.
+                    let new = if up {
+                        let x = weight[i] + DELTA_W;
+                        if x < 1.0 {
+                            x
+                        } else {
+                            1.0
+                        }
+                    } else {
+                        let x = weight[i] - DELTA_W;
+                        if x > 0.0 {
+                            x
+                        } else {
+                            0.0
+                        }
+                    };
+                    if up && new == 1.0 {
+                        at_one[w] |= 1 << i;
+                    }
+                    if !up && new == 0.0 {
+                        at_zero[w] |= 1 << i;
+                    }
+                    weight[i] = new;
+                    signed[i] = sign_post[i].0 * new;
+                    // Every visited bit is a change: counted here, not by a popcount
+                    // (baseline x86-64 has no POPCNT; `count_ones` is ≈ 15 instructions).
+                    changes += 1;
+                    bits &= bits - 1;
+                }
+            }
+        }
+        changes
     }
 }
 
