@@ -18,7 +18,7 @@
 
 use super::input::{input_train, membrane_step, INPUT_TRAIN};
 use super::sum::{bit, key_fits, Inputs, Neuron};
-use super::topology::Topology;
+use super::topology::{SignPost, Topology};
 use super::topology::{FIXED_RING, MAX_FIXED_WORDS, WINDOW};
 use super::{BIPOLAR_START, DELTA_W, UNIPOLAR_HRS, UNIPOLAR_LRS};
 use crate::genome::{SynapseType, INPUTS, OUTPUTS};
@@ -409,17 +409,15 @@ impl<const W: usize, const K: u8> Run<'_, W, K> {
             // The postsynaptic neurons' copies of their LRS bits follow each toggle,
             // and each is counted here (baseline x86-64 has no POPCNT).
             let base = w * 64;
-            let sign_post: &[(f64, u32); 64] = sign_posts[base..base + 64]
+            let sign_post: &[SignPost; 64] = sign_posts[base..base + 64]
                 .try_into()
                 .expect("sign_post is padded to whole words");
             let mut bits = toggle;
             while bits != 0 {
                 let i = bits.trailing_zeros() as usize % 64;
-                let k = sign_post[i].1 as usize;
-                // (A post is never an input neuron.)
-                let n = self.neurons.get_mut(k.wrapping_sub(INPUTS));
-                if let (Some(n), Some(span)) = (n, topo.spans.get(k)) {
-                    n.toggle_lrs(base + i - span.lo as usize);
+                let SignPost { post, rank, .. } = sign_post[i];
+                if let Some(n) = self.neurons.get_mut(post as usize) {
+                    n.toggle_lrs(rank as usize);
                 }
                 changes += 1;
                 bits &= bits - 1;
@@ -455,7 +453,7 @@ impl<const W: usize, const K: u8> Run<'_, W, K> {
             let base = w * 64;
             let weight = window_mut(weights, base);
             let signed = window_mut(signeds, base);
-            let sign_post: &[(f64, u32); 64] = sign_posts[base..base + 64]
+            let sign_post: &[SignPost; 64] = sign_posts[base..base + 64]
                 .try_into()
                 .expect("sign_post is padded to whole words");
             for (mut bits, up) in [(up, true), (down, false)] {
@@ -484,7 +482,7 @@ impl<const W: usize, const K: u8> Run<'_, W, K> {
                         at_zero[w] |= 1 << i;
                     }
                     weight[i] = new;
-                    signed[i] = sign_post[i].0 * new;
+                    signed[i] = sign_post[i].sign * new;
                     // Every visited bit is a change: counted here, not by a popcount
                     // (baseline x86-64 has no POPCNT; `count_ones` is ≈ 15 instructions).
                     changes += 1;

@@ -52,6 +52,17 @@ pub(super) struct InSpan {
     pub mask: u64,
 }
 
+/// What plasticity needs of a synapse: the sign of its presynaptic neuron (a bipolar
+/// signed weight is sign × w) and, for a unipolar toggle, its postsynaptic neuron's index
+/// among the non-input neurons (`u32::MAX` in the padding) and its place among that
+/// neuron's incoming synapses (from `InSpan::lo`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct SignPost {
+    pub sign: f64,
+    pub post: u32,
+    pub rank: u32,
+}
+
 /// Immutable structure of a network.
 #[derive(Debug, Clone)]
 pub(super) struct Topology {
@@ -69,8 +80,8 @@ pub(super) struct Topology {
     /// padded by `WINDOW` entries (see `sum`).
     pub signed_states: Vec<[f64; 2]>,
     /// Per synapse, padded to `words · 64` entries (so that a bitset bit indexes a
-    /// 64-entry window): (sign of the presynaptic neuron, postsynaptic neuron).
-    pub sign_post: Vec<(f64, u32)>,
+    /// 64-entry window): the sign of its presynaptic neuron and where it is at its post.
+    pub sign_post: Vec<SignPost>,
     /// Per neuron, its incoming synapses.
     pub spans: Vec<InSpan>,
     /// The most incoming synapses of any neuron.
@@ -197,9 +208,17 @@ impl Topology {
                 .map(|s| [s * super::UNIPOLAR_HRS, s * super::UNIPOLAR_LRS])
                 .chain([[0.0; 2]; WINDOW])
                 .collect(),
-            sign_post: (sign.iter().zip(&syn))
-                .map(|(&sign, s)| (sign, s.0 as u32))
-                .chain(std::iter::repeat((0.0, 0)))
+            sign_post: (sign.iter().zip(&syn).enumerate())
+                .map(|(i, (&sign, s))| SignPost {
+                    sign,
+                    post: (s.0 - INPUTS) as u32,
+                    rank: i as u32 - spans[s.0].lo,
+                })
+                .chain(std::iter::repeat(SignPost {
+                    sign: 0.0,
+                    post: u32::MAX,
+                    rank: 0,
+                }))
                 .take(words * 64)
                 .collect(),
             sign,
