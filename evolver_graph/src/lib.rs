@@ -54,27 +54,40 @@ pub struct GraphEvaluator {
 }
 
 impl GraphEvaluator {
-    /// Connects to the pairs in `namespaces` (waits until their services are reachable).
+    /// Connects to the pairs in `namespaces` (waits until their services are reachable,
+    /// at most `timeouts.reachable` for each). A pair that is not reachable in time is left
+    /// out with a warning and the others evaluate everything (which pair makes a run
+    /// changes no result); only when none is reachable is it an error, naming each pair's
+    /// reason. (A pair whose participant rustdds 0.15.1 deadlocked while it discovered the
+    /// evolver's is such a pair: docs/model-notes/graph.md, "Two rustdds deadlocks".)
     pub fn connect(
         base: &GraphOptions,
         namespaces: &[String],
         timeouts: Timeouts,
     ) -> Result<GraphEvaluator, EvolverError> {
-        let workers = namespaces
-            .iter()
-            .map(|ns| Worker::connect(base, ns, timeouts))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(|message| EvolverError::Backend {
-                backend: BACKEND,
-                individual: 0,
-                message,
-            })?;
+        let backend_error = |message: String| EvolverError::Backend {
+            backend: BACKEND,
+            individual: 0,
+            message,
+        };
+        if namespaces.is_empty() {
+            return Err(backend_error("no worker namespaces given".into()));
+        }
+        let (mut workers, mut unreachable) = (Vec::new(), Vec::new());
+        for ns in namespaces {
+            match Worker::connect(base, ns, timeouts) {
+                Ok(worker) => workers.push(worker),
+                Err(reason) => {
+                    tracing::warn!(worker = %ns, %reason, "worker pair not reachable: evolving without it");
+                    unreachable.push(reason);
+                }
+            }
+        }
         if workers.is_empty() {
-            return Err(EvolverError::Backend {
-                backend: BACKEND,
-                individual: 0,
-                message: "no worker namespaces given".into(),
-            });
+            return Err(backend_error(format!(
+                "no worker pair is reachable: {}",
+                unreachable.join("; ")
+            )));
         }
         Ok(GraphEvaluator {
             workers,
