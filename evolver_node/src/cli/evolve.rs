@@ -28,7 +28,8 @@ pub struct BackendArgs {
     /// Evaluation backend: inprocess or graph.
     #[arg(long, value_enum, default_value_t = Backend::Inprocess)]
     pub backend: Backend,
-    /// Graph: namespaces of the arena_sim + snn_controller worker pairs, comma separated.
+    /// Graph: namespaces of the arena_sim + snn_controller worker pairs, comma separated
+    /// (a pair not reachable within --reachable-s at the start is left out, with a warning).
     #[arg(long, value_delimiter = ',', default_value = "/")]
     pub workers: Vec<String>,
     /// Graph options (domain id, discovery, service mapping).
