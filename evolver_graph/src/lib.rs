@@ -32,7 +32,7 @@ use evolver::runner::{evaluate_with_in, Evaluation};
 use evolver::EvolverError;
 pub use record::{record_bag, RecordStop};
 pub use tap::Tap;
-pub use worker::{AttemptError, Timeouts, Worker};
+pub use worker::{AttemptError, ConnectError, Timeouts, Worker};
 
 const BACKEND: &str = "graph";
 
@@ -59,7 +59,9 @@ impl GraphEvaluator {
     /// out with a warning and the others evaluate everything (which pair makes a run
     /// changes no result); only when none is reachable is it an error, naming each pair's
     /// reason. (A pair whose participant rustdds 0.15.1 deadlocked while it discovered the
-    /// evolver's is such a pair: docs/model-notes/graph.md, "Two rustdds deadlocks".)
+    /// evolver's is such a pair: docs/model-notes/graph.md, "Two rustdds deadlocks".) When
+    /// the evolver's own side of a pair cannot be made (its participant: options, keystore),
+    /// that is an error at once: it would be the same for every pair.
     pub fn connect(
         base: &GraphOptions,
         namespaces: &[String],
@@ -77,10 +79,11 @@ impl GraphEvaluator {
         for ns in namespaces {
             match Worker::connect(base, ns, timeouts) {
                 Ok(worker) => workers.push(worker),
-                Err(reason) => {
-                    tracing::warn!(worker = %ns, %reason, "worker pair not reachable: evolving without it");
-                    unreachable.push(reason);
+                Err(ConnectError::Unreachable { source, .. }) => {
+                    tracing::warn!(worker = %ns, reason = %source, "worker pair not reachable: evolving without it");
+                    unreachable.push(format!("worker {ns}: {source}"));
                 }
+                Err(e @ ConnectError::Start { .. }) => return Err(backend_error(e.to_string())),
             }
         }
         if workers.is_empty() {

@@ -124,6 +124,28 @@ impl AttemptError {
     }
 }
 
+/// Why [`Worker::connect`] failed.
+#[derive(Debug, thiserror::Error)]
+pub enum ConnectError {
+    /// The evolver's side could not be made (participant, node, endpoints): a matter of
+    /// this process's options or keystore, the same for every pair.
+    #[error("worker {namespace}: {reason}")]
+    Start {
+        /// The pair's namespace.
+        namespace: String,
+        /// What failed.
+        reason: String,
+    },
+    /// The pair's services or status publisher were not found in time.
+    #[error("worker {namespace}: {source}")]
+    Unreachable {
+        /// The pair's namespace.
+        namespace: String,
+        /// What was awaited.
+        source: AttemptError,
+    },
+}
+
 // Field order is drop order: endpoints before the node that owns their participant.
 /// A worker pair's client side.
 pub struct Worker {
@@ -210,18 +232,18 @@ impl Worker {
         base: &GraphOptions,
         namespace: &str,
         timeouts: Timeouts,
-    ) -> Result<Worker, String> {
+    ) -> Result<Worker, ConnectError> {
+        let start_error = |e: graph_runtime::GraphError| ConnectError::Start {
+            namespace: namespace.to_owned(),
+            reason: e.to_string(),
+        };
         let opts = base.clone().with_namespace(namespace);
-        let mut node = GraphNode::start(&opts).map_err(|e| e.to_string())?;
-        let set_genome = node
-            .client_of(&topics::SET_GENOME)
-            .map_err(|e| e.to_string())?;
-        let start_trial = node
-            .client_of(&topics::START_TRIAL)
-            .map_err(|e| e.to_string())?;
+        let mut node = GraphNode::start(&opts).map_err(start_error)?;
+        let set_genome = node.client_of(&topics::SET_GENOME).map_err(start_error)?;
+        let start_trial = node.client_of(&topics::START_TRIAL).map_err(start_error)?;
         let status = node
             .subscribe_to(&topics::TRIAL_STATUS)
-            .map_err(|e| e.to_string())?;
+            .map_err(start_error)?;
         let worker = Worker {
             set_genome,
             start_trial,
@@ -232,7 +254,10 @@ impl Worker {
             reruns: 0,
             node,
         };
-        smol::block_on(worker.reachable()).map_err(|e| format!("worker {namespace}: {e}"))?;
+        smol::block_on(worker.reachable()).map_err(|source| ConnectError::Unreachable {
+            namespace: namespace.to_owned(),
+            source,
+        })?;
         Ok(worker)
     }
 
