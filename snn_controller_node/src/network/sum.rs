@@ -10,9 +10,10 @@
 //! pattern plus the LRS bits of the synapses that arrived, and a toggle needs no
 //! invalidation. Both fit one word: the arrival bits of a neuron's (at most 64) synapses,
 //! and for unipolar neurons of at most [`KEYED_UNIPOLAR`] synapses the LRS bits above them;
-//! a unipolar neuron with more (only with H > 24) sums uncached. Bipolar sums are not cached: a bipolar post's weights move at nearly
-//! every step in trials, so a cache keyed with a weight version hit only 31–39 % of
-//! lookups and cost more than it saved (docs/model-notes/network.md, part 10).
+//! a unipolar neuron with more (only with H > 24) sums uncached. Bipolar sums are not
+//! cached: a bipolar post's weights move at nearly every step in trials, so a cache keyed
+//! with a weight version hit only 31–39 % of lookups and cost more than it saved
+//! (docs/model-notes/network.md, part 10).
 
 use super::topology::{InSpan, MAX_FIXED_WORDS, WINDOW};
 
@@ -163,8 +164,9 @@ impl Inputs<'_> {
         current
     }
 
-    /// I_k of a neuron whose key would not fit a word: a unipolar one of more than
-    /// [`KEYED_UNIPOLAR`] synapses, or any of more than 64.
+    /// I_k of a neuron whose key would not fit a word: any of more than 64 synapses, or a
+    /// unipolar one of more than [`KEYED_UNIPOLAR`] (the only kind that gets here with 64
+    /// or fewer, see [`key_fits`]).
     #[cold]
     #[inline(never)]
     fn uncached(&self, unipolar: bool, span: &InSpan, n: &Neuron) -> f64 {
@@ -173,11 +175,7 @@ impl Inputs<'_> {
             return self.wide(unipolar, lo, len);
         }
         let bits = extract(self.arrivals, span, self.fixed);
-        if unipolar {
-            self.states_sum(lo, bits, n.lrs & bits)
-        } else {
-            self.signed_sum(lo, bits)
-        }
+        self.states_sum(lo, bits, n.lrs & bits)
     }
 
     /// Σ unipolar signed weight (HRS or LRS as `lrs` says) over the arrived synapses
