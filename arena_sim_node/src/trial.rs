@@ -11,7 +11,7 @@ use crate::robot::{Pose, WheelSpeeds};
 use crate::sensors::SensorReadings;
 use crate::task::{
     in_phototaxis_goal, in_r1, in_r2, phototaxis_step_fitness, sample_start, tmaze_fitness, Task,
-    PHOTOTAXIS_MAX_STEPS, TMAZE_PHASE_STEPS,
+    DISTANCE_TERM_CAP, GOAL_BONUS, PHOTOTAXIS_GOAL, PHOTOTAXIS_MAX_STEPS, TMAZE_PHASE_STEPS,
 };
 use crate::world::World;
 
@@ -194,6 +194,65 @@ impl Trial {
                 self.reached_goal.then_some(self.steps_phase2),
             ),
         }
+    }
+
+    /// The best run fitness this run can still end with: an upper bound in phototaxis, a
+    /// lower bound in the T-maze ("better" is higher in §6, lower in §7), never passed by
+    /// [`Trial::fitness`] at the run's end however the robot is driven from here. Once the
+    /// run is done it is that fitness.
+    ///
+    /// - Phototaxis after st steps at x + y = s: the best so far, or a later step's
+    ///   fitness. Every later step's distance term is at most 10000; the goal (the only
+    ///   way past 10000 − (st + 1)) adds 2500 and needs at least k = ⌊(1.6 − s) / (√2 d)⌋
+    ///   more steps (and at least one), d being [`Trial::max_move_per_step`] (x + y moves by
+    ///   at most √2 times the distance moved). So the bound is the largest of the best so
+    ///   far, 10000 − (st + 1) and, if st + k ≤ 8000, 12500 − (st + k).
+    /// - T-maze in phase 1 after st₁ steps: the run ends at 8000, or reaches R1 after at
+    ///   least one more step and R2 at least one step later: st₁ + 2. In phase 2 after st₂
+    ///   steps: st₁ + min(4000, st₂ + 1) (R1 entered again under `r1_in_phase2=ends-run`
+    ///   ends the run at 4000 + st₁, no lower).
+    ///
+    /// Every term is a whole number of steps (the distance term only enters as its cap), so
+    /// the bound is exact in floating point.
+    ///
+    /// ```
+    /// use arena_sim_node::{Task, Trial, WheelSpeeds};
+    /// let mut trial = Trial::new(Task::Phototaxis, 7);
+    /// while !trial.is_done() {
+    ///     let bound = trial.fitness_bound();
+    ///     trial.step(WheelSpeeds::new(1.0, 1.1));
+    ///     assert!(trial.fitness_bound() <= bound);
+    /// }
+    /// assert_eq!(trial.fitness_bound(), trial.fitness());
+    /// ```
+    pub fn fitness_bound(&self) -> f64 {
+        if self.done {
+            return self.fitness();
+        }
+        match (self.task, self.obs.phase) {
+            (Task::Phototaxis, _) => {
+                let st = self.obs.step;
+                let reach = std::f64::consts::SQRT_2 * self.max_move_per_step();
+                let gap = PHOTOTAXIS_GOAL - (self.obs.pose.x + self.obs.pose.y);
+                // A float of at most 2⁵³ whose floor is taken: an integer in u64's range.
+                let k = ((gap / reach).floor().max(1.0)) as u64;
+                let wander = DISTANCE_TERM_CAP - (st + 1) as f64;
+                let goal = match st + k <= PHOTOTAXIS_MAX_STEPS {
+                    true => DISTANCE_TERM_CAP + GOAL_BONUS - (st + k) as f64,
+                    false => f64::NEG_INFINITY,
+                };
+                self.best.max(wander).max(goal)
+            }
+            (Task::TMaze, 1) => (self.steps_phase1 + 2) as f64,
+            (Task::TMaze, _) => {
+                (self.steps_phase1 + TMAZE_PHASE_STEPS.min(self.steps_phase2 + 1)) as f64
+            }
+        }
+    }
+
+    /// [`World::max_move_per_step`] of this run's world.
+    pub fn max_move_per_step(&self) -> f64 {
+        self.world.max_move_per_step()
     }
 
     /// A summary of the run so far.

@@ -8,7 +8,7 @@ use crate::geometry::Arena;
 use crate::reading::{ArenaReading, BumpRule};
 use crate::robot::{
     integrate_from, wrap_angle, Pose, WheelSpeeds, BODY_RADIUS, REVERSE_PER_STEP, REVERSE_STEPS,
-    ROBOT_STEP_SECONDS, SUB_STEPS,
+    ROBOT_STEP_SECONDS, SUB_STEPS, WHEEL_RADIUS, WHEEL_SPEED_LIMIT,
 };
 use crate::sensors::{sense_with, sensor_axes, SensorReadings};
 use crate::task::{sample_start, Task};
@@ -87,6 +87,31 @@ impl World {
             trig: (pose.heading.to_bits(), pose.heading.sin_cos()),
             axes: (pose.heading.to_bits(), sensor_axes(pose.heading)),
         }
+    }
+
+    /// The farthest the robot's centre can move in one robot step, m, under this world's
+    /// bump rule, with a margin for rounding: a driven step is an arc of at most
+    /// `WHEEL_RADIUS · WHEEL_SPEED_LIMIT · ROBOT_STEP_SECONDS` (8.2 mm, and a chord is no
+    /// longer than its arc), a reversing step backs off `REVERSE_PER_STEP`, and under
+    /// `bump=reverse-at-once` a bumping step backs off all ten of them at once. A refused
+    /// move does not move at all. (A T-maze phase switch, which puts the robot back at a
+    /// start, is not a move.)
+    ///
+    /// ```
+    /// use arena_sim_node::{Task, Trial, WheelSpeeds};
+    /// let mut trial = Trial::new(Task::Phototaxis, 3);
+    /// let before = trial.observation().pose;
+    /// let after = trial.step(WheelSpeeds::new(9.0, 9.0)).pose;
+    /// let moved = (after.x - before.x).hypot(after.y - before.y);
+    /// assert!(moved > 0.008 && moved <= trial.max_move_per_step());
+    /// ```
+    pub fn max_move_per_step(&self) -> f64 {
+        let driven = WHEEL_RADIUS * WHEEL_SPEED_LIMIT * ROBOT_STEP_SECONDS;
+        let reversed = match self.reading.bump {
+            BumpRule::ReverseAtOnce => f64::from(REVERSE_STEPS) * REVERSE_PER_STEP,
+            BumpRule::Reverse | BumpRule::Refuse => REVERSE_PER_STEP,
+        };
+        driven.max(reversed) * (1.0 + 1e-9)
     }
 
     /// The reading the world follows.

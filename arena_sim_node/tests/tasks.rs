@@ -4,10 +4,11 @@
 use std::f64::consts::FRAC_PI_2;
 
 use arena_sim_node::geometry::Arena;
+use arena_sim_node::reading::{BumpRule, Choice};
 use arena_sim_node::reference::ReferenceController;
-use arena_sim_node::robot::BODY_RADIUS;
+use arena_sim_node::robot::{BODY_RADIUS, WHEEL_SPEED_LIMIT};
 use arena_sim_node::task::{phototaxis_step_fitness, tmaze_fitness};
-use arena_sim_node::{ArenaError, Task, Trial, WheelSpeeds};
+use arena_sim_node::{ArenaError, ArenaReading, Task, Trial, WheelSpeeds};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -189,4 +190,99 @@ fn same_seed_same_trajectory_bit_for_bit() {
         assert_eq!(trajectory(task, 77), trajectory(task, 77));
         assert_ne!(trajectory(task, 77), trajectory(task, 78));
     }
+}
+
+/// What drives a trial in `bounds_along`: a pilot at a speed, or seeded random wheels.
+enum Driver {
+    Pilot(ReferenceController),
+    Random(Box<ChaCha8Rng>),
+}
+
+impl Driver {
+    fn wheels(&mut self, trial: &Trial) -> WheelSpeeds {
+        let o = trial.observation();
+        match self {
+            Driver::Pilot(pilot) => pilot.wheels(&o.pose, o.phase),
+            Driver::Random(rng) => {
+                WheelSpeeds::new(rng.random_range(-7.0..7.0), rng.random_range(-2.0..7.0))
+            }
+        }
+    }
+}
+
+/// The trial's `fitness_bound` before every step and after the last, and its fitness.
+fn bounds_along(
+    task: Task,
+    seed: u64,
+    reading: ArenaReading,
+    mut driver: Driver,
+) -> (Vec<f64>, f64) {
+    let mut trial = Trial::with_reading(task, seed, reading);
+    let mut bounds = vec![trial.fitness_bound()];
+    while !trial.is_done() {
+        let wheels = driver.wheels(&trial);
+        trial.step(wheels);
+        bounds.push(trial.fitness_bound());
+    }
+    (bounds, trial.fitness())
+}
+
+/// `Trial::fitness_bound` is never passed: the run's fitness at its end is no better than
+/// the bound at any step before it (phototaxis ≤, T-maze ≥), the bound only tightens, and
+/// it ends at the fitness. Driven by the reference pilot at the top wheel speed (the fastest
+/// way to the goal, so the tightest case), at v_max, and by random wheels, under every bump
+/// rule (`reverse-at-once` moves 10 cm in one step). The bound is also near the fitness
+/// for the top-speed pilot: no more than 120 steps short of its run from the first step.
+#[test]
+fn the_fitness_bound_is_never_passed() {
+    let mut cases = 0;
+    for bump in BumpRule::ALL {
+        let reading = ArenaReading {
+            bump: *bump,
+            ..ArenaReading::spec()
+        };
+        for task in [Task::Phototaxis, Task::TMaze] {
+            for seed in 0..6 {
+                for (d, driver) in [
+                    Driver::Pilot(ReferenceController::new(task, WHEEL_SPEED_LIMIT)),
+                    Driver::Pilot(ReferenceController::new(task, V_MAX)),
+                    Driver::Random(Box::new(ChaCha8Rng::seed_from_u64(seed))),
+                ]
+                .into_iter()
+                .enumerate()
+                {
+                    let (bounds, fitness) = bounds_along(task, seed, reading, driver);
+                    let sign = if task == Task::Phototaxis { 1.0 } else { -1.0 };
+                    for (st, pair) in bounds.windows(2).enumerate() {
+                        assert!(
+                            sign * pair[1] <= sign * pair[0],
+                            "{task} {seed} {d} st {st}: {pair:?}"
+                        );
+                    }
+                    for (st, b) in bounds.iter().enumerate() {
+                        assert!(
+                            sign * fitness <= sign * b,
+                            "{task} {seed} {d} {bump:?} st {st}: {fitness} past {b}"
+                        );
+                    }
+                    assert_eq!(bounds.last(), Some(&fitness));
+                    if d == 0 && *bump == BumpRule::Reverse {
+                        let slack = sign * (bounds[0] - fitness);
+                        let limit = if task == Task::Phototaxis {
+                            120.0
+                        } else {
+                            4000.0
+                        };
+                        assert!(
+                            slack <= limit,
+                            "{task} {seed}: the first bound {} for {fitness}",
+                            bounds[0]
+                        );
+                    }
+                    cases += 1;
+                }
+            }
+        }
+    }
+    assert_eq!(cases, 3 * 2 * 6 * 3);
 }

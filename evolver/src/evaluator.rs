@@ -12,9 +12,10 @@ use arena_sim_node::Task;
 use rayon::prelude::*;
 use snn_controller_node::genome::Genome;
 
+use crate::cutoff::Cutoff;
 use crate::reading::Reading;
 use crate::recorder::NullRecorder;
-use crate::runner::{evaluate_in, Evaluation};
+use crate::runner::{evaluate_job_in, Evaluation};
 use crate::EvolverError;
 
 /// One evaluation to make.
@@ -24,6 +25,21 @@ pub struct Job<'a> {
     pub genome: &'a Genome,
     /// The individual's id (feeds the trial seeds).
     pub individual: u64,
+    /// A GA child's cutoff: the evaluation may stop once it cannot reach it (it is then
+    /// [`Evaluation::cut_short`]), or run in full: the GA's run is the same either way.
+    /// `None`: in full.
+    pub cutoff: Option<Cutoff>,
+}
+
+impl<'a> Job<'a> {
+    /// A job evaluated in full.
+    pub fn new(genome: &'a Genome, individual: u64) -> Job<'a> {
+        Job {
+            genome,
+            individual,
+            cutoff: None,
+        }
+    }
 }
 
 /// A backend that evaluates controllers.
@@ -31,14 +47,25 @@ pub trait Evaluator {
     /// A short name for logs and summaries ("in-process", "graph", …).
     fn name(&self) -> &'static str;
 
-    /// Evaluates one controller.
+    /// Evaluates one job: in full, or stopped at its cutoff (a backend may also ignore
+    /// the cutoff and evaluate in full).
+    fn evaluate_job(
+        &mut self,
+        job: &Job<'_>,
+        task: Task,
+        experiment_seed: u64,
+    ) -> Result<Evaluation, EvolverError>;
+
+    /// Evaluates one controller in full.
     fn evaluate(
         &mut self,
         genome: &Genome,
         task: Task,
         experiment_seed: u64,
         individual: u64,
-    ) -> Result<Evaluation, EvolverError>;
+    ) -> Result<Evaluation, EvolverError> {
+        self.evaluate_job(&Job::new(genome, individual), task, experiment_seed)
+    }
 
     /// Evaluates a batch; the result `k` belongs to `jobs[k]`. The default runs the jobs
     /// one after the other.
@@ -49,7 +76,7 @@ pub trait Evaluator {
         experiment_seed: u64,
     ) -> Result<Vec<Evaluation>, EvolverError> {
         jobs.iter()
-            .map(|j| self.evaluate(j.genome, task, experiment_seed, j.individual))
+            .map(|j| self.evaluate_job(j, task, experiment_seed))
             .collect()
     }
 }
@@ -84,21 +111,13 @@ impl Evaluator for InProcess {
         "in-process"
     }
 
-    fn evaluate(
+    fn evaluate_job(
         &mut self,
-        genome: &Genome,
+        job: &Job<'_>,
         task: Task,
         experiment_seed: u64,
-        individual: u64,
     ) -> Result<Evaluation, EvolverError> {
-        evaluate_in(
-            genome,
-            task,
-            experiment_seed,
-            individual,
-            &self.reading,
-            &mut NullRecorder,
-        )
+        evaluate_job_in(job, task, experiment_seed, &self.reading, &mut NullRecorder)
     }
 
     fn evaluate_batch(
@@ -108,16 +127,7 @@ impl Evaluator for InProcess {
         experiment_seed: u64,
     ) -> Result<Vec<Evaluation>, EvolverError> {
         jobs.par_iter()
-            .map(|j| {
-                evaluate_in(
-                    j.genome,
-                    task,
-                    experiment_seed,
-                    j.individual,
-                    &self.reading,
-                    &mut NullRecorder,
-                )
-            })
+            .map(|j| evaluate_job_in(j, task, experiment_seed, &self.reading, &mut NullRecorder))
             .collect()
     }
 }
@@ -127,14 +137,13 @@ impl<E: Evaluator + ?Sized> Evaluator for Box<E> {
     fn name(&self) -> &'static str {
         (**self).name()
     }
-    fn evaluate(
+    fn evaluate_job(
         &mut self,
-        genome: &Genome,
+        job: &Job<'_>,
         task: Task,
         experiment_seed: u64,
-        individual: u64,
     ) -> Result<Evaluation, EvolverError> {
-        (**self).evaluate(genome, task, experiment_seed, individual)
+        (**self).evaluate_job(job, task, experiment_seed)
     }
     fn evaluate_batch(
         &mut self,
@@ -181,17 +190,15 @@ impl<E: Evaluator> Evaluator for StopOnFlag<E> {
         self.inner.name()
     }
 
-    fn evaluate(
+    fn evaluate_job(
         &mut self,
-        genome: &Genome,
+        job: &Job<'_>,
         task: Task,
         experiment_seed: u64,
-        individual: u64,
     ) -> Result<Evaluation, EvolverError> {
         if self.stop.load(Ordering::SeqCst) {
             return Err(EvolverError::Stopped { what: "evaluation" });
         }
-        self.inner
-            .evaluate(genome, task, experiment_seed, individual)
+        self.inner.evaluate_job(job, task, experiment_seed)
     }
 }

@@ -4,7 +4,9 @@
 //! Each later generation: two roulette picks over the population (a parent may be picked
 //! twice), each copied to a child and mutated (§8), both children evaluated (one batch, ids
 //! continuing the sequence), added, and then the two worst of the enlarged population
-//! deleted, ties broken oldest first (the lowest id: ids grow with birth).
+//! deleted, ties broken oldest first (the lowest id: ids grow with birth). A child's
+//! evaluation stops as soon as it cannot reach the population's worst fitness, since it
+//! would be deleted anyway ([`crate::cutoff`]; the run is the same, with fewer robot steps).
 //!
 //! All GA draws (random genomes, roulette picks, mutations) come from one ChaCha8 stream
 //! seeded with the experiment seed, in that fixed order; evaluations use derived trial
@@ -28,6 +30,7 @@ use rand::Rng;
 use serde::{Deserialize, Serialize};
 use snn_controller_node::genome::{Genome, SynapseType};
 
+use crate::cutoff::Cutoff;
 use crate::evaluator::{Evaluator, Job};
 use crate::mutation::{mutate, random_genome, NodeRule};
 use crate::reading::{GensToSolve, Reading};
@@ -219,6 +222,9 @@ pub struct Ga<E> {
     first_solved: Option<u64>,
     first_reached_r1: Option<u64>,
     evaluations: u64,
+    cut_short: u64,
+    robot_steps: u64,
+    cutoff_on: bool,
 }
 
 impl<E: Evaluator> Ga<E> {
@@ -229,10 +235,7 @@ impl<E: Evaluator> Ga<E> {
         let jobs: Vec<Job<'_>> = genomes
             .iter()
             .enumerate()
-            .map(|(k, genome)| Job {
-                genome,
-                individual: k as u64,
-            })
+            .map(|(k, genome)| Job::new(genome, k as u64))
             .collect();
         let evaluations = checked_batch(&mut evaluator, &jobs, config.task, config.seed)?;
         let population: Vec<Individual> = genomes
@@ -246,6 +249,7 @@ impl<E: Evaluator> Ga<E> {
                 evaluation,
             })
             .collect();
+        let robot_steps = population.iter().map(|i| i.evaluation.steps()).sum();
         let first_solved = population.iter().any(|i| i.evaluation.solved).then_some(0);
         let first_reached_r1 = population.iter().any(holds_r1).then_some(0);
         let next_id = population.len() as u64;
@@ -259,6 +263,9 @@ impl<E: Evaluator> Ga<E> {
             next_id,
             first_solved,
             first_reached_r1,
+            cut_short: 0,
+            robot_steps,
+            cutoff_on: true,
         })
     }
 
@@ -281,20 +288,25 @@ impl<E: Evaluator> Ga<E> {
             mutate(child, self.config.node_rule, &mut self.rng);
         }
         let ids = [self.next_id, self.next_id + 1];
+        let cutoff = self.cutoff();
         let jobs = [
             Job {
                 genome: &children[0],
                 individual: ids[0],
+                cutoff,
             },
             Job {
                 genome: &children[1],
                 individual: ids[1],
+                cutoff,
             },
         ];
         let evaluations = checked_batch(&mut self.evaluator, &jobs, task, self.config.seed)?;
         self.generation += 1;
         self.next_id += 2;
         self.evaluations += 2;
+        self.cut_short += evaluations.iter().filter(|e| e.cut_short).count() as u64;
+        self.robot_steps += evaluations.iter().map(Evaluation::steps).sum::<u64>();
         for ((genome, evaluation), id) in children.into_iter().zip(evaluations).zip(ids) {
             self.population.push(Individual {
                 id,
@@ -303,6 +315,8 @@ impl<E: Evaluator> Ga<E> {
                 evaluation,
             });
         }
+        // A child cut short carries a bound strictly worse than every member's fitness
+        // (crate::cutoff): it is picked here as surely as its exact fitness would be.
         for k in worst(task, &self.population, 2).into_iter().rev() {
             self.population.remove(k);
         }
@@ -313,6 +327,22 @@ impl<E: Evaluator> Ga<E> {
             self.first_reached_r1 = Some(self.generation);
         }
         Ok(self.stats())
+    }
+
+    /// Whether the children's evaluations may stop at the population's [`Cutoff`] (the
+    /// default) or run in full. The run is the same either way; in full, every child's
+    /// evaluation takes all its robot steps.
+    pub fn set_cutoff(&mut self, on: bool) {
+        self.cutoff_on = on;
+    }
+
+    /// The cutoff the next children are evaluated against: the population's worst fitness,
+    /// if [`Ga::set_cutoff`] is on.
+    fn cutoff(&self) -> Option<Cutoff> {
+        let task = self.config.task;
+        let worst = *worst(task, &self.population, 1).first()?;
+        let fitness = self.population[worst].evaluation.fitness;
+        self.cutoff_on.then(|| Cutoff::new(task, fitness))
     }
 
     /// Statistics of the current population.
@@ -362,6 +392,14 @@ impl<E: Evaluator> Ga<E> {
     /// Evaluations made so far.
     pub fn evaluations(&self) -> u64 {
         self.evaluations
+    }
+    /// Evaluations stopped at the population's worst fitness so far ([`Ga::set_cutoff`]).
+    pub fn cut_short(&self) -> u64 {
+        self.cut_short
+    }
+    /// Robot steps simulated by all evaluations so far (all runs, both phases).
+    pub fn robot_steps(&self) -> u64 {
+        self.robot_steps
     }
     /// The evaluator's name.
     pub fn backend(&self) -> &'static str {

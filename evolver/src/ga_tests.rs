@@ -25,6 +25,7 @@ fn individual(id: u64, fitness: f64) -> Individual {
             fitness,
             solved: false,
             runs: vec![run],
+            cut_short: false,
         },
     }
 }
@@ -194,4 +195,54 @@ fn gens_to_solve_can_count_from_the_first_r1_controller() {
         gens_to_solve(Task::Phototaxis, GensToSolve::FromFirstR1, solved, None),
         Some(40)
     );
+}
+
+/// Every generation's population (ids, fitnesses, genomes) and statistics row of a run of
+/// `generations`, with the cutoff on or off, and the robot steps and cut evaluations.
+fn populations(config: &GaConfig, cutoff: bool) -> (Vec<Snapshot>, u64, u64) {
+    let mut ga = Ga::new(config.clone(), InProcess::new(Reading::spec())).unwrap();
+    ga.set_cutoff(cutoff);
+    let snapshot = |ga: &Ga<InProcess>| {
+        let members = ga.population().iter();
+        let ids = members
+            .map(|i| (i.id, i.evaluation.fitness.to_bits(), i.genome.clone()))
+            .collect();
+        (ids, ga.stats().csv_row())
+    };
+    let mut rows = vec![snapshot(&ga)];
+    while ga.generation() < config.generations {
+        ga.step().unwrap();
+        rows.push(snapshot(&ga));
+    }
+    (rows, ga.robot_steps(), ga.cut_short())
+}
+
+/// A population (id, fitness bits, genome of each member) and its statistics row.
+type Snapshot = (Vec<(u64, u64, Genome)>, String);
+
+/// crate::cutoff: a run with children cut short at the population's worst fitness is the
+/// run without, generation for generation (the same ids with the same fitnesses, the same
+/// statistics), in fewer robot steps, in both tasks. Small populations, so that their
+/// worst is soon good enough for children to be cut.
+#[test]
+fn the_cutoff_changes_no_generation() {
+    for (task, synapse, seed, generations) in [
+        (Task::Phototaxis, SynapseType::Constant, 3, 60),
+        (Task::TMaze, SynapseType::Constant, 3, 60),
+    ] {
+        let config = GaConfig {
+            population: 4,
+            seed,
+            generations,
+            ..GaConfig::new(task, synapse)
+        };
+        let (full, full_steps, none_cut) = populations(&config, false);
+        let (cut, cut_steps, cuts) = populations(&config, true);
+        assert_eq!(none_cut, 0);
+        assert_eq!(full, cut, "{task}");
+        assert!(
+            cuts >= 10 && cut_steps < full_steps,
+            "{task}: {cuts} cut, steps {full_steps} → {cut_steps}"
+        );
+    }
 }

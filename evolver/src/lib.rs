@@ -8,7 +8,8 @@
 //! - [`recorder`]: the [`recorder::Recorder`] trait the runner reports every robot step to;
 //! - [`runner`]: one controller's evaluation in process, T-maze retests included (§6, §7);
 //! - [`evaluator`]: the [`evaluator::Evaluator`] trait and its in-process backend;
-//! - [`ga`]: the steady-state GA (§9); [`stats`]: its generation statistics;
+//! - [`ga`]: the steady-state GA (§9); [`stats`]: its generation statistics; [`cutoff`]:
+//!   a child's evaluation stopped once the GA is sure to delete it;
 //! - [`screen`]: generation 0 re-created under readings, against the paper's figures;
 //! - [`run_folder`]: the run and study folders' file names, `summary.json` and `timing.json`
 //!   as types;
@@ -21,6 +22,7 @@
 //! and progress bars (`evolver_node`). Recorders write to any `std::io::Write`; the
 //! purity test (`tests/tests/purity.rs`) checks its dependency tree with `cargo tree`.
 
+pub mod cutoff;
 pub mod error;
 pub mod evaluator;
 pub mod ga;

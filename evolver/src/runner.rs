@@ -27,6 +27,7 @@ use serde::{Deserialize, Serialize};
 use snn_controller_node::controller::Controller;
 use snn_controller_node::genome::Genome;
 
+use crate::evaluator::Job;
 use crate::reading::{Reading, RetestState, SolvedRule};
 pub use crate::recorder::RunResult;
 use crate::recorder::{Recorder, RunStart, StepRecord};
@@ -48,6 +49,12 @@ pub struct Evaluation {
     pub solved: bool,
     /// The runs in order (1, or 6 for a T-maze controller that reached R1 in run 0).
     pub runs: Vec<RunResult>,
+    /// The evaluation was stopped at its [`Cutoff`](crate::cutoff::Cutoff): its last run
+    /// is unfinished, and `fitness` is the best it could still have ended with, strictly
+    /// worse than the cutoff (so the GA deletes it, as it would have with the exact
+    /// fitness).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub cut_short: bool,
 }
 
 impl Evaluation {
@@ -99,11 +106,25 @@ pub fn run_trial_in(
     arena: ArenaReading,
     recorder: &mut dyn Recorder,
 ) -> Result<RunResult, EvolverError> {
+    run_trial_until(controller, start, arena, recorder, |_| None).map(|(result, _)| result)
+}
+
+/// [`run_trial_in`] that also stops once `stop`, asked after every robot step that does not
+/// end the run, returns a bound (a [`Cutoff`](crate::cutoff::Cutoff)'s answer): then the
+/// result is the unfinished run so far, with the bound.
+pub fn run_trial_until(
+    controller: &mut Controller,
+    start: &RunStart,
+    arena: ArenaReading,
+    recorder: &mut dyn Recorder,
+    mut stop: impl FnMut(&Trial) -> Option<f64>,
+) -> Result<(RunResult, Option<f64>), EvolverError> {
     controller.new_trial();
     let mut trial = Trial::with_reading(start.task, start.seed, arena);
     recorder.run_start(start, trial.observation(), &trial.status())?;
     let wants_steps = recorder.wants_steps();
     let mut step = 0u64;
+    let mut cut = None;
     while !trial.is_done() {
         let before = trial.observation();
         let (phase, sensors) = (before.phase, before.sensors);
@@ -132,6 +153,13 @@ pub fn run_trial_in(
             recorder.step(&record)?;
         }
         step += 1;
+        if trial.is_done() {
+            break;
+        }
+        if let Some(bound) = stop(&trial) {
+            cut = Some(bound);
+            break;
+        }
     }
     let status = trial.status();
     let result = RunResult {
@@ -145,7 +173,7 @@ pub fn run_trial_in(
         steps_phase2: status.steps_phase2,
     };
     recorder.run_end(&result)?;
-    Ok(result)
+    Ok((result, cut))
 }
 
 /// Evaluates `genome` on `task` (§6, §7): trial seeds from
@@ -178,21 +206,40 @@ pub fn evaluate_in(
     reading: &Reading,
     recorder: &mut dyn Recorder,
 ) -> Result<Evaluation, EvolverError> {
-    genome
+    let job = Job {
+        genome,
+        individual,
+        cutoff: None,
+    };
+    evaluate_job_in(&job, task, experiment_seed, reading, recorder)
+}
+
+/// [`evaluate_in`] of a GA job: stopped as soon as it cannot reach the job's cutoff, if it
+/// has one (then [`Evaluation::cut_short`]).
+pub fn evaluate_job_in(
+    job: &Job<'_>,
+    task: Task,
+    experiment_seed: u64,
+    reading: &Reading,
+    recorder: &mut dyn Recorder,
+) -> Result<Evaluation, EvolverError> {
+    let individual = job.individual;
+    job.genome
         .validate()
         .map_err(|source| EvolverError::Genome { individual, source })?;
-    let mut controller = Controller::new(genome, reading.low_low);
+    let mut controller = Controller::new(job.genome, reading.low_low);
     let keep_state = reading.evaluation.retests == RetestState::KeptState;
-    evaluate_with_in(
+    evaluate_runs(
         task,
         experiment_seed,
         individual,
         reading.evaluation.solved,
-        |start| {
+        |start, done| {
             if start.run == 0 || !keep_state {
                 controller.reset();
             }
-            run_trial_in(&mut controller, start, reading.arena, recorder)
+            let stop = |trial: &Trial| job.cutoff.and_then(|c| c.stops(done, trial));
+            run_trial_until(&mut controller, start, reading.arena, recorder, stop)
         },
     )
 }
@@ -224,6 +271,24 @@ pub fn evaluate_with_in(
     solved: SolvedRule,
     mut run_one: impl FnMut(&RunStart) -> Result<RunResult, EvolverError>,
 ) -> Result<Evaluation, EvolverError> {
+    evaluate_runs(task, experiment_seed, individual, solved, |start, _| {
+        run_one(start).map(|result| (result, None))
+    })
+}
+
+/// A run made, and the evaluation's bound if the run was stopped at a cutoff.
+type RunMade = (RunResult, Option<f64>);
+
+/// The runs of one evaluation (the body of [`evaluate_with_in`]), each made by
+/// `run_one(start, runs made so far)`, which returns the run and, if it was stopped at a
+/// cutoff, the evaluation's bound: then the evaluation ends there, cut short.
+fn evaluate_runs(
+    task: Task,
+    experiment_seed: u64,
+    individual: u64,
+    solved: SolvedRule,
+    mut run_one: impl FnMut(&RunStart, &[RunResult]) -> Result<RunMade, EvolverError>,
+) -> Result<Evaluation, EvolverError> {
     let mut runs = Vec::new();
     let mut run = 0u32;
     loop {
@@ -234,7 +299,16 @@ pub fn evaluate_with_in(
             run,
             seed: trial_seed(experiment_seed, individual, run),
         };
-        runs.push(run_one(&start)?);
+        let (result, cut) = run_one(&start, &runs)?;
+        runs.push(result);
+        if let Some(bound) = cut {
+            return Ok(Evaluation {
+                fitness: bound,
+                solved: false,
+                runs,
+                cut_short: true,
+            });
+        }
         let retest = matches!(task, Task::TMaze) && runs[0].reached_r1 && run < TMAZE_RETESTS;
         if !retest {
             break;
@@ -246,6 +320,7 @@ pub fn evaluate_with_in(
         fitness,
         solved,
         runs,
+        cut_short: false,
     })
 }
 

@@ -1,6 +1,7 @@
 //! Tests of the trial runner (MODEL.md §6, §7, §10).
 
 use super::*;
+use crate::cutoff::Cutoff;
 use crate::mutation::random_genome;
 use crate::recorder::{NullRecorder, VecRecorder};
 use crate::seeds::experiment_rng;
@@ -262,4 +263,79 @@ fn first_run_solved_needs_only_the_evaluated_run() {
     assert!(combine_runs_in(Task::TMaze, &runs, SolvedRule::FirstRun).1);
     let missed = [run(0, 4600.0, true, false)];
     assert!(!combine_runs_in(Task::TMaze, &missed, SolvedRule::FirstRun).1);
+}
+
+/// crate::cutoff: an evaluation either runs exactly as in full, or is cut short only when
+/// its full fitness is strictly worse than the cutoff, with a bound no worse than that
+/// fitness. Evolved T-maze controllers (they reach R1, so retests and both phases are cut
+/// at) and random phototaxis ones, against cutoffs on both sides of their fitness.
+#[test]
+fn a_cut_evaluation_is_one_the_ga_deletes() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../results/runs");
+    let genome = |run: &str| -> Genome {
+        let text = std::fs::read_to_string(root.join(run).join("best_genome.json")).unwrap();
+        serde_json::from_str(&text).unwrap()
+    };
+    let mut rng = experiment_rng(8);
+    let mut cases: Vec<(Task, Genome, Vec<f64>)> =
+        ["tmaze-constant-00", "tmaze-unipolar-00", "tmaze-bipolar-01"]
+            .into_iter()
+            .map(|run| {
+                (
+                    Task::TMaze,
+                    genome(run),
+                    vec![
+                        700.0, 2000.0, 2947.0, 4271.0, 4400.0, 5000.0, 6500.0, 7999.0,
+                    ],
+                )
+            })
+            .collect();
+    for _ in 0..4 {
+        let g = random_genome(SynapseType::Constant, &mut rng);
+        cases.push((
+            Task::Phototaxis,
+            g,
+            vec![300.0, 4500.0, 9000.0, 11_000.0, 12_400.0],
+        ));
+    }
+    cases.push((
+        Task::Phototaxis,
+        genome("phototaxis-unipolar-00"),
+        vec![9000.0, 11_805.0, 11_806.0, 12_000.0],
+    ));
+    let (mut cut, mut kept) = (0, 0);
+    for (task, genome, cutoffs) in &cases {
+        let full = evaluate(genome, *task, 4, 17, &mut NullRecorder).unwrap();
+        for &worst in cutoffs {
+            let cutoff = Cutoff::new(*task, worst);
+            let job = Job {
+                genome,
+                individual: 17,
+                cutoff: Some(cutoff),
+            };
+            let e = evaluate_job_in(&job, *task, 4, &Reading::spec(), &mut NullRecorder).unwrap();
+            if e.cut_short {
+                cut += 1;
+                assert!(
+                    cutoff.deletes(e.fitness) && cutoff.deletes(full.fitness),
+                    "{task} {worst}: {} / {}",
+                    e.fitness,
+                    full.fitness
+                );
+                assert!(!cutoff.deletes(worst) && e.steps() < full.steps());
+                let sign = if *task == Task::Phototaxis { 1.0 } else { -1.0 };
+                assert!(
+                    sign * full.fitness <= sign * e.fitness,
+                    "{task} {worst}: bound {} for {}",
+                    e.fitness,
+                    full.fitness
+                );
+                assert_eq!(e.runs[..e.runs.len() - 1], full.runs[..e.runs.len() - 1]);
+            } else {
+                kept += 1;
+                assert_eq!(e, full, "{task} {worst}");
+            }
+        }
+    }
+    assert!(cut >= 10 && kept >= 10, "{cut} cut, {kept} in full");
 }

@@ -163,19 +163,20 @@ impl Evaluator for GraphEvaluator {
         BACKEND
     }
 
-    fn evaluate(
+    /// In full: a trial over the graph runs to its end (the job's cutoff is not used,
+    /// which changes no result, see `evolver::cutoff`).
+    fn evaluate_job(
         &mut self,
-        genome: &Genome,
+        job: &Job<'_>,
         task: Task,
         experiment_seed: u64,
-        individual: u64,
     ) -> Result<Evaluation, EvolverError> {
         evaluate_on(
             &mut self.workers[0],
-            genome,
+            job.genome,
             task,
             experiment_seed,
-            individual,
+            job.individual,
             &self.reading,
         )
     }

@@ -90,6 +90,62 @@ fn evolve_is_byte_identical_across_runs_and_thread_counts() {
     assert!(String::from_utf8_lossy(&again.stderr).contains("--force"));
 }
 
+/// `evolve --full-evaluations` writes the same files as the default, whose children's
+/// evaluations stop at the population's worst fitness (evolver::cutoff). A phototaxis run
+/// of four whose worst is soon a solver, so that children are cut.
+#[test]
+fn evolve_with_full_evaluations_writes_the_same_files() {
+    let dir = tempfile::tempdir().unwrap();
+    let (cut, full) = (dir.path().join("cut"), dir.path().join("full"));
+    let args = |out: &Path| {
+        let out = out.to_str().unwrap().to_owned();
+        let fixed = "evolve --task phototaxis --synapse constant --population 4 --generations 40 --seed 3 --out";
+        let mut args: Vec<String> = fixed.split(' ').map(str::to_owned).collect();
+        args.push(out);
+        args
+    };
+    let mut full_args = args(&full);
+    full_args.push("--full-evaluations".into());
+    let mut said = Vec::new();
+    for args in [args(&cut), full_args] {
+        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let r = run(&args, "2");
+        let stderr = String::from_utf8_lossy(&r.stderr).into_owned();
+        assert!(r.status.success(), "{stderr}");
+        let line = stderr
+            .lines()
+            .find(|l| l.contains("stopped at the population's worst"));
+        said.push(line.expect("the evaluations line").to_owned());
+    }
+    let counts = |line: &str| -> Vec<u64> {
+        let digits = line.split(|c: char| !c.is_ascii_digit());
+        digits.filter_map(|w| w.parse().ok()).collect()
+    };
+    let (cut_counts, full_counts) = (counts(&said[0]), counts(&said[1]));
+    // [evaluations, cut short, robot steps]: 4 + 2 · 40 evaluations both ways.
+    assert_eq!(
+        (cut_counts[0], full_counts[0], full_counts[1]),
+        (84, 84, 0),
+        "{said:?}"
+    );
+    assert!(
+        cut_counts[1] > 0 && cut_counts[2] < full_counts[2],
+        "{said:?}"
+    );
+    for file in [
+        "generations.csv",
+        "best_genome.json",
+        "population.json",
+        "summary.json",
+    ] {
+        let (a, b) = (
+            std::fs::read(cut.join(file)).unwrap(),
+            std::fs::read(full.join(file)).unwrap(),
+        );
+        assert_eq!(a, b, "{file} differs");
+    }
+}
+
 /// §10: `trial` reruns bit-identically; `--path` writes one CSV row per robot step.
 #[test]
 fn trial_reruns_identically_and_writes_its_path() {

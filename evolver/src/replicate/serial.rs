@@ -5,9 +5,8 @@ use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 use arena_sim_node::Task;
-use snn_controller_node::genome::Genome;
 
-use crate::evaluator::{Evaluator, InProcess};
+use crate::evaluator::{Evaluator, InProcess, Job};
 use crate::reading::Reading;
 use crate::runner::Evaluation;
 use crate::EvolverError;
@@ -41,15 +40,14 @@ impl Evaluator for SerialEvaluator {
         "in-process"
     }
 
-    fn evaluate(
+    fn evaluate_job(
         &mut self,
-        genome: &Genome,
+        job: &Job<'_>,
         task: Task,
         experiment_seed: u64,
-        individual: u64,
     ) -> Result<Evaluation, EvolverError> {
         // One evaluation is the in-process backend's; only batches differ (serial here).
-        InProcess::new(self.reading).evaluate(genome, task, experiment_seed, individual)
+        InProcess::new(self.reading).evaluate_job(job, task, experiment_seed)
     }
 }
 
@@ -104,23 +102,20 @@ impl<E: Evaluator> Evaluator for CountingEvaluator<E> {
         self.inner.name()
     }
 
-    fn evaluate(
+    fn evaluate_job(
         &mut self,
-        genome: &Genome,
+        job: &Job<'_>,
         task: Task,
         experiment_seed: u64,
-        individual: u64,
     ) -> Result<Evaluation, EvolverError> {
-        let e = self
-            .inner
-            .evaluate(genome, task, experiment_seed, individual)?;
+        let e = self.inner.evaluate_job(job, task, experiment_seed)?;
         self.counts.add(std::slice::from_ref(&e));
         Ok(e)
     }
 
     fn evaluate_batch(
         &mut self,
-        jobs: &[crate::evaluator::Job<'_>],
+        jobs: &[Job<'_>],
         task: Task,
         experiment_seed: u64,
     ) -> Result<Vec<Evaluation>, EvolverError> {

@@ -147,10 +147,7 @@ fn serial_and_counting_evaluators_agree_with_in_process() {
     let jobs: Vec<Job<'_>> = genomes
         .iter()
         .enumerate()
-        .map(|(k, genome)| Job {
-            genome,
-            individual: k as u64,
-        })
+        .map(|(k, genome)| Job::new(genome, k as u64))
         .collect();
     let a = InProcess::new(Reading::spec())
         .evaluate_batch(&jobs, Task::Phototaxis, 9)

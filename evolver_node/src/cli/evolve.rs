@@ -133,6 +133,11 @@ pub struct EvolveArgs {
     /// best), improvements (each new best-so-far), all (every evaluation: big).
     #[arg(long, value_parser = record_mode_parser(), default_value_t = RecordMode::None)]
     pub record: RecordMode,
+    /// Evaluate every child to its end. By default a child's evaluation stops as soon as it
+    /// can no longer reach the population's worst fitness, since it would be deleted
+    /// whatever it scored: the run and its files are the same, in fewer robot steps.
+    #[arg(long)]
+    pub full_evaluations: bool,
     /// The reading of the paper's open choices.
     #[command(flatten)]
     pub reading: ReadingArgs,
@@ -145,6 +150,7 @@ pub struct EvolveConfig {
     out: PathBuf,
     backend: BackendArgs,
     record: RecordMode,
+    full_evaluations: bool,
 }
 
 impl EvolveArgs {
@@ -168,6 +174,7 @@ impl EvolveArgs {
             out: self.out,
             backend: self.backend,
             record: self.record,
+            full_evaluations: self.full_evaluations,
         })
     }
 }
@@ -221,6 +228,7 @@ fn run_with<E: Evaluator>(config: EvolveConfig, evaluator: E) -> anyhow::Result<
     }
     let mut recording = EvolveRecording::new(config.record, bags, &config.ga, rerun, stop)?;
     let mut ga = Ga::new(config.ga.clone(), recording.evaluator(evaluator))?;
+    ga.set_cutoff(!config.full_evaluations);
     recording.after_generation(&ga)?;
     let mut rows = vec![ga.stats().csv_row()];
     bar.set_message(message(&ga.stats()));
@@ -235,6 +243,12 @@ fn run_with<E: Evaluator>(config: EvolveConfig, evaluator: E) -> anyhow::Result<
         }
     }
     bar.finish();
+    eprintln!(
+        "{} evaluations, {} of them stopped at the population's worst fitness; {} robot steps",
+        ga.evaluations(),
+        ga.cut_short(),
+        ga.robot_steps()
+    );
     write_results(out, &ga, &rows, None)?;
     Ok(recording.finish(&ga)?)
 }

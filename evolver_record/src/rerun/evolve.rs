@@ -281,15 +281,14 @@ impl<E: Evaluator> Evaluator for RecordingEvaluator<E> {
     fn name(&self) -> &'static str {
         self.inner.name()
     }
-    fn evaluate(
+    fn evaluate_job(
         &mut self,
-        genome: &Genome,
+        job: &Job<'_>,
         task: Task,
         seed: u64,
-        individual: u64,
     ) -> Result<Evaluation, EvolverError> {
-        let eval = self.inner.evaluate(genome, task, seed, individual)?;
-        self.record(&[Job { genome, individual }], task, seed)?;
+        let eval = self.inner.evaluate_job(job, task, seed)?;
+        self.record(std::slice::from_ref(job), task, seed)?;
         Ok(eval)
     }
     fn evaluate_batch(
