@@ -30,7 +30,7 @@
 //! let cutoff = Cutoff::new(Task::Phototaxis, 11_000.0);
 //! let mut trial = Trial::new(Task::Phototaxis, 1);
 //! let mut steps = 0;
-//! while !trial.is_done() && cutoff.stops(&[], &trial).is_none() {
+//! while !trial.is_done() && cutoff.stops(&[], 5, &trial).is_none() {
 //!     trial.step(WheelSpeeds::new(0.0, 0.0)); // a robot that never moves
 //!     steps += 1;
 //! }
@@ -41,13 +41,10 @@
 use arena_sim_node::task::tmaze_fitness;
 use arena_sim_node::{Task, Trial};
 
-use crate::runner::{RunResult, TMAZE_RETESTS};
+use crate::recorder::RunResult;
 
 /// The fewest steps a T-maze run can take to its fitness: one to R1 and one to R2.
 const TMAZE_MIN_RUN_FITNESS: f64 = 2.0;
-
-/// Runs a T-maze controller makes once its first run has reached R1 (§7).
-const TMAZE_RUNS_WITH_RETESTS: f64 = (1 + TMAZE_RETESTS) as f64;
 
 /// The fitness of the population's worst member: a child that cannot do at least as well
 /// is deleted in its generation, so its evaluation can stop.
@@ -79,27 +76,29 @@ impl Cutoff {
 
     /// The best fitness the evaluation can still end with, if that is strictly worse than
     /// the cutoff (the evaluation can stop), else `None`. `done` are the runs made, in
-    /// order; `trial` is the run under way (run index `done.len()`).
+    /// order; `trial` is the run under way (run index `done.len()`); `retests` follow a
+    /// T-maze first run that reached R1 (`runner::TMAZE_RETESTS`, 5).
     ///
     /// - Phototaxis: the trial's bound (one run).
     /// - T-maze, first run not yet at R1: it ends at 8000 alone, or reaches R1 and is
-    ///   followed by five retests of at least 2 steps each: the lesser of 8000 and
+    ///   followed by the retests, of at least 2 steps each: the lesser of 8000 and
     ///   (bound + 5 · 2) / 6.
     /// - T-maze otherwise (six runs in all): (the runs made + the run's bound + 2 for each
     ///   run still to come) / 6.
     ///
     /// Run fitnesses are whole numbers of steps, so these sums are exact, and the mean §7
     /// takes is at least the bound's.
-    pub fn stops(&self, done: &[RunResult], trial: &Trial) -> Option<f64> {
+    pub fn stops(&self, done: &[RunResult], retests: u32, trial: &Trial) -> Option<f64> {
         let run = trial.fitness_bound();
         let bound = match self.task {
             Task::Phototaxis => run,
             Task::TMaze => {
-                let to_come = TMAZE_RETESTS as usize - done.len().min(TMAZE_RETESTS as usize);
+                let retests = retests as usize;
+                let to_come = retests - done.len().min(retests);
                 let at_least = done.iter().map(|r| r.fitness).sum::<f64>()
                     + run
                     + to_come as f64 * TMAZE_MIN_RUN_FITNESS;
-                let with_retests = at_least / TMAZE_RUNS_WITH_RETESTS;
+                let with_retests = at_least / (1 + retests) as f64;
                 match done.is_empty() && !trial.status().reached_r1 {
                     true => with_retests.min(tmaze_fitness(None, None)),
                     false => with_retests,

@@ -15,7 +15,7 @@ use snn_controller_node::genome::Genome;
 use crate::cutoff::Cutoff;
 use crate::reading::Reading;
 use crate::recorder::NullRecorder;
-use crate::runner::{evaluate_job_in, Evaluation};
+use crate::runner::{evaluate_until, Evaluation};
 use crate::EvolverError;
 
 /// One evaluation to make.
@@ -117,7 +117,7 @@ impl Evaluator for InProcess {
         task: Task,
         experiment_seed: u64,
     ) -> Result<Evaluation, EvolverError> {
-        evaluate_job_in(job, task, experiment_seed, &self.reading, &mut NullRecorder)
+        evaluate_job(job, task, experiment_seed, &self.reading)
     }
 
     fn evaluate_batch(
@@ -127,9 +127,28 @@ impl Evaluator for InProcess {
         experiment_seed: u64,
     ) -> Result<Vec<Evaluation>, EvolverError> {
         jobs.par_iter()
-            .map(|j| evaluate_job_in(j, task, experiment_seed, &self.reading, &mut NullRecorder))
+            .map(|j| evaluate_job(j, task, experiment_seed, &self.reading))
             .collect()
     }
+}
+
+/// A job evaluated in this process, stopped at its cutoff.
+fn evaluate_job(
+    job: &Job<'_>,
+    task: Task,
+    experiment_seed: u64,
+    reading: &Reading,
+) -> Result<Evaluation, EvolverError> {
+    let (genome, individual, cutoff) = (job.genome, job.individual, job.cutoff);
+    evaluate_until(
+        genome,
+        task,
+        experiment_seed,
+        individual,
+        cutoff,
+        reading,
+        &mut NullRecorder,
+    )
 }
 
 /// A boxed backend is a backend, so a command can choose one at run time.

@@ -27,7 +27,7 @@ use serde::{Deserialize, Serialize};
 use snn_controller_node::controller::Controller;
 use snn_controller_node::genome::Genome;
 
-use crate::evaluator::Job;
+use crate::cutoff::Cutoff;
 use crate::reading::{Reading, RetestState, SolvedRule};
 pub use crate::recorder::RunResult;
 use crate::recorder::{Recorder, RunStart, StepRecord};
@@ -206,28 +206,32 @@ pub fn evaluate_in(
     reading: &Reading,
     recorder: &mut dyn Recorder,
 ) -> Result<Evaluation, EvolverError> {
-    let job = Job {
+    evaluate_until(
         genome,
+        task,
+        experiment_seed,
         individual,
-        cutoff: None,
-    };
-    evaluate_job_in(&job, task, experiment_seed, reading, recorder)
+        None,
+        reading,
+        recorder,
+    )
 }
 
-/// [`evaluate_in`] of a GA job: stopped as soon as it cannot reach the job's cutoff, if it
-/// has one (then [`Evaluation::cut_short`]).
-pub fn evaluate_job_in(
-    job: &Job<'_>,
+/// [`evaluate_in`] that stops as soon as the evaluation cannot reach `cutoff`, if there is
+/// one (then [`Evaluation::cut_short`]).
+pub fn evaluate_until(
+    genome: &Genome,
     task: Task,
     experiment_seed: u64,
+    individual: u64,
+    cutoff: Option<Cutoff>,
     reading: &Reading,
     recorder: &mut dyn Recorder,
 ) -> Result<Evaluation, EvolverError> {
-    let individual = job.individual;
-    job.genome
+    genome
         .validate()
         .map_err(|source| EvolverError::Genome { individual, source })?;
-    let mut controller = Controller::new(job.genome, reading.low_low);
+    let mut controller = Controller::new(genome, reading.low_low);
     let keep_state = reading.evaluation.retests == RetestState::KeptState;
     evaluate_runs(
         task,
@@ -238,7 +242,7 @@ pub fn evaluate_job_in(
             if start.run == 0 || !keep_state {
                 controller.reset();
             }
-            let stop = |trial: &Trial| job.cutoff.and_then(|c| c.stops(done, trial));
+            let stop = |trial: &Trial| cutoff.and_then(|c| c.stops(done, TMAZE_RETESTS, trial));
             run_trial_until(&mut controller, start, reading.arena, recorder, stop)
         },
     )

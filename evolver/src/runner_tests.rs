@@ -308,12 +308,9 @@ fn a_cut_evaluation_is_one_the_ga_deletes() {
         let full = evaluate(genome, *task, 4, 17, &mut NullRecorder).unwrap();
         for &worst in cutoffs {
             let cutoff = Cutoff::new(*task, worst);
-            let job = Job {
-                genome,
-                individual: 17,
-                cutoff: Some(cutoff),
-            };
-            let e = evaluate_job_in(&job, *task, 4, &Reading::spec(), &mut NullRecorder).unwrap();
+            let spec = Reading::spec();
+            let e = evaluate_until(genome, *task, 4, 17, Some(cutoff), &spec, &mut NullRecorder);
+            let e = e.unwrap();
             if e.cut_short {
                 cut += 1;
                 assert!(
