@@ -60,11 +60,6 @@ impl Cutoff {
         Cutoff { task, worst }
     }
 
-    /// The population's worst fitness.
-    pub fn worst(&self) -> f64 {
-        self.worst
-    }
-
     /// Whether a controller of this fitness is deleted in its generation for sure: its
     /// fitness is strictly worse than the worst member's (§6 higher is better, §7 lower).
     pub fn deletes(&self, fitness: f64) -> bool {
@@ -99,7 +94,7 @@ impl Cutoff {
                     + run
                     + to_come as f64 * TMAZE_MIN_RUN_FITNESS;
                 let with_retests = at_least / (1 + retests) as f64;
-                match done.is_empty() && !trial.status().reached_r1 {
+                match done.is_empty() && trial.observation().phase == 1 {
                     true => with_retests.min(tmaze_fitness(None, None)),
                     false => with_retests,
                 }

@@ -117,7 +117,7 @@ impl Evaluator for InProcess {
         task: Task,
         experiment_seed: u64,
     ) -> Result<Evaluation, EvolverError> {
-        evaluate_job(job, task, experiment_seed, &self.reading)
+        evaluate_here(job, task, experiment_seed, &self.reading)
     }
 
     fn evaluate_batch(
@@ -127,13 +127,13 @@ impl Evaluator for InProcess {
         experiment_seed: u64,
     ) -> Result<Vec<Evaluation>, EvolverError> {
         jobs.par_iter()
-            .map(|j| evaluate_job(j, task, experiment_seed, &self.reading))
+            .map(|j| evaluate_here(j, task, experiment_seed, &self.reading))
             .collect()
     }
 }
 
 /// A job evaluated in this process, stopped at its cutoff.
-fn evaluate_job(
+fn evaluate_here(
     job: &Job<'_>,
     task: Task,
     experiment_seed: u64,

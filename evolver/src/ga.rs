@@ -339,10 +339,12 @@ impl<E: Evaluator> Ga<E> {
     /// The cutoff the next children are evaluated against: the population's worst fitness,
     /// if [`Ga::set_cutoff`] is on.
     fn cutoff(&self) -> Option<Cutoff> {
+        if !self.cutoff_on {
+            return None;
+        }
         let task = self.config.task;
         let worst = *worst(task, &self.population, 1).first()?;
-        let fitness = self.population[worst].evaluation.fitness;
-        self.cutoff_on.then(|| Cutoff::new(task, fitness))
+        Some(Cutoff::new(task, self.population[worst].evaluation.fitness))
     }
 
     /// Statistics of the current population.
