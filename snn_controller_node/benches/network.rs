@@ -6,7 +6,9 @@
 //! With `SNN_BENCH_LOOP=<steps>` (and optionally `SNN_BENCH_CASE=<substring>`) the
 //! binary skips criterion and runs a plain loop of that many robot steps per case:
 //! a driver for `valgrind --tool=callgrind --toggle-collect='*robot_step*'`, whose
-//! instruction counts stay stable on a loaded machine.
+//! instruction counts stay stable on a loaded machine. `SNN_BENCH_KERNEL=small` or `wide`
+//! runs every case on that kernel (`Network::new_small` / `new_wide`) instead of the one
+//! `Network::new` picks, to compare the two.
 
 use criterion::{black_box, Criterion, Throughput};
 use rand::{Rng, SeedableRng};
@@ -74,7 +76,11 @@ fn cases() -> Vec<(String, Network, Vec<[f64; 6]>)> {
                     })
                 })
                 .collect();
-            let net = Network::new(&g);
+            let net = match std::env::var("SNN_BENCH_KERNEL").as_deref() {
+                Ok("small") => Network::new_small(&g),
+                Ok("wide") => Network::new_wide(&g),
+                _ => Network::new(&g),
+            };
             let id = format!("{synapse}/{name}/{}_synapses", net.synapse_count());
             cases.push((id, net, rows));
         }

@@ -197,6 +197,41 @@ fn unipolar_neurons_past_the_cache_key_sum_as_the_reference() {
     }
 }
 
+/// Bipolar weights driven to both bounds: 400 robot steps of random inputs take weights
+/// from 0.5 to exactly 1.0 and exactly 0.0, where a further step in the same direction
+/// changes nothing (§3.5's clamp). Every reading equals the reference's at every step, and
+/// the run is checked to have put weights of both an excitatory and an inhibitory
+/// presynaptic neuron at each bound (the fast kernel steps those four cases apart).
+#[test]
+fn bipolar_weights_at_their_bounds_step_as_the_reference() {
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let (mut at_one, mut at_zero) = ([false; 2], [false; 2]);
+    for seed in 0..3 {
+        let g = random_genome(seed, SynapseType::Bipolar, 9, 0.6);
+        let rows: Vec<[f64; 6]> = (0..400)
+            .map(|_| std::array::from_fn(|_| rng.random()))
+            .collect();
+        check_same(&g, &rows).unwrap_or_else(|e| panic!("seed {seed}: {e}"));
+        let mut net = Network::new(&g);
+        for row in &rows {
+            net.robot_step(row);
+        }
+        for (from, _, w) in net.weights() {
+            let excitatory = match from {
+                NodeRef::Hidden(p) => g.hidden[p as usize].excitatory,
+                _ => true,
+            };
+            at_one[usize::from(excitatory)] |= w == 1.0;
+            at_zero[usize::from(excitatory)] |= w == 0.0;
+        }
+    }
+    assert_eq!(
+        (at_one, at_zero),
+        ([true; 2], [true; 2]),
+        "weights at 1 and at 0, [inhibitory, excitatory]"
+    );
+}
+
 /// §3 "reset only at the start of a trial": after reset a network behaves like a new one.
 #[test]
 fn section3_reset_restores_trial_start() {
