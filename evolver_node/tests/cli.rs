@@ -50,6 +50,22 @@ fn evolve(out: &Path, threads: &str) -> Output {
     run(&args, threads)
 }
 
+/// The four files `evolve` writes into `a` and `b` are byte for byte the same.
+fn assert_same_results(a: &Path, b: &Path) {
+    for file in [
+        "generations.csv",
+        "best_genome.json",
+        "population.json",
+        "summary.json",
+    ] {
+        let (fa, fb) = (
+            std::fs::read(a.join(file)).unwrap(),
+            std::fs::read(b.join(file)).unwrap(),
+        );
+        assert_eq!(fa, fb, "{file} differs");
+    }
+}
+
 /// §10: the same seed gives byte-identical results, with 1 or 2 evaluation threads.
 #[test]
 fn evolve_is_byte_identical_across_runs_and_thread_counts() {
@@ -67,18 +83,7 @@ fn evolve_is_byte_identical_across_runs_and_thread_counts() {
         "{}",
         String::from_utf8_lossy(&rb.stderr)
     );
-    for file in [
-        "generations.csv",
-        "best_genome.json",
-        "population.json",
-        "summary.json",
-    ] {
-        let (fa, fb) = (
-            std::fs::read(a.join(file)).unwrap(),
-            std::fs::read(b.join(file)).unwrap(),
-        );
-        assert_eq!(fa, fb, "{file} differs");
-    }
+    assert_same_results(&a, &b);
     let csv = std::fs::read_to_string(a.join("generations.csv")).unwrap();
     let lines: Vec<&str> = csv.lines().collect();
     assert_eq!(lines.len(), 1 + 6, "header + generations 0..=5");
@@ -132,18 +137,7 @@ fn evolve_with_full_evaluations_writes_the_same_files() {
         cut_counts[1] > 0 && cut_counts[2] < full_counts[2],
         "{said:?}"
     );
-    for file in [
-        "generations.csv",
-        "best_genome.json",
-        "population.json",
-        "summary.json",
-    ] {
-        let (a, b) = (
-            std::fs::read(cut.join(file)).unwrap(),
-            std::fs::read(full.join(file)).unwrap(),
-        );
-        assert_eq!(a, b, "{file} differs");
-    }
+    assert_same_results(&cut, &full);
 }
 
 /// §10: `trial` reruns bit-identically; `--path` writes one CSV row per robot step.
