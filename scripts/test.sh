@@ -95,7 +95,7 @@ rm -rf "$out"
 echo "== the study as a Slurm job array (one-node cluster on 127.0.0.1)"
 step "slurm" scripts/slurm/test.sh
 
-echo "== lint (rustfmt, clippy with warnings as errors, documentation links and no path out of the repository, no circle between files, no source file over 500 lines)"
+echo "== lint (rustfmt, clippy with warnings as errors, documentation links and no path out of the repository, no circle between files, no source file over 500 lines, topic names spelled once)"
 step "rustfmt" cargo fmt --all --check
 step "clippy" cargo clippy --workspace --all-targets --locked --offline "${features[@]}" -- -D warnings
 step "clippy (default features)" cargo clippy -p graph_runtime --all-targets --locked --offline -- -D warnings
@@ -103,6 +103,8 @@ step "links (self-test)" python3 scripts/check_links.py --self-test
 step "links" python3 scripts/check_links.py
 step "circles" python3 scripts/check_circles.py
 step "sizes" python3 scripts/check_sizes.py
+step "names once (self-test)" python3 scripts/check_topics.py --self-test
+step "names once" python3 scripts/check_topics.py
 
 if ((${#failed[@]})); then
   echo "== FAILED steps: ${failed[*]}" >&2

@@ -32,10 +32,13 @@ use crate::trial::{Observation, TrialStatus};
 /// Frame of the robot body (`sensor_frame`, `bumper`, `odom`'s child).
 pub const BASE_FRAME: &str = "base_link";
 /// Frame of the odometry (the arena's fixed frame).
+// names-once: a TF frame id, which REP 105 names like the odom topic
 pub const ODOM_FRAME: &str = "odom";
 /// Frames of the IR sensors, in network order (e-puck positions 0, 2, 5).
+// names-once: TF frame ids, named like each sensor's topic
 pub const IR_FRAMES: [&str; 3] = ["ps0", "ps2", "ps5"];
 /// Frames of the light sensors, in network order (e-puck positions 0, 2, 5).
+// names-once: TF frame ids, named like each sensor's topic
 pub const LIGHT_FRAMES: [&str; 3] = ["ls0", "ls2", "ls5"];
 
 /// Every message the simulator publishes for one observation.

@@ -35,6 +35,8 @@ pub enum TopicSet {
 pub struct Output<T: Message> {
     dds: Publisher<T>,
     fox: Option<SinkChannel>,
+    /// The topic's relative name, for the log when a message is dropped.
+    name: &'static str,
 }
 
 impl<T: Message + RosMessage> Output<T> {
@@ -53,15 +55,16 @@ impl<T: Message + RosMessage> Output<T> {
         Ok(Output {
             dds: node.publish_to(topic)?,
             fox,
+            name: topic.name(),
         })
     }
 
     /// Publishes `msg` (stamped `stamp_ns`, sim time) on DDS and to the sink.
-    fn send(&self, msg: T, stamp_ns: u64, what: &str) -> anyhow::Result<()> {
+    fn send(&self, msg: T, stamp_ns: u64) -> anyhow::Result<()> {
         if let Some(fox) = &self.fox {
             fox.log(&msg, stamp_ns)?;
         }
-        Ok(publish_or_drop(&self.dds, msg, what)?)
+        Ok(publish_or_drop(&self.dds, msg, self.name)?)
     }
 }
 
@@ -130,29 +133,29 @@ impl Outputs {
         let stamp = obs.step * STEP_NS;
         let m = sensor_messages(obs, &status, trial_id, stamp);
         if self.set == TopicSet::All {
-            self.clock.send(m.clock, stamp, "clock")?;
-            self.odom.send(m.odom, stamp, "odom")?;
+            self.clock.send(m.clock, stamp)?;
+            self.odom.send(m.odom, stamp)?;
             let view = live.observe(obs, &status, stamp);
-            self.tf.send(view.tf, stamp, "tf")?;
+            self.tf.send(view.tf, stamp)?;
             if let Some(mounts) = view.tf_static {
-                self.tf_static.send(mounts, stamp, "tf_static")?;
+                self.tf_static.send(mounts, stamp)?;
             }
             if let Some(markers) = view.markers {
-                self.markers.send(markers, stamp, "arena_markers")?;
+                self.markers.send(markers, stamp)?;
             }
             if let Some(path) = view.path {
-                self.path.send(path, stamp, "path")?;
+                self.path.send(path, stamp)?;
             }
         }
         if !trial.is_done() {
             if self.set == TopicSet::All {
                 for (k, (range, lux)) in m.ps.into_iter().zip(m.ls).enumerate() {
-                    self.ps[k].send(range, stamp, "ps")?;
-                    self.ls[k].send(lux, stamp, "ls")?;
+                    self.ps[k].send(range, stamp)?;
+                    self.ls[k].send(lux, stamp)?;
                 }
-                self.bumper.send(m.bumper, stamp, "bumper")?;
+                self.bumper.send(m.bumper, stamp)?;
             }
-            self.frame.send(m.sensor_frame, stamp, "sensor_frame")?;
+            self.frame.send(m.sensor_frame, stamp)?;
         }
         // With every topic, a status per step (INTERFACES.md). With the frame set only what a
         // client needs: the first phase-2 status (its step = steps in phase 1), the final one,
@@ -164,7 +167,7 @@ impl Outputs {
             || obs.step % FRAME_STATUS_EVERY == 0;
         if wanted {
             self.status_phase.set(obs.phase);
-            self.status.send(m.trial_status, stamp, "trial_status")?;
+            self.status.send(m.trial_status, stamp)?;
         }
         Ok(())
     }
@@ -173,7 +176,6 @@ impl Outputs {
     pub fn resend_frame(&self, trial_id: u32, trial: &Trial) -> anyhow::Result<()> {
         let obs = trial.observation();
         let m = sensor_messages(obs, &trial.status(), trial_id, obs.step * STEP_NS);
-        self.frame
-            .send(m.sensor_frame, obs.step * STEP_NS, "sensor_frame")
+        self.frame.send(m.sensor_frame, obs.step * STEP_NS)
     }
 }
