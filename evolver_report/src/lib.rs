@@ -31,6 +31,7 @@ pub mod readings;
 pub mod reevaluation;
 pub mod reruns;
 pub mod routes;
+pub mod runs_csv;
 pub mod sessions;
 pub mod study;
 pub mod survival;
@@ -307,46 +308,6 @@ pub fn curves_csv(runs: &[RunData], tasks: &[Task], synapses: &[SynapseType]) ->
                 out.push('\n');
             }
         }
-    }
-    out
-}
-
-/// `runs.csv`: one row per run with its final figures.
-pub fn runs_csv(runs: &[RunData]) -> String {
-    let mut out = String::from(
-        "task,synapse,repeat,seed,first_solved,best,mean,nodes,connectivity,mu,tau,omega,psi,best_id,robot_steps,wall_seconds,reevaluated_mean,reevaluated_solved,reevaluations\n",
-    );
-    for r in runs {
-        let f = &r.final_stats;
-        let (re_mean, re_solved, re_n) = match &r.reevaluated {
-            Some(e) => (
-                e.mean().to_string(),
-                e.solved.to_string(),
-                e.evaluations().to_string(),
-            ),
-            None => Default::default(),
-        };
-        out.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{re_mean},{re_solved},{re_n}\n",
-            r.task,
-            r.synapse,
-            r.repeat,
-            r.seed,
-            r.first_solved.map(|g| g.to_string()).unwrap_or_default(),
-            f.best,
-            f.mean,
-            f.nodes_mean,
-            f.connectivity_mean,
-            f.mu_mean,
-            f.tau_mean,
-            f.omega_mean,
-            f.psi_mean,
-            r.best_id,
-            r.robot_steps.map(|s| s.to_string()).unwrap_or_default(),
-            r.wall_seconds
-                .map(|s| format!("{s:.2}"))
-                .unwrap_or_default(),
-        ));
     }
     out
 }

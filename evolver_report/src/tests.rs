@@ -232,7 +232,7 @@ fn the_re_evaluated_best_sits_beside_the_recorded_one() {
         row.contains("| 11800.0 (0.000) | 5450.0 (302.8) [solved: 10/20] |"),
         "{row}"
     );
-    let csv = runs_csv(&runs);
+    let csv = runs_csv::of_runs(&runs);
     assert!(csv
         .lines()
         .next()

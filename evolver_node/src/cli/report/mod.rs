@@ -274,7 +274,7 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
     write_atomic(&out.join(REPORT), report.as_bytes())?;
     write_atomic(
         &out.join(RUNS_CSV),
-        evolver_report::runs_csv(runs).as_bytes(),
+        evolver_report::runs_csv::of_runs(runs).as_bytes(),
     )?;
     write_atomic(
         &out.join(CURVES_CSV),
