@@ -48,7 +48,7 @@ const WALL_HEIGHT: f64 = 0.05;
 /// Whether markers and path go out at observation `step` (`phase_switched`: its phase is not
 /// the one before; `done`: the run's final observation).
 pub fn live_view_due(step: u64, phase_switched: bool, done: bool) -> bool {
-    step == 0 || phase_switched || done || step % LIVE_VIEW_EVERY == 0
+    step == 0 || phase_switched || done || step.is_multiple_of(LIVE_VIEW_EVERY)
 }
 
 /// The live-view messages of one observation: `tf` always, the rest when due.
@@ -257,7 +257,7 @@ impl LiveView {
             pose: pose_msg(&obs.pose),
         };
         let due = live_view_due(obs.step, switched, status.done);
-        let on_grid = obs.step % PATH_POSE_EVERY == 0;
+        let on_grid = obs.step.is_multiple_of(PATH_POSE_EVERY);
         if on_grid {
             self.poses.push(here.clone());
         }
@@ -334,7 +334,9 @@ mod tests {
                 assert_eq!((end.x, end.y), (obs.pose.x, obs.pose.y));
                 assert_eq!(
                     p.poses.len() as u64,
-                    obs.step / PATH_POSE_EVERY + 1 + u64::from(obs.step % PATH_POSE_EVERY != 0)
+                    obs.step / PATH_POSE_EVERY
+                        + 1
+                        + u64::from(!obs.step.is_multiple_of(PATH_POSE_EVERY))
                 );
                 let text = m.markers.as_ref().unwrap().markers.last().unwrap();
                 assert!(

@@ -164,7 +164,7 @@ impl Outputs {
             || obs.step == 0
             || obs.phase != self.status_phase.get()
             || trial.is_done()
-            || obs.step % FRAME_STATUS_EVERY == 0;
+            || obs.step.is_multiple_of(FRAME_STATUS_EVERY);
         if wanted {
             self.status_phase.set(obs.phase);
             self.status.send(m.trial_status, stamp)?;

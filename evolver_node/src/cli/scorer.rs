@@ -356,7 +356,7 @@ impl Scorer {
                     this.write_progress()?;
                     bar.inc(this.population as u64);
                     let n = finished.fetch_add(1, std::sync::atomic::Ordering::SeqCst) + 1;
-                    if plain && n % every == 0 {
+                    if plain && n.is_multiple_of(every) {
                         eprintln!(
                             "[{:>7.0} s] {n}/{} populations",
                             this.started.elapsed().as_secs_f64(),
