@@ -1,0 +1,110 @@
+//! The kernels the study bench compares: the reference is always [`Kernel::Today`], the
+//! network and the evaluation exactly as the GA makes them today (`Network::new`'s own
+//! choice of kernel, `evolver::runner::evaluate_in_process`), kept as the baseline a new
+//! kernel or evaluator is measured against in the same invocation. A candidate (a lane
+//! evaluator, say) is added here as one more variant: its network in [`Kernel::network`],
+//! its evaluations of a cell in [`Kernel::evaluate`].
+
+use arena_sim_node::{ArenaReading, Trial};
+use evolver::evaluation::{
+    evaluate, Evaluation, NetworkStart, RunFailure, RunMade, RunMaker, RunOrder,
+};
+use evolver::recorder::NullRecorder;
+use evolver::runner::{evaluate_in_process, run_trial_taking};
+use snn_controller_node::controller::Controller;
+use snn_controller_node::network::Network;
+use snn_controller_node::reading::NetworkReading;
+
+use crate::subjects::Subject;
+
+/// A way to step networks and make evaluations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kernel {
+    /// `Network::new` (it picks the neuron-major kernel for constant networks of ≤ 64
+    /// neurons, the general one otherwise) and `evaluate_in_process`: the reference.
+    Today,
+    /// The general (synapse-bitset) kernel for every network (`Network::new_wide`).
+    Wide,
+    /// The neuron-major kernel for every network of ≤ 64 neurons (`Network::new_small`).
+    Small,
+}
+
+impl Kernel {
+    /// `today`, `wide` or `small`.
+    pub fn parse(name: &str) -> Kernel {
+        match name {
+            "today" | "" => Kernel::Today,
+            "wide" => Kernel::Wide,
+            "small" => Kernel::Small,
+            other => panic!("SNN_BENCH_KERNEL={other}: expected today, wide or small"),
+        }
+    }
+
+    /// The name `parse` takes.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kernel::Today => "today",
+            Kernel::Wide => "wide",
+            Kernel::Small => "small",
+        }
+    }
+
+    /// `subject`'s network in its trial-start state, under the subject's reading.
+    pub fn network(self, subject: &Subject) -> Network {
+        let reading = subject.plan.reading.controller().network;
+        if self != Kernel::Today {
+            assert_eq!(
+                reading,
+                NetworkReading::spec(),
+                "{}: wide and small read spec only",
+                subject.label
+            );
+        }
+        match self {
+            Kernel::Today => Network::with_reading(&subject.genome, reading),
+            Kernel::Wide => Network::new_wide(&subject.genome),
+            Kernel::Small => Network::new_small(&subject.genome),
+        }
+    }
+
+    /// `subject`'s evaluation, in full, as its plan says.
+    pub fn evaluate(self, subject: &Subject) -> Evaluation {
+        let made = match self {
+            Kernel::Today => evaluate_in_process(&subject.genome, &subject.plan, &mut NullRecorder),
+            _ => {
+                let low_low = subject.plan.reading.controller().low_low;
+                let mut runs = Runs {
+                    controller: Controller::with_network(self.network(subject), low_low),
+                    arena: subject.plan.reading.arena,
+                };
+                evaluate(&subject.plan, &mut runs)
+            }
+        };
+        made.unwrap_or_else(|e| panic!("{}: {e}", subject.label))
+    }
+}
+
+/// The runs of one evaluation with a chosen network: `evolver::runner::InProcessRuns`'
+/// loop, with the controller made here.
+struct Runs {
+    controller: Controller,
+    arena: ArenaReading,
+}
+
+impl RunMaker for Runs {
+    fn make(&mut self, order: &RunOrder<'_>) -> Result<RunMade, RunFailure> {
+        if order.network == NetworkStart::Fresh {
+            self.controller.reset();
+        }
+        let stop = |trial: &Trial| order.stops(trial);
+        let (result, cut) = run_trial_taking(
+            &mut self.controller,
+            &order.start,
+            self.arena,
+            order.phases,
+            &mut NullRecorder,
+            stop,
+        )?;
+        Ok(RunMade { result, cut })
+    }
+}
