@@ -1,5 +1,8 @@
 //! Full trials in process: network (21 processing steps per robot step) + sensors +
 //! physics + task rules. Throughput is in robot steps (criterion reports elements/s).
+//! One trial of one genome per case, for criterion and callgrind; the study's own work (its
+//! evolved genomes' whole evaluations, beside the reference kernel in the same invocation)
+//! is `benches/study/`.
 //!
 //! `cargo bench -p evolver --bench trial`
 //!

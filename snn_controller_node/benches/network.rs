@@ -1,7 +1,13 @@
-//! One robot step (21 processing steps, MODEL.md §3–§4) of a 9-hidden, 50 %-connected
-//! network, for each synapse type and three input regimes. The genome and the inputs
-//! are fixed pseudo-random draws from a seeded ChaCha RNG. Throughput is reported in
-//! robot steps per second.
+//! **A regression guard only**, not a measure of what the study does: one robot step (21
+//! processing steps, MODEL.md §3–§4) of a synthetic 9-hidden, 50 %-connected network, for
+//! each synapse type and three input regimes. The genome and the inputs are fixed
+//! pseudo-random draws from a seeded ChaCha RNG. Throughput is reported in robot steps per
+//! second. Its networks spike far more than evolved ones in trials (≈ 36 of 42 output spikes
+//! and, unipolar, ≈ 429 toggles per robot step, against 4–24 and 40–57 in the study's
+//! trials), so a kernel change judged on it can go the wrong way in trials
+//! (docs/model-notes/network.md, "Speed, issue 10, part 13"). Goals are measured on
+//! `evolver`'s study bench (`cargo bench -p evolver --bench study`): the study's evolved
+//! genomes in trials, and the network alone on the inputs those trials recorded.
 //!
 //! With `SNN_BENCH_LOOP=<steps>` (and optionally `SNN_BENCH_CASE=<substring>`) the
 //! binary skips criterion and runs a plain loop of that many robot steps per case:

@@ -19,7 +19,7 @@
 //! alternately, their order swapped every round, and every candidate evaluation and replayed
 //! step is checked equal to the reference's. Sizes: `SNN_BENCH_BESTS` final bests per cell
 //! (repeats 00, 01, …; default 3), `SNN_BENCH_GEN0` generation-0 individuals of repeat 00
-//! (default 3), `SNN_BENCH_ROUNDS` (default 6), `SNN_BENCH_PASSES` replays per round of the
+//! (default 3), `SNN_BENCH_ROUNDS` (default 4), `SNN_BENCH_PASSES` replays per round of the
 //! network part (default 3). The load average is printed before and after: on a shared host
 //! only the ratios are comparable between invocations.
 
@@ -53,7 +53,7 @@ fn main() {
         bests: env("SNN_BENCH_BESTS", 3),
         gen0: env("SNN_BENCH_GEN0", 3),
     };
-    let rounds = env("SNN_BENCH_ROUNDS", 6);
+    let rounds = env("SNN_BENCH_ROUNDS", 4);
     let passes = env("SNN_BENCH_PASSES", 3);
     let cells = subjects::cells(choice);
     println!(
