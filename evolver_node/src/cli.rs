@@ -5,6 +5,7 @@ mod bag;
 mod evolve;
 mod files;
 mod job;
+mod live;
 mod readings;
 mod record;
 mod replay;

@@ -260,6 +260,21 @@ impl SinkChannel {
         Ok(())
     }
 
+    /// Sends a message of any of the topic table's types, encoded as the bag writer does
+    /// ([`snn_msgs::AnyMessage::to_cdr`]), stamped `time_ns`; as [`SinkChannel::log`], nothing
+    /// is encoded while no client subscribes, unless the channel is latched.
+    pub fn log_any(&self, msg: &snn_msgs::AnyMessage, time_ns: u64) -> Result<(), FoxgloveError> {
+        if !self.raw.has_sinks() && self.latch.is_none() {
+            return Ok(());
+        }
+        let data = msg.to_cdr().map_err(|e| FoxgloveError::Encode {
+            topic: self.raw.topic().to_string(),
+            reason: e.to_string(),
+        })?;
+        self.log_cdr(&data, time_ns);
+        Ok(())
+    }
+
     /// The channel's topic.
     pub fn topic(&self) -> &str {
         self.raw.topic()

@@ -9,6 +9,7 @@
 //! `cargo build -p graph_runtime --examples` (CI builds everything before it runs the tests).
 
 pub mod faults;
+pub mod foxglove;
 pub mod graph;
 mod netns;
 mod process;

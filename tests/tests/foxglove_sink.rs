@@ -18,15 +18,15 @@
 //! arena test runs inside a loopback-only namespace.
 
 use std::collections::BTreeMap;
-use std::fs::File;
-use std::path::{Path, PathBuf};
-use std::process::Stdio;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use graph_runtime::service::{call_idempotent, Resend};
 use graph_runtime::{GraphNode, GraphOptions};
+use graph_tests::foxglove::{
+    assert_channel, assert_tf_frames, client, first, report, served_url, spawn_logged, start_client,
+};
 use graph_tests::graph::{bin, graph_args, workspace};
-use graph_tests::{domains, require_loopback_netns, Proc};
+use graph_tests::{domains, require_loopback_netns};
 use serde_json::Value;
 use snn_msgs::{cdr, MarkerArray, Path as PathMsg, RosMessage, StartTrialRequest, TFMessage};
 
@@ -45,105 +45,6 @@ fn live_view_schemas() -> [(&'static str, &'static str, String); 4] {
         ),
         ("path", PathMsg::ROS_TYPE, PathMsg::schema_text()),
     ]
-}
-
-/// `node --experimental-websocket tests/foxglove/client.mjs url protocol topics seconds`,
-/// started; returns once it has subscribed to every channel (its first line).
-fn start_client(url: &str, protocol: &str, topics: &[String], seconds: u64) -> Proc {
-    let root = workspace();
-    let modules = root.join(".foxglove-env/node_modules");
-    assert!(
-        modules.join("@foxglove/ws-protocol").is_dir(),
-        "{} missing: run scripts/foxglove-env.sh first",
-        modules.display()
-    );
-    let args: Vec<String> = [
-        "--experimental-websocket",
-        "--no-warnings",
-        root.join("tests/foxglove/client.mjs").to_str().unwrap(),
-        url,
-        protocol,
-        &topics.join(","),
-        &seconds.to_string(),
-    ]
-    .map(String::from)
-    .to_vec();
-    let modules = modules.display().to_string();
-    let env = [("FOXGLOVE_NODE_MODULES", modules.as_str())];
-    let node = Proc::spawn("client.mjs", &PathBuf::from("node"), &args, &env).unwrap();
-    let subscribed = node
-        .json_line(Duration::from_secs(60), "the client's subscriptions")
-        .unwrap();
-    assert!(subscribed["subscribed"].as_u64() > Some(0), "{subscribed}");
-    node
-}
-
-/// The client's report (its second line); asserts that it got every topic it waited for.
-fn report(mut node: Proc, seconds: u64) -> Value {
-    let report = node
-        .json_line(Duration::from_secs(seconds + 30), "the client's report")
-        .unwrap();
-    let status = node.wait(Duration::from_secs(10)).unwrap();
-    assert!(status.success(), "the client failed ({status}): {report}");
-    report
-}
-
-/// A client's report, start to end.
-fn client(url: &str, protocol: &str, topics: &[String], seconds: u64) -> Value {
-    report(start_client(url, protocol, topics, seconds), seconds)
-}
-
-/// Waits until the log file `log` says where the sink serves; its `ws://` URL.
-fn served_url(log: &Path, proc: &mut Proc) -> String {
-    let deadline = Instant::now() + Duration::from_secs(60);
-    loop {
-        let text = std::fs::read_to_string(log).unwrap_or_default();
-        if let Some(rest) = text.split("foxglove: serving on ").nth(1) {
-            return rest.lines().next().unwrap().trim().to_string();
-        }
-        if let Ok(status) = proc.wait(Duration::ZERO) {
-            panic!("exited with {status} before serving: {text}");
-        }
-        assert!(Instant::now() < deadline, "no serving line: {text}");
-        std::thread::sleep(Duration::from_millis(50));
-    }
-}
-
-/// The channel advertised for `topic`; asserts its encodings, schema name and text.
-fn assert_channel(report: &Value, topic: &str, ros_type: &str, schema: &str) {
-    let channels = report["channels"].as_array().expect("channels");
-    let c = channels
-        .iter()
-        .find(|c| c["topic"] == topic)
-        .unwrap_or_else(|| panic!("no channel {topic} in {channels:?}"));
-    assert_eq!(c["encoding"], "cdr", "{topic}");
-    assert_eq!(c["schemaEncoding"], "ros2msg", "{topic}");
-    assert_eq!(c["schemaName"], ros_type, "{topic}");
-    assert_eq!(c["schema"].as_str(), Some(schema), "{topic}: schema text");
-}
-
-/// The bytes and time of the client's first message on `topic`.
-fn first(report: &Value, topic: &str) -> (Vec<u8>, u64) {
-    let f = &report["first"][topic];
-    let hex = f["hex"].as_str().unwrap_or_else(|| panic!("no {topic}"));
-    let bytes = (0..hex.len())
-        .step_by(2)
-        .map(|i| u8::from_str_radix(&hex[i..i + 2], 16).unwrap())
-        .collect();
-    (bytes, f["timestamp"].as_str().unwrap().parse().unwrap())
-}
-
-/// The transforms' frames as the client's own CDR reader read them.
-fn assert_tf_frames(report: &Value, topic: &str, count: u64, frame: &str, child: &str) {
-    let tf = &report["first"][topic]["tf"];
-    assert_eq!(tf["count"], count, "{topic}: {tf}");
-    assert_eq!(tf["frame_id"], frame, "{topic}: {tf}");
-    assert_eq!(tf["child_frame_id"], child, "{topic}: {tf}");
-}
-
-fn spawn_logged(name: &str, exe: &PathBuf, args: &[String], log: &Path) -> Proc {
-    let err = File::create(log).unwrap();
-    Proc::spawn_with_stderr(name, exe, args, &[], Stdio::from(err)).unwrap()
 }
 
 #[test]

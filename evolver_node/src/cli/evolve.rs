@@ -16,6 +16,7 @@ use indicatif::ProgressBar;
 use snn_controller_node::genome::SynapseType;
 
 use super::files::{prepare_out_dir, write_atomic};
+use super::live::{LiveArgs, LiveConfig, LiveView};
 use super::record::{record_mode_parser, SignalStop};
 use super::ReadingArgs;
 use evolver::reading::Reading;
@@ -142,6 +143,9 @@ pub struct EvolveArgs {
     /// The reading of the paper's open choices.
     #[command(flatten)]
     pub reading: ReadingArgs,
+    /// The live view of the best so far (Foxglove).
+    #[command(flatten)]
+    pub live: LiveArgs,
 }
 
 /// A validated `evolve`.
@@ -152,6 +156,7 @@ pub struct EvolveConfig {
     backend: BackendArgs,
     record: RecordMode,
     full_evaluations: bool,
+    live: Option<LiveConfig>,
 }
 
 impl EvolveArgs {
@@ -169,6 +174,8 @@ impl EvolveArgs {
             reading: self.reading.reading,
         };
         ga.validate()?;
+        // a bad --live address is refused before anything is written
+        let live = self.live.config()?;
         prepare_out_dir(&self.out, self.force)?;
         Ok(EvolveConfig {
             ga,
@@ -176,6 +183,7 @@ impl EvolveArgs {
             backend: self.backend,
             record: self.record,
             full_evaluations: self.full_evaluations,
+            live,
         })
     }
 }
@@ -218,9 +226,17 @@ fn run_with<E: Evaluator>(config: EvolveConfig, evaluator: E) -> anyhow::Result<
         eprintln!("warning: --record all writes one bag per evaluation into {} (several GB for a full run)", bags.display());
     }
     let mut recording = EvolveRecording::new(config.record, bags, &config.ga, rerun, stop)?;
+    // before generation 0, so that --live-wait lets a viewer see it
+    let mut live = match config.live {
+        Some(live) => Some(LiveView::start(live, &config.ga)?),
+        None => None,
+    };
     let mut ga = Ga::new(config.ga.clone(), recording.evaluator(evaluator))?;
     ga.set_cutoff(!config.full_evaluations);
     recording.after_generation(&ga)?;
+    if let Some(live) = &mut live {
+        live.offer(&ga);
+    }
     let mut rows = vec![ga.stats()];
     bar.set_message(message(&ga.stats()));
     while ga.generation() < config.ga.generations {
@@ -229,6 +245,9 @@ fn run_with<E: Evaluator>(config: EvolveConfig, evaluator: E) -> anyhow::Result<
         bar.set_position(stats.generation);
         bar.set_message(message(&stats));
         recording.after_generation(&ga)?;
+        if let Some(live) = &mut live {
+            live.offer(&ga);
+        }
         if stats.generation % CHECKPOINT_EVERY == 0 {
             write_atomic(
                 &RunFolder::new(out).generations(),
@@ -244,7 +263,11 @@ fn run_with<E: Evaluator>(config: EvolveConfig, evaluator: E) -> anyhow::Result<
         ga.robot_steps()
     );
     write_results(out, &ga, &rows, None)?;
-    Ok(recording.finish(&ga)?)
+    recording.finish(&ga)?;
+    match live {
+        Some(live) => live.finish(),
+        None => Ok(()),
+    }
 }
 
 /// Writes what a finished run leaves in the run folder `out` (`run_folder`):
