@@ -9,6 +9,7 @@
 //! `cargo build -p graph_runtime --examples` (CI builds everything before it runs the tests).
 
 pub mod faults;
+pub mod foxglove;
 pub mod graph;
 mod netns;
 mod process;
@@ -73,6 +74,8 @@ pub mod domains {
     pub const FAULTS_BENCH: u16 = 75;
     /// A lock-step round trip against raw UDP (tests/examples/qos_rtt.rs, tests/qos_rtt.rs).
     pub const QOS_RTT: u16 = 76;
+    /// Foxglove Studio 1.48 in headless Chromium watching a live trial.
+    pub const STUDIO: u16 = 77;
     /// DDS Security: two secured participants talk, an unsecured one hears nothing.
     pub const SECURE_TALK: u16 = 100;
     /// DDS Security: `evolve --backend graph` over a secured worker pair.
