@@ -20,7 +20,7 @@ use evolver::recorder::{NullRecorder, RunResult, RunStart};
 use evolver::runner::run_trial;
 use evolver::seeds::experiment_rng;
 use snn_controller_node::controller::Controller;
-use snn_controller_node::genome::{Genome, SynapseType};
+use snn_controller_node::genome::{Genome, SiteRule, SynapseType};
 
 /// The genomes to run: the GA's random genome of each synapse type, or the one in the
 /// JSON file `SNN_BENCH_GENOME` names (an evolved one, such as a run's
@@ -37,7 +37,7 @@ fn genomes() -> Vec<Genome> {
         }
         None => SynapseType::ALL
             .into_iter()
-            .map(|synapse| random_genome(synapse, &mut experiment_rng(5)))
+            .map(|synapse| random_genome(synapse, SiteRule::NoIo, &mut experiment_rng(5)))
             .collect(),
     }
 }

@@ -94,10 +94,10 @@ pub trait Evaluator {
 /// use std::sync::{atomic::{AtomicBool, Ordering}, Arc};
 /// use evolver::evaluator::{Evaluator, InProcess};
 /// use evolver::{mutation::random_genome, reading::Reading, seeds::experiment_rng};
-/// use snn_controller_node::genome::SynapseType;
+/// use snn_controller_node::genome::{SiteRule, SynapseType};
 /// let stop = Arc::new(AtomicBool::new(false));
 /// let mut e = InProcess::new(Reading::spec()).serial().with_stop(Arc::clone(&stop));
-/// let genome = random_genome(SynapseType::Constant, &mut experiment_rng(1));
+/// let genome = random_genome(SynapseType::Constant, SiteRule::NoIo, &mut experiment_rng(1));
 /// let eval = e.evaluate(&genome, arena_sim_node::Task::TMaze, 1, 0).unwrap();
 /// assert!(eval.runs.len() == 1 || eval.runs.len() == 6);
 /// stop.store(true, Ordering::SeqCst);

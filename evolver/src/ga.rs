@@ -29,7 +29,7 @@
 use arena_sim_node::Task;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
-use snn_controller_node::genome::{Genome, SynapseType};
+use snn_controller_node::genome::{Genome, SiteRule, SynapseType};
 
 use crate::cutoff::Cutoff;
 use crate::evaluation::Evaluation;
@@ -156,15 +156,17 @@ pub fn gens_to_solve(
 }
 
 /// The `population` random genomes of generation 0 of the run with experiment seed `seed`
-/// (§9, ids 0..population in order), and the run's generator after drawing them.
+/// (§9, ids 0..population in order) with the connection sites of `sites` (the reading's),
+/// and the run's generator after drawing them.
 pub fn initial_genomes(
     synapse: SynapseType,
+    sites: SiteRule,
     population: usize,
     seed: u64,
 ) -> (Vec<Genome>, ExperimentRng) {
     let mut rng = experiment_rng(seed);
     let genomes = (0..population)
-        .map(|_| random_genome(synapse, &mut rng))
+        .map(|_| random_genome(synapse, sites, &mut rng))
         .collect();
     (genomes, rng)
 }
@@ -190,7 +192,12 @@ impl<E: Evaluator> Ga<E> {
     /// Creates and evaluates generation 0.
     pub fn new(config: GaConfig, mut evaluator: E) -> Result<Self, EvolverError> {
         config.validate()?;
-        let (genomes, rng) = initial_genomes(config.synapse, config.population, config.seed);
+        let (genomes, rng) = initial_genomes(
+            config.synapse,
+            config.reading.network.sites,
+            config.population,
+            config.seed,
+        );
         let jobs: Vec<Job<'_>> = genomes
             .iter()
             .enumerate()
@@ -241,7 +248,12 @@ impl<E: Evaluator> Ga<E> {
             self.population[b].genome.clone(),
         ];
         for child in &mut children {
-            mutate(child, self.config.node_rule, &mut self.rng);
+            mutate(
+                child,
+                self.config.node_rule,
+                self.config.reading.network.sites,
+                &mut self.rng,
+            );
         }
         let ids = [self.next_id, self.next_id + 1];
         let cutoff = self.cutoff();
@@ -307,6 +319,7 @@ impl<E: Evaluator> Ga<E> {
     pub fn stats(&self) -> GenerationStats {
         GenerationStats::of(
             self.config.task,
+            self.config.reading.network.sites,
             self.generation,
             &self.population,
             self.first_solved,

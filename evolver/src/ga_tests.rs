@@ -4,9 +4,14 @@ use super::*;
 use crate::evaluator::InProcess;
 use crate::reading::Reading;
 use crate::recorder::RunResult;
+use snn_controller_node::genome::SiteRule;
 
 fn individual(id: u64, fitness: f64) -> Individual {
-    let genome = random_genome(SynapseType::Unipolar, &mut experiment_rng(id));
+    let genome = random_genome(
+        SynapseType::Unipolar,
+        SiteRule::NoIo,
+        &mut experiment_rng(id),
+    );
     let run = RunResult {
         run: 0,
         seed: 0,

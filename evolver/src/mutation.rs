@@ -9,6 +9,12 @@
 //!   synapses only, if occupied, one weight draw U[0, 1].
 //! - [`mutate`]: exactly the order of §8 (see its doc).
 //!
+//! Which sites are legal is the reading `sites` ([`SiteRule`]). Under `sites=io` the 12
+//! input→output sites come last in the canonical order (i0→o0, i0→o1, i1→o0, …, i5→o1), so
+//! their draws follow all of MODEL.md's sites' draws in both orders above; under `no-io`
+//! every draw is the one MODEL.md's code made. A new hidden neuron's sites never include
+//! them, so the node event draws the same under both rules.
+//!
 //! Weights of unipolar and bipolar connections are not used by the network (their trial-start
 //! weight is fixed by §2) and are never mutated; they are stored as that trial-start weight,
 //! 0.9 and 0.5 ([`stored_weight`]), so a genome file shows what the network starts with.
@@ -20,8 +26,8 @@ use rand::Rng;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
 use snn_controller_node::genome::{
-    site_count, site_index, sites, Connection, Genome, HiddenNeuron, NodeRef, Rates, SynapseType,
-    MAX_HIDDEN,
+    site_count, site_index, sites, Connection, Genome, HiddenNeuron, NodeRef, Rates, SiteRule,
+    SynapseType, MAX_HIDDEN,
 };
 
 /// Hidden neurons of a random genome (MODEL.md §1).
@@ -105,16 +111,17 @@ fn new_weight(synapse: SynapseType, rng: &mut impl Rng) -> f64 {
 }
 
 /// A random genome of generation 0 (§1, §8): H = 9, each hidden neuron excitatory with
-/// P = 0.5, each legal site occupied with P = 0.5, constant weights U[0, 1], rates U[0, 0.5].
+/// P = 0.5, each site legal under `sites` occupied with P = 0.5, constant weights U[0, 1],
+/// rates U[0, 0.5].
 ///
 /// ```
 /// use evolver::{mutation::random_genome, seeds::experiment_rng};
-/// use snn_controller_node::genome::SynapseType;
-/// let g = random_genome(SynapseType::Constant, &mut experiment_rng(1));
+/// use snn_controller_node::genome::{SiteRule, SynapseType};
+/// let g = random_genome(SynapseType::Constant, SiteRule::NoIo, &mut experiment_rng(1));
 /// assert_eq!(g.hidden_count(), 9);
 /// assert!(g.validate().is_ok());
 /// ```
-pub fn random_genome(synapse: SynapseType, rng: &mut impl Rng) -> Genome {
+pub fn random_genome(synapse: SynapseType, sites_rule: SiteRule, rng: &mut impl Rng) -> Genome {
     let mut rate = || rng.random::<f64>() * INITIAL_RATE_MAX;
     let rates = Rates {
         mu: rate(),
@@ -128,7 +135,7 @@ pub fn random_genome(synapse: SynapseType, rng: &mut impl Rng) -> Genome {
         })
         .collect();
     let mut connections = Vec::new();
-    for (from, to) in sites(INITIAL_HIDDEN) {
+    for (from, to) in sites(INITIAL_HIDDEN, sites_rule) {
         if rng.random_bool(SITE_PROBABILITY) {
             connections.push(Connection {
                 from,
@@ -156,13 +163,18 @@ pub fn random_genome(synapse: SynapseType, rng: &mut impl Rng) -> Genome {
 ///    order) are each occupied with P = 0.5; a removal deletes a uniform hidden neuron and
 ///    its connections. Positions are renumbered. A removal at H = 1 is refused (H never
 ///    drops below 1), as is an addition at `MAX_HIDDEN`;
-/// 4. for every legal site in canonical order (after the node event), if U < τ the site
-///    is flipped: a vacant site gets a connection (constant: weight U[0, 1]), an occupied
-///    one loses it.
+/// 4. for every site legal under `sites` in canonical order (after the node event), if
+///    U < τ the site is flipped: a vacant site gets a connection (constant: weight
+///    U[0, 1]), an occupied one loses it.
 ///
-/// The genome must be valid on entry (every genome this crate makes is); it is valid on
-/// exit, with connections in canonical order. Returns what the node event did.
-pub fn mutate(genome: &mut Genome, rule: NodeRule, rng: &mut impl Rng) -> NodeEvent {
+/// The genome must be valid under `sites` on entry (every genome this crate makes is); it
+/// is valid on exit, with connections in canonical order. Returns what the node event did.
+pub fn mutate(
+    genome: &mut Genome,
+    rule: NodeRule,
+    sites_rule: SiteRule,
+    rng: &mut impl Rng,
+) -> NodeEvent {
     // 1. Self-adaptive rates.
     let r = &mut genome.rates;
     for rate in [&mut r.mu, &mut r.tau, &mut r.omega, &mut r.psi] {
@@ -187,7 +199,7 @@ pub fn mutate(genome: &mut Genome, rule: NodeRule, rng: &mut impl Rng) -> NodeEv
 
     // 4. Connection flips over every legal site.
     let h = genome.hidden.len();
-    let mut slots = occupancy(genome);
+    let mut slots = occupancy(genome, sites_rule);
     let tau = genome.rates.tau;
     for slot in slots.iter_mut() {
         if rng.random::<f64>() < tau {
@@ -197,7 +209,7 @@ pub fn mutate(genome: &mut Genome, rule: NodeRule, rng: &mut impl Rng) -> NodeEv
             };
         }
     }
-    genome.connections = sites(h)
+    genome.connections = sites(h, sites_rule)
         .zip(slots)
         .filter_map(|((from, to), w)| w.map(|weight| Connection { from, to, weight }))
         .collect();
@@ -230,13 +242,14 @@ fn node_event(genome: &mut Genome, rule: NodeRule, rng: &mut impl Rng) -> NodeEv
     }
 }
 
-/// Occupancy of every legal site in canonical order (`Some(weight)` if occupied).
-fn occupancy(genome: &Genome) -> Vec<Option<f64>> {
+/// Occupancy of every site legal under `rule` in canonical order (`Some(weight)` if
+/// occupied).
+fn occupancy(genome: &Genome, rule: SiteRule) -> Vec<Option<f64>> {
     let h = genome.hidden.len();
-    let mut slots = vec![None; site_count(h)];
+    let mut slots = vec![None; site_count(h, rule)];
     for c in &genome.connections {
         // A valid genome has only legal sites; an illegal one would be dropped here.
-        if let Some(k) = site_index(c.from, c.to, h) {
+        if let Some(k) = site_index(c.from, c.to, h, rule) {
             slots[k] = Some(c.weight);
         }
     }
@@ -265,7 +278,8 @@ fn add_neuron(genome: &mut Genome, position: usize, rng: &mut impl Rng) {
     }
     let h = genome.hidden.len();
     let new = NodeRef::Hidden(p);
-    for (from, to) in sites(h).filter(|&(from, to)| from == new || to == new) {
+    // Input→output sites (`sites=io`) hold no hidden neuron: the same sites under both rules.
+    for (from, to) in sites(h, SiteRule::NoIo).filter(|&(from, to)| from == new || to == new) {
         if rng.random_bool(SITE_PROBABILITY) {
             genome.connections.push(Connection {
                 from,

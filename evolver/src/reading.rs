@@ -31,7 +31,9 @@ use arena_sim_node::reading::{split_reading_text, ArenaReading, Choice};
 use arena_sim_node::{reading_choice, Task};
 use serde::{Deserialize, Serialize};
 use snn_controller_node::action::LowLow;
-use snn_controller_node::reading::{CoincidenceRule, ControllerReading, InputRule, NetworkReading};
+use snn_controller_node::reading::{
+    CoincidenceRule, ControllerReading, InputRule, NetworkReading, SiteRule,
+};
 
 use crate::EvolverError;
 
@@ -220,6 +222,7 @@ keys! {
     "zones", "§7", Gen0Effect::TMazeOnly, arena_sim_node::reading::RewardZones, |r| r.arena.zones;
     "roulette", "§9", Gen0Effect::None, Roulette, |r| r.evaluation.roulette;
     "tmaze-fitness", "§7", Gen0Effect::TMazeOnly, TMazeFitness, |r| r.evaluation.tmaze_fitness;
+    "sites", "§1", Gen0Effect::BothTasks, SiteRule, |r| r.network.sites;
 }
 
 /// A reading of the paper: every open choice, MODEL.md's by default.
@@ -231,7 +234,7 @@ pub struct Reading {
     pub arena: ArenaReading,
     /// §4 (low, low).
     pub low_low: LowLow,
-    /// §3.1, §3.5, in the network.
+    /// §1, §3.1, §3.5, in the network (`sites` also in the genomes the GA makes).
     pub network: NetworkReading,
     /// §7, §9, in the evaluation and the study.
     pub evaluation: EvaluationReading,
@@ -386,7 +389,7 @@ mod tests {
         let all = Reading::one_change_alternatives();
         assert_eq!(
             all.len(),
-            4 + 2 + 1 + 1 + 1 + 1 + 2 + 1 + 1 + 1 + 2 + 1 + 1 + 2 + 1 + 1 + 2 + 3
+            4 + 2 + 1 + 1 + 1 + 1 + 2 + 1 + 1 + 1 + 2 + 1 + 1 + 2 + 1 + 1 + 2 + 3 + 1
         );
         for r in all {
             assert!(!r.is_spec());

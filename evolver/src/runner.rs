@@ -57,10 +57,13 @@ impl<'r> InProcessRuns<'r> {
         plan: &Plan,
         recorder: &'r mut dyn Recorder,
     ) -> Result<InProcessRuns<'r>, EvolverError> {
-        genome.validate().map_err(|source| EvolverError::Genome {
-            individual: plan.individual,
-            source,
-        })?;
+        let sites = plan.reading.network.sites;
+        genome
+            .validate_under(sites)
+            .map_err(|source| EvolverError::Genome {
+                individual: plan.individual,
+                source,
+            })?;
         Ok(InProcessRuns {
             controller: Controller::new(genome, plan.reading.controller()),
             arena: plan.reading.arena,

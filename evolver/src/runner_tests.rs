@@ -8,12 +8,16 @@ use crate::recorder::{NullRecorder, VecRecorder};
 use crate::seeds::experiment_rng;
 use crate::seeds::trial_seed;
 use arena_sim_node::Task;
-use snn_controller_node::genome::SynapseType;
+use snn_controller_node::genome::{SiteRule, SynapseType};
 
 /// §10: an evaluation reruns bit for bit: same step records, same fitness bits.
 #[test]
 fn evaluation_reruns_bit_identically() {
-    let genome = random_genome(SynapseType::Unipolar, &mut experiment_rng(21));
+    let genome = random_genome(
+        SynapseType::Unipolar,
+        SiteRule::NoIo,
+        &mut experiment_rng(21),
+    );
     let mut a = VecRecorder::default();
     let mut b = VecRecorder::default();
     let ea = evaluate_in_process(&genome, &Plan::new(Task::Phototaxis, 9, 3), &mut a).unwrap();
@@ -31,7 +35,11 @@ fn evaluation_reruns_bit_identically() {
 /// consecutive indices, 64 ms per step, and the seeds of §10.
 #[test]
 fn recorder_sees_every_step_of_every_run() {
-    let genome = random_genome(SynapseType::Bipolar, &mut experiment_rng(22));
+    let genome = random_genome(
+        SynapseType::Bipolar,
+        SiteRule::NoIo,
+        &mut experiment_rng(22),
+    );
     let mut rec = VecRecorder::default();
     let eval = evaluate_in_process(&genome, &Plan::new(Task::TMaze, 5, 17), &mut rec).unwrap();
     assert_eq!(rec.starts.len(), eval.runs.len());
@@ -61,7 +69,7 @@ fn tmaze_retests_follow_a_run_that_reached_r1() {
     let mut rng = experiment_rng(1);
     let (mut with_retests, mut without) = (0, 0);
     for individual in 0..40u64 {
-        let genome = random_genome(SynapseType::Unipolar, &mut rng);
+        let genome = random_genome(SynapseType::Unipolar, SiteRule::NoIo, &mut rng);
         let eval = evaluate_in_process(
             &genome,
             &Plan::new(Task::TMaze, 1, individual),
@@ -161,7 +169,7 @@ fn kept_state_retests_continue_the_network() {
     let kept: Reading = "retests=kept-state".parse().unwrap();
     let mut rng = experiment_rng(1);
     for individual in 0..40u64 {
-        let genome = random_genome(SynapseType::Unipolar, &mut rng);
+        let genome = random_genome(SynapseType::Unipolar, SiteRule::NoIo, &mut rng);
         let fresh = evaluate_in_process(
             &genome,
             &Plan::new(Task::TMaze, 1, individual),
@@ -232,7 +240,7 @@ fn a_cut_evaluation_is_one_the_ga_deletes() {
             })
             .collect();
     for _ in 0..4 {
-        let g = random_genome(SynapseType::Constant, &mut rng);
+        let g = random_genome(SynapseType::Constant, SiteRule::NoIo, &mut rng);
         cases.push((
             Task::Phototaxis,
             g,

@@ -5,7 +5,7 @@
 
 use arena_sim_node::Task;
 use serde::{Deserialize, Serialize};
-use snn_controller_node::genome::Genome;
+use snn_controller_node::genome::{Genome, SiteRule};
 
 use crate::evaluation::Evaluation;
 
@@ -59,7 +59,7 @@ pub struct GenerationStats {
     pub mean: f64,
     /// Mean node count, 6 + H + 2 (§1).
     pub nodes_mean: f64,
-    /// Mean connectivity, percent (§1).
+    /// Mean connectivity, percent of the sites of the reading's `sites` (§1).
     pub connectivity_mean: f64,
     /// Mean μ.
     pub mu_mean: f64,
@@ -76,10 +76,12 @@ pub struct GenerationStats {
 }
 
 impl GenerationStats {
-    /// Computes the figures of `population` (non-empty; an empty one gives zeros).
-    /// Means are summed in population order, so they are reproducible bit for bit.
+    /// Computes the figures of `population` (non-empty; an empty one gives zeros), its
+    /// connectivity over the sites of `sites`. Means are summed in population order, so
+    /// they are reproducible bit for bit.
     pub fn of(
         task: Task,
+        sites: SiteRule,
         generation: u64,
         population: &[Individual],
         first_solved: Option<u64>,
@@ -96,7 +98,7 @@ impl GenerationStats {
             best,
             mean: mean(&|i| i.evaluation.fitness),
             nodes_mean: mean(&|i| i.genome.node_count() as f64),
-            connectivity_mean: mean(&|i| i.genome.connectivity_percent()),
+            connectivity_mean: mean(&|i| i.genome.connectivity_percent(sites)),
             mu_mean: mean(&|i| i.genome.rates.mu),
             tau_mean: mean(&|i| i.genome.rates.tau),
             omega_mean: mean(&|i| i.genome.rates.omega),

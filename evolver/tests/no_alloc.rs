@@ -12,7 +12,7 @@ use evolver::recorder::{NullRecorder, RunStart};
 use evolver::runner::run_trial;
 use evolver::seeds::experiment_rng;
 use snn_controller_node::controller::Controller;
-use snn_controller_node::genome::SynapseType;
+use snn_controller_node::genome::{SiteRule, SynapseType};
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 
 #[global_allocator]
@@ -26,7 +26,7 @@ const SETUP_ALLOCATIONS: usize = 64;
 fn a_trial_allocates_only_its_setup() {
     for task in [Task::Phototaxis, Task::TMaze] {
         for synapse in SynapseType::ALL {
-            let genome = random_genome(synapse, &mut experiment_rng(5));
+            let genome = random_genome(synapse, SiteRule::NoIo, &mut experiment_rng(5));
             let start = RunStart {
                 task,
                 experiment_seed: 5,

@@ -77,7 +77,11 @@ fn f(v: &Value) -> f64 {
 /// robot and the markers' text saying the step.
 #[test]
 fn trial_bag_reads_back_in_rosbags_and_mcap_ros2_as_the_trial_ran() {
-    let genome = evolver::mutation::random_genome(SynapseType::Unipolar, &mut experiment_rng(4));
+    let genome = evolver::mutation::random_genome(
+        SynapseType::Unipolar,
+        snn_controller_node::genome::SiteRule::NoIo,
+        &mut experiment_rng(4),
+    );
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("trial");
     let info = TrialInfo {

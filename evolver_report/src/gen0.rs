@@ -269,7 +269,7 @@ impl Gen0Sample {
 mod tests {
     use super::*;
     use arena_sim_node::Task;
-    use snn_controller_node::genome::SynapseType;
+    use snn_controller_node::genome::{SiteRule, SynapseType};
 
     use evolver::evaluation::Plan;
     use evolver::ga::initial_genomes;
@@ -307,7 +307,7 @@ mod tests {
 
     #[test]
     fn a_recorded_evaluation_counts_every_step_once() {
-        let (genomes, _) = initial_genomes(SynapseType::Constant, 2, 7);
+        let (genomes, _) = initial_genomes(SynapseType::Constant, SiteRule::NoIo, 2, 7);
         let mut sample = Gen0Sample::default();
         let mut steps = 0;
         for (k, g) in genomes.iter().enumerate() {

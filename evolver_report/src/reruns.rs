@@ -210,7 +210,8 @@ pub fn phototaxis_gen0(
             .filter(|r| r.task == Task::Phototaxis && r.synapse == s)
             .take(GEN0_REPEATS);
         for run in repeats {
-            let (genomes, _) = initial_genomes(s, population, run.seed);
+            let sites = inputs.config.reading.network.sites;
+            let (genomes, _) = initial_genomes(s, sites, population, run.seed);
             type Result0 = (Evaluation, OutputMix, [bool; 2]);
             let results: Vec<Result0> = genomes
                 .par_iter()
@@ -264,7 +265,12 @@ mod tests {
     /// not matter).
     #[test]
     fn final_bests_are_re_evaluated_on_fresh_seeds() {
-        let (genomes, _) = initial_genomes(SynapseType::Constant, 2, 7);
+        let (genomes, _) = initial_genomes(
+            SynapseType::Constant,
+            snn_controller_node::genome::SiteRule::NoIo,
+            2,
+            7,
+        );
         let mut runs = vec![
             run(Task::Phototaxis, SynapseType::Constant, 0, Some(0), 1.0),
             run(Task::Phototaxis, SynapseType::Constant, 1, None, 1.0),

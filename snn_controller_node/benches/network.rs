@@ -13,8 +13,11 @@
 use criterion::{black_box, Criterion, Throughput};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use snn_controller_node::genome::{sites, Connection, Genome, HiddenNeuron, Rates, SynapseType};
+use snn_controller_node::genome::{
+    sites, Connection, Genome, HiddenNeuron, Rates, SiteRule, SynapseType,
+};
 use snn_controller_node::network::Network;
+use snn_controller_node::reading::NetworkReading;
 
 fn genome(synapse: SynapseType, rng: &mut ChaCha8Rng) -> Genome {
     let hidden = (0..9)
@@ -23,7 +26,7 @@ fn genome(synapse: SynapseType, rng: &mut ChaCha8Rng) -> Genome {
         })
         .collect();
     let mut connections = Vec::new();
-    for (from, to) in sites(9) {
+    for (from, to) in sites(9, SiteRule::NoIo) {
         if rng.random_bool(0.5) {
             connections.push(Connection {
                 from,
@@ -77,8 +80,8 @@ fn cases() -> Vec<(String, Network, Vec<[f64; 6]>)> {
                 })
                 .collect();
             let net = match std::env::var("SNN_BENCH_KERNEL").as_deref() {
-                Ok("small") => Network::new_small(&g),
-                Ok("wide") => Network::new_wide(&g),
+                Ok("small") => Network::new_small(&g, NetworkReading::spec()),
+                Ok("wide") => Network::new_wide(&g, NetworkReading::spec()),
                 _ => Network::new(&g),
             };
             let id = format!("{synapse}/{name}/{}_synapses", net.synapse_count());

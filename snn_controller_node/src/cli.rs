@@ -40,8 +40,9 @@ pub struct SimulateArgs {
     /// Inputs CSV file: header s0..s5, one robot step per row.
     #[arg(long, value_name = "IN.csv")]
     pub inputs: PathBuf,
-    /// The network's reading of MODEL.md §3.1 and §3.5: `spec`, or key=value changes with
-    /// keys `input` (sum, mean-in, mean-arrived) and `coincidence` (any, consecutive), e.g.
+    /// The network's reading of MODEL.md §1, §3.1 and §3.5: `spec`, or key=value changes
+    /// with keys `input` (sum, mean-in, mean-arrived), `coincidence` (any, consecutive) and
+    /// `sites` (no-io, io: the genome may then hold input→output connections), e.g.
     /// `input=mean-in,coincidence=consecutive` (docs/model-notes/readings.md).
     #[arg(long, default_value = "spec")]
     pub reading: snn_controller_node::reading::NetworkReading,

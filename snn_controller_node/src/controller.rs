@@ -57,12 +57,14 @@ impl Controller {
         Controller::with_network(network, reading.low_low)
     }
 
-    /// Like [`Controller::new`], but refuses an invalid genome.
+    /// Like [`Controller::new`], but refuses a genome that is not valid under the
+    /// reading's sites ([`Genome::validate_under`]).
     pub fn try_new(
         genome: &Genome,
         reading: impl Into<ControllerReading>,
     ) -> Result<Controller, GenomeError> {
-        genome.validate()?;
+        let reading = reading.into();
+        genome.validate_under(reading.network.sites)?;
         Ok(Controller::new(genome, reading))
     }
 

@@ -12,16 +12,25 @@
 //!   consecutive processing steps", so `consecutive` counts only LS_i + LS_j = 5 (one spike
 //!   this step, the other the step before). Bipolar synapses never change on equal LS, so
 //!   only unipolar networks see the difference.
+//! - `sites` (§1): which pairs of neurons are connection sites ([`SiteRule`]). MODEL.md has
+//!   none from an input to an output; the paper's "each possible connection site" reads as
+//!   every pair the layers allow, so `io` adds the 12 input→output sites. An input→output
+//!   synapse is like any other: its spike arrives one step later (d = 1, as input→hidden
+//!   and hidden→output), its weight adds into the output's sum in the sender's place
+//!   (inputs before hidden neurons), and it is plastic under the network's type. It also
+//!   decides which genomes are valid ([`crate::genome::Genome::validate_under`]).
 //!
 //! The text form is the grammar of [`snn_msgs::reading`]; it travels to the controller node
 //! in `SetGenome.reading` (`""` or `spec` = MODEL.md).
 //!
 //! ```
 //! use snn_controller_node::reading::{CoincidenceRule, InputRule, NetworkReading};
-//! let r: NetworkReading = "coincidence=consecutive,input=mean-in".parse().unwrap();
+//! use snn_controller_node::genome::SiteRule;
+//! let r: NetworkReading = "coincidence=consecutive,sites=io,input=mean-in".parse().unwrap();
 //! assert_eq!(r.input, InputRule::MeanIn);
 //! assert_eq!(r.coincidence, CoincidenceRule::Consecutive);
-//! assert_eq!(r.to_string(), "input=mean-in,coincidence=consecutive");
+//! assert_eq!(r.sites, SiteRule::Io);
+//! assert_eq!(r.to_string(), "input=mean-in,coincidence=consecutive,sites=io");
 //! assert_eq!(NetworkReading::spec().to_string(), "spec");
 //! assert!("input=median".parse::<NetworkReading>().is_err());
 //! ```
@@ -32,6 +41,7 @@ use std::str::FromStr;
 use snn_msgs::reading::{split_reading_text, Choice, ReadingTextError};
 
 use crate::action::LowLow;
+pub use crate::genome::SiteRule;
 use snn_msgs::reading_choice;
 
 reading_choice! {
@@ -64,11 +74,13 @@ pub struct NetworkReading {
     pub input: InputRule,
     /// §3.5 coincidence rule.
     pub coincidence: CoincidenceRule,
+    /// §1 connection sites.
+    pub sites: SiteRule,
 }
 
 impl NetworkReading {
     /// The options' keys in the text form, in canonical order.
-    pub const KEYS: [&'static str; 2] = ["input", "coincidence"];
+    pub const KEYS: [&'static str; 3] = ["input", "coincidence", "sites"];
 
     /// MODEL.md's reading.
     pub fn spec() -> NetworkReading {
@@ -80,11 +92,22 @@ impl NetworkReading {
         *self == NetworkReading::spec()
     }
 
+    /// Whether a processing step is MODEL.md's §3 (`input` and `coincidence` at `spec`'s;
+    /// `sites` changes which synapses there are, not how one is stepped).
+    pub fn steps_as_spec(&self) -> bool {
+        NetworkReading {
+            sites: SiteRule::NoIo,
+            ..*self
+        }
+        .is_spec()
+    }
+
     /// The value of option `key` (one of [`NetworkReading::KEYS`]).
     fn value(&self, key: &str) -> Option<&'static str> {
         match key {
             "input" => Some(self.input.name()),
             "coincidence" => Some(self.coincidence.name()),
+            "sites" => Some(self.sites.name()),
             _ => None,
         }
     }
@@ -97,7 +120,7 @@ impl NetworkReading {
 pub struct ControllerReading {
     /// §4 (low, low).
     pub low_low: LowLow,
-    /// §3.1, §3.5.
+    /// §1, §3.1, §3.5.
     pub network: NetworkReading,
 }
 
@@ -132,6 +155,7 @@ impl FromStr for NetworkReading {
         for (key, value) in split_reading_text(text, &NetworkReading::KEYS)? {
             let (ok, valid) = match key {
                 "input" => (reading.input.set_named(value), InputRule::names()),
+                "sites" => (reading.sites.set_named(value), SiteRule::names()),
                 _ => (
                     reading.coincidence.set_named(value),
                     CoincidenceRule::names(),
@@ -159,13 +183,26 @@ mod tests {
     fn every_value_round_trips_and_bad_text_names_the_valid_ones() {
         for input in InputRule::ALL {
             for coincidence in CoincidenceRule::ALL {
-                let r = NetworkReading {
-                    input: *input,
-                    coincidence: *coincidence,
-                };
-                assert_eq!(r.to_string().parse::<NetworkReading>().unwrap(), r);
+                for sites in SiteRule::ALL {
+                    let r = NetworkReading {
+                        input: *input,
+                        coincidence: *coincidence,
+                        sites: *sites,
+                    };
+                    assert_eq!(r.to_string().parse::<NetworkReading>().unwrap(), r);
+                    assert_eq!(
+                        r.steps_as_spec(),
+                        r.input == InputRule::Sum && r.coincidence == CoincidenceRule::Any
+                    );
+                }
             }
         }
+        assert_eq!(
+            "sites=io".parse::<NetworkReading>().unwrap().to_string(),
+            "sites=io"
+        );
+        let e = "sites=all".parse::<NetworkReading>().unwrap_err();
+        assert!(e.problem.contains("no-io, io"), "{e}");
         assert_eq!(
             "".parse::<NetworkReading>().unwrap(),
             NetworkReading::spec()
@@ -173,6 +210,6 @@ mod tests {
         let e = "input=median".parse::<NetworkReading>().unwrap_err();
         assert!(e.problem.contains("sum, mean-in, mean-arrived"), "{e}");
         let e = "lowlow=keep".parse::<NetworkReading>().unwrap_err();
-        assert!(e.problem.contains("input, coincidence"), "{e}");
+        assert!(e.problem.contains("input, coincidence, sites"), "{e}");
     }
 }

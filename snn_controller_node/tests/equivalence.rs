@@ -1,6 +1,7 @@
 //! The fast `Network` against the plain reference implementation of MODEL.md §3–§4
 //! (`tests/reference/`): random genomes of all three synapse types and random inputs
-//! must give identical StepReports, membranes and weights, bit for bit.
+//! must give identical StepReports, membranes and weights, bit for bit; under the
+//! reading `sites=io` with input→output synapses too.
 
 mod reference;
 
@@ -9,13 +10,25 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use reference::Reference;
 use snn_controller_node::genome::{
-    sites, Connection, Genome, HiddenNeuron, NodeRef, Rates, SynapseType,
+    sites, Connection, Genome, HiddenNeuron, NodeRef, Rates, SiteRule, SynapseType,
 };
 use snn_controller_node::network::Network;
 use snn_controller_node::reading::{CoincidenceRule, InputRule, NetworkReading};
 
-/// A random valid genome: H hidden neurons, each site occupied with P = `density`.
+/// A random valid genome: H hidden neurons, each of MODEL.md's sites occupied with
+/// P = `density`.
 fn random_genome(seed: u64, synapse: SynapseType, hidden: usize, density: f64) -> Genome {
+    random_genome_under(seed, synapse, hidden, density, SiteRule::NoIo)
+}
+
+/// [`random_genome`] over the sites of `rule` (`io`: the input→output sites last).
+fn random_genome_under(
+    seed: u64,
+    synapse: SynapseType,
+    hidden: usize,
+    density: f64,
+    rule: SiteRule,
+) -> Genome {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let hidden_neurons = (0..hidden)
         .map(|_| HiddenNeuron {
@@ -23,7 +36,7 @@ fn random_genome(seed: u64, synapse: SynapseType, hidden: usize, density: f64) -
         })
         .collect();
     let mut connections = Vec::new();
-    for (from, to) in sites(hidden) {
+    for (from, to) in sites(hidden, rule) {
         if rng.random_bool(density) {
             connections.push(Connection {
                 from,
@@ -44,7 +57,7 @@ fn random_genome(seed: u64, synapse: SynapseType, hidden: usize, density: f64) -
         connections,
         rates,
     };
-    g.validate().expect("random genome is valid");
+    g.validate_under(rule).expect("random genome is valid");
     g
 }
 
@@ -79,13 +92,25 @@ fn synapse_type() -> impl Strategy<Value = SynapseType> {
 /// `Network::new` and both kernels: the neuron-major one (`new_small`, ≤ 64 neurons) and
 /// the general one (`new_wide`, which unipolar and larger networks use).
 fn check_same(genome: &Genome, rows: &[[f64; 6]]) -> Result<(), TestCaseError> {
-    check_kernel(Network::new(genome), genome, rows)?;
-    check_kernel(Network::new_small(genome), genome, rows)?;
-    check_kernel(Network::new_wide(genome), genome, rows)
+    check_same_under(genome, NetworkReading::spec(), rows)
 }
 
-fn check_kernel(fast: Network, genome: &Genome, rows: &[[f64; 6]]) -> Result<(), TestCaseError> {
-    check_reading(fast, genome, NetworkReading::spec(), rows)
+/// [`check_same`] under `reading`: `Network::with_reading` and both kernels (the
+/// neuron-major one only where the reading steps as MODEL.md's §3, else it is the general
+/// one) against the reference under the same reading.
+fn check_same_under(
+    genome: &Genome,
+    reading: NetworkReading,
+    rows: &[[f64; 6]],
+) -> Result<(), TestCaseError> {
+    check_reading(
+        Network::with_reading(genome, reading),
+        genome,
+        reading,
+        rows,
+    )?;
+    check_reading(Network::new_small(genome, reading), genome, reading, rows)?;
+    check_reading(Network::new_wide(genome, reading), genome, reading, rows)
 }
 
 fn check_reading(
@@ -146,15 +171,21 @@ fn network_reading() -> impl Strategy<Value = NetworkReading> {
         Just(CoincidenceRule::Any),
         Just(CoincidenceRule::Consecutive)
     ];
-    (input, coincidence).prop_map(|(input, coincidence)| NetworkReading { input, coincidence })
+    let sites = prop_oneof![Just(SiteRule::NoIo), Just(SiteRule::Io)];
+    (input, coincidence, sites).prop_map(|(input, coincidence, sites)| NetworkReading {
+        input,
+        coincidence,
+        sites,
+    })
 }
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 160, ..ProptestConfig::default() })]
 
-    /// Under every reading of §3.1 and §3.5 (`input`, `coincidence`), small to wide
-    /// networks (past the cache's one-word key at H > 24) equal the reference built from
-    /// the readings' definitions.
+    /// Under every reading of §1, §3.1 and §3.5 (`sites`, `input`, `coincidence`), small
+    /// to wide networks (past the cache's one-word key at H > 24; under `sites=io` with
+    /// input→output synapses at the reading's density) equal the reference built from the
+    /// readings' definitions, in both kernels.
     #[test]
     fn fast_equals_reference_under_network_readings(
         seed in any::<u64>(),
@@ -164,8 +195,8 @@ proptest! {
         density in 0.0..=1.0f64,
         rows in proptest::collection::vec(input_row(), 1..12),
     ) {
-        let g = random_genome(seed, synapse, hidden, density);
-        check_reading(Network::with_reading(&g, reading), &g, reading, &rows)?;
+        let g = random_genome_under(seed, synapse, hidden, density, reading.sites);
+        check_same_under(&g, reading, &rows)?;
     }
 }
 
@@ -325,5 +356,65 @@ fn counts_only_steps_the_same_network() {
                 assert!(changes > 0, "{synapse} seed {seed}: the weights moved");
             }
         }
+    }
+}
+
+/// `sites=io` on a made-up genome: both outputs take input→output synapses (i0→o0, i0→o1,
+/// i3→o1) beside hidden→output ones (an inhibitory h1 into o1), for each synapse type.
+/// Both kernels equal the reference to the bit under `sites=io` alone and combined with the
+/// other network readings; the input→output synapses are stepped (they are in the network,
+/// and a plastic one's weight moves); and under `sites=no-io` the same genome loses exactly
+/// them.
+#[test]
+fn input_to_output_synapses_step_as_the_reference() {
+    let connections = r#"[{"from":"i0","to":"h0","weight":0.7},{"from":"i2","to":"h1","weight":0.9},
+        {"from":"h0","to":"h1","weight":0.4},{"from":"h0","to":"o0","weight":0.3},
+        {"from":"h1","to":"o1","weight":0.8},{"from":"i0","to":"o0","weight":0.6},
+        {"from":"i0","to":"o1","weight":0.2},{"from":"i3","to":"o1","weight":1}]"#;
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let rows: Vec<[f64; 6]> = (0..300)
+        .map(|_| std::array::from_fn(|_| rng.random()))
+        .collect();
+    let io = NetworkReading {
+        sites: SiteRule::Io,
+        ..NetworkReading::spec()
+    };
+    let io_mean: NetworkReading = "sites=io,input=mean-in,coincidence=consecutive"
+        .parse()
+        .unwrap();
+    let io_pairs = [
+        (NodeRef::Input(0), NodeRef::Output(0)),
+        (NodeRef::Input(0), NodeRef::Output(1)),
+        (NodeRef::Input(3), NodeRef::Output(1)),
+    ];
+    for synapse in SynapseType::ALL {
+        let text = format!(
+            r#"{{"version":1,"synapse":"{synapse}","hidden":[{{"excitatory":true}},{{"excitatory":false}}],
+            "connections":{connections},"rates":{{"mu":0,"tau":0,"omega":0,"psi":0}}}}"#
+        );
+        let g = Genome::from_json_under(&text, SiteRule::Io).unwrap();
+        for reading in [io, io_mean] {
+            check_same_under(&g, reading, &rows)
+                .unwrap_or_else(|e| panic!("{synapse} {reading}: {e}"));
+        }
+        let mut net = Network::with_reading(&g, io);
+        assert_eq!(net.synapse_count(), 8, "{synapse}");
+        let start: Vec<f64> = io_pairs
+            .iter()
+            .map(|&(f, t)| net.weight(f, t).unwrap())
+            .collect();
+        for row in &rows {
+            net.robot_step(row);
+        }
+        if synapse != SynapseType::Constant {
+            let moved = io_pairs
+                .iter()
+                .zip(&start)
+                .any(|(&(f, t), &w)| net.weight(f, t) != Some(w));
+            assert!(moved, "{synapse}: an input→output weight moved");
+        }
+        let no_io = Network::with_reading(&g, NetworkReading::spec());
+        assert_eq!(no_io.synapse_count(), 5, "{synapse}");
+        assert!(io_pairs.iter().all(|&(f, t)| no_io.weight(f, t).is_none()));
     }
 }

@@ -2,7 +2,7 @@
 //! field and the value, valid genomes round-trip exactly.
 
 use snn_controller_node::genome::{
-    Connection, Genome, GenomeError, HiddenNeuron, NodeRef, Rates, SynapseType,
+    Connection, Genome, GenomeError, HiddenNeuron, NodeRef, Rates, SiteRule, SynapseType,
     MAX_GENOME_JSON_BYTES, MAX_HIDDEN,
 };
 
@@ -55,7 +55,7 @@ fn valid_genome_loads() {
     );
     assert_eq!(g.node_count(), 11);
     // §1: 6·3 + 3·2 + 2·3 = 30 sites, 4 occupied.
-    assert!((g.connectivity_percent() - 4.0 / 30.0 * 100.0).abs() < 1e-12);
+    assert!((g.connectivity_percent(SiteRule::NoIo) - 4.0 / 30.0 * 100.0).abs() < 1e-12);
 }
 
 #[test]
@@ -227,6 +227,37 @@ fn section1_illegal_sites_refused() {
         }
         assert!(e.to_string().contains(reason), "{e}");
     }
+}
+
+/// §1 under the reading `sites`: an input→output connection is refused under MODEL.md's
+/// `no-io` (the error names the connection and the reading that allows it) and accepted
+/// under `io`, where it round-trips in canonical order (after every other site) and a
+/// second one at the same site is a duplicate.
+#[test]
+fn section1_input_to_output_only_under_sites_io() {
+    let text = with(r#""from":"h0","to":"h2""#, r#""from":"i3","to":"o0""#);
+    let e = err(&text);
+    assert!(
+        matches!(&e, GenomeError::IllegalSite { field, .. } if field == "connections[1]"),
+        "{e}"
+    );
+    assert!(e.to_string().contains("sites=io adds them"), "{e}");
+    let g = Genome::from_json_under(&text, SiteRule::Io).unwrap();
+    assert!(g.validate().is_err());
+    g.validate_under(SiteRule::Io).unwrap();
+    let back = Genome::from_json_under(&g.to_json(), SiteRule::Io).unwrap();
+    let pairs: Vec<String> = back
+        .connections
+        .iter()
+        .map(|c| format!("{}{}", c.from, c.to))
+        .collect();
+    assert_eq!(pairs, ["i0h0", "i5h1", "h2o1", "i3o0"]);
+    assert!((back.connectivity_percent(SiteRule::Io) - 4.0 / 42.0 * 100.0).abs() < 1e-12);
+    let twice = text.replace(r#""from":"i0","to":"h0""#, r#""from":"i3","to":"o0""#);
+    assert!(matches!(
+        Genome::from_json_under(&twice, SiteRule::Io),
+        Err(GenomeError::DuplicateSite { .. })
+    ));
 }
 
 #[test]

@@ -12,8 +12,11 @@ use std::alloc::System;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use snn_controller_node::genome::{sites, Connection, Genome, HiddenNeuron, Rates, SynapseType};
+use snn_controller_node::genome::{
+    sites, Connection, Genome, HiddenNeuron, Rates, SiteRule, SynapseType,
+};
 use snn_controller_node::network::Network;
+use snn_controller_node::reading::NetworkReading;
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 
 #[global_allocator]
@@ -28,7 +31,7 @@ fn genome(synapse: SynapseType, hidden: usize, seed: u64) -> Genome {
         })
         .collect();
     let mut connections = Vec::new();
-    for (from, to) in sites(hidden) {
+    for (from, to) in sites(hidden, SiteRule::NoIo) {
         if rng.random_bool(0.5) {
             let weight = rng.random();
             connections.push(Connection { from, to, weight });
@@ -67,9 +70,9 @@ fn robot_step_makes_no_allocation() {
                 .map(|_| std::array::from_fn(|_| rng.random::<f64>()))
                 .collect();
             let mut net = if wide {
-                Network::new_wide(&g)
+                Network::new_wide(&g, NetworkReading::spec())
             } else {
-                Network::new_small(&g)
+                Network::new_small(&g, NetworkReading::spec())
             };
             let region = Region::new(GLOBAL);
             let mut changes = 0u64;

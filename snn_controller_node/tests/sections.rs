@@ -369,3 +369,41 @@ fn section3_5_consecutive_coincidences_leave_out_same_step_spikes() {
         );
     }
 }
+
+/// §1 under `sites=io`, §3.4: an input→output spike takes one step, as input→hidden and
+/// hidden→output ones do. i0 (s0 = 1) spikes at step 0; o0, whose only synapse is i0→o0
+/// (constant, w = 1), has its baseline 0.3 after step 0 and takes I = 1 at step 1:
+/// 0.3 + ((1 + 0.3) − 0.015) = 1.585 > 0.6, a spike, a step before the baseline's (o1's)
+/// at step 2. Under MODEL.md's `sites=no-io` the same genome is refused, and a network of
+/// it built under `spec` has no synapse.
+#[test]
+fn section1_sites_io_input_to_output_delay_is_one_step() {
+    use snn_controller_node::genome::SiteRule;
+    use snn_controller_node::reading::NetworkReading;
+    let text = r#"{"version":1,"synapse":"constant","hidden":[{"excitatory":true}],
+        "connections":[{"from":"i0","to":"o0","weight":1}],
+        "rates":{"mu":0,"tau":0,"omega":0,"psi":0}}"#;
+    let e = Genome::from_json(text).unwrap_err().to_string();
+    assert!(e.contains("sites=io"), "{e}");
+    let g = Genome::from_json_under(text, SiteRule::Io).unwrap();
+    let io: NetworkReading = "sites=io".parse().unwrap();
+    let mut net = Network::with_reading(&g, io);
+    assert_eq!(net.synapse_count(), 1);
+    let (spikes, _) = net.processing_step(&inputs(1.0));
+    assert_eq!(spikes, [false, false]);
+    assert_eq!(net.ls(Input(0)), Some(2));
+    assert!(
+        close(net.membrane(Output(0)).unwrap(), 0.3),
+        "not arrived at step 0"
+    );
+    let (spikes, _) = net.processing_step(&inputs(1.0));
+    assert_eq!(spikes, [true, false], "arrived at step 1: 1.585 > 0.6");
+    assert_eq!(net.membrane(Output(0)), Some(0.0));
+    assert!(close(net.membrane(Output(1)).unwrap(), 0.585));
+    let (spikes, _) = net.processing_step(&inputs(1.0));
+    assert_eq!(spikes[1], true, "o1's baseline spike at step 2");
+    assert_eq!(
+        Network::with_reading(&g, NetworkReading::spec()).synapse_count(),
+        0
+    );
+}

@@ -5,6 +5,7 @@ use crate::evaluator::{Evaluator, InProcess, Job};
 use crate::mutation::random_genome;
 use crate::reading::Reading;
 use crate::seeds::experiment_rng;
+use snn_controller_node::genome::SiteRule;
 
 /// §9: the paper's design is 30 repeats × 3 synapse types × 2 tasks = 180 runs, with
 /// 1000 phototaxis and 500 T-maze generations and population 100.
@@ -142,7 +143,7 @@ fn manifest_round_trips() {
 fn serial_evaluator_agrees_with_the_parallel_one() {
     let mut rng = experiment_rng(2);
     let genomes: Vec<_> = (0..3)
-        .map(|_| random_genome(SynapseType::Bipolar, &mut rng))
+        .map(|_| random_genome(SynapseType::Bipolar, SiteRule::NoIo, &mut rng))
         .collect();
     let jobs: Vec<Job<'_>> = genomes
         .iter()

@@ -33,7 +33,7 @@ pub mod search;
 pub mod table;
 
 use arena_sim_node::Task;
-use snn_controller_node::genome::{Genome, SynapseType};
+use snn_controller_node::genome::{Genome, SiteRule, SynapseType};
 
 use paper::{share_constraint, wilson, UnipolarValue};
 
@@ -85,16 +85,18 @@ pub struct Population {
 
 impl Population {
     /// Generation 0 of `replicate`'s run (task, synapse, repeat) under replication seed
-    /// `replication_seed` with `size` individuals.
+    /// `replication_seed` with `size` individuals, made with the connection sites of
+    /// `sites` (the reading's: a population is shared by the readings of one `sites`).
     pub fn recreate(
         task: Task,
         synapse: SynapseType,
+        sites: SiteRule,
         repeat: u32,
         replication_seed: u64,
         size: usize,
     ) -> Population {
         let seed = run_seed(replication_seed, task, synapse, repeat);
-        let (genomes, _) = initial_genomes(synapse, size, seed);
+        let (genomes, _) = initial_genomes(synapse, sites, size, seed);
         Population {
             task,
             synapse,
@@ -346,7 +348,7 @@ mod tests {
                 )
         };
         for run in config.plan().into_iter().filter(picked) {
-            let pop = Population::recreate(run.task, run.synapse, run.repeat, 1, 5);
+            let pop = Population::recreate(run.task, run.synapse, SiteRule::NoIo, run.repeat, 1, 5);
             assert_eq!(pop.seed, run.ga.seed);
             let outcomes: Vec<Outcome> = (0..5)
                 .map(|k| Outcome::from(&pop.evaluate(k, &Reading::spec()).unwrap()))

@@ -6,11 +6,11 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use anyhow::{bail, Context};
-use snn_controller_node::genome::{Genome, MAX_GENOME_JSON_BYTES};
+use snn_controller_node::genome::{Genome, SiteRule, MAX_GENOME_JSON_BYTES};
 
-/// Reads and validates a genome JSON file, refusing files over the genome size limit
-/// before reading them.
-pub fn load_genome(path: &Path) -> anyhow::Result<Genome> {
+/// Reads and validates a genome JSON file with the connection sites of `sites` (the
+/// reading's) legal, refusing files over the genome size limit before reading them.
+pub fn load_genome(path: &Path, sites: SiteRule) -> anyhow::Result<Genome> {
     let size = fs::metadata(path)
         .with_context(|| format!("cannot read genome file {}", path.display()))?
         .len();
@@ -22,7 +22,8 @@ pub fn load_genome(path: &Path) -> anyhow::Result<Genome> {
     }
     let text = fs::read_to_string(path)
         .with_context(|| format!("cannot read genome file {}", path.display()))?;
-    Genome::from_json(&text).with_context(|| format!("invalid genome in {}", path.display()))
+    Genome::from_json_under(&text, sites)
+        .with_context(|| format!("invalid genome in {}", path.display()))
 }
 
 /// Makes sure `dir` exists and is empty, unless `force` allows writing into a non-empty one.
@@ -101,13 +102,13 @@ mod tests {
     #[test]
     fn bad_genome_files_are_reported() {
         let dir = tempfile::tempdir().unwrap();
-        let missing = load_genome(&dir.path().join("none.json"))
+        let missing = load_genome(&dir.path().join("none.json"), SiteRule::NoIo)
             .unwrap_err()
             .to_string();
         assert!(missing.contains("cannot read genome file"), "{missing}");
         let bad = dir.path().join("bad.json");
         fs::write(&bad, "{\"version\": 1}").unwrap();
-        let err = format!("{:#}", load_genome(&bad).unwrap_err());
+        let err = format!("{:#}", load_genome(&bad, SiteRule::NoIo).unwrap_err());
         assert!(err.contains("invalid genome"), "{err}");
     }
 }

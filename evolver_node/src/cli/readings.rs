@@ -106,8 +106,9 @@ pub fn run(args: ReadingsArgs) -> anyhow::Result<()> {
     let mut prints: Vec<(String, TypeFingerprints)> = Vec::new();
     for (name, inputs) in &loaded {
         let folder = StudyFolder::new(Path::new(name));
+        let sites = inputs.config.reading.network.sites;
         let best_genome: &BestGenome<'_> =
-            &|run| Ok(load_genome(&folder.run(&run.name()).best_genome())?);
+            &|run| Ok(load_genome(&folder.run(&run.name()).best_genome(), sites)?);
         eprintln!("{name}: re-running the final best T-maze controllers (Figure 10)");
         let cells = tmaze_fingerprints(best_genome, inputs)
             .with_context(|| format!("the final best T-maze controllers of {name}"))?;

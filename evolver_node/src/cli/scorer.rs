@@ -16,6 +16,7 @@ use evolver::screen::{
     CellSummary, Outcome, Population, PopulationFigures, ReadingSummary, PAPER_GEN0_BEST,
 };
 use rayon::prelude::*;
+use snn_controller_node::genome::SiteRule;
 
 use super::files::write_atomic;
 
@@ -271,7 +272,8 @@ impl Scorer {
                 .collect()
         };
         let mut populations: Vec<Population> = Vec::new();
-        let mut population_of: HashMap<(Task, usize, u32), usize> = HashMap::new();
+        // One population per cell and repeat, and per `sites` (it decides the genomes).
+        let mut population_of: HashMap<(Task, usize, u32, SiteRule), usize> = HashMap::new();
         let mut chunks = Vec::new();
         for (ri, reading) in screened.iter().enumerate() {
             for task in tasks_of(reading) {
@@ -281,10 +283,13 @@ impl Scorer {
                     .enumerate()
                 {
                     for repeat in 0..self.repeats {
-                        let pi = *population_of.entry((task, si, repeat)).or_insert_with(|| {
+                        let sites = reading.network.sites;
+                        let cell = (task, si, repeat, sites);
+                        let pi = *population_of.entry(cell).or_insert_with(|| {
                             populations.push(Population::recreate(
                                 task,
                                 synapse,
+                                sites,
                                 repeat,
                                 self.seed,
                                 self.population,
@@ -389,8 +394,9 @@ impl Scorer {
                 .filter(|(t, _, _)| *t == task)
                 .position(|&(_, s, _)| s == synapse)
                 .unwrap_or(0);
+            let sites = screened[from].network.sites;
             let pops: Vec<PopulationFigures> = (0..self.repeats)
-                .filter_map(|r| population_of.get(&(task, si, r)))
+                .filter_map(|r| population_of.get(&(task, si, r, sites)))
                 .filter_map(|&pi| figures.get(&(from, pi)).copied())
                 .collect();
             CellSummary::of(task, synapse, screened_here, &pops)

@@ -58,11 +58,11 @@ pub struct TrialConfig {
 impl TrialArgs {
     /// Loads and validates the genome.
     pub fn validate(self) -> anyhow::Result<TrialConfig> {
-        let genome = load_genome(&self.job.genome)?;
+        let reading = self.reading.reading;
+        let genome = load_genome(&self.job.genome, reading.network.sites)?;
         if self.record.is_some() && self.path.is_some() {
             anyhow::bail!("--record and --path both record the trial: choose one");
         }
-        let reading = self.reading.reading;
         if self.backend.backend == Backend::Graph && self.path.is_some() {
             anyhow::bail!("--path records in process only: drop it with --backend graph (record the graph with a bag instead)");
         }

@@ -7,13 +7,17 @@ use evolver::evaluation::Plan;
 use evolver::recorder::VecRecorder;
 use evolver::runner::evaluate_in_process;
 use evolver::seeds::experiment_rng;
-use snn_controller_node::genome::{Genome, SynapseType};
+use snn_controller_node::genome::{Genome, SiteRule, SynapseType};
 use snn_msgs::AnyMessage;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
 fn genome(seed: u64) -> Genome {
-    evolver::mutation::random_genome(SynapseType::Unipolar, &mut experiment_rng(seed))
+    evolver::mutation::random_genome(
+        SynapseType::Unipolar,
+        SiteRule::NoIo,
+        &mut experiment_rng(seed),
+    )
 }
 
 /// Two recorders on one evaluation: a tee so the same run feeds both.

@@ -102,7 +102,10 @@ impl RecordedTrial {
                 key: GENOME_ATTACHMENT.into(),
                 reason: "missing".into(),
             })?;
-        let genome = Genome::from_json(&String::from_utf8_lossy(&genome_text.data))?;
+        let genome = Genome::from_json_under(
+            &String::from_utf8_lossy(&genome_text.data),
+            reading.network.sites,
+        )?;
         let mut messages = Vec::new();
         for msg in reader.messages()? {
             let msg = msg?;

@@ -9,10 +9,14 @@ use evolver::evaluation::Plan;
 use evolver::recorder::Recorder;
 use evolver::runner::evaluate_in_process;
 use evolver::seeds::experiment_rng;
-use snn_controller_node::genome::SynapseType;
+use snn_controller_node::genome::{SiteRule, SynapseType};
 
 fn record(dir: &Path) -> RecordedTrial {
-    let genome = evolver::mutation::random_genome(SynapseType::Unipolar, &mut experiment_rng(4));
+    let genome = evolver::mutation::random_genome(
+        SynapseType::Unipolar,
+        SiteRule::NoIo,
+        &mut experiment_rng(4),
+    );
     let info = TrialInfo {
         task: Task::TMaze,
         genome: genome.clone(),

@@ -7,8 +7,8 @@ use serde::Serialize;
 use serde_json::{Map, Value};
 
 use super::{
-    Connection, Genome, GenomeError, HiddenNeuron, NodeRef, Rates, SynapseType, GENOME_VERSION,
-    MAX_GENOME_JSON_BYTES,
+    Connection, Genome, GenomeError, HiddenNeuron, NodeRef, Rates, SiteRule, SynapseType,
+    GENOME_VERSION, MAX_GENOME_JSON_BYTES,
 };
 
 const TOP_FIELDS: &str = "version, synapse, hidden, connections, rates";
@@ -16,7 +16,7 @@ const HIDDEN_FIELDS: &str = "excitatory";
 const CONNECTION_FIELDS: &str = "from, to, weight";
 const RATE_FIELDS: &str = "mu, tau, omega, psi";
 
-pub(super) fn from_json(text: &str) -> Result<Genome, GenomeError> {
+pub(super) fn from_json(text: &str, sites: SiteRule) -> Result<Genome, GenomeError> {
     if text.len() > MAX_GENOME_JSON_BYTES {
         return Err(GenomeError::TooLarge {
             bytes: text.len(),
@@ -28,10 +28,10 @@ pub(super) fn from_json(text: &str) -> Result<Genome, GenomeError> {
         column: e.column(),
         message: e.to_string(),
     })?;
-    from_value(&value)
+    from_value(&value, sites)
 }
 
-pub(super) fn from_value(value: &Value) -> Result<Genome, GenomeError> {
+pub(super) fn from_value(value: &Value, sites: SiteRule) -> Result<Genome, GenomeError> {
     let top = object(
         value,
         "(document)",
@@ -102,7 +102,7 @@ pub(super) fn from_value(value: &Value) -> Result<Genome, GenomeError> {
         connections,
         rates,
     };
-    genome.validate()?;
+    genome.validate_under(sites)?;
     Ok(genome)
 }
 

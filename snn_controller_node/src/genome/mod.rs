@@ -9,6 +9,10 @@
 //! ```
 //! [`Genome::from_json`] validates everything and never panics; [`Genome::to_json`]
 //! writes connections in canonical site order with weights as shortest round-trip f64.
+//! Which sites are legal is the reading `sites` ([`SiteRule`]): [`Genome::from_json`] and
+//! [`Genome::validate`] check MODEL.md's (`no-io`), [`Genome::from_json_under`] and
+//! [`Genome::validate_under`] the given rule, so a genome with input→output connections
+//! loads only where the reading it was made under is known to be `sites=io`.
 
 mod error;
 mod json;
@@ -21,7 +25,8 @@ use serde::{Deserialize, Serialize};
 
 pub use error::GenomeError;
 pub use sites::{
-    is_legal_site, site_count, site_index, sites, NodeRef, NodeRefParseError, INPUTS, OUTPUTS,
+    is_legal_site, site_count, site_index, sites, NodeRef, NodeRefParseError, SiteRule, INPUTS,
+    OUTPUTS,
 };
 
 /// Genome JSON text larger than this (1 MiB) is refused before parsing.
@@ -144,9 +149,16 @@ pub struct Genome {
 }
 
 impl Genome {
-    /// Parses and validates genome JSON. Never panics.
+    /// Parses and validates genome JSON under MODEL.md's sites (`sites=no-io`): it is
+    /// [`Genome::from_json_under`] with [`SiteRule::NoIo`]. Never panics.
     pub fn from_json(text: &str) -> Result<Genome, GenomeError> {
-        json::from_json(text)
+        json::from_json(text, SiteRule::NoIo)
+    }
+
+    /// Parses and validates genome JSON with the connection sites of `sites` legal.
+    /// Never panics.
+    pub fn from_json_under(text: &str, sites: SiteRule) -> Result<Genome, GenomeError> {
+        json::from_json(text, sites)
     }
 
     /// Pretty JSON, version 1, connections in canonical site order.
@@ -155,8 +167,16 @@ impl Genome {
     }
 
     /// Checks everything [`Genome::from_json`] checks after parsing: hidden count,
-    /// references, sites, duplicates, weights and rates in [0, 1] and finite.
+    /// references, sites (MODEL.md's, `sites=no-io`), duplicates, weights and rates in
+    /// [0, 1] and finite. [`Genome::validate_under`] with [`SiteRule::NoIo`].
     pub fn validate(&self) -> Result<(), GenomeError> {
+        self.validate_under(SiteRule::NoIo)
+    }
+
+    /// [`Genome::validate`] with the connection sites of `sites` legal: an input→output
+    /// connection is refused under [`SiteRule::NoIo`], naming the reading that allows it.
+    pub fn validate_under(&self, sites: SiteRule) -> Result<(), GenomeError> {
+        let rule = sites;
         let h = self.hidden.len();
         if h == 0 || h > MAX_HIDDEN {
             return Err(GenomeError::HiddenCount {
@@ -164,11 +184,11 @@ impl Genome {
                 max: MAX_HIDDEN,
             });
         }
-        let mut first_at_site = vec![usize::MAX; site_count(h)];
+        let mut first_at_site = vec![usize::MAX; site_count(h, rule)];
         for (k, c) in self.connections.iter().enumerate() {
             sites::check_ref(c.from, h, || format!("connections[{k}].from"))?;
             sites::check_ref(c.to, h, || format!("connections[{k}].to"))?;
-            if let Some(reason) = sites::site_problem(c.from, c.to, h) {
+            if let Some(reason) = sites::site_problem(c.from, c.to, h, rule) {
                 return Err(GenomeError::IllegalSite {
                     field: format!("connections[{k}]"),
                     from: c.from.to_string(),
@@ -178,7 +198,7 @@ impl Genome {
             }
             check_unit(c.weight, || format!("connections[{k}].weight"))?;
             // site_problem returned None, so the site has an index.
-            if let Some(site) = site_index(c.from, c.to, h) {
+            if let Some(site) = site_index(c.from, c.to, h, rule) {
                 if first_at_site[site] != usize::MAX {
                     return Err(GenomeError::DuplicateSite {
                         field: format!("connections[{k}]"),
@@ -212,9 +232,10 @@ impl Genome {
         INPUTS + self.hidden.len() + OUTPUTS
     }
 
-    /// Occupied sites / all sites × 100 (MODEL.md §1 "Connectivity"); 0 if there are no sites.
-    pub fn connectivity_percent(&self) -> f64 {
-        let all = site_count(self.hidden.len());
+    /// Occupied sites / all sites of `sites` × 100 (MODEL.md §1 "Connectivity"); 0 if
+    /// there are no sites.
+    pub fn connectivity_percent(&self, sites: SiteRule) -> f64 {
+        let all = site_count(self.hidden.len(), sites);
         if all == 0 {
             0.0
         } else {
@@ -222,14 +243,17 @@ impl Genome {
         }
     }
 
-    /// Sorts the connections into canonical site order (see [`sites`]); illegal sites last.
+    /// Sorts the connections into canonical site order (see [`sites`]: input→output
+    /// connections after all others, as under `sites=io`); illegal sites last.
     pub fn sort_connections(&mut self) {
         sort_canonical(&mut self.connections, self.hidden.len());
     }
 }
 
 fn sort_canonical(connections: &mut [Connection], hidden: usize) {
-    connections.sort_by_key(|c| site_index(c.from, c.to, hidden).unwrap_or(usize::MAX));
+    // The order of `sites=io`, which is `no-io`'s with input→output appended.
+    connections
+        .sort_by_key(|c| site_index(c.from, c.to, hidden, SiteRule::Io).unwrap_or(usize::MAX));
 }
 
 fn check_unit(value: f64, field: impl Fn() -> String) -> Result<(), GenomeError> {
@@ -250,9 +274,10 @@ impl Serialize for Genome {
 }
 
 impl<'de> Deserialize<'de> for Genome {
-    /// Deserializes and validates, with the same checks as [`Genome::from_json`].
+    /// Deserializes and validates, with the same checks as [`Genome::from_json`]
+    /// (MODEL.md's sites).
     fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
         let value = serde_json::Value::deserialize(deserializer)?;
-        json::from_value(&value).map_err(serde::de::Error::custom)
+        json::from_value(&value, SiteRule::NoIo).map_err(serde::de::Error::custom)
     }
 }

@@ -2,8 +2,13 @@
 //!
 //! A site is an ordered pair (from, to) of neurons that may hold a connection:
 //! input→hidden (6·H), hidden→hidden without self-connections (H·(H−1)) and
-//! hidden→output (2·H). Nothing else is legal: no input→output, nothing into an
-//! input, nothing out of an output.
+//! hidden→output (2·H); under the reading `sites=io` ([`SiteRule::Io`]) also
+//! input→output (6·2 = 12). Nothing else is legal: nothing into an input, nothing out
+//! of an output, and no input→output under MODEL.md's `sites=no-io`.
+//!
+//! The canonical order puts the input→output sites last, after the three blocks of
+//! MODEL.md, so every other site has the same index under both rules and a genome
+//! without input→output connections sorts the same.
 
 use std::fmt;
 use std::str::FromStr;
@@ -11,6 +16,17 @@ use std::str::FromStr;
 use serde::{Deserialize, Serialize};
 
 use super::GenomeError;
+
+snn_msgs::reading_choice! {
+    /// §1: which ordered pairs of neurons are connection sites (the reading `sites`).
+    SiteRule {
+        /// MODEL.md: input→hidden, hidden→hidden (not to itself), hidden→output.
+        NoIo = "no-io",
+        /// Those and the 12 input→output sites (the paper's "each possible connection
+        /// site").
+        Io = "io",
+    }
+}
 
 /// Number of input neurons (MODEL.md §1).
 pub const INPUTS: usize = 6;
@@ -95,19 +111,23 @@ impl TryFrom<String> for NodeRef {
     }
 }
 
-/// Every legal site for `hidden` hidden neurons, in canonical order:
+/// Every legal site for `hidden` hidden neurons under `rule`, in canonical order:
 /// input→hidden (input-major), hidden→hidden without self (from-major),
-/// hidden→output (hidden-major). MODEL.md §1.
+/// hidden→output (hidden-major), then under [`SiteRule::Io`] input→output
+/// (input-major). MODEL.md §1.
 ///
 /// ```
-/// use snn_controller_node::genome::{sites, site_count, NodeRef::*};
-/// let all: Vec<_> = sites(2).collect();
-/// assert_eq!(all.len(), site_count(2));
+/// use snn_controller_node::genome::{sites, site_count, NodeRef::*, SiteRule};
+/// let all: Vec<_> = sites(2, SiteRule::NoIo).collect();
+/// assert_eq!(all.len(), site_count(2, SiteRule::NoIo));
 /// assert_eq!(all[0], (Input(0), Hidden(0)));
 /// assert_eq!(all[12], (Hidden(0), Hidden(1)));
 /// assert_eq!(all[17], (Hidden(1), Output(1)));
+/// let io: Vec<_> = sites(2, SiteRule::Io).collect();
+/// assert_eq!(io[..18], all[..]);
+/// assert_eq!((io.len(), io[18], io[29]), (30, (Input(0), Output(0)), (Input(5), Output(1))));
 /// ```
-pub fn sites(hidden: usize) -> impl Iterator<Item = (NodeRef, NodeRef)> {
+pub fn sites(hidden: usize, rule: SiteRule) -> impl Iterator<Item = (NodeRef, NodeRef)> {
     let h = hidden.min(u16::MAX as usize + 1) as u32;
     let input_hidden = (0..INPUTS as u8)
         .flat_map(move |i| (0..h).map(move |j| (NodeRef::Input(i), NodeRef::Hidden(j as u16))));
@@ -119,22 +139,38 @@ pub fn sites(hidden: usize) -> impl Iterator<Item = (NodeRef, NodeRef)> {
     let hidden_output = (0..h).flat_map(move |a| {
         (0..OUTPUTS as u8).map(move |o| (NodeRef::Hidden(a as u16), NodeRef::Output(o)))
     });
-    input_hidden.chain(hidden_hidden).chain(hidden_output)
+    let io_inputs = if rule == SiteRule::Io {
+        INPUTS as u8
+    } else {
+        0
+    };
+    let input_output = (0..io_inputs)
+        .flat_map(|i| (0..OUTPUTS as u8).map(move |o| (NodeRef::Input(i), NodeRef::Output(o))));
+    input_hidden
+        .chain(hidden_hidden)
+        .chain(hidden_output)
+        .chain(input_output)
 }
 
-/// Number of legal sites for `hidden` hidden neurons: 6H + H(H−1) + 2H.
-pub fn site_count(hidden: usize) -> usize {
-    INPUTS * hidden + hidden * hidden.saturating_sub(1) + OUTPUTS * hidden
+/// Number of legal sites for `hidden` hidden neurons: 6H + H(H−1) + 2H, and 12 more
+/// under [`SiteRule::Io`].
+pub fn site_count(hidden: usize, rule: SiteRule) -> usize {
+    let io = match rule {
+        SiteRule::NoIo => 0,
+        SiteRule::Io => INPUTS * OUTPUTS,
+    };
+    INPUTS * hidden + hidden * hidden.saturating_sub(1) + OUTPUTS * hidden + io
 }
 
-/// Whether `from → to` is a legal connection site for `hidden` hidden neurons (MODEL.md §1).
-pub fn is_legal_site(from: NodeRef, to: NodeRef, hidden: usize) -> bool {
-    site_index(from, to, hidden).is_some()
+/// Whether `from → to` is a legal connection site for `hidden` hidden neurons under
+/// `rule` (MODEL.md §1).
+pub fn is_legal_site(from: NodeRef, to: NodeRef, hidden: usize, rule: SiteRule) -> bool {
+    site_index(from, to, hidden, rule).is_some()
 }
 
-/// Position of the site `from → to` in the canonical order of [`sites`], or `None` if
-/// the site is not legal.
-pub fn site_index(from: NodeRef, to: NodeRef, hidden: usize) -> Option<usize> {
+/// Position of the site `from → to` in the canonical order of [`sites`] under `rule`, or
+/// `None` if the site is not legal. A site legal under both rules has the same index.
+pub fn site_index(from: NodeRef, to: NodeRef, hidden: usize, rule: SiteRule) -> Option<usize> {
     let h = hidden;
     match (from, to) {
         (NodeRef::Input(i), NodeRef::Hidden(j)) if (i as usize) < INPUTS && (j as usize) < h => {
@@ -150,17 +186,30 @@ pub fn site_index(from: NodeRef, to: NodeRef, hidden: usize) -> Option<usize> {
         (NodeRef::Hidden(a), NodeRef::Output(o)) if (a as usize) < h && (o as usize) < OUTPUTS => {
             Some(INPUTS * h + h * (h - 1) + a as usize * OUTPUTS + o as usize)
         }
+        (NodeRef::Input(i), NodeRef::Output(o))
+            if rule == SiteRule::Io && (i as usize) < INPUTS && (o as usize) < OUTPUTS =>
+        {
+            Some(site_count(h, SiteRule::NoIo) + i as usize * OUTPUTS + o as usize)
+        }
         _ => None,
     }
 }
 
-/// Why `from → to` is not a legal site, for error messages; `None` if it is legal.
-pub(crate) fn site_problem(from: NodeRef, to: NodeRef, hidden: usize) -> Option<&'static str> {
+/// Why `from → to` is not a legal site under `rule`, for error messages; `None` if it is
+/// legal.
+pub(crate) fn site_problem(
+    from: NodeRef,
+    to: NodeRef,
+    hidden: usize,
+    rule: SiteRule,
+) -> Option<&'static str> {
     match (from, to) {
-        _ if is_legal_site(from, to, hidden) => None,
+        _ if is_legal_site(from, to, hidden, rule) => None,
         (_, NodeRef::Input(_)) => Some("nothing connects into an input neuron"),
         (NodeRef::Output(_), _) => Some("output neurons send nothing"),
-        (NodeRef::Input(_), NodeRef::Output(_)) => Some("there are no input→output sites"),
+        (NodeRef::Input(_), NodeRef::Output(_)) => Some(
+            "there are no input→output sites under the reading sites=no-io (MODEL.md's); sites=io adds them",
+        ),
         (NodeRef::Hidden(a), NodeRef::Hidden(b)) if a == b => {
             Some("a hidden neuron cannot connect to itself")
         }
@@ -193,31 +242,45 @@ pub(crate) fn check_ref(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use snn_msgs::reading::Choice;
 
-    /// §1: the canonical order and `site_index` agree, and the count is 6H + H(H−1) + 2H.
+    /// §1: the canonical order and `site_index` agree under both rules, the count is
+    /// 6H + H(H−1) + 2H (+ 12 under `sites=io`), and a site legal under both rules has
+    /// the same index under both.
     #[test]
     fn section1_site_order_matches_site_index() {
         for h in 1..6 {
-            let all: Vec<_> = sites(h).collect();
-            assert_eq!(all.len(), site_count(h));
-            for (k, &(from, to)) in all.iter().enumerate() {
-                assert_eq!(site_index(from, to, h), Some(k), "{from}->{to} h={h}");
+            for rule in SiteRule::ALL.iter().copied() {
+                let all: Vec<_> = sites(h, rule).collect();
+                assert_eq!(all.len(), site_count(h, rule));
+                for (k, &(from, to)) in all.iter().enumerate() {
+                    assert_eq!(site_index(from, to, h, rule), Some(k), "{from}->{to} h={h}");
+                    if rule == SiteRule::Io && k < site_count(h, SiteRule::NoIo) {
+                        assert_eq!(site_index(from, to, h, SiteRule::NoIo), Some(k));
+                    }
+                }
             }
         }
-        assert_eq!(site_count(9), 54 + 72 + 18);
+        assert_eq!(site_count(9, SiteRule::NoIo), 54 + 72 + 18);
+        assert_eq!(site_count(9, SiteRule::Io), 54 + 72 + 18 + 12);
     }
 
     /// §1: sites that are not legal.
     #[test]
     fn section1_illegal_sites() {
         use NodeRef::*;
-        assert!(!is_legal_site(Hidden(2), Hidden(2), 9));
-        assert!(!is_legal_site(Input(0), Output(1), 9));
-        assert!(!is_legal_site(Output(0), Hidden(1), 9));
-        assert!(!is_legal_site(Hidden(0), Input(1), 9));
-        assert!(!is_legal_site(Input(0), Input(1), 9));
-        assert!(!is_legal_site(Input(0), Hidden(9), 9));
-        assert!(is_legal_site(Hidden(8), Hidden(0), 9));
+        for rule in SiteRule::ALL.iter().copied() {
+            assert!(!is_legal_site(Hidden(2), Hidden(2), 9, rule));
+            assert!(!is_legal_site(Output(0), Hidden(1), 9, rule));
+            assert!(!is_legal_site(Output(0), Output(1), 9, rule));
+            assert!(!is_legal_site(Hidden(0), Input(1), 9, rule));
+            assert!(!is_legal_site(Input(0), Input(1), 9, rule));
+            assert!(!is_legal_site(Input(0), Hidden(9), 9, rule));
+            assert!(is_legal_site(Hidden(8), Hidden(0), 9, rule));
+        }
+        assert!(!is_legal_site(Input(0), Output(1), 9, SiteRule::NoIo));
+        assert!(is_legal_site(Input(0), Output(1), 9, SiteRule::Io));
+        assert!(is_legal_site(Input(5), Output(0), 1, SiteRule::Io));
     }
 
     #[test]

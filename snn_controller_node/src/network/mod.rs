@@ -139,8 +139,9 @@ impl Kernel {
     fn new(topo: &Topology, choice: Choice) -> Kernel {
         let small = match choice {
             Choice::Auto if topo.synapse != SynapseType::Constant => None,
-            // The neuron-major kernel runs MODEL.md's §3 only; other readings take `step`.
-            _ if !topo.reading.is_spec() => None,
+            // The neuron-major kernel runs MODEL.md's §3 only (its delay-1 arrivals include
+            // input→output synapses, `sites=io`); other readings of §3 take `step`.
+            _ if !topo.reading.steps_as_spec() => None,
             Choice::Wide => None,
             _ => small::State::new(topo),
         };
@@ -158,23 +159,26 @@ impl Network {
         Network::with_kernel(genome, NetworkReading::spec(), Choice::Auto)
     }
 
-    /// Like [`Network::new`], but always with the general (synapse-bitset) kernel that
-    /// plastic networks and networks of more than 64 neurons use; for tests that check
-    /// both kernels.
+    /// Like [`Network::with_reading`], but always with the general (synapse-bitset)
+    /// kernel that plastic networks and networks of more than 64 neurons use; for tests
+    /// that check both kernels.
     #[doc(hidden)]
-    pub fn new_wide(genome: &Genome) -> Network {
-        Network::with_kernel(genome, NetworkReading::spec(), Choice::Wide)
+    pub fn new_wide(genome: &Genome, reading: NetworkReading) -> Network {
+        Network::with_kernel(genome, reading, Choice::Wide)
     }
 
-    /// Like [`Network::new`], but with the neuron-major kernel whenever the network has
-    /// at most 64 neurons, plastic ones too; for tests that check both kernels.
+    /// Like [`Network::with_reading`], but with the neuron-major kernel whenever the
+    /// network has at most 64 neurons and the reading steps as MODEL.md's §3
+    /// ([`NetworkReading::steps_as_spec`]), plastic ones too; for tests that check both
+    /// kernels.
     #[doc(hidden)]
-    pub fn new_small(genome: &Genome) -> Network {
-        Network::with_kernel(genome, NetworkReading::spec(), Choice::Small)
+    pub fn new_small(genome: &Genome, reading: NetworkReading) -> Network {
+        Network::with_kernel(genome, reading, Choice::Small)
     }
 
-    /// Like [`Network::new`], under a reading of §3.1/§3.5 ([`NetworkReading`]; `spec` is
-    /// [`Network::new`] exactly).
+    /// Like [`Network::new`], under a reading of §1/§3.1/§3.5 ([`NetworkReading`]; `spec`
+    /// is [`Network::new`] exactly). The genome should be valid under the reading's sites
+    /// ([`Genome::validate_under`]).
     pub fn with_reading(genome: &Genome, reading: NetworkReading) -> Network {
         Network::with_kernel(genome, reading, Choice::Auto)
     }

@@ -113,7 +113,9 @@ pub(super) fn neuron_index(r: NodeRef, hidden: usize) -> usize {
     }
 }
 
-/// MODEL.md §3.4: d = 1 for input→hidden and hidden→output, |pos_i − pos_j| hidden→hidden.
+/// MODEL.md §3.4: d = 1 for input→hidden and hidden→output, |pos_i − pos_j| hidden→hidden;
+/// d = 1 for input→output too (`sites=io`: no neuron lies between the two layers' ends,
+/// and the two delays of one are the other sites' 1).
 pub(super) fn delay(from: NodeRef, to: NodeRef) -> u32 {
     match (from, to) {
         (NodeRef::Hidden(a), NodeRef::Hidden(b)) => u32::from(a.abs_diff(b)),
@@ -126,8 +128,10 @@ fn set(bits: &mut [u64], s: usize) {
 }
 
 impl Topology {
-    /// Compiles a genome. Connections at sites that are not legal for the genome, and
-    /// repeated sites after the first, are ignored ([`Genome::validate`] refuses both).
+    /// Compiles a genome. Connections at sites that are not legal for the genome under
+    /// the reading's `sites`, and repeated sites after the first, are ignored
+    /// ([`Genome::validate_under`] refuses both). An input→output synapse (`sites=io`)
+    /// is one more synapse of its output, first in its sum with the other inputs'.
     pub fn new(genome: &Genome, reading: NetworkReading) -> Topology {
         let h = genome.hidden.len();
         let neurons = INPUTS + h + OUTPUTS;
@@ -135,7 +139,9 @@ impl Topology {
         let mut syn: Vec<(usize, usize, u32, f64)> = genome
             .connections
             .iter()
-            .filter(|c| is_legal_site(c.from, c.to, h) && seen.insert((c.from, c.to)))
+            .filter(|c| {
+                is_legal_site(c.from, c.to, h, reading.sites) && seen.insert((c.from, c.to))
+            })
             .map(|c| {
                 (
                     neuron_index(c.to, h),

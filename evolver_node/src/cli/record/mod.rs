@@ -51,11 +51,11 @@ pub struct RecordArgs {
 /// Runs `record`: prints the evaluation as `trial` does (JSON) after the bag is finished.
 pub fn run(args: RecordArgs) -> anyhow::Result<()> {
     let job = &args.job;
-    let genome = super::files::load_genome(&job.genome)?;
+    let reading = Reading::spec();
+    let genome = super::files::load_genome(&job.genome, reading.network.sites)?;
     let signals = SignalStop::install()?;
     let _armed = arm(&signals);
     let source = format!("evolver_node record --runs {} (in process)", args.runs);
-    let reading = Reading::spec();
     let info = trial_info(
         &genome,
         job.task,

@@ -146,8 +146,9 @@ pub fn run(args: ReportArgs) -> anyhow::Result<()> {
     }
     let synapses = inputs.config.synapses.clone();
     let study = StudyFolder::new(dir);
+    let sites = inputs.config.reading.network.sites;
     let best_genome: &BestGenome<'_> =
-        &|run| Ok(load_genome(&study.run(&run.name()).best_genome())?);
+        &|run| Ok(load_genome(&study.run(&run.name()).best_genome(), sites)?);
     let tasks = inputs.config.parsed_tasks()?;
     let figures_dir = out.join(FIGURES);
     fs::create_dir_all(&figures_dir)

@@ -272,3 +272,31 @@ fn standard_mode_steps_only_when_every_input_was_read() {
     c.reset().unwrap();
     assert_eq!(c.on_tick(128).unwrap().0.network_activity.step, 0);
 }
+
+/// §1 over the wire: a genome with an input→output connection is accepted when its
+/// `SetGenome.reading` is `sites=io` (the network has the synapse) and refused, naming the
+/// reading, when it is MODEL.md's; the old genome stays.
+#[test]
+fn input_to_output_genomes_need_the_sites_io_reading() {
+    let json = genome_json("unipolar").replace(
+        r#"{"from":"h0","to":"o0","weight":0.5}"#,
+        r#"{"from":"h0","to":"o0","weight":0.5},{"from":"i1","to":"o1","weight":0.9}"#,
+    );
+    let mut s = NodeState::default();
+    let plain = s.set_genome(&req(&genome_json("unipolar"), "unipolar"));
+    assert!(plain.accepted, "{}", plain.message);
+    let refused = s.set_genome(&req(&json, "unipolar"));
+    assert!(!refused.accepted);
+    assert!(refused.message.contains("sites=io"), "{}", refused.message);
+    assert_eq!(s.genome_id(), Some(plain.genome_id.as_str()));
+    let io = s.set_genome(&SetGenomeRequest {
+        reading: "sites=io".to_owned(),
+        ..req(&json, "unipolar")
+    });
+    assert!(io.accepted, "{}", io.message);
+    assert!(
+        io.message.contains("3 synapses") && io.message.contains("reading sites=io"),
+        "{}",
+        io.message
+    );
+}
