@@ -24,7 +24,7 @@ pub struct ReadingArgs {
     /// The reading of the paper's open choices: `spec` (MODEL.md) or comma-separated
     /// key=value changes from it, e.g. `lowlow=stop,light=unoccluded`. Keys: lowlow, input,
     /// coincidence, light, noise, ir, bump, bulb, crossbar, r1-in-phase2, retests, solved,
-    /// gens-to-solve, light-map, reverse, zones, roulette, tmaze-fitness
+    /// gens-to-solve, light-map, reverse, zones, roulette, tmaze-fitness, sites
     /// (docs/model-notes/readings.md).
     #[arg(long, default_value = "spec")]
     pub reading: Reading,

@@ -96,8 +96,9 @@ fn every_reading_gives_the_same_trial_over_the_graph_as_in_process() {
     // solver. An option that changes no generation-0 fitness (how "solved" and "gens to
     // solve" are counted, the GA's roulette) makes the same runs; every other one changes
     // the solver's trial, but for §3.5's coincidence rule, which a constant network has not
-    // (it is checked on the plastic genome below), and `tmaze-fitness`, which combines the
-    // same runs otherwise. The roulette is the GA's, which a trial does not have: it is
+    // (it is checked on the plastic genome below), `sites`, which adds sites the solver does
+    // not occupy (checked below on a genome that does), and `tmaze-fitness`, which combines
+    // the same runs otherwise. The roulette is the GA's, which a trial does not have: it is
     // checked in process only (recorded, the same runs), not made again over the graph.
     for alternative in Reading::one_change_alternatives()
         .into_iter()
@@ -108,7 +109,7 @@ fn every_reading_gives_the_same_trial_over_the_graph_as_in_process() {
             && !alternative
                 .changed_keys()
                 .iter()
-                .any(|k| k.name == "coincidence" || k.name == "tmaze-fitness");
+                .any(|k| ["coincidence", "sites", "tmaze-fitness"].contains(&k.name));
         let trial_reading = EvaluationReading {
             roulette: Roulette::default(),
             ..alternative.evaluation
@@ -153,6 +154,21 @@ fn every_reading_gives_the_same_trial_over_the_graph_as_in_process() {
                 steps(&plastic_spec),
                 "{reading} changes the trial"
             );
+        }
+    }
+    // §1's input→output sites: a genome with three input→output connections (refused under
+    // `spec`) makes the same trial over the graph as in process under `sites=io`, alone and
+    // combined, so the reading reached the controller with the genome (it parsed it); and its
+    // trial is not the one of the same genome without them.
+    let io = genome("tmaze-unipolar-io");
+    for reading in ["sites=io", "lowlow=keep,input=mean-in,sites=io"]
+        .into_iter()
+        .filter(|r| selected(&r.parse().unwrap()))
+    {
+        let (local, graph) = both("tmaze", &io, reading);
+        assert_eq!(graph, local, "input→output {reading}: graph ≠ in process");
+        if reading == "sites=io" {
+            assert_ne!(steps(&local), steps(&plastic_spec), "{reading} changes the trial");
         }
     }
     // The phototaxis arena under every arena reading that can change it (the §5 ones).
