@@ -401,7 +401,7 @@ fn section1_sites_io_input_to_output_delay_is_one_step() {
     assert_eq!(net.membrane(Output(0)), Some(0.0));
     assert!(close(net.membrane(Output(1)).unwrap(), 0.585));
     let (spikes, _) = net.processing_step(&inputs(1.0));
-    assert_eq!(spikes[1], true, "o1's baseline spike at step 2");
+    assert!(spikes[1], "o1's baseline spike at step 2");
     assert_eq!(
         Network::with_reading(&g, NetworkReading::spec()).synapse_count(),
         0

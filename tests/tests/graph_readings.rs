@@ -168,7 +168,11 @@ fn every_reading_gives_the_same_trial_over_the_graph_as_in_process() {
         let (local, graph) = both("tmaze", &io, reading);
         assert_eq!(graph, local, "input→output {reading}: graph ≠ in process");
         if reading == "sites=io" {
-            assert_ne!(steps(&local), steps(&plastic_spec), "{reading} changes the trial");
+            assert_ne!(
+                steps(&local),
+                steps(&plastic_spec),
+                "{reading} changes the trial"
+            );
         }
     }
     // The phototaxis arena under every arena reading that can change it (the §5 ones).
