@@ -10,6 +10,8 @@
 //! - [`qos`]: the profiles of INTERFACES.md;
 //! - [`service`]: idempotent calls sent again until answered, and replies that never stop a
 //!   node;
+//! - [`GraphNode::lost`]: whether the node's DDS participant has stopped (a frozen and
+//!   continued process; the node then builds a new one);
 //! - [`Shutdown`]: a flag and future raised by SIGINT or SIGTERM;
 //! - [`SecurityOptions`]: SROS2-style DDS Security from `ROS_SECURITY_*` and `--enclave`
 //!   (the DDS side with the cargo feature `security`);
@@ -27,6 +29,7 @@ mod discovery;
 mod error;
 #[cfg(feature = "foxglove")]
 pub mod foxglove;
+mod liveness;
 mod logging;
 mod node;
 mod options;
@@ -47,7 +50,7 @@ pub use discovery::{
 };
 pub use error::GraphError;
 pub use logging::{init_logging, publish_or_drop};
-pub use node::{context, participant, resolve_name, GraphNode};
+pub use node::{context, participant, resolve_name, GraphNode, WATCH_PERIOD};
 pub use options::GraphOptions;
 pub use params_file::params_file_parameters;
 /// Parameters as (name, value) pairs, in the order given or declared.

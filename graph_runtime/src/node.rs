@@ -14,6 +14,7 @@ use ros2_client::{
 use rustdds::{DomainParticipant, DomainParticipantBuilder, TopicKind};
 use serde::{de::DeserializeOwned, Serialize};
 
+use crate::liveness::ParticipantThreads;
 use crate::{DiscoveryRange, GraphError, GraphOptions};
 
 /// Creates the DDS participant for `opts`' domain and discovery range.
@@ -22,6 +23,18 @@ use crate::{DiscoveryRange, GraphError, GraphOptions};
 /// unicast, no multicast); SUBNET uses every interface (rustdds' default); OFF announces no
 /// locator and no same-host loopback, so no peer discovers this participant.
 pub fn participant(opts: &GraphOptions) -> Result<DomainParticipant, GraphError> {
+    watched_participant(opts).map(|(dp, _)| dp)
+}
+
+/// [`participant`], with the rustdds threads its creation started ([`ParticipantThreads`]).
+fn watched_participant(
+    opts: &GraphOptions,
+) -> Result<(DomainParticipant, ParticipantThreads), GraphError> {
+    let (made, threads) = ParticipantThreads::created_by(|| build_participant(opts));
+    Ok((made?, threads))
+}
+
+fn build_participant(opts: &GraphOptions) -> Result<DomainParticipant, GraphError> {
     let builder = DomainParticipantBuilder::new(opts.domain_id);
     let plan = opts.security.plan()?;
     if let crate::SecurityPlan::Off { warning: Some(w) } = &plan {
@@ -70,6 +83,9 @@ pub fn context(opts: &GraphOptions) -> Result<Context, GraphError> {
     Context::from_domain_participant(participant(opts)?).map_err(create_err("context"))
 }
 
+/// How often [`GraphNode::lost`] looks at the participant's threads.
+pub const WATCH_PERIOD: std::time::Duration = std::time::Duration::from_millis(200);
+
 fn create_err<E: std::fmt::Debug>(what: impl Into<String>) -> impl FnOnce(E) -> GraphError {
     let what = what.into();
     move |e| GraphError::Create {
@@ -105,13 +121,23 @@ pub struct GraphNode {
     spinner: Option<JoinHandle<()>>,
     base_name: String,
     remaps: Vec<crate::Remap>,
+    threads: ParticipantThreads,
 }
 
 impl GraphNode {
     /// Creates participant, context and node, declares `opts.parameters`, and starts the spinner.
     pub fn start(opts: &GraphOptions) -> Result<GraphNode, GraphError> {
         let name = opts.node_name()?;
-        let context = context(opts)?;
+        let (participant, threads) = watched_participant(opts)?;
+        if threads.count() != 2 {
+            tracing::debug!(
+                threads = threads.count(),
+                "not the two rustdds threads a participant has on Linux: its loss is watched \
+                 on those found"
+            );
+        }
+        let context =
+            Context::from_domain_participant(participant).map_err(create_err("context"))?;
         let mut node_options = NodeOptions::new().enable_rosout(true);
         for (param, value) in &opts.parameters {
             node_options = node_options.declare_parameter(param, value.clone());
@@ -164,7 +190,28 @@ impl GraphNode {
             spinner: Some(handle),
             base_name: name.base_name().to_owned(),
             remaps: opts.remaps.clone(),
+            threads,
         })
+    }
+
+    /// Whether this node's DDS participant has stopped: the name of a rustdds thread of it
+    /// that has ended (its event loop or its discovery loop), if one has. rustdds 0.15.1 ends
+    /// them on any poll error, as Linux gives after the process was stopped and continued
+    /// (crate::liveness); the participant is then gone for good, and the node needs a new
+    /// one ([`GraphNode::start`] again).
+    pub fn participant_lost(&self) -> Option<&str> {
+        self.threads.lost()
+    }
+
+    /// Resolves once [`GraphNode::participant_lost`] says so, looked at every
+    /// [`WATCH_PERIOD`] (never, where no thread could be watched).
+    pub async fn lost(&self) -> String {
+        loop {
+            smol::Timer::after(WATCH_PERIOD).await;
+            if let Some(name) = self.participant_lost() {
+                return name.to_owned();
+            }
+        }
     }
 
     /// The ros2-client node (for what the helpers below do not cover).
@@ -410,71 +457,4 @@ pub fn resolve_name(namespace: &str, relative: &str) -> Result<Name, GraphError>
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use ros2_client::NodeName;
-    use std::future::Future;
-
-    #[test]
-    fn names_resolve_to_ros_2_dds_topic_names() {
-        let root = NodeName::new("/", "sim").unwrap();
-        assert_eq!(
-            resolve_name("/", "cmd_vel")
-                .unwrap()
-                .to_dds_name("rt", &root, ""),
-            "rt/cmd_vel"
-        );
-        let w0 = NodeName::new("/w0", "sim").unwrap();
-        assert_eq!(
-            resolve_name("/w0", "ps0")
-                .unwrap()
-                .to_dds_name("rt", &w0, ""),
-            "rt/w0/ps0"
-        );
-        assert_eq!(
-            resolve_name("/", "snn_controller/set_genome")
-                .unwrap()
-                .to_dds_name("rr", &root, "Reply"),
-            "rr/snn_controller/set_genomeReply"
-        );
-        assert_eq!(
-            resolve_name("/w0", "/epuck/cmd_vel")
-                .unwrap()
-                .to_dds_name("rt", &w0, ""),
-            "rt/epuck/cmd_vel"
-        );
-        assert!(resolve_name("/w0", "bad name").is_err());
-    }
-
-    #[test]
-    fn the_first_poll_is_signalled_after_it_returned_and_only_once() {
-        use std::sync::atomic::{AtomicU32, Ordering};
-        use std::sync::Arc;
-        let polls = Arc::new(AtomicU32::new(0));
-        let (tx, rx) = std::sync::mpsc::channel();
-        let counted = polls.clone();
-        // Pending twice, then ready: three polls.
-        let fut = futures::future::poll_fn(move |cx| {
-            let n = counted.fetch_add(1, Ordering::SeqCst) + 1;
-            if n < 3 {
-                cx.waker().wake_by_ref();
-                std::task::Poll::Pending
-            } else {
-                std::task::Poll::Ready(n)
-            }
-        });
-        let mut wrapped = SignalFirstPoll::new(fut, tx);
-        let waker = futures::task::noop_waker();
-        let mut cx = std::task::Context::from_waker(&waker);
-        assert!(rx.try_recv().is_err(), "signalled before any poll");
-        assert!(std::pin::Pin::new(&mut wrapped).poll(&mut cx).is_pending());
-        assert_eq!(polls.load(Ordering::SeqCst), 1);
-        rx.try_recv().expect("signalled after the first poll");
-        assert!(std::pin::Pin::new(&mut wrapped).poll(&mut cx).is_pending());
-        assert_eq!(
-            std::pin::Pin::new(&mut wrapped).poll(&mut cx),
-            std::task::Poll::Ready(3)
-        );
-        assert!(rx.try_recv().is_err(), "signalled more than once");
-    }
-}
+mod tests;
