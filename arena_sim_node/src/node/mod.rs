@@ -17,6 +17,11 @@
 //! The loop takes one [`Event`] at a time (STYLE.md: no logic in stream closures). Stdout
 //! carries JSON lines: `{"ready":…}` once the endpoints exist, `{"trial_start":…}` per accepted
 //! start_trial, `{"trial_end":…}` per finished trial (fitness, steps, final pose, f64 printed round-trip exact), `{"summary":…}` at exit.
+//!
+//! A DDS participant that stops (rustdds 0.15.1 ends its loops after the process was stopped
+//! and continued: `GraphNode::lost`) is replaced by a new one with the same endpoints, and the
+//! running trial goes on (its frame re-sent after `--resend-ms`); `{"participant_rebuilt":…}`
+//! says so, the summary counts `participant_rebuilds` (docs/model-notes/graph.md, "Faults").
 
 pub mod app;
 mod publish;
@@ -81,6 +86,7 @@ enum Event {
     Period(Instant),
     ResendCheck,
     Shutdown,
+    Lost(String),
 }
 
 /// The running trial.
@@ -112,6 +118,8 @@ struct Sim {
     resends: u64,
     realtime_steps: u64,
     missed: u64,
+    /// Participants that stopped and were replaced.
+    rebuilds: u64,
 }
 
 /// Starts the node and runs it until SIGINT/SIGTERM; with `fox` (`--foxglove`), every message
@@ -124,9 +132,6 @@ pub fn run(
 ) -> anyhow::Result<()> {
     let mut node = GraphNode::start(opts)?;
     let out = Outputs::new(&mut node, settings.topics, fox)?;
-    let wheel_in = node.subscribe_to(&topics::WHEEL_CMD)?;
-    let twist_in = node.subscribe_to(&topics::CMD_VEL)?;
-    let server: Server<StartTrialRequest, StartTrialResponse> = node.serve(&topics::START_TRIAL)?;
     let mut sim = Sim {
         out,
         settings,
@@ -140,18 +145,55 @@ pub fn run(
         resends: 0,
         realtime_steps: 0,
         missed: 0,
+        rebuilds: 0,
     };
     println!(
         "{}",
         serde_json::json!({"ready": node.node().fully_qualified_name(), "domain_id": node.context().domain_id()})
     );
-    smol::block_on(async {
+    while let Served::Lost(thread) = serve(&mut node, &mut sim, shutdown)? {
+        sim.rebuilds += 1;
+        tracing::warn!(
+            thread,
+            rebuilds = sim.rebuilds,
+            "the DDS participant stopped (the process was stopped and continued?): building a \
+             new one; the running trial goes on"
+        );
+        let mut fresh = GraphNode::start(opts)?;
+        sim.out.renew(&mut fresh)?;
+        node = fresh;
+        println!(
+            "{}",
+            serde_json::json!({"participant_rebuilt": node.node().fully_qualified_name(), "rebuilds": sim.rebuilds})
+        );
+    }
+    println!("{}", sim.summary());
+    drop(sim);
+    drop(node);
+    Ok(())
+}
+
+/// Why [`serve`] returned.
+enum Served {
+    Shutdown,
+    /// The participant stopped (the name of the rustdds thread that ended).
+    Lost(String),
+}
+
+/// The node's loop on `node`'s endpoints until shutdown or until its participant stops.
+fn serve(node: &mut GraphNode, sim: &mut Sim, shutdown: &Shutdown) -> anyhow::Result<Served> {
+    let wheel_in = node.subscribe_to(&topics::WHEEL_CMD)?;
+    let twist_in = node.subscribe_to(&topics::CMD_VEL)?;
+    let server: Server<StartTrialRequest, StartTrialResponse> = node.serve(&topics::START_TRIAL)?;
+    let node = &*node;
+    let served = smol::block_on(async {
         let mut wheels = Box::pin(wheel_in.async_stream());
         let mut twists = Box::pin(twist_in.async_stream());
         let mut requests = Box::pin(server.receive_request_stream());
         let mut period = smol::Timer::interval(sim.settings.period);
         let mut resend = smol::Timer::interval(sim.settings.resend / 2);
         let mut stop = Box::pin(shutdown.wait().fuse());
+        let mut lost = Box::pin(node.lost().fuse());
         loop {
             // Biased, in this order: a wheel_cmd that is already waiting is taken before a
             // start_trial request. After a stall the evolver makes the run again; the
@@ -176,9 +218,11 @@ pub fn run(
                 _ = period.next().fuse() => Event::Period(Instant::now()),
                 _ = resend.next().fuse() => Event::ResendCheck,
                 () = stop => Event::Shutdown,
+                thread = lost => Event::Lost(thread),
             };
             match event {
-                Event::Shutdown => break,
+                Event::Shutdown => break Ok(Served::Shutdown),
+                Event::Lost(thread) => break Ok(Served::Lost(thread)),
                 Event::StartTrial(id, req) => {
                     let response = sim.start(&req);
                     reply(&server, "start_trial", id, response).await;
@@ -187,13 +231,9 @@ pub fn run(
                 other => sim.handle(other)?,
             }
         }
-        anyhow::Ok(())
-    })?;
-    println!("{}", sim.summary());
-    drop(sim);
-    drop(server);
-    drop(node);
-    Ok(())
+    });
+    drop((wheel_in, twist_in, server));
+    served
 }
 
 impl Sim {
@@ -206,7 +246,7 @@ impl Sim {
             }
             Event::Period(at) => self.on_period(at)?,
             Event::ResendCheck => self.on_resend_check()?,
-            Event::StartTrial(..) | Event::Shutdown => {}
+            Event::StartTrial(..) | Event::Shutdown | Event::Lost(_) => {}
         }
         Ok(())
     }
@@ -402,6 +442,7 @@ impl Sim {
                 "answer_latency_us": self.latency_us.figures(),
                 "step_period_us": self.period_us.figures(),
             },
+            "participant_rebuilds": self.rebuilds,
             "rss_kib": stats::rss_kib(),
         }})
     }

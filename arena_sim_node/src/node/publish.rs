@@ -56,6 +56,12 @@ impl<T: Message + RosMessage> Output<T> {
         })
     }
 
+    /// A new DDS publisher on `node` (a new participant's); the sink channel stays.
+    fn renew(&mut self, node: &mut GraphNode, topic: &Topic<T>) -> anyhow::Result<()> {
+        self.dds = node.publish_to(topic)?;
+        Ok(())
+    }
+
     /// Publishes `msg` (stamped `stamp_ns`, sim time) on DDS and to the sink.
     fn send(&self, msg: T, stamp_ns: u64, what: &str) -> anyhow::Result<()> {
         if let Some(fox) = &self.fox {
@@ -119,6 +125,35 @@ impl Outputs {
             set,
             status_phase: std::cell::Cell::new(0),
         })
+    }
+
+    /// Replaces every DDS publisher with one on `node` (a new participant, after the old one
+    /// stopped); the Foxglove channels and the frame set's status phase stay.
+    pub fn renew(&mut self, node: &mut GraphNode) -> anyhow::Result<()> {
+        for (output, topic) in self
+            .ps
+            .iter_mut()
+            .zip([&topics::PS0, &topics::PS2, &topics::PS5])
+        {
+            output.renew(node, topic)?;
+        }
+        for (output, topic) in self
+            .ls
+            .iter_mut()
+            .zip([&topics::LS0, &topics::LS2, &topics::LS5])
+        {
+            output.renew(node, topic)?;
+        }
+        self.bumper.renew(node, &topics::BUMPER)?;
+        self.frame.renew(node, &topics::SENSOR_FRAME)?;
+        self.odom.renew(node, &topics::ODOM)?;
+        self.clock.renew(node, &topics::CLOCK)?;
+        self.status.renew(node, &topics::TRIAL_STATUS)?;
+        self.tf.renew(node, &topics::TF)?;
+        self.tf_static.renew(node, &topics::TF_STATIC)?;
+        self.markers.renew(node, &topics::ARENA_MARKERS)?;
+        self.path.renew(node, &topics::PATH)?;
+        Ok(())
     }
 
     /// Publishes the current step of `trial`: its sensors (unless the trial is over), pose,

@@ -13,7 +13,10 @@
 //! - services `snn_controller/set_genome` (snn_msgs/SetGenome) and `snn_controller/reset`
 //!   (std_srvs/Trigger).
 //!
-//! The loop takes one [`Event`] at a time; the reactions live in [`state::NodeState`].
+//! The loop takes one [`Event`] at a time; the reactions live in [`state::NodeState`]. A DDS
+//! participant that stops (rustdds 0.15.1 ends its loops after the process was stopped and
+//! continued: `GraphNode::lost`) is replaced by a new one with the same endpoints; the network
+//! and its genome go on (`{"participant_rebuilt":…}`, the summary's `participant_rebuilds`).
 
 pub mod app;
 pub mod sim_time;
@@ -66,6 +69,7 @@ enum Event {
     SetGenome(RmwRequestId, SetGenomeRequest),
     Reset(RmwRequestId),
     Shutdown,
+    Lost(String),
 }
 
 // Field order is drop order: endpoints before the node that owns their participant.
@@ -111,17 +115,82 @@ impl Warned {
     }
 }
 
+/// What a node's loop keeps across participants: the network and the counts.
+struct Kept {
+    controller: NodeState,
+    warned: Warned,
+    answered: u64,
+    ticks: u64,
+}
+
+/// Why [`serve`] returned.
+enum Served {
+    Shutdown,
+    /// The participant stopped (the name of the rustdds thread that ended).
+    Lost(String),
+}
+
 /// Starts the node with `controller` (maybe already holding a genome) and runs it until
 /// SIGINT/SIGTERM.
+///
+/// A participant that stops (rustdds ends its loops after the process was stopped and
+/// continued: [`GraphNode::lost`]) is replaced by a new one with the same endpoints; the
+/// network, its genome and the counts go on (docs/model-notes/graph.md, "Faults").
 pub fn run(
     opts: &GraphOptions,
     input: InputMode,
     set: OutputSet,
     period: Duration,
-    mut controller: NodeState,
+    controller: NodeState,
     shutdown: &Shutdown,
 ) -> anyhow::Result<()> {
-    let mut node = GraphNode::start(opts)?;
+    let mut kept = Kept {
+        controller,
+        warned: Warned::default(),
+        answered: 0,
+        ticks: 0,
+    };
+    let mut rebuilds = 0u64;
+    loop {
+        let node = GraphNode::start(opts)?;
+        match serve(node, input, set, period, &mut kept, shutdown, rebuilds)? {
+            Served::Shutdown => break,
+            Served::Lost(thread) => {
+                rebuilds += 1;
+                tracing::warn!(
+                    thread,
+                    rebuilds,
+                    "the DDS participant stopped (the process was stopped and continued?): \
+                     building a new one"
+                );
+            }
+        }
+    }
+    println!(
+        "{}",
+        serde_json::json!({"summary": {"frames_answered": kept.answered, "ticks": kept.ticks, "genome_id": kept.controller.genome_id(),
+            "participant_rebuilds": rebuilds, "rss_kib": rss_kib()}})
+    );
+    Ok(())
+}
+
+/// The node on `node` until shutdown or until its participant stops; `rebuilds`: how many
+/// participants stopped before this one.
+fn serve(
+    mut node: GraphNode,
+    input: InputMode,
+    set: OutputSet,
+    period: Duration,
+    kept: &mut Kept,
+    shutdown: &Shutdown,
+    rebuilds: u64,
+) -> anyhow::Result<Served> {
+    let Kept {
+        controller,
+        warned,
+        answered,
+        ticks,
+    } = kept;
     let out = Outputs {
         wheel_cmd: node.publish_to(&topics::WHEEL_CMD)?,
         cmd_vel: node.publish_to(&topics::CMD_VEL)?,
@@ -153,14 +222,20 @@ pub fn run(
         )?),
         InputMode::Frame => None,
     };
-    println!(
-        "{}",
-        serde_json::json!({"ready": node.node().fully_qualified_name(), "domain_id": node.context().domain_id(),
-            "input": format!("{input:?}").to_lowercase(), "genome_id": controller.genome_id()})
-    );
-    let mut warned = Warned::default();
-    let (mut answered, mut ticks) = (0u64, 0u64);
-    smol::block_on(async {
+    let name = node.node().fully_qualified_name();
+    if rebuilds == 0 {
+        println!(
+            "{}",
+            serde_json::json!({"ready": name, "domain_id": node.context().domain_id(),
+                "input": format!("{input:?}").to_lowercase(), "genome_id": controller.genome_id()})
+        );
+    } else {
+        println!(
+            "{}",
+            serde_json::json!({"participant_rebuilt": name, "rebuilds": rebuilds, "genome_id": controller.genome_id()})
+        );
+    }
+    let served = smol::block_on(async {
         // Each standard reading becomes (input index in §1 order, physical value).
         let light_streams = lights.iter().enumerate().map(|(k, s)| {
             s.async_stream()
@@ -180,8 +255,9 @@ pub fn run(
         let mut sim_ticks = SimTicks::new(u64::try_from(period.as_nanos()).unwrap_or(u64::MAX));
         let mut timer = smol::Timer::interval(period);
         let mut stop = Box::pin(shutdown.wait().fuse());
+        let mut lost = Box::pin(node.lost().fuse());
         let standard = input == InputMode::Standard;
-        loop {
+        let served = loop {
             let event = futures::select! {
                 f = frames.select_next_some() => match f {
                     Ok((frame, _)) => Event::Frame(frame),
@@ -205,16 +281,18 @@ pub fn run(
                     Err(e) => { tracing::warn!(error = ?e, "undecodable reset request"); continue }
                 },
                 () = stop => Event::Shutdown,
+                thread = lost => Event::Lost(thread),
             };
             match event {
-                Event::Shutdown => break,
+                Event::Shutdown => break Served::Shutdown,
+                Event::Lost(thread) => break Served::Lost(thread),
                 Event::Frame(frame) if !standard => match controller.on_frame(&frame) {
                     FrameOutcome::Answered(answer, clamped) => {
                         clamped.iter().for_each(|name| {
                             warned.clamped(name, &"reading NaN or outside [0, 1]: clamped")
                         });
                         out.send(answer, true)?;
-                        answered += 1;
+                        *answered += 1;
                     }
                     FrameOutcome::NoGenome => tracing::warn!(
                         step = frame.step,
@@ -231,13 +309,13 @@ pub fn run(
                 Event::Reading(k, v) if standard => controller.on_reading(k, v),
                 Event::Reading(..) => {}
                 Event::Tick if standard && !use_sim_time(&node) => {
-                    ticks += 1;
-                    robot_step(&mut controller, &out, &mut warned, now_ns())?;
+                    *ticks += 1;
+                    robot_step(controller, &out, warned, now_ns())?;
                 }
                 Event::Tick => {}
                 Event::Clock(t) if use_sim_time(&node) && sim_ticks.on_clock(t) => {
-                    ticks += 1;
-                    robot_step(&mut controller, &out, &mut warned, t)?;
+                    *ticks += 1;
+                    robot_step(controller, &out, warned, t)?;
                 }
                 Event::Clock(_) => {}
                 Event::SetGenome(id, req) => {
@@ -261,16 +339,12 @@ pub fn run(
                     reply(&reset, "reset", id, response).await;
                 }
             }
-        }
-        anyhow::Ok(())
+        };
+        anyhow::Ok(served)
     })?;
-    println!(
-        "{}",
-        serde_json::json!({"summary": {"frames_answered": answered, "ticks": ticks, "genome_id": controller.genome_id(), "rss_kib": rss_kib()}})
-    );
     drop((frames, lights, ranges, clock, set_genome, reset, out));
     drop(node);
-    Ok(())
+    Ok(served)
 }
 
 /// Standard mode: one robot step on the latest readings, stamped `stamp_ns`, published.
