@@ -66,6 +66,9 @@ impl RunMaker for WorkerRuns<'_> {
     /// done. In full: the order's
     /// cutoff is not asked (the GA's run is the same, `evolver::cutoff`).
     fn make(&mut self, order: &RunOrder<'_>) -> Result<RunMade, RunFailure> {
+        if let Err(e) = self.worker.renew_if_lost() {
+            return Err(run_error(self.worker.namespace(), order, e));
+        }
         let load = (order.network == NetworkStart::Fresh).then_some(self.genome_json.as_str());
         let attempt =
             self.worker
@@ -97,6 +100,9 @@ impl RunMaker for WorkerRuns<'_> {
         tracing::warn!(worker = %self.worker.namespace(), individual = order.start.individual, run = order.start.run, error = %evolver::error::Chain(failure),
             "run failed: waiting for the worker pair, then making the run again");
         self.worker.reruns += 1;
+        self.worker
+            .renew_if_lost()
+            .map_err(|e| run_error(self.worker.namespace(), order, e).error)?;
         smol::block_on(self.worker.reachable())
             .map_err(|e| run_error(self.worker.namespace(), order, e).error)
     }

@@ -149,6 +149,8 @@ pub struct Worker {
     /// Runs that had to be made again (a stalled or unreachable pair).
     pub reruns: u64,
     node: GraphNode,
+    /// The options the node was started with (a new participant is started with them).
+    opts: GraphOptions,
 }
 
 pub(crate) async fn within<T>(
@@ -193,6 +195,26 @@ pub(crate) async fn settle<F: std::future::Future<Output = ()>>(
     }
 }
 
+/// A worker's node and endpoints on a new participant.
+#[allow(clippy::type_complexity)]
+fn endpoints(
+    opts: &GraphOptions,
+) -> Result<
+    (
+        GraphNode,
+        Client<SetGenomeRequest, SetGenomeResponse>,
+        Client<StartTrialRequest, StartTrialResponse>,
+        Subscription<TrialStatus>,
+    ),
+    graph_runtime::GraphError,
+> {
+    let mut node = GraphNode::start(opts)?;
+    let set_genome = node.client_of(&topics::SET_GENOME)?;
+    let start_trial = node.client_of(&topics::START_TRIAL)?;
+    let status = node.subscribe_to(&topics::TRIAL_STATUS)?;
+    Ok((node, set_genome, start_trial, status))
+}
+
 impl Worker {
     /// The client side of the pair in `namespace` (node `evolver` there), its services found.
     pub fn connect(
@@ -205,12 +227,7 @@ impl Worker {
             reason: e.to_string(),
         };
         let opts = base.clone().with_namespace(namespace);
-        let mut node = GraphNode::start(&opts).map_err(start_error)?;
-        let set_genome = node.client_of(&topics::SET_GENOME).map_err(start_error)?;
-        let start_trial = node.client_of(&topics::START_TRIAL).map_err(start_error)?;
-        let status = node
-            .subscribe_to(&topics::TRIAL_STATUS)
-            .map_err(start_error)?;
+        let (node, set_genome, start_trial, status) = endpoints(&opts).map_err(start_error)?;
         let worker = Worker {
             set_genome,
             start_trial,
@@ -220,12 +237,36 @@ impl Worker {
             next_trial_id: 0,
             reruns: 0,
             node,
+            opts,
         };
         smol::block_on(worker.reachable()).map_err(|source| ConnectError::Unreachable {
             namespace: namespace.to_owned(),
             source,
         })?;
         Ok(worker)
+    }
+
+    /// If this side's DDS participant has stopped (rustdds ends its loops after the process
+    /// was stopped and continued: [`GraphNode::participant_lost`]), a new one with the same
+    /// endpoints; the trial ids and counts go on. A no-op while it runs.
+    pub(crate) fn renew_if_lost(&mut self) -> Result<(), AttemptError> {
+        let Some(thread) = self.node.participant_lost() else {
+            return Ok(());
+        };
+        tracing::warn!(worker = %self.namespace, thread,
+            "the evolver's DDS participant stopped (the process was stopped and continued?): \
+             building a new one");
+        let dds = |e: graph_runtime::GraphError| AttemptError::Dds {
+            what: "a new participant",
+            reason: e.to_string(),
+        };
+        let (node, set_genome, start_trial, status) = endpoints(&self.opts).map_err(dds)?;
+        // endpoints before the node that owns their participant
+        self.set_genome = set_genome;
+        self.start_trial = start_trial;
+        self.status = status;
+        self.node = node;
+        Ok(())
     }
 
     /// The worker's namespace.
