@@ -4,7 +4,9 @@
 //! longer than the evolver's stall limit. `evolve --backend graph` over two pairs still writes
 //! the in-process generations.csv byte for byte. A realtime trial under 1 % loss goes on
 //! answering, and the steps it took without their answer (a frozen controller's) are counted
-//! and reported in the sim's `trial_end` and summary, not passed over.
+//! and reported in the sim's `trial_end` and summary, not passed over. A frozen node, once
+//! continued, replaces the DDS participant that rustdds 0.15.1 lost to the stop
+//! (`GraphNode::lost`; docs/model-notes/graph.md, "Faults").
 //!
 //! Real processes inside a loopback-only namespace (the injectors refuse to run elsewhere);
 //! needs the workspace binaries built and iptables installed (scripts/test.sh installs it).
@@ -36,7 +38,6 @@ fn wait_trial_starts(sim: &Proc, count: usize) {
 }
 
 #[test]
-#[ignore = "freezes a node: needs rustdds to poll again on EINTR after SIGSTOP/SIGCONT (docs/model-notes/graph.md, Faults)"]
 fn an_evolution_under_loss_with_a_kill_and_a_freeze_writes_the_in_process_generations() {
     if let Err(e) = require_loopback_netns() {
         panic!("{e}");
@@ -92,7 +93,6 @@ fn evolve_in_process(out: &Path) {
 }
 
 #[test]
-#[ignore = "freezes a node: needs rustdds to poll again on EINTR after SIGSTOP/SIGCONT (docs/model-notes/graph.md, Faults)"]
 fn a_realtime_trial_under_loss_keeps_answering_and_reports_its_missed_steps() {
     if let Err(e) = require_loopback_netns() {
         panic!("{e}");
