@@ -71,6 +71,8 @@ pub mod domains {
     pub const FAULTS_REALTIME: u16 = 74;
     /// The fault benchmark (tests/examples/fault_bench.rs).
     pub const FAULTS_BENCH: u16 = 75;
+    /// An evolution whose evolver is frozen (tests/faults.rs).
+    pub const FAULTS_EVOLVER: u16 = 76;
     /// DDS Security: two secured participants talk, an unsecured one hears nothing.
     pub const SECURE_TALK: u16 = 100;
     /// DDS Security: `evolve --backend graph` over a secured worker pair.

@@ -82,6 +82,55 @@ fn an_evolution_under_loss_with_a_kill_and_a_freeze_writes_the_in_process_genera
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+#[test]
+fn an_evolution_whose_evolver_is_frozen_replaces_its_participants_and_writes_the_in_process_generations(
+) {
+    if let Err(e) = require_loopback_netns() {
+        panic!("{e}");
+    }
+    let domain = domains::FAULTS_EVOLVER;
+    let frame = ["--topics", "frame"];
+    let (sim, _ctl) = pair(domain, "/w0", &frame, &frame).unwrap();
+    let dir = std::env::temp_dir().join(format!("graph-faults-evolver-{}", std::process::id()));
+    let (local, graph) = (dir.join("local"), dir.join("graph"));
+    evolve_in_process(&local);
+
+    let mut args = strings(SMALL_EVOLVE);
+    args.extend(strings(&[
+        "--out",
+        &graph.display().to_string(),
+        "--backend",
+        "graph",
+        "--workers",
+        "/w0",
+        "--domain-id",
+        &domain.to_string(),
+    ]));
+    std::fs::create_dir_all(&dir).unwrap();
+    let log_path = dir.join("evolver.log");
+    let log = std::fs::File::create(&log_path).unwrap();
+    let mut evolver =
+        Proc::spawn_with_stderr("evolver_node", &bin("evolver_node"), &args, &[], log.into())
+            .unwrap();
+    // The evolver frozen 2 s in the pair's 3rd trial: every one of its participants (one per
+    // worker pair) ends its loops when continued.
+    wait_trial_starts(&sim, 3);
+    Freeze::start(evolver.pid(), 2.0)
+        .unwrap()
+        .wait(2.0)
+        .unwrap();
+
+    let exit = evolver.wait(Duration::from_secs(600)).unwrap();
+    let log = std::fs::read_to_string(&log_path).unwrap();
+    assert!(exit.success(), "graph evolve failed: {exit}\n{log}");
+    assert!(
+        log.contains("the evolver's DDS participant stopped"),
+        "the freeze did not stop the evolver's participant, or it was not replaced:\n{log}"
+    );
+    assert_same_generations(&local, &graph);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 fn evolve_in_process(out: &Path) {
     let mut args = strings(SMALL_EVOLVE);
     args.extend(strings(&["--out", &out.display().to_string()]));
