@@ -76,6 +76,8 @@ pub mod domains {
     pub const QOS_RTT: u16 = 76;
     /// Foxglove Studio 1.48 in headless Chromium watching a live trial.
     pub const STUDIO: u16 = 77;
+    /// An evolution whose evolver is frozen (tests/faults.rs).
+    pub const FAULTS_EVOLVER: u16 = 78;
     /// DDS Security: two secured participants talk, an unsecured one hears nothing.
     pub const SECURE_TALK: u16 = 100;
     /// DDS Security: `evolve --backend graph` over a secured worker pair.
