@@ -67,7 +67,7 @@ fn the_bench_makes_its_runs_generation_0_again() {
         (c.task, c.synapse),
         (Task::Phototaxis, SynapseType::Constant)
     );
-    let (genomes, _) = initial_genomes(c.synapse, c.population, c.seed);
+    let (genomes, _) = initial_genomes(c.synapse, c.reading.network.sites, c.population, c.seed);
     let fitness: Vec<f64> = genomes
         .iter()
         .enumerate()

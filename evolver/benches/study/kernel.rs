@@ -62,8 +62,8 @@ impl Kernel {
         }
         match self {
             Kernel::Today => Network::with_reading(&subject.genome, reading),
-            Kernel::Wide => Network::new_wide(&subject.genome),
-            Kernel::Small => Network::new_small(&subject.genome),
+            Kernel::Wide => Network::new_wide(&subject.genome, reading),
+            Kernel::Small => Network::new_small(&subject.genome, reading),
         }
     }
 

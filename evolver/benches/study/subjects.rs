@@ -97,7 +97,12 @@ pub fn cells(choice: Choice) -> Vec<Cell> {
                     });
                 }
                 if repeat == 0 && choice.gen0 > 0 {
-                    let (genomes, _) = initial_genomes(synapse, s.config.population, s.config.seed);
+                    let (genomes, _) = initial_genomes(
+                        synapse,
+                        s.config.reading.network.sites,
+                        s.config.population,
+                        s.config.seed,
+                    );
                     for (k, genome) in genomes.into_iter().enumerate().take(choice.gen0 as usize) {
                         subjects.push(Subject {
                             label: format!("{name}/gen0-{k}"),
