@@ -64,11 +64,25 @@ impl<'r> InProcessRuns<'r> {
                 individual: plan.individual,
                 source,
             })?;
-        Ok(InProcessRuns {
-            controller: Controller::new(genome, plan.reading.controller()),
-            arena: plan.reading.arena,
+        Ok(InProcessRuns::with_controller(
+            Controller::new(genome, plan.reading.controller()),
+            plan.reading.arena,
             recorder,
-        })
+        ))
+    }
+
+    /// The maker of runs of `controller` (already built, e.g. on a chosen kernel) in the
+    /// arena `arena`; [`InProcessRuns::new`] builds the controller from the genome.
+    pub fn with_controller(
+        controller: Controller,
+        arena: ArenaReading,
+        recorder: &'r mut dyn Recorder,
+    ) -> InProcessRuns<'r> {
+        InProcessRuns {
+            controller,
+            arena,
+            recorder,
+        }
     }
 }
 

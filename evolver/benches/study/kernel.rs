@@ -5,12 +5,9 @@
 //! evaluator, say) is added here as one more variant: its network in [`Kernel::network`],
 //! its evaluations of a cell in [`Kernel::evaluate`].
 
-use arena_sim_node::{ArenaReading, Trial};
-use evolver::evaluation::{
-    evaluate, Evaluation, NetworkStart, RunFailure, RunMade, RunMaker, RunOrder,
-};
+use evolver::evaluation::{evaluate, Evaluation};
 use evolver::recorder::NullRecorder;
-use evolver::runner::{evaluate_in_process, run_trial_taking};
+use evolver::runner::{evaluate_in_process, InProcessRuns};
 use snn_controller_node::controller::Controller;
 use snn_controller_node::network::Network;
 use snn_controller_node::reading::NetworkReading;
@@ -73,38 +70,15 @@ impl Kernel {
             Kernel::Today => evaluate_in_process(&subject.genome, &subject.plan, &mut NullRecorder),
             _ => {
                 let low_low = subject.plan.reading.controller().low_low;
-                let mut runs = Runs {
-                    controller: Controller::with_network(self.network(subject), low_low),
-                    arena: subject.plan.reading.arena,
-                };
+                let mut recorder = NullRecorder;
+                let mut runs = InProcessRuns::with_controller(
+                    Controller::with_network(self.network(subject), low_low),
+                    subject.plan.reading.arena,
+                    &mut recorder,
+                );
                 evaluate(&subject.plan, &mut runs)
             }
         };
         made.unwrap_or_else(|e| panic!("{}: {e}", subject.label))
-    }
-}
-
-/// The runs of one evaluation with a chosen network: `evolver::runner::InProcessRuns`'
-/// loop, with the controller made here.
-struct Runs {
-    controller: Controller,
-    arena: ArenaReading,
-}
-
-impl RunMaker for Runs {
-    fn make(&mut self, order: &RunOrder<'_>) -> Result<RunMade, RunFailure> {
-        if order.network == NetworkStart::Fresh {
-            self.controller.reset();
-        }
-        let stop = |trial: &Trial| order.stops(trial);
-        let (result, cut) = run_trial_taking(
-            &mut self.controller,
-            &order.start,
-            self.arena,
-            order.phases,
-            &mut NullRecorder,
-            stop,
-        )?;
-        Ok(RunMade { result, cut })
     }
 }
