@@ -25,6 +25,7 @@
 //! bit for bit.
 
 mod input;
+pub mod lanes;
 mod small;
 mod step;
 mod sum;
