@@ -34,6 +34,7 @@ pub mod evaluation;
 pub mod evaluator;
 pub mod ga;
 pub mod generations_csv;
+pub mod lanes;
 pub mod mutation;
 pub mod reading;
 pub mod recorder;

@@ -23,11 +23,12 @@ use evolver::reading::Reading;
 use evolver_record::rerun::evolve::{EvolveRecording, RecordMode};
 use evolver_record::rerun::{InProcessRerun, RecordingStop, Rerun};
 
-/// Where evaluations run: `--backend inprocess` (default) or `--backend graph` over the ROS 2
+/// Where evaluations run: `--backend inprocess` (default), `--backend lanes` (in process, in
+/// the lane kernel), or `--backend graph` over the ROS 2
 /// graph's worker pairs (`--workers /w0,/w1`, graph options as every node takes them).
 #[derive(Debug, Clone, Args)]
 pub struct BackendArgs {
-    /// Evaluation backend: inprocess or graph.
+    /// Evaluation backend: inprocess, graph or lanes.
     #[arg(long, value_enum, default_value_t = Backend::Inprocess)]
     pub backend: Backend,
     /// Graph: namespaces of the arena_sim + snn_controller worker pairs, comma separated
@@ -52,6 +53,8 @@ pub enum Backend {
     Inprocess,
     /// Over the ROS 2 graph (arena_sim + snn_controller pairs, lock-step).
     Graph,
+    /// In this process, in the lane kernel's lanes (`evolver::lanes`; the same results).
+    Lanes,
 }
 
 impl BackendArgs {
@@ -77,6 +80,7 @@ impl BackendArgs {
     pub fn evaluator(&self, reading: &Reading) -> anyhow::Result<Box<dyn Evaluator>> {
         match self.backend {
             Backend::Inprocess => Ok(Box::new(InProcess::new(*reading))),
+            Backend::Lanes => Ok(Box::new(evolver::lanes::LaneEvaluator::new(*reading))),
             Backend::Graph => {
                 let (opts, timeouts) = self.graph_setup()?;
                 Ok(Box::new(

@@ -22,7 +22,8 @@
 //! instead (`small`): neuron sets are one word, hidden → hidden spikes in flight are two
 //! rings of diagonals, and nothing fans out over synapses.
 //! `tests/reference/` holds a plain implementation; a property test checks both agree
-//! bit for bit.
+//! bit for bit. [`lanes`] steps several networks together, one per SIMD lane, bit for bit
+//! this kernel per lane (the lane evaluator's).
 
 mod input;
 pub mod lanes;

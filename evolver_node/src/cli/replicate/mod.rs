@@ -124,14 +124,29 @@ pub struct ReplicateArgs {
     /// (1 to 60 s). Hosts' clocks must agree to well within it.
     #[arg(long, value_name = "SECS", default_value_t = 600)]
     pub claim_stale: u64,
+    /// Where each run's evaluations are made: in-process (one scalar evaluation after
+    /// another) or lanes (`evolver::lanes`: four at a time in the lane kernel, the same
+    /// results bit for bit).
+    #[arg(long, value_enum, default_value_t = RunEvaluator::InProcess)]
+    pub evaluator: RunEvaluator,
     /// The reading of the paper's open choices (a resume under another one is refused).
     #[command(flatten)]
     pub reading: ReadingArgs,
 }
 
+/// The evaluators a run of `replicate` can take.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum RunEvaluator {
+    /// `evolver::evaluator::InProcess`, serial.
+    InProcess,
+    /// `evolver::lanes::LaneEvaluator`.
+    Lanes,
+}
+
 /// A validated `replicate`.
 #[derive(Debug)]
 pub struct ReplicateConfig {
+    evaluator: RunEvaluator,
     config: ReplicationConfig,
     jobs: usize,
     out: PathBuf,
@@ -206,6 +221,7 @@ impl ReplicateArgs {
         let indices = selection.indices(plan.len())?;
         let selected = indices.into_iter().map(|k| (k, plan[k].clone())).collect();
         Ok(ReplicateConfig {
+            evaluator: self.evaluator,
             config,
             jobs,
             out: self.out,

@@ -11,8 +11,9 @@ use std::sync::{mpsc, Arc, Mutex};
 use std::time::{Duration, Instant, SystemTime, UNIX_EPOCH};
 
 use anyhow::{bail, Context};
-use evolver::evaluator::InProcess;
+use evolver::evaluator::{Evaluator, InProcess};
 use evolver::ga::Ga;
+use evolver::lanes::LaneEvaluator;
 use evolver::replicate::RunSpec;
 use evolver::EvolverError;
 use evolver_record::rerun::RecordingStop;
@@ -20,7 +21,7 @@ use evolver_record::rerun::RecordingStop;
 use super::super::evolve::write_results;
 use super::super::record::SignalStop;
 use super::claim::{claim_path, clear_left_over, try_claim, Attempt, Claim, ClaimTimes, Owner};
-use super::{cost, is_complete, list, open_replication, ReplicateConfig};
+use super::{cost, is_complete, list, open_replication, ReplicateConfig, RunEvaluator};
 use evolver::run_folder::{RunTiming, SessionLine, StudyFolder};
 
 /// How often a run another process holds is looked at again (at most; the heartbeat when
@@ -73,6 +74,7 @@ struct Shared {
     owner: Owner,
     claims: ClaimTimes,
     signals: SignalStop,
+    evaluator: RunEvaluator,
 }
 
 /// Runs the replication (or resumes it, or fills in the selected part of it).
@@ -129,6 +131,7 @@ pub fn run(config: ReplicateConfig) -> anyhow::Result<()> {
         owner,
         claims: config.claims,
         signals: signals.clone(),
+        evaluator: config.evaluator,
     });
     let (tx, rx) = mpsc::channel::<Event>();
     let workers: Vec<_> = (0..threads)
@@ -373,9 +376,13 @@ fn make_run(
     fs::create_dir_all(&partial).with_context(|| format!("cannot create {}", partial.display()))?;
     let mut guard = Partial(Some(partial.clone()));
     let per_evaluation = cost(run) / run.evaluations().max(1);
-    let evaluator = InProcess::new(run.ga.reading)
-        .serial()
-        .with_stop(Arc::clone(shared.signals.flag()));
+    let stop = Arc::clone(shared.signals.flag());
+    let evaluator: Box<dyn Evaluator> = match shared.evaluator {
+        RunEvaluator::InProcess => {
+            Box::new(InProcess::new(run.ga.reading).serial().with_stop(stop))
+        }
+        RunEvaluator::Lanes => Box::new(LaneEvaluator::new(run.ga.reading).with_stop(stop)),
+    };
     let interrupted = || {
         if let Some(signal) = shared.signals.caught() {
             Some(format!("stopped by {signal}"))
