@@ -1,6 +1,6 @@
 //! The study bench (`benches/study/`) at its smallest, so that it cannot rot: one final best
 //! and one generation-0 genome a cell, one round, the candidate kernels `wide` (trials) and
-//! `small` (network). Its own checks run: every best evaluates to the fitness its run
+//! `small` (network), and `lanes` (both). Its own checks run: every best evaluates to the fitness its run
 //! recorded, every candidate evaluation equals the reference's, every replayed robot step
 //! answers as in the recorded trial. Nothing is timed here: benches are measured, not
 //! asserted. And the generation 0 the bench makes again is the run's: all of
@@ -12,6 +12,9 @@ mod clock;
 #[allow(dead_code)]
 #[path = "../benches/study/kernel.rs"]
 mod kernel;
+#[allow(dead_code)]
+#[path = "../benches/study/lane_replay.rs"]
+mod lane_replay;
 #[allow(dead_code)]
 #[path = "../benches/study/network.rs"]
 mod network;
@@ -42,6 +45,12 @@ fn the_study_bench_runs_at_its_smallest() {
     for t in &trials {
         assert!(t.tally.units > 0 && t.tally.passes == 1, "{}", t.cell);
     }
+    let lanes = trials::measure(&cells, Kernel::Lanes, 1);
+    assert!(lanes
+        .iter()
+        .all(|t| t.tally.units > 0 && t.tally.passes == 1));
+    let lanes = network::measure(&cells, Kernel::Lanes, 1, 1);
+    assert_eq!(lanes.len(), 9, "six cells and three synapse types");
     let network = network::measure(&cells, Kernel::Small, 1, 1);
     assert_eq!(network.len(), 9, "six cells and three synapse types");
     for f in &network {

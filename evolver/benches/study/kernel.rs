@@ -24,6 +24,10 @@ pub enum Kernel {
     Wide,
     /// The neuron-major kernel for every network of ≤ 64 neurons (`Network::new_small`).
     Small,
+    /// The lane kernel (`network::lanes`, 4 networks a step): trials by the lane evaluator
+    /// (`evolver::lanes`, a cell's subjects as one batch), the network part replayed in
+    /// lanes (`lane_replay.rs`).
+    Lanes,
 }
 
 impl Kernel {
@@ -33,7 +37,8 @@ impl Kernel {
             "today" | "" => Kernel::Today,
             "wide" => Kernel::Wide,
             "small" => Kernel::Small,
-            other => panic!("SNN_BENCH_KERNEL={other}: expected today, wide or small"),
+            "lanes" => Kernel::Lanes,
+            other => panic!("SNN_BENCH_KERNEL={other}: expected today, wide, small or lanes"),
         }
     }
 
@@ -43,6 +48,7 @@ impl Kernel {
             Kernel::Today => "today",
             Kernel::Wide => "wide",
             Kernel::Small => "small",
+            Kernel::Lanes => "lanes",
         }
     }
 
@@ -61,6 +67,7 @@ impl Kernel {
             Kernel::Today => Network::with_reading(&subject.genome, reading),
             Kernel::Wide => Network::new_wide(&subject.genome, reading),
             Kernel::Small => Network::new_small(&subject.genome, reading),
+            Kernel::Lanes => panic!("lanes step no single network"),
         }
     }
 
@@ -80,5 +87,19 @@ impl Kernel {
             }
         };
         made.unwrap_or_else(|e| panic!("{}: {e}", subject.label))
+    }
+
+    /// Every subject's evaluation, in full: one by one, or for [`Kernel::Lanes`] as one batch
+    /// of the lane evaluator.
+    pub fn evaluate_all(self, subjects: &[Subject]) -> Vec<Evaluation> {
+        if self != Kernel::Lanes {
+            return subjects.iter().map(|s| self.evaluate(s)).collect();
+        }
+        let items: Vec<_> = subjects.iter().map(|s| (&s.genome, s.plan)).collect();
+        let made = evolver::lanes::evaluate_plans(&items, None);
+        let named = made.into_iter().zip(subjects);
+        named
+            .map(|(m, s)| m.unwrap_or_else(|e| panic!("{}: {e}", s.label)))
+            .collect()
     }
 }

@@ -19,21 +19,22 @@ use snn_controller_node::network::{Network, StepCounts};
 
 use crate::clock::{timed, Tally};
 use crate::kernel::Kernel;
+use crate::lane_replay;
 use crate::subjects::{Cell, Subject};
 
 /// One run's recording.
 #[derive(Debug, Clone)]
-struct Run {
-    start: NetworkStart,
-    inputs: Vec<[f64; 6]>,
-    answers: Vec<StepCounts>,
+pub struct Run {
+    pub start: NetworkStart,
+    pub inputs: Vec<[f64; 6]>,
+    pub answers: Vec<StepCounts>,
 }
 
 /// A subject's evaluation as the network saw it.
 #[derive(Debug, Clone)]
 pub struct Recorded {
-    subject: Subject,
-    runs: Vec<Run>,
+    pub subject: Subject,
+    pub runs: Vec<Run>,
 }
 
 impl Recorded {
@@ -186,7 +187,17 @@ pub fn measure(cells: &[Cell], candidate: Kernel, rounds: u32, passes: u64) -> V
             }
             nets
         };
-        let (mut reference, mut cand) = (nets(Kernel::Today), nets(candidate));
+        let lanes = candidate == Kernel::Lanes;
+        let (mut reference, mut cand) = (
+            nets(Kernel::Today),
+            match lanes {
+                true => Vec::new(),
+                false => nets(candidate),
+            },
+        );
+        if lanes {
+            lane_replay::replay(recs, true);
+        }
         let mut tally = Tally {
             units: recs.iter().map(Recorded::steps).sum(),
             ..Tally::default()
@@ -201,14 +212,26 @@ pub fn measure(cells: &[Cell], candidate: Kernel, rounds: u32, passes: u64) -> V
             })
             .1
         };
+        let go_lanes = || {
+            timed(|| {
+                for _ in 0..passes {
+                    black_box(lane_replay::replay(recs, false));
+                }
+            })
+            .1
+        };
+        let go_cand = |cand: &mut Vec<Network>| match lanes {
+            true => go_lanes(),
+            false => go(cand),
+        };
         for round in 0..rounds {
             let (r_ns, c_ns) = match round % 2 {
                 0 => {
                     let r = go(&mut reference);
-                    (r, go(&mut cand))
+                    (r, go_cand(&mut cand))
                 }
                 _ => {
-                    let c = go(&mut cand);
+                    let c = go_cand(&mut cand);
                     (go(&mut reference), c)
                 }
             };

@@ -23,7 +23,7 @@ pub struct CellTrials {
 
 /// One pass over `cell`'s subjects: their evaluations.
 fn pass(kernel: Kernel, cell: &Cell) -> Vec<Evaluation> {
-    cell.subjects.iter().map(|s| kernel.evaluate(s)).collect()
+    kernel.evaluate_all(&cell.subjects)
 }
 
 /// Checks a pass: a best evaluates to the fitness its run recorded, and the candidate's
