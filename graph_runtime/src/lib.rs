@@ -42,6 +42,7 @@ mod remap;
 mod ros_args;
 mod security;
 pub mod service;
+mod service_server;
 mod shutdown;
 mod typed;
 
@@ -64,6 +65,7 @@ pub use security::{
     enclave_files, FileKind, SecurityOptions, SecurityPlan, SecurityStrategy, ENCLAVE_FILES,
     SECURITY_BUILT,
 };
+pub use service_server::{ServiceServer, FIRST_REPLY_SETTLE, REPLY_MATCH_WAIT};
 pub use shutdown::Shutdown;
 
 /// A `tracing` filter for node binaries when `RUST_LOG` is unset: warnings of our own code, and

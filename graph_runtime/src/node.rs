@@ -9,12 +9,13 @@ use std::thread::JoinHandle;
 
 use ros2_client::{
     Client, Context, Message, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher,
-    QosProfile, Server, ServiceMapping, ServiceTypeName, Subscription,
+    QosProfile, ServiceMapping, ServiceTypeName, Subscription,
 };
 use rustdds::{DomainParticipant, DomainParticipantBuilder, TopicKind};
 use serde::{de::DeserializeOwned, Serialize};
 
 use crate::liveness::ParticipantThreads;
+use crate::service_server::{ReaderMatches, ServiceServer};
 use crate::{DiscoveryRange, GraphError, GraphOptions};
 
 /// Creates the DDS participant for `opts`' domain and discovery range.
@@ -122,6 +123,8 @@ pub struct GraphNode {
     base_name: String,
     remaps: Vec<crate::Remap>,
     threads: ParticipantThreads,
+    // Made with the first server: the remote readers this participant's writers matched.
+    matches: Option<std::sync::Arc<ReaderMatches>>,
 }
 
 impl GraphNode {
@@ -191,6 +194,7 @@ impl GraphNode {
             base_name: name.base_name().to_owned(),
             remaps: opts.remaps.clone(),
             threads,
+            matches: None,
         })
     }
 
@@ -299,20 +303,30 @@ impl GraphNode {
 
     /// A service server for `relative` of type `package/srv/type_name`, with this node's mapping;
     /// its replies are transient-local ([`crate::qos::service_reply`]), written with
-    /// [`crate::qos::writer`]'s heartbeat.
+    /// [`crate::qos::writer`]'s heartbeat, each once the asking client's reply reader is
+    /// matched ([`ServiceServer`], [`crate::service::reply`]).
     pub fn server<Req, Resp>(
         &mut self,
         relative: &str,
         package: &str,
         type_name: &str,
-    ) -> Result<Server<Req, Resp>, GraphError>
+    ) -> Result<ServiceServer<Req, Resp>, GraphError>
     where
         Req: Message + Clone + 'static,
         Resp: Message + 'static,
     {
         let name = self.name(relative)?;
         let mapping = self.service_mapping;
-        self.node_mut()
+        if self.matches.is_none() {
+            // Before the first server's writer exists, so that no match of it is missed.
+            self.matches = ReaderMatches::follow(self.node());
+        }
+        // The name is absolute (`resolve_name`), so the node's name does not enter it.
+        let node_name = NodeName::new(self.node().namespace(), &self.base_name)
+            .map_err(create_err(format!("node name for service {relative}")))?;
+        let reply_topic = name.to_dds_name("rr", &node_name, "Reply");
+        let server = self
+            .node_mut()
             .create_server(
                 mapping,
                 &name,
@@ -320,7 +334,16 @@ impl GraphNode {
                 crate::qos::service(),
                 crate::qos::writer(&crate::qos::service_reply()),
             )
-            .map_err(create_err(format!("service server {relative}")))
+            .map_err(create_err(format!("service server {relative}")))?;
+        let participant = self.context().domain_participant();
+        let cyclone = matches!(mapping, ServiceMapping::Cyclone);
+        Ok(ServiceServer::new(
+            server,
+            reply_topic,
+            self.matches.clone(),
+            participant,
+            cyclone,
+        ))
     }
 
     /// A service client for `relative` of type `package/srv/type_name`, with this node's mapping.

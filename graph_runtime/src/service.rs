@@ -27,7 +27,9 @@
 use std::time::{Duration, Instant};
 
 use ros2_client::service::RmwRequestId;
-use ros2_client::{Client, Message, Server};
+use ros2_client::{Client, Message};
+
+use crate::ServiceServer;
 
 /// Why an idempotent call got no answer.
 #[derive(Debug, thiserror::Error)]
@@ -157,10 +159,12 @@ where
     }
 }
 
-/// Sends `response` to request `id` of `service`; a reply that cannot be sent is logged, not
-/// returned: the node must go on serving, and the client sends its request again.
+/// Sends `response` to request `id` of `service` once the client's reply reader is matched
+/// (at most [`crate::REPLY_MATCH_WAIT`] later: [`ServiceServer::wait_for_client_reader`]); a
+/// reply that cannot be sent is logged, not returned: the node must go on serving, and the
+/// client sends its request again.
 pub async fn reply<Req, Resp>(
-    server: &Server<Req, Resp>,
+    server: &ServiceServer<Req, Resp>,
     service: &str,
     id: RmwRequestId,
     response: Resp,
@@ -168,6 +172,13 @@ pub async fn reply<Req, Resp>(
     Req: Message + 'static,
     Resp: Message + 'static,
 {
+    if !server.wait_for_client_reader(&id).await {
+        tracing::info!(
+            service,
+            topic = server.reply_topic(),
+            "the client's reply reader is not matched: replying all the same"
+        );
+    }
     if let Err(e) = server.async_send_response(id, response).await {
         tracing::warn!(service, error = ?e, "reply not sent (a matched client stopped acknowledging?): the client will have to ask again");
     }

@@ -1,7 +1,7 @@
 //! Endpoints from `snn_msgs`' typed topic table: the topic's name, ROS type and QoS come from one
 //! declaration (`snn_msgs::topics::CMD_VEL` etc.), so publisher and subscriber cannot disagree.
 
-use ros2_client::{Client, Message, Publisher, QosProfile, Server, Subscription};
+use ros2_client::{Client, Message, Publisher, QosProfile, Subscription};
 use snn_msgs::topics::{ServiceName, Topic};
 use snn_msgs::{RosMessage, RosService};
 
@@ -57,7 +57,7 @@ impl GraphNode {
     pub fn serve<S>(
         &mut self,
         service: &ServiceName<S>,
-    ) -> Result<Server<S::Request, S::Response>, GraphError>
+    ) -> Result<crate::ServiceServer<S::Request, S::Response>, GraphError>
     where
         S: RosService,
         S::Request: Message + 'static,

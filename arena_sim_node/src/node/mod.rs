@@ -34,9 +34,9 @@ use arena_sim_node::live_view::LiveView;
 use arena_sim_node::{ArenaReading, Task, Trial, TrialPhases, WheelSpeeds};
 use futures::{FutureExt, StreamExt};
 use graph_runtime::service::reply;
+use graph_runtime::ServiceServer;
 use graph_runtime::{GraphNode, GraphOptions, Shutdown};
 use ros2_client::service::RmwRequestId;
-use ros2_client::Server;
 use snn_msgs::units::wheels_from_twist;
 use snn_msgs::{topics, StartTrialRequest, StartTrialResponse, Twist, WheelCommand};
 
@@ -184,7 +184,8 @@ enum Served {
 fn serve(node: &mut GraphNode, sim: &mut Sim, shutdown: &Shutdown) -> anyhow::Result<Served> {
     let wheel_in = node.subscribe_to(&topics::WHEEL_CMD)?;
     let twist_in = node.subscribe_to(&topics::CMD_VEL)?;
-    let server: Server<StartTrialRequest, StartTrialResponse> = node.serve(&topics::START_TRIAL)?;
+    let server: ServiceServer<StartTrialRequest, StartTrialResponse> =
+        node.serve(&topics::START_TRIAL)?;
     let node = &*node;
     let served = smol::block_on(async {
         let mut wheels = Box::pin(wheel_in.async_stream());

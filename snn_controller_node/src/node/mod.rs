@@ -27,9 +27,10 @@ use std::time::Duration;
 use futures::stream::{self, StreamExt};
 use futures::FutureExt;
 use graph_runtime::service::reply;
+use graph_runtime::ServiceServer;
 use graph_runtime::{GraphNode, GraphOptions, Shutdown};
 use ros2_client::service::RmwRequestId;
-use ros2_client::{Publisher, Server};
+use ros2_client::Publisher;
 
 use snn_msgs::{
     topics, Clock, NetworkActivity, Qos, RosMessage, SensorFrame, SetGenomeRequest,
@@ -197,9 +198,9 @@ fn serve(
         activity: node.publish_to(&topics::NETWORK_ACTIVITY)?,
         set,
     };
-    let set_genome: Server<SetGenomeRequest, SetGenomeResponse> =
+    let set_genome: ServiceServer<SetGenomeRequest, SetGenomeResponse> =
         node.serve(&topics::SET_GENOME)?;
-    let reset: Server<TriggerRequest, TriggerResponse> = node.serve(&topics::RESET)?;
+    let reset: ServiceServer<TriggerRequest, TriggerResponse> = node.serve(&topics::RESET)?;
     let frames = node.subscribe_to(&topics::SENSOR_FRAME)?;
     let lights = [
         node.subscribe_to(&topics::LS0)?,
