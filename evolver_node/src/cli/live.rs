@@ -12,8 +12,9 @@
 //!
 //! **Switching.** After generation 0 and after every step, [`LiveView::offer`] hands over the
 //! best individual when it changed. The player finishes the run (trial) under way and starts
-//! the new best's evaluation at the next run start; without a new best it plays the same
-//! evaluation again. **Time**: each evaluation's messages keep the bag's log times, shifted so
+//! the new best's evaluation at the next run start (also when the new best came while the
+//! player was setting up the old one's evaluation, before its first run); without a new best
+//! it plays the same evaluation again. **Time**: each evaluation's messages keep the bag's log times, shifted so
 //! that the stream's message times only grow (the next evaluation starts one step after the
 //! last message); the stamps inside the messages are the bag's (sim time from each run's
 //! start). **End**: when the GA is done ([`LiveView::finish`]) with a client connected, the
@@ -287,14 +288,17 @@ impl Player {
             };
             let plan = Plan::new(self.task, self.seed, best.individual).under(&self.reading);
             let result = evaluate_in_process(&best.genome, &plan, &mut recorder);
+            let played = recorder.runs > 0;
             let (sink, _) = recorder.inner.into_parts();
             base = sink.last + ROBOT_STEP_NS;
             match result {
                 Ok(_) | Err(EvolverError::Stopped { .. }) => {}
                 Err(e) => return Err(e),
             }
+            // An evaluation stopped before its first run (a newer best came) played nothing:
+            // the newer best's run plays even when the GA is done meanwhile.
             let state = self.shared.lock();
-            if state.ending || state.stop_now {
+            if state.stop_now || (state.ending && played) {
                 return Ok(());
             }
         }
@@ -359,7 +363,9 @@ impl Recorder for Switching<'_, '_> {
     ) -> Result<(), EvolverError> {
         {
             let state = self.shared.lock();
-            let switch = self.runs > 0 && (state.version != self.version || state.ending);
+            // A best handed over after the player took this one stops even run 0: the player
+            // reads the best, then sets the evaluation up, and a new best can come meanwhile.
+            let switch = state.version != self.version || (self.runs > 0 && state.ending);
             if switch || state.stop_now {
                 return Err(stopped());
             }
@@ -382,9 +388,10 @@ impl Recorder for Switching<'_, '_> {
 mod tests {
     use super::*;
 
-    /// The switching rule: the first run of an evaluation always starts; a later run starts
-    /// only while the best handed over is still the one being played and the GA is not done;
-    /// a stopped view stops at the next step too.
+    /// The switching rule: a run starts only while the best handed over is still the one
+    /// being played (run 0 too: a best handed over between the player's reading of the best
+    /// and the evaluation's first run start is played from that start), and a later run only
+    /// while the GA is not done; a stopped view stops at the next step too.
     #[test]
     fn a_new_best_or_the_end_stops_the_evaluation_at_its_next_run_start() {
         let channels = HashMap::new();
@@ -439,6 +446,12 @@ mod tests {
         let stopped = old.run_start(&start(1), obs, &status);
         assert!(matches!(stopped, Err(EvolverError::Stopped { .. })));
         switching(2).run_start(&start(0), obs, &status).unwrap();
+        // a new best handed over after the player took the old one, before its run 0 started:
+        // run 0 does not start either (the player's loop then takes the new best)
+        shared.lock().version = 3;
+        let late = switching(2).run_start(&start(0), obs, &status);
+        assert!(matches!(late, Err(EvolverError::Stopped { .. })));
+        shared.lock().version = 2;
         // the GA is done: the run under way ends, the next does not start
         let mut last = switching(2);
         last.run_start(&start(0), obs, &status).unwrap();
