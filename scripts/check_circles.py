@@ -86,7 +86,9 @@ def circles(edges):
 
 def main():
     problems, crates = 0, 0
-    for manifest in sorted(ROOT.glob("*/Cargo.toml")):
+    # every crate of the workspace: top-level folders and the pure models inside the node
+    # folders (snn_controller_node/network/, arena_sim_node/arena/)
+    for manifest in sorted([*ROOT.glob("*/Cargo.toml"), *ROOT.glob("*/*/Cargo.toml")]):
         src = manifest.parent / "src"
         if not src.is_dir():
             continue
@@ -99,7 +101,7 @@ def main():
         for loop in circles(uses(src, files)):
             problems += 1
             names = " -> ".join("/".join(m) or "(root)" for m in loop)
-            print(f"{manifest.parent.name}: circle {names}")
+            print(f"{manifest.parent.relative_to(ROOT)}: circle {names}")
     print(f"check_circles: {crates} crates, {problems} circle(s)")
     return 1 if problems else 0
 

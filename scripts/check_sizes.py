@@ -5,7 +5,7 @@ A file is a test when a folder of its path is named `tests` (integration tests, 
 tests kept in `<module>/tests/`) or its name is `tests.rs` or ends in `_tests.rs` (unit tests
 kept beside their module). Every other tracked `.rs` file (libraries, binaries, benches,
 examples) must have at most LIMIT lines; a module that grows past it is split into child
-modules (as `snn_controller_node/src/network/step.rs` keeps its plasticity rules in
+modules (as `snn_controller_node/network/src/network/step.rs` keeps its plasticity rules in
 `step/plasticity.rs`).
 
 Prints one line per file over the limit and a summary; exits 1 if there is one.

@@ -85,10 +85,9 @@ echo "== rclpy tests (real ROS 2 Jazzy against the release nodes, loopback-only 
 step "rclpy" scripts/in-netns.sh scripts/rclpy-tests.sh
 
 echo "== fuzz: CDR decoding of every accepted type, genome JSON (bounded case counts, printed)"
-# (snn_controller_node/security: the same graph_runtime as the build above, not a second one)
+# (neither crate links graph_runtime, so no second graph_runtime is built)
 step "fuzz" env FUZZ_CASES="${FUZZ_CASES:-4000}" cargo test --offline --locked -p snn_msgs \
-  --test fuzz_cdr -p snn_controller_node --test fuzz_genome \
-  --features snn_controller_node/security -- --nocapture
+  --test fuzz_cdr -p snn_network --test fuzz_genome -- --nocapture
 
 echo "== short evolve of each task"
 out="$(mktemp -d)"

@@ -16,14 +16,14 @@
 
 use std::hint::black_box;
 
-use arena_sim_node::{ArenaReading, Task};
 use criterion::{Criterion, Throughput};
 use evolver::mutation::random_genome;
 use evolver::recorder::{NullRecorder, RunResult, RunStart};
 use evolver::runner::run_trial;
 use evolver::seeds::experiment_rng;
-use snn_controller_node::controller::Controller;
-use snn_controller_node::genome::{Genome, SiteRule, SynapseType};
+use snn_arena::{ArenaReading, Task};
+use snn_network::controller::Controller;
+use snn_network::genome::{Genome, SiteRule, SynapseType};
 
 /// The genomes to run: the GA's random genome of each synapse type, or the one in the
 /// JSON file `SNN_BENCH_GENOME` names (an evolved one, such as a run's
@@ -67,8 +67,7 @@ fn cases() -> Vec<(String, RunStart, Controller, u64)> {
                 run: 0,
                 seed: 77,
             };
-            let mut controller =
-                Controller::new(&genome, snn_controller_node::action::LowLow::Forward);
+            let mut controller = Controller::new(&genome, snn_network::action::LowLow::Forward);
             let steps = in_full(&mut controller, &start).steps;
             controller.reset();
             let id = format!(

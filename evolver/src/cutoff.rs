@@ -10,7 +10,7 @@
 //! §10). So its evaluation may stop as soon as the best fitness it can still end with is
 //! strictly worse than the population's worst, the [`Cutoff`].
 //!
-//! That bound is [`arena_sim_node::Trial::fitness_bound`] of the run under way, combined with
+//! That bound is [`snn_arena::Trial::fitness_bound`] of the run under way, combined with
 //! the runs made as §7 combines them (see [`Cutoff::stops`]). A stopped evaluation carries
 //! the bound as its fitness ([`crate::evaluation::Evaluation::cut_short`]). The bound is strictly
 //! worse than every member too, so `ga::worst` deletes the same two individuals as it would
@@ -24,7 +24,7 @@
 //! generation; only the robot steps simulated differ (`ga_tests.rs` compares whole runs).
 //!
 //! ```
-//! use arena_sim_node::{Task, Trial, WheelSpeeds};
+//! use snn_arena::{Task, Trial, WheelSpeeds};
 //! use evolver::cutoff::Cutoff;
 //! // A population whose worst scores 11 000 in phototaxis: the goal within 1 500 steps.
 //! let cutoff = Cutoff::new(Task::Phototaxis, 11_000.0);
@@ -38,8 +38,8 @@
 //! assert!(steps < 1_500, "{steps}");
 //! ```
 
-use arena_sim_node::task::tmaze_fitness;
-use arena_sim_node::{Task, Trial};
+use snn_arena::task::tmaze_fitness;
+use snn_arena::{Task, Trial};
 
 use crate::recorder::RunResult;
 

@@ -44,7 +44,7 @@ pub enum EvolverError {
         individual: u64,
         /// What was wrong with it.
         #[source]
-        source: snn_controller_node::genome::GenomeError,
+        source: snn_network::genome::GenomeError,
     },
     /// A GA setting is outside its range.
     #[error("invalid GA setting {field} = {value}: {expected}")]

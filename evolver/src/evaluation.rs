@@ -38,8 +38,8 @@
 //!   lane when [`Course::next_run`] says `None`. It drives courses itself, so a run need
 //!   not be made in one call: a course is the state machine asking for its next run.
 
-use arena_sim_node::{Task, Trial};
 use serde::{Deserialize, Serialize};
+use snn_arena::{Task, Trial};
 
 use crate::cutoff::Cutoff;
 use crate::reading::{EvaluationReading, Reading, RetestState, TMazeFitness};
@@ -133,7 +133,7 @@ pub enum NetworkStart {
 /// The phases a run takes: whole (MODEL.md's every run), or under `retests=per-phase` the
 /// T-maze's phase 1 or phase 2 alone (the arena's `TrialPhases`, which a maker hands its
 /// trial).
-pub use arena_sim_node::TrialPhases as RunPhases;
+pub use snn_arena::TrialPhases as RunPhases;
 
 /// One run to make.
 #[derive(Debug, Clone)]

@@ -10,9 +10,9 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use arena_sim_node::Task;
 use rayon::prelude::*;
-use snn_controller_node::genome::Genome;
+use snn_arena::Task;
+use snn_network::genome::Genome;
 
 use crate::cutoff::Cutoff;
 use crate::evaluation::{Evaluation, Plan};
@@ -94,14 +94,14 @@ pub trait Evaluator {
 /// use std::sync::{atomic::{AtomicBool, Ordering}, Arc};
 /// use evolver::evaluator::{Evaluator, InProcess};
 /// use evolver::{mutation::random_genome, reading::Reading, seeds::experiment_rng};
-/// use snn_controller_node::genome::{SiteRule, SynapseType};
+/// use snn_network::genome::{SiteRule, SynapseType};
 /// let stop = Arc::new(AtomicBool::new(false));
 /// let mut e = InProcess::new(Reading::spec()).serial().with_stop(Arc::clone(&stop));
 /// let genome = random_genome(SynapseType::Constant, SiteRule::NoIo, &mut experiment_rng(1));
-/// let eval = e.evaluate(&genome, arena_sim_node::Task::TMaze, 1, 0).unwrap();
+/// let eval = e.evaluate(&genome, snn_arena::Task::TMaze, 1, 0).unwrap();
 /// assert!(eval.runs.len() == 1 || eval.runs.len() == 6);
 /// stop.store(true, Ordering::SeqCst);
-/// let stopped = e.evaluate(&genome, arena_sim_node::Task::TMaze, 1, 0);
+/// let stopped = e.evaluate(&genome, snn_arena::Task::TMaze, 1, 0);
 /// assert!(matches!(stopped, Err(evolver::EvolverError::Stopped { .. })));
 /// ```
 #[derive(Debug, Clone)]

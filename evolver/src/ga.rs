@@ -16,8 +16,8 @@
 //!
 //! ```no_run
 //! use evolver::{evaluator::InProcess, ga::{Ga, GaConfig}, reading::Reading};
-//! use arena_sim_node::Task;
-//! use snn_controller_node::genome::SynapseType;
+//! use snn_arena::Task;
+//! use snn_network::genome::SynapseType;
 //! let config = GaConfig { generations: 10, ..GaConfig::new(Task::Phototaxis, SynapseType::Unipolar) };
 //! let mut ga = Ga::new(config, InProcess::new(Reading::spec())).unwrap();
 //! while ga.generation() < 10 {
@@ -26,10 +26,10 @@
 //! }
 //! ```
 
-use arena_sim_node::Task;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
-use snn_controller_node::genome::{Genome, SiteRule, SynapseType};
+use snn_arena::Task;
+use snn_network::genome::{Genome, SiteRule, SynapseType};
 
 use crate::cutoff::Cutoff;
 use crate::evaluation::Evaluation;

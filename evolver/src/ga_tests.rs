@@ -4,7 +4,7 @@ use super::*;
 use crate::evaluator::InProcess;
 use crate::reading::Reading;
 use crate::recorder::RunResult;
-use snn_controller_node::genome::SiteRule;
+use snn_network::genome::SiteRule;
 
 fn individual(id: u64, fitness: f64) -> Individual {
     let genome = random_genome(
@@ -94,7 +94,7 @@ fn tmaze_roulette_favours_few_steps() {
 #[test]
 fn roulette_readings_weigh_the_tmaze_population() {
     use crate::reading::Roulette;
-    use arena_sim_node::reading::Choice;
+    use snn_arena::reading::Choice;
     let pop: Vec<Individual> = [8000.0, 4001.0, 1001.0, 4001.0]
         .iter()
         .enumerate()

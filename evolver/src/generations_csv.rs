@@ -105,8 +105,8 @@ mod tests {
     use crate::evaluator::InProcess;
     use crate::ga::{Ga, GaConfig};
     use crate::reading::Reading;
-    use arena_sim_node::Task;
-    use snn_controller_node::genome::SynapseType;
+    use snn_arena::Task;
+    use snn_network::genome::SynapseType;
 
     /// A short GA run under a combined reading (several options at once) writes its
     /// statistics, parses them back to the same values and writes the same bytes again.

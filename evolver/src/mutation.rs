@@ -5,7 +5,7 @@
 //!
 //! - [`random_genome`]: the four rates μ, τ, ω, ψ (each U[0, 0.5]); then each of the 9 hidden
 //!   neurons' types (excitatory with P = 0.5); then, for every legal site in canonical order
-//!   (`snn_controller_node::genome::sites`), one occupancy draw (P = 0.5) and, for constant
+//!   (`snn_network::genome::sites`), one occupancy draw (P = 0.5) and, for constant
 //!   synapses only, if occupied, one weight draw U[0, 1].
 //! - [`mutate`]: exactly the order of §8 (see its doc).
 //!
@@ -25,7 +25,7 @@ use std::str::FromStr;
 use rand::Rng;
 use rand_distr::StandardNormal;
 use serde::{Deserialize, Serialize};
-use snn_controller_node::genome::{
+use snn_network::genome::{
     site_count, site_index, sites, Connection, Genome, HiddenNeuron, NodeRef, Rates, SiteRule,
     SynapseType, MAX_HIDDEN,
 };
@@ -116,7 +116,7 @@ fn new_weight(synapse: SynapseType, rng: &mut impl Rng) -> f64 {
 ///
 /// ```
 /// use evolver::{mutation::random_genome, seeds::experiment_rng};
-/// use snn_controller_node::genome::{SiteRule, SynapseType};
+/// use snn_network::genome::{SiteRule, SynapseType};
 /// let g = random_genome(SynapseType::Constant, SiteRule::NoIo, &mut experiment_rng(1));
 /// assert_eq!(g.hidden_count(), 9);
 /// assert!(g.validate().is_ok());

@@ -3,8 +3,8 @@
 use super::*;
 use crate::seeds::experiment_rng;
 use proptest::prelude::*;
-use snn_controller_node::genome::NodeRef::{Hidden, Input, Output};
-use snn_controller_node::genome::SiteRule;
+use snn_network::genome::NodeRef::{Hidden, Input, Output};
+use snn_network::genome::SiteRule;
 
 fn genome(
     synapse: SynapseType,

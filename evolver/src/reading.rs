@@ -27,11 +27,11 @@
 use std::fmt;
 use std::str::FromStr;
 
-use arena_sim_node::reading::{split_reading_text, ArenaReading, Choice};
-use arena_sim_node::{reading_choice, Task};
 use serde::{Deserialize, Serialize};
-use snn_controller_node::action::LowLow;
-use snn_controller_node::reading::{
+use snn_arena::reading::{split_reading_text, ArenaReading, Choice};
+use snn_arena::{reading_choice, Task};
+use snn_network::action::LowLow;
+use snn_network::reading::{
     CoincidenceRule, ControllerReading, InputRule, NetworkReading, SiteRule,
 };
 
@@ -207,19 +207,19 @@ keys! {
     "lowlow", "§4", Gen0Effect::BothTasks, LowLow, |r| r.low_low;
     "input", "§3.1", Gen0Effect::BothTasks, InputRule, |r| r.network.input;
     "coincidence", "§3.5", Gen0Effect::BothTasks, CoincidenceRule, |r| r.network.coincidence;
-    "light", "§5", Gen0Effect::BothTasks, arena_sim_node::reading::Occlusion, |r| r.arena.light;
-    "noise", "§5", Gen0Effect::BothTasks, arena_sim_node::reading::NoiseModel, |r| r.arena.noise;
-    "ir", "§5", Gen0Effect::BothTasks, arena_sim_node::reading::IrRange, |r| r.arena.ir_range;
-    "bump", "§5", Gen0Effect::BothTasks, arena_sim_node::reading::BumpRule, |r| r.arena.bump;
-    "bulb", "§7", Gen0Effect::TMazeOnly, arena_sim_node::reading::TMazeBulb, |r| r.arena.bulb;
-    "crossbar", "§7", Gen0Effect::TMazeOnly, arena_sim_node::reading::CrossBar, |r| r.arena.crossbar;
-    "r1-in-phase2", "§7", Gen0Effect::TMazeOnly, arena_sim_node::reading::R1InPhase2, |r| r.arena.r1_in_phase2;
+    "light", "§5", Gen0Effect::BothTasks, snn_arena::reading::Occlusion, |r| r.arena.light;
+    "noise", "§5", Gen0Effect::BothTasks, snn_arena::reading::NoiseModel, |r| r.arena.noise;
+    "ir", "§5", Gen0Effect::BothTasks, snn_arena::reading::IrRange, |r| r.arena.ir_range;
+    "bump", "§5", Gen0Effect::BothTasks, snn_arena::reading::BumpRule, |r| r.arena.bump;
+    "bulb", "§7", Gen0Effect::TMazeOnly, snn_arena::reading::TMazeBulb, |r| r.arena.bulb;
+    "crossbar", "§7", Gen0Effect::TMazeOnly, snn_arena::reading::CrossBar, |r| r.arena.crossbar;
+    "r1-in-phase2", "§7", Gen0Effect::TMazeOnly, snn_arena::reading::R1InPhase2, |r| r.arena.r1_in_phase2;
     "retests", "§7", Gen0Effect::TMazeOnly, RetestState, |r| r.evaluation.retests;
     "solved", "§7, §9", Gen0Effect::None, SolvedRule, |r| r.evaluation.solved;
     "gens-to-solve", "§9", Gen0Effect::None, GensToSolve, |r| r.evaluation.gens_to_solve;
-    "light-map", "§5", Gen0Effect::BothTasks, arena_sim_node::reading::LightMap, |r| r.arena.light_map;
-    "reverse", "§5", Gen0Effect::BothTasks, arena_sim_node::reading::ReverseSpeed, |r| r.arena.reverse;
-    "zones", "§7", Gen0Effect::TMazeOnly, arena_sim_node::reading::RewardZones, |r| r.arena.zones;
+    "light-map", "§5", Gen0Effect::BothTasks, snn_arena::reading::LightMap, |r| r.arena.light_map;
+    "reverse", "§5", Gen0Effect::BothTasks, snn_arena::reading::ReverseSpeed, |r| r.arena.reverse;
+    "zones", "§7", Gen0Effect::TMazeOnly, snn_arena::reading::RewardZones, |r| r.arena.zones;
     "roulette", "§9", Gen0Effect::None, Roulette, |r| r.evaluation.roulette;
     "tmaze-fitness", "§7", Gen0Effect::TMazeOnly, TMazeFitness, |r| r.evaluation.tmaze_fitness;
     "sites", "§1", Gen0Effect::BothTasks, SiteRule, |r| r.network.sites;

@@ -17,9 +17,9 @@
 
 use std::io::Write;
 
-use arena_sim_node::{Observation, Pose, SensorReadings, Task, TrialStatus, WheelSpeeds};
 use serde::{Deserialize, Serialize};
-use snn_controller_node::network::StepReport;
+use snn_arena::{Observation, Pose, SensorReadings, Task, TrialStatus, WheelSpeeds};
+use snn_network::network::StepReport;
 
 use crate::EvolverError;
 

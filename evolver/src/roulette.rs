@@ -7,13 +7,13 @@
 //!
 //! ```
 //! use evolver::roulette::{roulette_pick, roulette_weight};
-//! use arena_sim_node::Task;
+//! use snn_arena::Task;
 //! assert_eq!(roulette_weight(Task::TMaze, 8000.0), 1.0);
 //! assert_eq!(roulette_weight(Task::Phototaxis, 4000.0), 4000.0);
 //! assert_eq!(roulette_pick(&[1.0, 3.0], 0.5), Some(1));
 //! ```
 
-use arena_sim_node::Task;
+use snn_arena::Task;
 
 use crate::reading::Roulette;
 use crate::stats::{worst_first, Individual};

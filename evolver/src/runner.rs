@@ -4,22 +4,22 @@
 //!
 //! The loop is the same one the ROS graph runs, with the two step functions called
 //! directly: `Controller::step(inputs) → (StepReport, wheel speeds)` (the network and its §4
-//! mapping, `snn_controller_node::controller`, as the `snn_controller` node steps it), then
+//! mapping, `snn_network::controller`, as the `snn_controller` node steps it), then
 //! `Trial::step(wheels) → Observation`, until the trial is done ([`run_trial`]). Which runs,
 //! their seeds, the network state each starts from and the fitness are the seam's.
 //!
 //! ```no_run
 //! use evolver::{evaluation::Plan, recorder::NullRecorder, runner::evaluate_in_process};
-//! use arena_sim_node::Task;
-//! # let genome: snn_controller_node::genome::Genome = unimplemented!();
+//! use snn_arena::Task;
+//! # let genome: snn_network::genome::Genome = unimplemented!();
 //! let plan = Plan::new(Task::Phototaxis, 42, 0);
 //! let eval = evaluate_in_process(&genome, &plan, &mut NullRecorder).unwrap();
 //! println!("fitness {} solved {}", eval.fitness, eval.solved);
 //! ```
 
-use arena_sim_node::{ArenaReading, Trial, WheelSpeeds, ROBOT_STEP_SECONDS};
-use snn_controller_node::controller::Controller;
-use snn_controller_node::genome::Genome;
+use snn_arena::{ArenaReading, Trial, WheelSpeeds, ROBOT_STEP_SECONDS};
+use snn_network::controller::Controller;
+use snn_network::genome::Genome;
 
 use crate::evaluation::{
     evaluate, Evaluation, NetworkStart, Plan, RunFailure, RunMade, RunMaker, RunOrder, RunPhases,

@@ -7,8 +7,8 @@ use crate::reading::Reading;
 use crate::recorder::{NullRecorder, VecRecorder};
 use crate::seeds::experiment_rng;
 use crate::seeds::trial_seed;
-use arena_sim_node::Task;
-use snn_controller_node::genome::{SiteRule, SynapseType};
+use snn_arena::Task;
+use snn_network::genome::{SiteRule, SynapseType};
 
 /// §10: an evaluation reruns bit for bit: same step records, same fitness bits.
 #[test]
@@ -98,7 +98,7 @@ fn tmaze_retests_follow_a_run_that_reached_r1() {
                 seed: r.seed,
             };
             let fresh = run_trial(
-                &mut Controller::new(&genome, snn_controller_node::action::LowLow::Forward),
+                &mut Controller::new(&genome, snn_network::action::LowLow::Forward),
                 &start,
                 ArenaReading::spec(),
                 &mut crate::recorder::NullRecorder,
@@ -129,7 +129,7 @@ fn silent_genome() -> Genome {
 }
 
 /// The poses after every step of a phototaxis evaluation under `reading`.
-fn poses(genome: &Genome, reading: &str) -> Vec<arena_sim_node::Pose> {
+fn poses(genome: &Genome, reading: &str) -> Vec<snn_arena::Pose> {
     let reading: Reading = reading.parse().unwrap();
     let mut rec = VecRecorder::default();
     evaluate_in_process(
@@ -186,7 +186,7 @@ fn kept_state_retests_continue_the_network() {
         )
         .unwrap();
         assert_eq!(e.runs[0], fresh.runs[0]);
-        let mut controller = Controller::new(&genome, snn_controller_node::action::LowLow::Forward);
+        let mut controller = Controller::new(&genome, snn_network::action::LowLow::Forward);
         for (k, r) in e.runs.iter().enumerate() {
             let start = RunStart {
                 task: Task::TMaze,
@@ -326,8 +326,8 @@ fn the_step_that_reaches_r1_records_its_arrival() {
     for s in &arrivals {
         let arrival = s.arrival.unwrap();
         assert_eq!((s.phase, s.observation.phase), (1, 2));
-        assert!(arena_sim_node::task::in_r1(&arrival), "{arrival:?}");
-        assert!(!arena_sim_node::task::in_r1(&s.observation.pose));
+        assert!(snn_arena::task::in_r1(&arrival), "{arrival:?}");
+        assert!(!snn_arena::task::in_r1(&s.observation.pose));
     }
     let mut csv = crate::recorder::CsvPathRecorder::new(Vec::new()).unwrap();
     evaluate_in_process(&genome, &plan, &mut csv).unwrap();

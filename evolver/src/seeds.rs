@@ -7,7 +7,7 @@
 //!   experiment seed; the GA draws random genomes, roulette picks and mutations from it, in
 //!   a fixed sequential order;
 //! - the *trial* seeds ([`trial_seed`]): one `u64` per (experiment seed, individual, run index),
-//!   mixed with SplitMix64, handed to `arena_sim_node::trial::Trial::new`. A trial can so be
+//!   mixed with SplitMix64, handed to `snn_arena::trial::Trial::new`. A trial can so be
 //!   replayed alone, in process or over the ROS graph, and evaluations can run in parallel in
 //!   any order without changing a result.
 //!

@@ -3,9 +3,9 @@
 //! [`better`], and their order from the worst ([`worst_first`]) (the GA, `crate::ga`, and
 //! its wheel, `crate::roulette`, build on these).
 
-use arena_sim_node::Task;
 use serde::{Deserialize, Serialize};
-use snn_controller_node::genome::{Genome, SiteRule};
+use snn_arena::Task;
+use snn_network::genome::{Genome, SiteRule};
 
 use crate::evaluation::Evaluation;
 

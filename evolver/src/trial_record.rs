@@ -27,8 +27,8 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::str::FromStr;
 
-use arena_sim_node::Task;
-use snn_controller_node::genome::SynapseType;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 /// Name of the record written when a recording starts ([`TrialHeader`]).
 pub const TRIAL_HEADER: &str = "trial_header";

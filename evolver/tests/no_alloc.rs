@@ -6,13 +6,13 @@
 
 use std::alloc::System;
 
-use arena_sim_node::{ArenaReading, Task};
 use evolver::mutation::random_genome;
 use evolver::recorder::{NullRecorder, RunStart};
 use evolver::runner::run_trial;
 use evolver::seeds::experiment_rng;
-use snn_controller_node::controller::Controller;
-use snn_controller_node::genome::{SiteRule, SynapseType};
+use snn_arena::{ArenaReading, Task};
+use snn_network::controller::Controller;
+use snn_network::genome::{SiteRule, SynapseType};
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 
 #[global_allocator]
@@ -34,8 +34,7 @@ fn a_trial_allocates_only_its_setup() {
                 run: 0,
                 seed: 77,
             };
-            let mut controller =
-                Controller::new(&genome, snn_controller_node::action::LowLow::Forward);
+            let mut controller = Controller::new(&genome, snn_network::action::LowLow::Forward);
             let region = Region::new(GLOBAL);
             let result = run_trial(
                 &mut controller,

@@ -22,14 +22,14 @@ mod subjects;
 #[path = "../benches/study/trials.rs"]
 mod trials;
 
-use arena_sim_node::Task;
 use evolver::evaluation::Plan;
 use evolver::ga::initial_genomes;
 use evolver::recorder::NullRecorder;
 use evolver::run_folder::{RunFolder, RunSummary};
 use evolver::runner::evaluate_in_process;
 use kernel::Kernel;
-use snn_controller_node::genome::SynapseType;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 use subjects::{cells, study_runs, Choice};
 
 #[test]

@@ -26,9 +26,9 @@ pub mod worker;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
-use arena_sim_node::Task;
 use graph_runtime::GraphOptions;
-use snn_controller_node::genome::Genome;
+use snn_arena::Task;
+use snn_network::genome::Genome;
 
 use evolver::evaluation::{evaluate, Evaluation, Plan};
 use evolver::evaluator::{Evaluator, Job};
@@ -45,12 +45,12 @@ pub use worker::{AttemptError, ConnectError, Timeouts, Worker};
 /// ```no_run
 /// use evolver::evaluator::Evaluator;
 /// use evolver_graph::{GraphEvaluator, Timeouts};
-/// # let genome: snn_controller_node::genome::Genome = unimplemented!();
+/// # let genome: snn_network::genome::Genome = unimplemented!();
 /// let opts = graph_runtime::GraphOptions::new("evolver").with_domain_id(Some(7));
 /// let mut graph = GraphEvaluator::connect(&opts, &["/w0".into(), "/w1".into()], Timeouts::default())
 ///     .unwrap()
 ///     .with_reading("lowlow=stop".parse().unwrap());
-/// let eval = graph.evaluate(&genome, arena_sim_node::Task::TMaze, 1, 0).unwrap();
+/// let eval = graph.evaluate(&genome, snn_arena::Task::TMaze, 1, 0).unwrap();
 /// ```
 pub struct GraphEvaluator {
     workers: Vec<Worker>,

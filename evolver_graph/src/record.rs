@@ -26,8 +26,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use futures::StreamExt;
-use snn_controller_node::genome::Genome;
 use snn_msgs::{AnyMessage, TrialStatus};
+use snn_network::genome::Genome;
 
 use super::runs::{run_error, BACKEND};
 use super::tap::Tap;

@@ -15,7 +15,7 @@ use std::time::Instant;
 use evolver::evaluation::{NetworkStart, RunFailure, RunMade, RunMaker, RunOrder};
 use evolver::reading::Reading;
 use evolver::EvolverError;
-use snn_controller_node::genome::Genome;
+use snn_network::genome::Genome;
 
 use crate::worker::{AttemptError, Worker};
 

@@ -19,10 +19,10 @@ use futures::{FutureExt, StreamExt};
 use graph_runtime::service::{call_idempotent, CallError, Resend};
 use graph_runtime::{GraphNode, GraphOptions};
 use ros2_client::{Client, Subscription};
-use snn_controller_node::genome::{Genome, MAX_GENOME_JSON_BYTES};
 use snn_msgs::{
     topics, SetGenomeRequest, SetGenomeResponse, StartTrialRequest, StartTrialResponse, TrialStatus,
 };
+use snn_network::genome::{Genome, MAX_GENOME_JSON_BYTES};
 
 use evolver::evaluation::RunPhases;
 use evolver::reading::Reading;

@@ -9,8 +9,6 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use arena_sim_node::live_view::live_view_due;
-use arena_sim_node::{Observation, Task, TrialStatus};
 use evolver::evaluation::Plan;
 use evolver::recorder::RunResult;
 use evolver::recorder::{Recorder, RunStart, StepRecord, VecRecorder};
@@ -19,8 +17,10 @@ use evolver::seeds::experiment_rng;
 use evolver::EvolverError;
 use evolver_record::bag_recorder::{BagRecorder, TrialInfo};
 use serde_json::Value;
-use snn_controller_node::genome::SynapseType;
-use snn_controller_node::messages::controller_messages;
+use snn_arena::live_view::live_view_due;
+use snn_arena::{Observation, Task, TrialStatus};
+use snn_network::genome::SynapseType;
+use snn_network::messages::controller_messages;
 
 fn workspace() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -79,7 +79,7 @@ fn f(v: &Value) -> f64 {
 fn trial_bag_reads_back_in_rosbags_and_mcap_ros2_as_the_trial_ran() {
     let genome = evolver::mutation::random_genome(
         SynapseType::Unipolar,
-        snn_controller_node::genome::SiteRule::NoIo,
+        snn_network::genome::SiteRule::NoIo,
         &mut experiment_rng(4),
     );
     let tmp = tempfile::tempdir().unwrap();

@@ -8,7 +8,7 @@ use std::error::Error;
 use evolver::error::Chain;
 use evolver::EvolverError;
 use evolver_record::replay::{RecordedTrial, ReplayError};
-use snn_controller_node::genome::Genome;
+use snn_network::genome::Genome;
 
 /// Each link's message must not contain the next one's; returns the chain as printed.
 fn said_once(e: &(dyn Error + 'static)) -> String {

@@ -141,10 +141,10 @@ mod tests {
 
     use super::*;
     use crate::bag_recorder::{BagRecorder, TrialInfo};
-    use arena_sim_node::Task;
     use evolver::recorder::Recorder;
+    use snn_arena::Task;
     use snn_bag::recover::{locate, salvage};
-    use snn_controller_node::genome::Genome;
+    use snn_network::genome::Genome;
 
     /// The shipped 6-run genome, recorded whole; its MCAP file cut at 70 %: the rebuilt
     /// `runs` record gives every finished run the start, fitness, steps, R1 and goal the

@@ -1,9 +1,9 @@
 //! A run's [`RunResult`] read back from its `trial_status` messages: live from a worker pair
 //! (`evolver_graph`) or from a bag (replay's drive), one reading for both.
 
-use arena_sim_node::Task;
 use evolver::evaluation::RunPhases;
 use evolver::recorder::{RunResult, RunStart};
+use snn_arena::Task;
 use snn_msgs::TrialStatus;
 
 /// The run's result from the statuses of its trial, which took `phases`: the final one, and

@@ -3,8 +3,8 @@
 //! solved censored at their last generation, [`crate::survival`]) and Fisher's exact test on
 //! how many solved ([`crate::fisher`]).
 
-use arena_sim_node::Task;
-use snn_controller_node::genome::SynapseType;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 use crate::fisher::fisher_exact;
 use crate::survival::{log_rank, KaplanMeier, LogRank, Median};

@@ -9,8 +9,8 @@
 
 use std::fmt::Write as _;
 
-use arena_sim_node::Task;
-use snn_controller_node::genome::SynapseType;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 use crate::study::Study;
 use crate::RunData;

@@ -7,12 +7,12 @@
 //!
 //! Colours follow the paper's Figure 9: unipolar black, bipolar blue, constant red.
 
-use arena_sim_node::geometry::Arena;
-use arena_sim_node::reading::ArenaReading;
-use arena_sim_node::Task;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use snn_controller_node::genome::SynapseType;
+use snn_arena::geometry::Arena;
+use snn_arena::reading::ArenaReading;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 use super::{curve, Field, RunData};
 use crate::survival::KaplanMeier;

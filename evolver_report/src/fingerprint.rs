@@ -15,10 +15,10 @@
 
 use std::fmt::Write as _;
 
-use arena_sim_node::Task;
 use rayon::prelude::*;
-use snn_controller_node::genome::SynapseType;
-use snn_controller_node::network::StepReport;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
+use snn_network::network::StepReport;
 
 use crate::reruns::{rerun_best, BestGenome, RerunError};
 use crate::text::Inputs;
@@ -239,7 +239,7 @@ mod tests {
     #[test]
     fn a_fingerprint_counts_the_first_900_steps() {
         let report = StepReport {
-            action: snn_controller_node::action::Action::Forward,
+            action: snn_network::action::Action::Forward,
             output_spikes: [0, 0],
             mean_weight: 0.5,
             weight_changes: 2,

@@ -17,10 +17,10 @@
 //! assert_eq!(mix.share(OutputPair::LowLow), 0.5);
 //! ```
 
-use arena_sim_node::Task;
-use snn_controller_node::action::LowLow;
-use snn_controller_node::genome::Genome;
-use snn_controller_node::network::HIGH_SPIKES;
+use snn_arena::Task;
+use snn_network::action::LowLow;
+use snn_network::genome::Genome;
+use snn_network::network::HIGH_SPIKES;
 
 use evolver::evaluation::{Evaluation, Plan};
 use evolver::reading::Reading;
@@ -268,8 +268,8 @@ impl Gen0Sample {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use arena_sim_node::Task;
-    use snn_controller_node::genome::{SiteRule, SynapseType};
+    use snn_arena::Task;
+    use snn_network::genome::{SiteRule, SynapseType};
 
     use evolver::evaluation::Plan;
     use evolver::ga::initial_genomes;

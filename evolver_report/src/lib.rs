@@ -39,8 +39,8 @@ pub mod tables;
 pub mod text;
 pub mod ttest;
 
-use arena_sim_node::Task;
-use snn_controller_node::genome::SynapseType;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 use evolver::ga::better;
 use evolver::stats::GenerationStats;

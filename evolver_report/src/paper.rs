@@ -1,8 +1,8 @@
 //! The paper's published values of Tables 1–4 (mean, sd and its significance markers), and
 //! the claims its text makes about them, to set beside a replication's figures.
 
-use arena_sim_node::Task;
-use snn_controller_node::genome::SynapseType;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 use super::Metric;
 

@@ -13,8 +13,8 @@
 
 use std::fmt::Write as _;
 
-use arena_sim_node::Task;
-use snn_controller_node::genome::SynapseType;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 use super::paper::{Claim, CLAIMS};
 use super::tables::{cannot_be_tested, claim_verdicts, num, pval, Verdict, MIN_SOLVED};

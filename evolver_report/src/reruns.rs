@@ -7,7 +7,6 @@
 //! The final best genomes come from the caller (a [`BestGenome`]: the `report` command reads
 //! them from the run folders); this module reads no file.
 
-use arena_sim_node::Task;
 use evolver::evaluation::{Evaluation, Plan};
 use evolver::ga::initial_genomes;
 use evolver::reading::Reading;
@@ -15,7 +14,8 @@ use evolver::recorder::{NullRecorder, Recorder, VecRecorder};
 use evolver::runner::evaluate_in_process;
 use evolver::EvolverError;
 use rayon::prelude::*;
-use snn_controller_node::genome::{Genome, SynapseType};
+use snn_arena::Task;
+use snn_network::genome::{Genome, SynapseType};
 
 use crate::gen0::{Gen0Sample, LowLowReading, OutputMix, OutputMixRecorder};
 use crate::reevaluation::{fresh_individual, Reevaluation, REEVALUATIONS};
@@ -267,7 +267,7 @@ mod tests {
     fn final_bests_are_re_evaluated_on_fresh_seeds() {
         let (genomes, _) = initial_genomes(
             SynapseType::Constant,
-            snn_controller_node::genome::SiteRule::NoIo,
+            snn_network::genome::SiteRule::NoIo,
             2,
             7,
         );

@@ -15,9 +15,9 @@
 //! assert_eq!(counts.of(Phase2Route::ViaR1), 1);
 //! ```
 
-use arena_sim_node::reading::ArenaReading;
-use arena_sim_node::task::in_r1_under;
-use arena_sim_node::{Observation, TrialStatus};
+use snn_arena::reading::ArenaReading;
+use snn_arena::task::in_r1_under;
+use snn_arena::{Observation, TrialStatus};
 
 use evolver::recorder::RunResult;
 use evolver::recorder::{Recorder, RunStart, StepRecord};
@@ -180,8 +180,8 @@ impl RouteCounts {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use arena_sim_node::{Pose, Task};
-    use snn_controller_node::genome::Genome;
+    use snn_arena::{Pose, Task};
+    use snn_network::genome::Genome;
 
     use evolver::evaluation::Plan;
     use evolver::recorder::VecRecorder;

@@ -3,8 +3,8 @@
 //! (the screen's shares and distance, [`evolver::screen::paper`]). A module of its own so
 //! that the sections (`readings`, `evolvability`) share it without using each other.
 
-use arena_sim_node::Task;
-use snn_controller_node::genome::SynapseType;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 use crate::{RunData, Sample};
 use evolver::reading::Reading;

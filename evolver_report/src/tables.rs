@@ -6,8 +6,8 @@
 //! tested (n = 2 and 6)"). Beside every generations-to-solve claim stand the tests that count
 //! every run ([`crate::censored`]): the log-rank test and Fisher's exact test.
 
-use arena_sim_node::Task;
-use snn_controller_node::genome::SynapseType;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 use super::paper::{paper_value, Claim, Relation, CLAIMS};
 use super::{counts, values, Metric, RunData, Sample};

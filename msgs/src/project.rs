@@ -229,10 +229,10 @@ pub struct StartTrialRequest {
     /// `"realtime"` or `"lockstep"`.
     pub mode: String,
     /// The arena's reading (§5–§7): `""` or `"spec"` (MODEL.md), or `key=value` changes
-    /// (`arena_sim_node::reading::ArenaReading`'s text form).
+    /// (`snn_arena::reading::ArenaReading`'s text form).
     pub reading: String,
     /// The phases the trial takes: `""` or `"whole"`, `"phase1"`, `"phase2"` (T-maze only;
-    /// `arena_sim_node::TrialPhases`).
+    /// `snn_arena::TrialPhases`).
     pub phases: String,
 }
 ros_message!(

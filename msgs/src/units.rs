@@ -1,16 +1,16 @@
 //! The physical units of the standard e-puck topics (INTERFACES.md), in the one crate both
-//! sides of the graph depend on: the simulator publishes them (`arena_sim_node::messages`),
+//! sides of the graph depend on: the simulator publishes them (`snn_arena::messages`),
 //! the controller's `standard` input mode maps them back to the scaled [0, 1] network inputs
-//! (`snn_controller_node::messages`), and both turn wheel speeds into `cmd_vel` with the
-//! differential-drive kinematics of MODEL.md §5. `snn_controller_node` must not depend on
-//! `arena_sim_node`, so the robot constants these maps need are restated here; a test in
-//! `arena_sim_node::messages` checks them against the simulator's, bit for bit.
+//! (`snn_network::messages`), and both turn wheel speeds into `cmd_vel` with the
+//! differential-drive kinematics of MODEL.md §5. `snn_network` must not depend on
+//! `snn_arena`, so the robot constants these maps need are restated here; a test in
+//! `snn_arena::messages` checks them against the simulator's, bit for bit.
 //!
 //! - **IR** (`ps0/2/5`, `sensor_msgs/Range.range`, metres from the body shell): what a real
 //!   e-puck driver publishes — the distance its IR lookup table gives for the raw reading.
 //!   The table is the Webots e-puck table the simulator's IR curve uses ([`IR_TABLE`]), so
 //!   [`range_from_ir`] is the exact inverse of the curve and [`ir_from_range`] is the curve
-//!   itself (the same float operations as `arena_sim_node::sensors::ir_scaled`). Scaled 0
+//!   itself (the same float operations as `snn_arena::sensors::ir_scaled`). Scaled 0
 //!   (nothing seen) is published as [`IR_MAX_RANGE`].
 //! - **Light** (`ls0/2/5`, `sensor_msgs/Illuminance`, lux): scaled × [`LIGHT_FULL_SCALE_LUX`].
 //!   The full scale is a power of two, so scaled → lux → scaled is exact in `f64`.
@@ -36,9 +36,9 @@ pub const AXLE_LENGTH: f64 = 0.052;
 /// Wheel speed v_max in rad/s (MODEL.md §5 decision): 2.85 rad/s = 0.0584 m/s with the
 /// 0.0205 m wheel radius. Calibrated so that the scripted reference pilot, driving with the
 /// network's three actions, needs 700 robot steps on average from the phototaxis start zone to
-/// the goal, the paper's optimum (`cargo run --release -p arena_sim_node --example calibrate`;
+/// the goal, the paper's optimum (`cargo run --release -p snn_arena --example calibrate`;
 /// docs/model-notes/arena.md, "Calibration of v_max"). Here because both sides use it: the
-/// controller drives at it (`snn_controller_node::action`), the simulator reverses at it
+/// controller drives at it (`snn_network::action`), the simulator reverses at it
 /// under the reading `reverse=vmax`.
 pub const WHEEL_SPEED_MAX: f64 = 2.85;
 /// The e-puck IR lookup table: (distance from the shell in m, raw reading), decreasing raw.
@@ -144,7 +144,7 @@ pub fn light_from_lux(lux: f64) -> Clamped {
 }
 
 /// `cmd_vel` (linear.x m/s, angular.z rad/s) for wheel speeds `left`, `right` (rad/s):
-/// the same operations as `arena_sim_node::WheelSpeeds::body_velocity`.
+/// the same operations as `snn_arena::WheelSpeeds::body_velocity`.
 pub fn twist_from_wheels(left: f64, right: f64) -> (f64, f64) {
     let v = WHEEL_RADIUS * (left + right) / 2.0;
     let w = WHEEL_RADIUS * (right - left) / AXLE_LENGTH;

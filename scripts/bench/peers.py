@@ -6,9 +6,9 @@ hidden types P = 0.5: the network bench's kind of network) and one inputs table 
 "trial" regime: light s0-s2 ~ U[0.1, 0.5], IR s3-s5 ~ U[0, 0.1], a fresh row per robot step),
 both written to files so that every implementation reads the same:
 
-  (a) fast       this project's kernel (`snn_controller_node::network::Network`), through
+  (a) fast       this project's kernel (`snn_network::network::Network`), through
                  target/release/examples/kernel_rate --kernel fast;
-  (b) reference  the plain reference kernel of snn_controller_node/tests/reference/, through
+  (b) reference  the plain reference kernel of snn_controller_node/network/tests/reference/, through
                  the same example with --kernel reference;
   (c) numpy      MODEL.md §1-§4 vectorised over neurons and synapses, written below;
   (d) brian2     Brian2 (runtime mode, cython target by default), one long run with a
@@ -19,7 +19,7 @@ compared with (a)'s, exactly (and (a)'s with the release `snn_controller_node si
 binary's); only if all agree are they timed. Prints a markdown table of robot steps/s.
 
 Usage (from the repository root, after scripts/python-env.sh and
-`cargo build --release -p snn_controller_node --bins --example kernel_rate`):
+`cargo build --release -p snn_controller_node -p snn_network --bins --example kernel_rate`):
 
   .venv/bin/python scripts/bench/peers.py [--synapse unipolar,bipolar,constant]
       [--steps 2000] [--seed 1] [--rust-seconds 2] [--brian-target cython|numpy]
@@ -39,7 +39,7 @@ import time
 
 import numpy as np
 
-# MODEL.md §3 constants (the same literals as snn_controller_node::network).
+# MODEL.md §3 constants (the same literals as snn_network::network).
 A, B, C, M_THETA = 0.3, 0.05, 0.0, 0.6
 LS_ON_SPIKE, THETA_LS, S_N, DELTA_W = 3, 4, 4, 0.001
 LRS, HRS, BIPOLAR_START = 0.9, 0.1, 0.5
@@ -395,7 +395,7 @@ def main():
     snn = os.path.join(args.target_dir, "release", "snn_controller_node")
     for exe in (kernel_rate, snn):
         if not os.access(exe, os.X_OK):
-            sys.exit(f"{exe} missing: cargo build --release -p snn_controller_node --bins --example kernel_rate")
+            sys.exit(f"{exe} missing: cargo build --release -p snn_controller_node -p snn_network --bins --example kernel_rate")
     work = args.work or tempfile.mkdtemp(prefix="snn-peers-")
     os.makedirs(work, exist_ok=True)
     import brian2

@@ -45,7 +45,7 @@ pub struct SimulateArgs {
     /// `sites` (no-io, io: the genome may then hold input→output connections), e.g.
     /// `input=mean-in,coincidence=consecutive` (docs/model-notes/readings.md).
     #[arg(long, default_value = "spec")]
-    pub reading: snn_controller_node::reading::NetworkReading,
+    pub reading: snn_network::reading::NetworkReading,
 }
 
 #[cfg(test)]

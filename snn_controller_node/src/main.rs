@@ -1,4 +1,5 @@
-//! The `snn_controller_node` binary: parses the command line and runs a subcommand.
+//! The `snn_controller_node` binary, the whole of this crate (the network is `snn_network`):
+//! parses the command line and runs a subcommand.
 //! The only place that turns an outcome into an exit code.
 
 mod cli;
@@ -8,8 +9,8 @@ use std::io::Write as _;
 use std::process::ExitCode;
 
 use anyhow::Context as _;
-use snn_controller_node::genome::Genome;
-use snn_controller_node::simulate::{format_reports, parse_inputs, simulate};
+use snn_network::genome::Genome;
+use snn_network::simulate::{format_reports, parse_inputs, simulate};
 
 use cli::{Cli, Command, SimulateArgs};
 use graph_runtime::cli::{parse_with_parameters, NodeCliError};

@@ -1,20 +1,21 @@
 //! Conformance with the spec vectors (MODEL.md §1–§4): for each case in
-//! `tests/vectors/` (a copy of the project's shared spec vectors), the simulate output
+//! `network/tests/vectors/` (a copy of the project's shared spec vectors), the binary's `simulate` output
 //! must match `*.expected.csv`: mean_weight within 1e-9, every other column exactly.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-// The plain reference; this file uses its robot steps only.
+// The plain reference (the network crate's); this file uses its robot steps only.
 #[allow(dead_code)]
+#[path = "../network/tests/reference/mod.rs"]
 mod reference;
 
-use snn_controller_node::genome::Genome;
-use snn_controller_node::reading::NetworkReading;
-use snn_controller_node::simulate::{format_reports, parse_inputs, simulate, OUTPUT_HEADER};
+use snn_network::genome::Genome;
+use snn_network::reading::NetworkReading;
+use snn_network::simulate::{format_reports, parse_inputs, simulate, OUTPUT_HEADER};
 
 fn vectors() -> Vec<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/vectors");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("network/tests/vectors");
     let mut cases: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().path())

@@ -154,7 +154,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let set_genome = node.client_of(&topics::SET_GENOME)?;
     let start_trial = node.client_of(&topics::START_TRIAL)?;
     let genome = std::fs::read_to_string(format!(
-        "{}/../snn_controller_node/tests/vectors/1-unipolar.genome.json",
+        "{}/../snn_controller_node/network/tests/vectors/1-unipolar.genome.json",
         env!("CARGO_MANIFEST_DIR")
     ))?;
     let call_limit = Duration::from_secs(5);

@@ -60,10 +60,10 @@ pub fn assert_same_generations(in_process: &std::path::Path, other: &std::path::
     );
 }
 
-/// The path of the spec vector `name` (snn_controller_node/tests/vectors/).
+/// The path of the spec vector `name` (snn_controller_node/network/tests/vectors/).
 pub fn vector_path(name: &str) -> PathBuf {
     workspace()
-        .join("snn_controller_node/tests/vectors")
+        .join("snn_controller_node/network/tests/vectors")
         .join(name)
 }
 

@@ -12,7 +12,6 @@
 
 use std::time::{Duration, Instant};
 
-use arena_sim_node::{ArenaReading, Task};
 use evolver::recorder::{RunStart, VecRecorder};
 use evolver::runner::run_trial;
 use futures::StreamExt;
@@ -22,9 +21,10 @@ use graph_tests::graph::vector;
 use graph_tests::graph::{line_with, pair, STARTUP};
 use graph_tests::wait::{settle, within};
 use graph_tests::{domains, require_loopback_netns};
-use snn_controller_node::controller::Controller;
-use snn_controller_node::genome::Genome;
+use snn_arena::{ArenaReading, Task};
 use snn_msgs::{topics, SensorFrame, SetGenomeRequest, StartTrialRequest};
+use snn_network::controller::Controller;
+use snn_network::genome::Genome;
 
 const NS: &str = "/w0";
 /// A service call's limit, copies sent again included (graph_runtime::service::Resend): a
@@ -186,7 +186,7 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
         "the sim's trial_end line",
     )
     .unwrap();
-    let mut net = Controller::new(&genome, snn_controller_node::action::LowLow::Forward);
+    let mut net = Controller::new(&genome, snn_network::action::LowLow::Forward);
     let start = RunStart {
         task: Task::TMaze,
         experiment_seed: 0,
@@ -225,7 +225,7 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
         ..SensorFrame::default()
     };
     frame.header.stamp.sec = 4242;
-    let step = Controller::new(&genome, snn_controller_node::action::LowLow::Forward)
+    let step = Controller::new(&genome, snn_network::action::LowLow::Forward)
         .step(&[0.0, 1.0, 0.25, 0.0, 1.0, 0.5]);
     let (report, (left, right)) = (step.report, step.wheels);
     let resp = call(&set_genome, request(&old, "unipolar"));

@@ -21,10 +21,10 @@ use graph_tests::graph::{bin, graph_args, STARTUP};
 use graph_tests::wait::within;
 use graph_tests::{domains, require_loopback_netns, Proc};
 use serde::{Deserialize, Serialize};
-use snn_controller_node::action::LowLow;
-use snn_controller_node::controller::Controller;
-use snn_controller_node::genome::Genome;
 use snn_msgs::{cdr, topics, RosMessage, RosService, SensorFrame, SetGenome, SetGenomeRequest};
+use snn_network::action::LowLow;
+use snn_network::controller::Controller;
+use snn_network::genome::Genome;
 
 const NS: &str = "/w0";
 const ANSWER: Duration = Duration::from_secs(5);
@@ -162,7 +162,7 @@ fn a_flood_of_malformed_and_oversized_input_leaves_good_frames_answered() {
         .unwrap();
 
     let json = std::fs::read_to_string(format!(
-        "{}/../snn_controller_node/tests/vectors/1-unipolar.genome.json",
+        "{}/../snn_controller_node/network/tests/vectors/1-unipolar.genome.json",
         env!("CARGO_MANIFEST_DIR")
     ))
     .unwrap();

@@ -15,11 +15,11 @@
 //! Real processes, inside a loopback-only namespace (scripts/in-netns.sh); needs the workspace
 //! binaries built (the release ones are used when present).
 
-use arena_sim_node::reading::ArenaReading;
-use arena_sim_node::Task;
 use evolver::reading::{EvaluationReading, Reading, Roulette};
 use graph_tests::graph::{evolver, pair};
 use graph_tests::{domains, require_loopback_netns};
+use snn_arena::reading::ArenaReading;
+use snn_arena::Task;
 
 const DOMAIN: u16 = domains::READINGS;
 

@@ -14,7 +14,7 @@ const DOMAIN: u16 = domains::LOCKSTEP;
 
 fn vector(name: &str) -> String {
     format!(
-        "{}/../snn_controller_node/tests/vectors/{name}",
+        "{}/../snn_controller_node/network/tests/vectors/{name}",
         env!("CARGO_MANIFEST_DIR")
     )
 }

@@ -2,10 +2,11 @@
 //! libraries know nothing of DDS, command lines, progress bars, log subscribers or clocks,
 //! and the evolver's core draws nothing.
 //!
-//! Two checks, each over whole crates: the dependency graph of every pure library, built
-//! without its binary's features, holds none of the forbidden crates (`cargo tree`, offline:
-//! what the crate really links, not what a file list says), and no source file of a pure
-//! library (all of its `src/` but the files of its binary target) names a clock API.
+//! Purity is a crate boundary: a pure crate is a library and nothing else (no binary target
+//! beside it, `cargo metadata`), so every check is over the whole crate. Its dependency graph
+//! holds none of the forbidden crates (`cargo tree`, offline: what the crate really links,
+//! not what a file list says), and none of its source files names a clock API; the two models
+//! (the network, the arena) also name no file API and print nothing.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -23,50 +24,67 @@ const NEVER_IN_A_PURE_CRATE: [&str; 9] = [
     "tracing-subscriber",
 ];
 
+/// Words no source file of a pure library names: clock APIs and the global RNG.
+const CLOCK_WORDS: [&str; 4] = ["std::time", "Instant::now", "SystemTime", "thread_rng"];
+
+/// Words the two models' sources name neither: they read and write no file and print nothing.
+const MODEL_WORDS: [&str; 2] = ["std::fs", "println!"];
+
 /// A pure library: its package name, the crates it may not link beyond
-/// [`NEVER_IN_A_PURE_CRATE`], and its folder.
+/// [`NEVER_IN_A_PURE_CRATE`], the words its sources may not name beyond [`CLOCK_WORDS`],
+/// and its folder.
 struct PureCrate {
     package: &'static str,
     also_forbidden: &'static [&'static str],
+    also_unnamed: &'static [&'static str],
     folder: &'static str,
 }
 
-/// Every pure library of the workspace. `evolver` draws no plot and writes no bag: plotting
-/// and bags are `evolver_record`'s and `evolver_report`'s reason to change.
+/// Every pure library of the workspace. The network and the arena know nothing of each
+/// other (the wheels come into the arena as numbers, the sensors into the network as
+/// numbers). `evolver` draws no plot and writes no bag: plotting and bags are
+/// `evolver_record`'s and `evolver_report`'s reason to change.
 const PURE_CRATES: [PureCrate; 7] = [
     PureCrate {
-        package: "snn_controller_node",
-        also_forbidden: &[],
-        folder: "snn_controller_node",
+        package: "snn_network",
+        also_forbidden: &["snn_arena"],
+        also_unnamed: &MODEL_WORDS,
+        folder: "snn_controller_node/network",
     },
     PureCrate {
-        package: "arena_sim_node",
-        also_forbidden: &[],
-        folder: "arena_sim_node",
+        package: "snn_arena",
+        also_forbidden: &["snn_network"],
+        also_unnamed: &MODEL_WORDS,
+        folder: "arena_sim_node/arena",
     },
     PureCrate {
         package: "evolver",
         also_forbidden: &["plotters", "snn_bag", "mcap"],
+        also_unnamed: &[],
         folder: "evolver",
     },
     PureCrate {
         package: "evolver_record",
         also_forbidden: &[],
+        also_unnamed: &[],
         folder: "evolver_record",
     },
     PureCrate {
         package: "evolver_report",
         also_forbidden: &["snn_bag", "mcap"],
+        also_unnamed: &[],
         folder: "evolver_report",
     },
     PureCrate {
         package: "snn_bag",
         also_forbidden: &["plotters"],
+        also_unnamed: &[],
         folder: "snn_bag",
     },
     PureCrate {
         package: "snn_msgs",
         also_forbidden: &["plotters"],
+        also_unnamed: &[],
         folder: "msgs",
     },
 ];
@@ -150,8 +168,14 @@ fn pure_libraries_link_no_dds_cli_or_binary_only_crate() {
 fn the_check_sees_what_the_binaries_link() {
     // The check above could pass vacuously if `cargo tree` ignored the flag or the names:
     // the binaries' trees must show DDS, clap and plotting where they are.
-    let node = cargo_tree("arena_sim_node", &[]);
-    assert_eq!(offending(&node, ["rustdds", "clap"]), ["rustdds", "clap"]);
+    for node in ["arena_sim_node", "snn_controller_node"] {
+        let tree = cargo_tree(node, &[]);
+        assert_eq!(
+            offending(&tree, ["rustdds", "clap"]),
+            ["rustdds", "clap"],
+            "{node}"
+        );
+    }
     let evolver = cargo_tree("evolver_node", &[]);
     assert_eq!(
         offending(
@@ -174,41 +198,71 @@ fn rust_files(dir: &Path, into: &mut Vec<PathBuf>) {
     }
 }
 
-/// The files of a crate's binary target: `src/main.rs` and the modules it declares
-/// (`mod cli;` is `src/cli.rs` or `src/cli/`). The rest of `src/` is the library.
-fn binary_files(src: &Path) -> Vec<PathBuf> {
-    let main = src.join("main.rs");
-    let Ok(text) = std::fs::read_to_string(&main) else {
-        return Vec::new();
-    };
-    let mut files = vec![main];
-    for line in text.lines() {
-        let line = line.trim();
-        if let Some(name) = line.strip_prefix("mod ").and_then(|l| l.strip_suffix(';')) {
-            files.push(src.join(format!("{name}.rs")));
-            files.push(src.join(name));
-        }
+/// The kinds of the targets of `package` beside its tests, benches and examples
+/// (`cargo metadata`, offline): `["lib"]` for a pure library.
+fn target_kinds(package: &str) -> Vec<String> {
+    let manifest = workspace_root().join("Cargo.toml");
+    let out = Command::new(env!("CARGO"))
+        .arg("metadata")
+        .arg("--manifest-path")
+        .arg(&manifest)
+        .args([
+            "--offline",
+            "--locked",
+            "--no-deps",
+            "--format-version",
+            "1",
+        ])
+        .output()
+        .expect("run cargo metadata");
+    assert!(
+        out.status.success(),
+        "cargo metadata: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let metadata: serde_json::Value = serde_json::from_slice(&out.stdout).expect("metadata JSON");
+    let packages = metadata["packages"].as_array().expect("packages");
+    let found = packages
+        .iter()
+        .find(|p| p["name"] == package)
+        .unwrap_or_else(|| panic!("{package} is not a workspace package"));
+    let mut kinds: Vec<String> = found["targets"]
+        .as_array()
+        .expect("targets")
+        .iter()
+        .flat_map(|t| t["kind"].as_array().expect("kind").iter())
+        .filter_map(|k| k.as_str())
+        .filter(|k| !matches!(*k, "test" | "bench" | "example" | "custom-build"))
+        .map(str::to_string)
+        .collect();
+    kinds.sort();
+    kinds.dedup();
+    kinds
+}
+
+#[test]
+fn pure_crates_are_libraries_only() {
+    // A binary beside a pure library would be a second crate in the same folder whose files
+    // the scan below would have to tell apart; the nodes' binaries are crates of their own.
+    for krate in &PURE_CRATES {
+        assert_eq!(target_kinds(krate.package), ["lib"], "{}", krate.package);
     }
-    files
+    assert_eq!(target_kinds("arena_sim_node"), ["bin"]);
+    assert_eq!(target_kinds("snn_controller_node"), ["bin"]);
 }
 
 #[test]
 fn pure_library_sources_name_no_clock() {
-    let forbidden = ["std::time", "Instant::now", "SystemTime", "thread_rng"];
     let root = workspace_root();
     let mut checked = 0;
     for krate in &PURE_CRATES {
-        let src = root.join(krate.folder).join("src");
-        let binary = binary_files(&src);
         let mut files = Vec::new();
-        rust_files(&src, &mut files);
+        rust_files(&root.join(krate.folder).join("src"), &mut files);
+        assert!(!files.is_empty(), "{}: no sources", krate.package);
         for file in files {
-            if binary.iter().any(|b| file.starts_with(b)) {
-                continue;
-            }
             let text = std::fs::read_to_string(&file)
                 .unwrap_or_else(|e| panic!("{}: {e}", file.display()));
-            for word in forbidden {
+            for word in CLOCK_WORDS.iter().chain(krate.also_unnamed) {
                 assert!(
                     !text.contains(word),
                     "{}: {} names {word}",

@@ -16,11 +16,11 @@ use futures::FutureExt;
 use graph_runtime::{GraphNode, GraphOptions};
 use graph_tests::graph::{controller, line_with, strings, STARTUP};
 use graph_tests::{domains, require_loopback_netns, Proc};
-use snn_controller_node::action::LowLow;
-use snn_controller_node::controller::Controller;
-use snn_controller_node::genome::Genome;
-use snn_controller_node::messages::{controller_messages, inputs_from_standard};
 use snn_msgs::{topics, SetGenomeRequest};
+use snn_network::action::LowLow;
+use snn_network::controller::Controller;
+use snn_network::genome::Genome;
+use snn_network::messages::{controller_messages, inputs_from_standard};
 
 const NS: &str = "/w0";
 const COUNT: usize = 40;
@@ -82,7 +82,7 @@ fn a_python_robot_gets_the_commands_the_genome_computes_in_process() {
     std::thread::sleep(Duration::from_millis(500));
 
     let text = std::fs::read_to_string(
-        root.join("snn_controller_node/tests/vectors/1-unipolar.genome.json"),
+        root.join("snn_controller_node/network/tests/vectors/1-unipolar.genome.json"),
     )
     .unwrap();
     let genome = Genome::from_json(&text).unwrap();

@@ -24,7 +24,6 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use arena_sim_node::{ArenaReading, Task};
 use evolver::recorder::{RunStart, VecRecorder};
 use evolver::runner::run_trial;
 use graph_runtime::ros2_client::{Client, Subscription};
@@ -36,13 +35,14 @@ use graph_tests::graph::{line_with, pair};
 use graph_tests::security::{secured_pair, Keystore};
 use graph_tests::wait::{settle, within};
 use graph_tests::{built_binary, domains, require_loopback_netns, Proc};
-use snn_controller_node::action::LowLow;
-use snn_controller_node::controller::Controller;
-use snn_controller_node::genome::Genome;
+use snn_arena::{ArenaReading, Task};
 use snn_msgs::{
     topics, SensorFrame, SetGenomeRequest, SetGenomeResponse, StartTrialRequest,
     StartTrialResponse, Twist, Vector3, WheelCommand,
 };
+use snn_network::action::LowLow;
+use snn_network::controller::Controller;
+use snn_network::genome::Genome;
 
 const NS: &str = "/w0";
 const CALL: Duration = Duration::from_secs(20);

@@ -2,10 +2,10 @@
 //! IR ray cast through the flat wall list versus parry's general query.
 
 #![allow(missing_docs)] // criterion_group! generates an undocumented function
-use arena_sim_node::geometry::Arena;
-use arena_sim_node::{Task, Trial, WheelSpeeds};
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use parry2d_f64::na::{Point2, Vector2};
+use snn_arena::geometry::Arena;
+use snn_arena::{Task, Trial, WheelSpeeds};
 
 /// Steps a trial with a fixed cycle of forward/left/right commands, restarting when done.
 fn steps(c: &mut Criterion) {

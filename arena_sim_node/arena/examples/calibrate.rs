@@ -2,10 +2,10 @@
 //! random phototaxis starts and finds the top wheel speed at which its mean path to the
 //! goal takes 700 robot steps (the paper's optimum, 11800 fitness).
 //!
-//! Run: `cargo run --release -p arena_sim_node --example calibrate [starts]`
+//! Run: `cargo run --release -p snn_arena --example calibrate [starts]`
 
-use arena_sim_node::reference::ReferenceController;
-use arena_sim_node::{Task, Trial};
+use snn_arena::reference::ReferenceController;
+use snn_arena::{Task, Trial};
 
 /// Mean steps, mean fitness, goals reached and total bumps over `n` seeded starts.
 fn run(speed: f64, n: u64) -> (f64, f64, u64, u64) {

@@ -147,8 +147,8 @@ fn line_hit(a: Point2<f64>, e: Vector2<f64>, o: Point2<f64>, d: Vector2<f64>) ->
 /// An arena: its walls, its obstacles and the bulb.
 ///
 /// ```
-/// use arena_sim_node::geometry::Arena;
-/// use arena_sim_node::Task;
+/// use snn_arena::geometry::Arena;
+/// use snn_arena::Task;
 /// use parry2d_f64::na::{Point2, Vector2};
 ///
 /// let arena = Arena::for_task(Task::Phototaxis);

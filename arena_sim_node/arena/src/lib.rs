@@ -4,10 +4,12 @@
 //!
 //! Pure: no DDS, no clocks, no files. Every random draw comes from the trial's own
 //! ChaCha8 RNG seeded from a `u64`, in a fixed order, so a trial reruns bit-identically.
-//! Wheel speeds come in as rad/s; this crate knows nothing about the controller.
+//! Wheel speeds come in as rad/s; this crate knows nothing about the controller. It is a
+//! crate of its own (a library and nothing else) so that purity is a crate boundary: the
+//! `arena_sim` node is the `arena_sim_node` crate over it.
 //!
 //! ```
-//! use arena_sim_node::{Task, Trial, WheelSpeeds};
+//! use snn_arena::{Task, Trial, WheelSpeeds};
 //! let mut trial = Trial::new(Task::TMaze, 1);
 //! while !trial.is_done() {
 //!     let inputs = trial.observation().sensors.network_inputs();

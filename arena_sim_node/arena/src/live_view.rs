@@ -14,8 +14,8 @@
 //! current one when it is sent. Pure: no DDS, no clock.
 //!
 //! ```
-//! use arena_sim_node::live_view::LiveView;
-//! use arena_sim_node::{ArenaReading, Task, Trial};
+//! use snn_arena::live_view::LiveView;
+//! use snn_arena::{ArenaReading, Task, Trial};
 //! let trial = Trial::new(Task::TMaze, 3);
 //! let mut view = LiveView::start(Task::TMaze, &ArenaReading::spec(), 0);
 //! let m = view.observe(trial.observation(), &trial.status(), 0);

@@ -11,7 +11,7 @@
 //! Every header stamp is `stamp_ns` (sim time of the robot step). Pure: no DDS, no clock.
 //!
 //! ```
-//! use arena_sim_node::{messages::sensor_messages, Task, Trial};
+//! use snn_arena::{messages::sensor_messages, Task, Trial};
 //! let trial = Trial::new(Task::TMaze, 3);
 //! let m = sensor_messages(trial.observation(), &trial.status(), 0, 0);
 //! assert_eq!(m.sensor_frame.step, 0);

@@ -7,7 +7,7 @@
 //! (`occluded`, `unoccluded`, …) are what `evolver_node --reading` accepts.
 //!
 //! ```
-//! use arena_sim_node::reading::{ArenaReading, Occlusion};
+//! use snn_arena::reading::{ArenaReading, Occlusion};
 //! let spec = ArenaReading::default();
 //! assert_eq!(spec.light, Occlusion::Occluded);
 //! let other = ArenaReading { light: Occlusion::Unoccluded, ..spec };

@@ -16,8 +16,8 @@ pub const WAYPOINT_RADIUS: f64 = 0.06;
 /// Waypoint follower with three actions.
 ///
 /// ```
-/// use arena_sim_node::reference::ReferenceController;
-/// use arena_sim_node::{Task, Trial};
+/// use snn_arena::reference::ReferenceController;
+/// use snn_arena::{Task, Trial};
 /// let mut trial = Trial::new(Task::Phototaxis, 3);
 /// let mut pilot = ReferenceController::new(Task::Phototaxis, 2.7);
 /// while !trial.is_done() {

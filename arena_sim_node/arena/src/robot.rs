@@ -34,7 +34,7 @@ pub const REVERSE_PER_STEP_VMAX: f64 = WHEEL_RADIUS * WHEEL_SPEED_MAX * ROBOT_ST
 /// Position (m) and heading (rad, counter-clockwise from +x, kept in (−π, π]).
 ///
 /// ```
-/// use arena_sim_node::Pose;
+/// use snn_arena::Pose;
 /// let p = Pose::new(0.0, 0.0, std::f64::consts::FRAC_PI_2); // facing North
 /// let q = p.to_world(0.03, -0.01); // a point 3 cm ahead, 1 cm to the right
 /// assert!((q.x - 0.01).abs() < 1e-12 && (q.y - 0.03).abs() < 1e-12);

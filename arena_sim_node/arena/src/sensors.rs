@@ -78,7 +78,7 @@ static SHELL_OFFSETS: LazyLock<[f64; 3]> = LazyLock::new(|| MOUNTS.map(|m| m.she
 /// Sensor values scaled to [0, 1] as fed to the network, plus the bump flags.
 ///
 /// ```
-/// use arena_sim_node::SensorReadings;
+/// use snn_arena::SensorReadings;
 /// let r = SensorReadings { light: [0.1, 0.2, 0.3], ir: [0.4, 0.5, 0.6], bump_left: false, bump_right: false };
 /// assert_eq!(r.network_inputs(), [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]);
 /// ```
@@ -173,8 +173,8 @@ pub fn light_scaled(e: f64) -> f64 {
 ///   the irradiance head-on at [`LIGHT_FAR`] and [`LIGHT_NEAR`] (the log map's ends).
 ///
 /// ```
-/// use arena_sim_node::reading::LightMap;
-/// use arena_sim_node::sensors::{irradiance, light_scaled_in, LIGHT_NEAR};
+/// use snn_arena::reading::LightMap;
+/// use snn_arena::sensors::{irradiance, light_scaled_in, LIGHT_NEAR};
 /// let e = irradiance(1.0, 1.0);
 /// assert_eq!(light_scaled_in(LightMap::Inverted, 0.0), 1.0);
 /// assert_eq!(light_scaled_in(LightMap::Linear, irradiance(LIGHT_NEAR, 1.0)), 1.0);

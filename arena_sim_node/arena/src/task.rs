@@ -15,7 +15,7 @@ use crate::robot::{Pose, BODY_RADIUS};
 /// Which task a trial runs.
 ///
 /// ```
-/// use arena_sim_node::Task;
+/// use snn_arena::Task;
 /// assert_eq!("tmaze".parse::<Task>().unwrap(), Task::TMaze);
 /// assert_eq!(Task::Phototaxis.to_string(), "phototaxis");
 /// assert!("maze".parse::<Task>().is_err());

@@ -119,7 +119,7 @@ impl TrialPhases {
 /// switch draws the new start before sensing.
 ///
 /// ```
-/// use arena_sim_node::{Task, Trial, WheelSpeeds};
+/// use snn_arena::{Task, Trial, WheelSpeeds};
 /// let mut t = Trial::new(Task::Phototaxis, 42);
 /// assert_eq!(t.observation().step, 0);
 /// let obs = t.step(WheelSpeeds::new(2.8, 2.8));
@@ -326,7 +326,7 @@ impl Trial {
     /// the bound is exact in floating point.
     ///
     /// ```
-    /// use arena_sim_node::{Task, Trial, WheelSpeeds};
+    /// use snn_arena::{Task, Trial, WheelSpeeds};
     /// let mut trial = Trial::new(Task::Phototaxis, 7);
     /// while !trial.is_done() {
     ///     let bound = trial.fitness_bound();

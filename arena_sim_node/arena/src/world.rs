@@ -41,9 +41,9 @@ pub struct MoveReport {
 /// One robot in one arena, with the trial's RNG.
 ///
 /// ```
-/// use arena_sim_node::world::World;
-/// use arena_sim_node::geometry::Arena;
-/// use arena_sim_node::{Pose, WheelSpeeds};
+/// use snn_arena::world::World;
+/// use snn_arena::geometry::Arena;
+/// use snn_arena::{Pose, WheelSpeeds};
 /// use rand::SeedableRng;
 ///
 /// let rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
@@ -99,7 +99,7 @@ impl World {
     /// start, is not a move.)
     ///
     /// ```
-    /// use arena_sim_node::{Task, Trial, WheelSpeeds};
+    /// use snn_arena::{Task, Trial, WheelSpeeds};
     /// let mut trial = Trial::new(Task::Phototaxis, 3);
     /// let before = trial.observation().pose;
     /// let after = trial.step(WheelSpeeds::new(9.0, 9.0)).pose;

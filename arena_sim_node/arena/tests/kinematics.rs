@@ -2,14 +2,14 @@
 
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
-use arena_sim_node::geometry::{closed_polyline, Arena};
-use arena_sim_node::robot::{BODY_RADIUS, REVERSE_STEPS};
-use arena_sim_node::world::World;
-use arena_sim_node::{Pose, Task, Trial, WheelSpeeds};
 use parry2d_f64::na::Point2;
 use proptest::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use snn_arena::geometry::{closed_polyline, Arena};
+use snn_arena::robot::{BODY_RADIUS, REVERSE_STEPS};
+use snn_arena::world::World;
+use snn_arena::{Pose, Task, Trial, WheelSpeeds};
 
 fn world(arena: Arena, pose: Pose) -> World {
     World::new(arena, pose, ChaCha8Rng::seed_from_u64(0))

@@ -3,19 +3,19 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use arena_sim_node::geometry::Arena;
-use arena_sim_node::reading::{
-    ArenaReading, BumpRule, CrossBar, IrRange, LightMap, NoiseModel, Occlusion, R1InPhase2,
-    ReverseSpeed, RewardZones, TMazeBulb,
-};
-use arena_sim_node::robot::{wrap_angle, REVERSE_PER_STEP_VMAX};
-use arena_sim_node::sensors::{irradiance, noisy, sense_clean_in, LIGHT_FAR, LIGHT_NEAR};
-use arena_sim_node::task::{in_r1_under, in_r2_under};
-use arena_sim_node::world::World;
-use arena_sim_node::{Pose, Task, Trial, WheelSpeeds};
 use parry2d_f64::na::Point2;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use snn_arena::geometry::Arena;
+use snn_arena::reading::{
+    ArenaReading, BumpRule, CrossBar, IrRange, LightMap, NoiseModel, Occlusion, R1InPhase2,
+    ReverseSpeed, RewardZones, TMazeBulb,
+};
+use snn_arena::robot::{wrap_angle, REVERSE_PER_STEP_VMAX};
+use snn_arena::sensors::{irradiance, noisy, sense_clean_in, LIGHT_FAR, LIGHT_NEAR};
+use snn_arena::task::{in_r1_under, in_r2_under};
+use snn_arena::world::World;
+use snn_arena::{Pose, Task, Trial, WheelSpeeds};
 
 fn spec() -> ArenaReading {
     ArenaReading::spec()

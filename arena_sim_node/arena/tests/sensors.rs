@@ -3,16 +3,16 @@
 
 use std::f64::consts::{FRAC_PI_2, PI};
 
-use arena_sim_node::geometry::Arena;
-use arena_sim_node::sensors::{
-    ir_raw, ir_scaled, irradiance, light_scaled, sense, sense_clean, IR_NOISE, LIGHT_FAR,
-    LIGHT_NEAR, LIGHT_NOISE, MOUNTS,
-};
-use arena_sim_node::Pose;
 use parry2d_f64::na::{Point2, Vector2};
 use proptest::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use snn_arena::geometry::Arena;
+use snn_arena::sensors::{
+    ir_raw, ir_scaled, irradiance, light_scaled, sense, sense_clean, IR_NOISE, LIGHT_FAR,
+    LIGHT_NEAR, LIGHT_NOISE, MOUNTS,
+};
+use snn_arena::Pose;
 
 const SPAN: f64 = 4095.0 - 67.19;
 
@@ -166,8 +166,8 @@ proptest! {
 /// The wall queries as a plain loop over every wall ([`Wall`]'s own tests), which the
 /// arena's queries, skipping the walls out of reach, must answer bit for bit.
 mod plain {
-    use arena_sim_node::geometry::Arena;
     use parry2d_f64::na::{Point2, Vector2};
+    use snn_arena::geometry::Arena;
 
     pub fn nearest_wall(arena: &Arena, p: Point2<f64>) -> (f64, Point2<f64>) {
         let mut best = (f64::INFINITY, p);

@@ -3,14 +3,14 @@
 
 use std::f64::consts::FRAC_PI_2;
 
-use arena_sim_node::geometry::Arena;
-use arena_sim_node::reading::{BumpRule, Choice};
-use arena_sim_node::reference::ReferenceController;
-use arena_sim_node::robot::{BODY_RADIUS, WHEEL_SPEED_LIMIT};
-use arena_sim_node::task::{phototaxis_step_fitness, tmaze_fitness};
-use arena_sim_node::{ArenaError, ArenaReading, Task, Trial, TrialPhases, WheelSpeeds};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use snn_arena::geometry::Arena;
+use snn_arena::reading::{BumpRule, Choice};
+use snn_arena::reference::ReferenceController;
+use snn_arena::robot::{BODY_RADIUS, WHEEL_SPEED_LIMIT};
+use snn_arena::task::{phototaxis_step_fitness, tmaze_fitness};
+use snn_arena::{ArenaError, ArenaReading, Task, Trial, TrialPhases, WheelSpeeds};
 
 /// The calibrated v_max (docs/model-notes/arena.md).
 const V_MAX: f64 = 2.85;

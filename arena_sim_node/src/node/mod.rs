@@ -30,13 +30,13 @@ mod stats;
 use std::str::FromStr;
 use std::time::{Duration, Instant};
 
-use arena_sim_node::live_view::LiveView;
-use arena_sim_node::{ArenaReading, Task, Trial, TrialPhases, WheelSpeeds};
 use futures::{FutureExt, StreamExt};
 use graph_runtime::service::reply;
 use graph_runtime::{GraphNode, GraphOptions, Shutdown};
 use ros2_client::service::RmwRequestId;
 use ros2_client::Server;
+use snn_arena::live_view::LiveView;
+use snn_arena::{ArenaReading, Task, Trial, TrialPhases, WheelSpeeds};
 use snn_msgs::units::wheels_from_twist;
 use snn_msgs::{topics, StartTrialRequest, StartTrialResponse, Twist, WheelCommand};
 

@@ -1,16 +1,16 @@
 //! Publishing one robot step of a [`Trial`] on the sim's topics. The messages themselves come
-//! from the library's [`arena_sim_node::messages::sensor_messages`] and its run's
+//! from the library's [`snn_arena::messages::sensor_messages`] and its run's
 //! [`LiveView`] (one encoding for the node and the in-process bag recorder); this file only
 //! chooses topics and publishes: on DDS, and with `--foxglove` also to the Foxglove live sink
 //! (`graph_runtime::foxglove`), every message on the same topic, stamped with its sim time.
 
-use arena_sim_node::live_view::LiveView;
-use arena_sim_node::messages::sensor_messages;
-use arena_sim_node::{Trial, ROBOT_STEP_SECONDS};
 use graph_runtime::foxglove::{FoxgloveSink, SinkChannel};
 use graph_runtime::publish_or_drop;
 use graph_runtime::GraphNode;
 use ros2_client::{Message, Publisher};
+use snn_arena::live_view::LiveView;
+use snn_arena::messages::sensor_messages;
+use snn_arena::{Trial, ROBOT_STEP_SECONDS};
 use snn_msgs::{topics, RosMessage, Topic};
 use snn_msgs::{
     Bumper, Clock, Illuminance, MarkerArray, Odometry, Path, Range, SensorFrame, TFMessage,

@@ -8,9 +8,9 @@
 use evolver::evaluation::{evaluate, Evaluation};
 use evolver::recorder::NullRecorder;
 use evolver::runner::{evaluate_in_process, InProcessRuns};
-use snn_controller_node::controller::Controller;
-use snn_controller_node::network::Network;
-use snn_controller_node::reading::NetworkReading;
+use snn_network::controller::Controller;
+use snn_network::network::Network;
+use snn_network::reading::NetworkReading;
 
 use crate::subjects::Subject;
 

@@ -9,13 +9,13 @@
 
 use std::hint::black_box;
 
-use arena_sim_node::{Observation, TrialStatus};
 use evolver::evaluation::{evaluate, NetworkStart, RunFailure, RunMade, RunMaker, RunOrder};
 use evolver::recorder::{Recorder, RunStart, StepRecord};
 use evolver::runner::InProcessRuns;
 use evolver::EvolverError;
-use snn_controller_node::genome::SynapseType;
-use snn_controller_node::network::{Network, StepCounts};
+use snn_arena::{Observation, TrialStatus};
+use snn_network::genome::SynapseType;
+use snn_network::network::{Network, StepCounts};
 
 use crate::clock::{timed, Tally};
 use crate::kernel::Kernel;

@@ -8,11 +8,11 @@
 
 use std::path::{Path, PathBuf};
 
-use arena_sim_node::Task;
 use evolver::evaluation::Plan;
 use evolver::ga::initial_genomes;
 use evolver::run_folder::{RunFolder, RunSummary};
-use snn_controller_node::genome::{Genome, SynapseType};
+use snn_arena::Task;
+use snn_network::genome::{Genome, SynapseType};
 
 /// One genome to evaluate, with what its evaluation needs.
 #[derive(Debug, Clone)]

@@ -14,7 +14,7 @@
 //! fitness (st₂, or 4000 without R2), and the controller's fitness is the phase-1 terms'
 //! aggregate + the phase-2 terms' aggregate (4000 when no phase-2 run was made).
 
-use arena_sim_node::task::{tmaze_fitness, TMAZE_PHASE_STEPS};
+use snn_arena::task::{tmaze_fitness, TMAZE_PHASE_STEPS};
 
 use super::{RunPhases, TMAZE_RETESTS};
 use crate::reading::{EvaluationReading, RetestState, SolvedRule, TMazeFitness};

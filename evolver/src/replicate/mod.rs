@@ -21,9 +21,9 @@
 
 mod select;
 
-use arena_sim_node::Task;
 use serde::{Deserialize, Serialize};
-use snn_controller_node::genome::SynapseType;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 use crate::ga::{default_generations, GaConfig};
 use crate::mutation::NodeRule;
@@ -240,8 +240,8 @@ pub struct RunSpec {
 /// A run's directory name: `<task>-<synapse>-<repeat, two digits at least>`.
 ///
 /// ```
-/// use arena_sim_node::Task;
-/// use snn_controller_node::genome::SynapseType;
+/// use snn_arena::Task;
+/// use snn_network::genome::SynapseType;
 /// assert_eq!(evolver::replicate::run_name(Task::TMaze, SynapseType::Bipolar, 3), "tmaze-bipolar-03");
 /// ```
 pub fn run_name(task: Task, synapse: SynapseType, repeat: u32) -> String {

@@ -5,7 +5,7 @@ use crate::evaluator::{Evaluator, InProcess, Job};
 use crate::mutation::random_genome;
 use crate::reading::Reading;
 use crate::seeds::experiment_rng;
-use snn_controller_node::genome::SiteRule;
+use snn_network::genome::SiteRule;
 
 /// §9: the paper's design is 30 repeats × 3 synapse types × 2 tasks = 180 runs, with
 /// 1000 phototaxis and 500 T-maze generations and population 100.

@@ -27,8 +27,8 @@
 //! | T-maze bipolar, 47.93 (70.8) | 100 | 16 |
 //! | T-maze constant, 27.73 (38.9) | 50 | 14 |
 
-use arena_sim_node::Task;
-use snn_controller_node::genome::SynapseType;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 use super::paper::{UnipolarValue, PAPER_REPEATS};
 

@@ -32,8 +32,8 @@ pub mod paper;
 pub mod search;
 pub mod table;
 
-use arena_sim_node::Task;
-use snn_controller_node::genome::{Genome, SiteRule, SynapseType};
+use snn_arena::Task;
+use snn_network::genome::{Genome, SiteRule, SynapseType};
 
 use paper::{share_constraint, wilson, UnipolarValue};
 

@@ -24,8 +24,8 @@
 //! (bipolar, 47.93 (70.8)), 0.47 (constant, 27.73 (38.9))** ([`min_r1_share`]); the text's
 //! 8000 would be s = 0, and the two statements cannot both hold.
 
-use arena_sim_node::Task;
-use snn_controller_node::genome::SynapseType;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 /// Repeats per cell in the paper's study.
 pub const PAPER_REPEATS: u32 = 30;

@@ -15,7 +15,7 @@
 //! the next ones and keeps the path.
 //!
 //! ```
-//! use arena_sim_node::Task;
+//! use snn_arena::Task;
 //! use evolver::reading::Reading;
 //! use evolver::screen::search::neighbours;
 //! let n = neighbours(&Reading::spec(), &[Task::Phototaxis]);
@@ -25,7 +25,7 @@
 
 use std::fmt::Write as _;
 
-use arena_sim_node::Task;
+use snn_arena::Task;
 
 use super::{ReadingSummary, Score};
 use crate::reading::Reading;

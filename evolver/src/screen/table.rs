@@ -15,8 +15,8 @@
 
 use std::fmt::Write as _;
 
-use arena_sim_node::Task;
-use snn_controller_node::genome::SynapseType;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 use super::paper::{share_constraint, UnipolarValue};
 use super::{CellSummary, ReadingSummary, PAPER_GEN0_BEST};

@@ -6,9 +6,9 @@
 
 use std::collections::BTreeMap;
 
-use arena_sim_node::live_view::live_view_due;
 use evolver::runner::ROBOT_STEP_NS;
 use evolver_record::bag_recorder::{sim_topics, CONTROLLER_TOPICS, LIVE_VIEW_TOPICS};
+use snn_arena::live_view::live_view_due;
 use snn_msgs::topics;
 use snn_msgs::AnyMessage;
 

@@ -4,7 +4,6 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use arena_sim_node::Task;
 use clap::Args;
 use evolver::evaluator::{Evaluator, InProcess};
 use evolver::ga::{default_generations, Ga, GaConfig};
@@ -13,7 +12,8 @@ use evolver::mutation::NodeRule;
 use evolver::run_folder::{RunFolder, RunSummary, RunTiming};
 use evolver::stats::GenerationStats;
 use indicatif::ProgressBar;
-use snn_controller_node::genome::SynapseType;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 use super::files::{prepare_out_dir, write_atomic};
 use super::live::{LiveArgs, LiveConfig, LiveView};

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use anyhow::{bail, Context};
-use snn_controller_node::genome::{Genome, SiteRule, MAX_GENOME_JSON_BYTES};
+use snn_network::genome::{Genome, SiteRule, MAX_GENOME_JSON_BYTES};
 
 /// Reads and validates a genome JSON file with the connection sites of `sites` (the
 /// reading's) legal, refusing files over the genome size limit before reading them.

@@ -2,11 +2,11 @@
 
 use std::path::PathBuf;
 
-use arena_sim_node::Task;
 use clap::Args;
 use evolver::evaluation::Evaluation;
 use evolver::reading::Reading;
-use snn_controller_node::genome::Genome;
+use snn_arena::Task;
+use snn_network::genome::Genome;
 
 /// The evaluation `trial` and `record` make: a genome on a task, with the seeds of one
 /// individual of one experiment (§10).

@@ -26,7 +26,6 @@ use std::thread::JoinHandle;
 use std::time::Duration;
 
 use anyhow::{bail, Context as _};
-use arena_sim_node::{Observation, Task, TrialStatus};
 use evolver::evaluation::Plan;
 use evolver::evaluator::Evaluator;
 use evolver::ga::{Ga, GaConfig};
@@ -37,9 +36,10 @@ use evolver::EvolverError;
 use evolver_graph::play::Pacer;
 use evolver_record::bag_recorder::{MessageSink, TrialMessages};
 use graph_runtime::foxglove::{FoxgloveAddress, FoxgloveError, FoxgloveSink, SinkChannel};
-use snn_controller_node::genome::Genome;
+use snn_arena::{Observation, Task, TrialStatus};
 use snn_msgs::topics::{visit_topics, TableMessage, Topic, TopicVisitor};
 use snn_msgs::AnyMessage;
+use snn_network::genome::Genome;
 
 /// `--live [HOST:]PORT` and `--live-remote`.
 #[derive(Debug, Clone, Default, clap::Args)]
@@ -398,7 +398,7 @@ mod tests {
                     pacer: Pacer::start(0, 1.0).unwrap(),
                     last: 0,
                 },
-                arena_sim_node::ArenaReading::spec(),
+                snn_arena::ArenaReading::spec(),
             ),
             shared: &shared,
             version,
@@ -421,7 +421,7 @@ mod tests {
             steps_phase1: 0,
             steps_phase2: 0,
         };
-        let trial = arena_sim_node::Trial::new(Task::TMaze, 40);
+        let trial = snn_arena::Trial::new(Task::TMaze, 40);
         let (obs, status) = (trial.observation(), trial.status());
 
         // the same best: every run starts

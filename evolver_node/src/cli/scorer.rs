@@ -9,14 +9,14 @@ use std::sync::Mutex;
 use std::time::Instant;
 
 use anyhow::{bail, Context};
-use arena_sim_node::Task;
 use clap::Args;
 use evolver::reading::Reading;
 use evolver::screen::{
     CellSummary, Outcome, Population, PopulationFigures, ReadingSummary, PAPER_GEN0_BEST,
 };
 use rayon::prelude::*;
-use snn_controller_node::genome::SiteRule;
+use snn_arena::Task;
+use snn_network::genome::SiteRule;
 
 use super::files::write_atomic;
 

@@ -10,10 +10,10 @@
 
 use std::path::PathBuf;
 
-use arena_sim_node::Task;
 use clap::Args;
 use evolver::reading::Reading;
 use evolver::screen::table::{csv, markdown};
+use snn_arena::Task;
 
 use super::files::write_atomic;
 use super::scorer::{tasks_option, PopulationOptions, Scorer, Scoring};

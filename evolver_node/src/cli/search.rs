@@ -13,11 +13,11 @@
 
 use std::path::PathBuf;
 
-use arena_sim_node::Task;
 use clap::Args;
 use evolver::reading::Reading;
 use evolver::screen::search::Search;
 use evolver::screen::table::{csv, markdown};
+use snn_arena::Task;
 
 use super::files::write_atomic;
 use super::scorer::{tasks_option, PopulationOptions, Scorer};

@@ -5,13 +5,13 @@ use std::io::BufWriter;
 use std::path::PathBuf;
 
 use anyhow::Context;
-use arena_sim_node::Task;
 use clap::Args;
 use evolver::evaluation::{Evaluation, Plan};
 use evolver::reading::Reading;
 use evolver::recorder::{CsvPathRecorder, NullRecorder};
 use evolver::runner::evaluate_in_process;
-use snn_controller_node::genome::Genome;
+use snn_arena::Task;
+use snn_network::genome::Genome;
 
 use super::evolve::{Backend, BackendArgs};
 use super::files::load_genome;

@@ -2,11 +2,11 @@
 //! that turns the runner's reports into exactly the messages the nodes publish
 //! ([`TrialMessages`]); see the [`super`] module docs for the timing.
 
-use arena_sim_node::live_view::{LiveMessages, LiveView};
-use arena_sim_node::messages::{sensor_messages, SimMessages};
-use arena_sim_node::{ArenaReading, Observation, TrialStatus};
-use snn_controller_node::messages::{controller_messages, ControllerMessages};
+use snn_arena::live_view::{LiveMessages, LiveView};
+use snn_arena::messages::{sensor_messages, SimMessages};
+use snn_arena::{ArenaReading, Observation, TrialStatus};
 use snn_msgs::{topics, AnyMessage};
+use snn_network::messages::{controller_messages, ControllerMessages};
 
 use evolver::recorder::{Recorder, RunResult, RunStart, StepRecord};
 use evolver::runner::ROBOT_STEP_NS;
@@ -71,7 +71,7 @@ pub fn sim_topics(done: bool) -> &'static [&'static str] {
 
 /// The live view's topics that a run does not send every step, in the order [`emit_sim`]
 /// writes them after [`sim_topics`]: `tf_static` at the run's first observation,
-/// `arena_markers` and `path` when `arena_sim_node::live_view::live_view_due`.
+/// `arena_markers` and `path` when `snn_arena::live_view::live_view_due`.
 pub const LIVE_VIEW_TOPICS: [&str; 3] = [
     topics::TF_STATIC.name(),
     topics::ARENA_MARKERS.name(),

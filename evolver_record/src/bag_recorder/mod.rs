@@ -5,8 +5,8 @@
 //!   `replay --check`). A graph recorder (`ros2 bag record` style) calls
 //!   [`MessageSink::message`] with what it receives, stamped with the message's sim time.
 //! - [`TrialMessages`]: a [`Recorder`] that turns the runner's reports into exactly the
-//!   messages the nodes publish, through `arena_sim_node::messages` and
-//!   `snn_controller_node::messages`: the runner hands it each observation its trial made
+//!   messages the nodes publish, through `snn_arena::messages` and
+//!   `snn_network::messages`: the runner hands it each observation its trial made
 //!   (the first at the run's start, then the one after every step, in the [`StepRecord`]),
 //!   which is what the lock-step `arena_sim` node publishes; nothing is simulated again, so
 //!   a bag is recorded under any reading the runner runs.
@@ -33,7 +33,7 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use arena_sim_node::{Observation, TrialStatus};
+use snn_arena::{Observation, TrialStatus};
 use snn_bag::BagSummary;
 
 use evolver::recorder::{Recorder, RunResult, RunStart, StepRecord};

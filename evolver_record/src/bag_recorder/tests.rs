@@ -2,13 +2,13 @@
 //! and a bag of it reads back with its metadata and genome.
 
 use super::*;
-use arena_sim_node::{ArenaReading, Task};
 use evolver::evaluation::Plan;
 use evolver::recorder::VecRecorder;
 use evolver::runner::evaluate_in_process;
 use evolver::seeds::experiment_rng;
-use snn_controller_node::genome::{Genome, SiteRule, SynapseType};
+use snn_arena::{ArenaReading, Task};
 use snn_msgs::AnyMessage;
+use snn_network::genome::{Genome, SiteRule, SynapseType};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
@@ -148,7 +148,7 @@ fn runs_follow_each_other_in_sim_time() {
         run,
         seed: 40 + u64::from(run),
     };
-    let first = |run: u32| arena_sim_node::Trial::new(Task::TMaze, 40 + u64::from(run));
+    let first = |run: u32| snn_arena::Trial::new(Task::TMaze, 40 + u64::from(run));
     let t = first(0);
     msgs.run_start(&start(0), t.observation(), &t.status())
         .unwrap();

@@ -5,10 +5,10 @@
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-use arena_sim_node::Task;
+use snn_arena::Task;
 use snn_bag::{BagSummary, BagWriter, Channel};
-use snn_controller_node::genome::Genome;
 use snn_msgs::{topics, AnyMessage, RosMessage, Topic};
+use snn_network::genome::Genome;
 
 use evolver::reading::Reading;
 use evolver::runner::ROBOT_STEP_NS;

@@ -4,9 +4,9 @@
 
 use std::path::Path;
 
-use arena_sim_node::geometry::Arena;
-use arena_sim_node::Task;
 use plotters::prelude::*;
+use snn_arena::geometry::Arena;
+use snn_arena::Task;
 use snn_msgs::{topics, AnyMessage};
 
 use crate::replay::RecordedTrial;

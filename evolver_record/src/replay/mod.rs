@@ -3,7 +3,7 @@
 //!   process and compare every message with the bag, keyed by (topic, log time); the first
 //!   difference is reported by run, step, topic and field.
 //! - [`drive`]: feed the bag's recorded sensor frames to a fresh controller (the shared
-//!   `snn_controller_node::controller::Controller`, with the recorded reading's (low, low)
+//!   `snn_network::controller::Controller`, with the recorded reading's (low, low)
 //!   mapping) and compare its commands (wheel_cmd, cmd_vel, network_activity) with the
 //!   recorded ones.
 //!
@@ -24,10 +24,10 @@ use std::fmt;
 use std::path::Path;
 
 use snn_bag::{BagError, BagReader};
-use snn_controller_node::controller::Controller;
-use snn_controller_node::genome::{Genome, GenomeError};
-use snn_controller_node::messages::controller_messages;
 use snn_msgs::{topics, AnyMessage};
+use snn_network::controller::Controller;
+use snn_network::genome::{Genome, GenomeError};
+use snn_network::messages::controller_messages;
 
 use crate::bag_recorder::{
     TrialInfo, TrialMessages, VecSink, CONTROLLER_TOPICS, GENOME_ATTACHMENT,

@@ -4,12 +4,12 @@
 
 use super::*;
 use crate::bag_recorder::{BagRecorder, TrialBag};
-use arena_sim_node::Task;
 use evolver::evaluation::Plan;
 use evolver::recorder::Recorder;
 use evolver::runner::evaluate_in_process;
 use evolver::seeds::experiment_rng;
-use snn_controller_node::genome::{SiteRule, SynapseType};
+use snn_arena::Task;
+use snn_network::genome::{SiteRule, SynapseType};
 
 fn record(dir: &Path) -> RecordedTrial {
     let genome = evolver::mutation::random_genome(

@@ -5,13 +5,13 @@ use std::path::PathBuf;
 use std::str::FromStr;
 use std::sync::Arc;
 
-use arena_sim_node::Task;
 use evolver::evaluation::Evaluation;
 use evolver::evaluator::{Evaluator, Job};
 use evolver::ga::{better, Ga, GaConfig};
 use evolver::reading::Reading;
 use evolver::EvolverError;
-use snn_controller_node::genome::Genome;
+use snn_arena::Task;
+use snn_network::genome::Genome;
 
 use super::{arm, trial_info, InProcessRerun, RecordingStop, Rerun};
 

@@ -21,13 +21,13 @@ use std::str::FromStr;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 
-use arena_sim_node::Task;
 use evolver::evaluation::{Evaluation, Plan};
 use evolver::reading::Reading;
 use evolver::runner::evaluate_in_process;
 use evolver::EvolverError;
 use rayon::prelude::*;
-use snn_controller_node::genome::Genome;
+use snn_arena::Task;
+use snn_network::genome::Genome;
 
 use crate::bag_recorder::{BagRecorder, TrialInfo};
 

@@ -2,7 +2,7 @@
 //! paper, and how the random generation-0 solvers drive.
 
 use crate::gen0::{Gen0Sample, LowLowReading, OutputMix, OutputPair};
-use snn_controller_node::genome::SynapseType;
+use snn_network::genome::SynapseType;
 
 use super::percent::percent;
 

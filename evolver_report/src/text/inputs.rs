@@ -4,7 +4,7 @@
 use evolver::evaluation::Evaluation;
 use evolver::recorder::{StepRecord, VecRecorder};
 use evolver::replicate::ReplicationConfig;
-use snn_controller_node::genome::SynapseType;
+use snn_network::genome::SynapseType;
 
 use crate::gen0::Gen0Sample;
 use crate::routes::RouteCounts;

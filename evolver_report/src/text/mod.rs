@@ -9,8 +9,8 @@ mod solving;
 use crate::reevaluation::REEVALUATIONS;
 use crate::tables::{num, test, MIN_SOLVED};
 use crate::{claim_verdicts, counts, render_table, tables_json, values, Metric, Sample};
-use arena_sim_node::Task;
-use snn_controller_node::genome::SynapseType;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 pub use inputs::{Analyses, Inputs, Replayed, Routes};
 

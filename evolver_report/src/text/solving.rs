@@ -1,8 +1,8 @@
 //! REPORT.md's section on generations to solve with every run counted (Kaplan–Meier, the
 //! log-rank test, Fisher's exact test), the headline's sentence on them, and their JSON.
 
-use arena_sim_node::Task;
-use snn_controller_node::genome::SynapseType;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 use crate::censored::{cell_solving, compare_solving, SolveComparison};
 use crate::survival::Median;

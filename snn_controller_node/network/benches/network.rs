@@ -19,11 +19,9 @@
 use criterion::{black_box, Criterion, Throughput};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use snn_controller_node::genome::{
-    sites, Connection, Genome, HiddenNeuron, Rates, SiteRule, SynapseType,
-};
-use snn_controller_node::network::Network;
-use snn_controller_node::reading::NetworkReading;
+use snn_network::genome::{sites, Connection, Genome, HiddenNeuron, Rates, SiteRule, SynapseType};
+use snn_network::network::Network;
+use snn_network::reading::NetworkReading;
 
 fn genome(synapse: SynapseType, rng: &mut ChaCha8Rng) -> Genome {
     let hidden = (0..9)

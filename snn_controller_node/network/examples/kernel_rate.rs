@@ -4,7 +4,7 @@
 //! part of the library).
 //!
 //! ```text
-//! cargo build --release -p snn_controller_node --example kernel_rate
+//! cargo build --release -p snn_network --example kernel_rate
 //! target/release/examples/kernel_rate --kernel fast|reference --genome G.json --inputs IN.csv \
 //!     [--counts OUT.csv] [--seconds S]
 //! ```
@@ -22,9 +22,9 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use reference::Reference;
-use snn_controller_node::genome::Genome;
-use snn_controller_node::network::{Network, StepReport};
-use snn_controller_node::simulate::parse_inputs;
+use snn_network::genome::Genome;
+use snn_network::network::{Network, StepReport};
+use snn_network::simulate::parse_inputs;
 
 /// One of the two kernels behind one interface.
 enum Kernel {
@@ -40,7 +40,7 @@ impl Kernel {
             ))),
             "reference" => Ok(Kernel::Reference(Box::new(Reference::with_reading(
                 g,
-                snn_controller_node::reading::NetworkReading::spec(),
+                snn_network::reading::NetworkReading::spec(),
             )))),
             other => Err(format!("--kernel {other}: expected fast or reference")),
         }

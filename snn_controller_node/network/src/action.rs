@@ -14,7 +14,7 @@ pub use snn_msgs::units::WHEEL_SPEED_MAX;
 /// One of the three actions of MODEL.md §4.
 ///
 /// ```
-/// use snn_controller_node::action::Action;
+/// use snn_network::action::Action;
 /// assert_eq!(Action::from_outputs(true, false), Action::Left);
 /// assert_eq!(Action::from_outputs(false, false), Action::Forward);
 /// assert_eq!(Action::Left.wheel_speeds(2.0), (1.0, 2.0));
@@ -70,7 +70,7 @@ impl fmt::Display for Action {
 /// What (low, low), the output pair the paper does not map, drives (a reading of §4).
 ///
 /// ```
-/// use snn_controller_node::action::LowLow;
+/// use snn_network::action::LowLow;
 /// assert_eq!(LowLow::default(), LowLow::Forward);
 /// assert_eq!("stop".parse::<LowLow>().unwrap(), LowLow::Stop);
 /// assert!("halt".parse::<LowLow>().is_err());
@@ -143,7 +143,7 @@ impl std::str::FromStr for LowLow {
 /// gives exactly `action.wheel_speeds(v_max)`.
 ///
 /// ```
-/// use snn_controller_node::action::{Action, Drive, LowLow};
+/// use snn_network::action::{Action, Drive, LowLow};
 /// let mut drive = Drive::new(LowLow::Keep, 2.0);
 /// assert_eq!(drive.wheels(Action::Forward, [0, 0]), (0.0, 0.0)); // stopped at the start
 /// assert_eq!(drive.wheels(Action::Left, [11, 0]), (1.0, 2.0));

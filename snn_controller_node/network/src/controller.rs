@@ -12,9 +12,9 @@
 //! - [`Controller::reset`]: the network back to its trial-start state too.
 //!
 //! ```
-//! use snn_controller_node::action::LowLow;
-//! use snn_controller_node::controller::Controller;
-//! use snn_controller_node::genome::Genome;
+//! use snn_network::action::LowLow;
+//! use snn_network::controller::Controller;
+//! use snn_network::genome::Genome;
 //! let genome = Genome::from_json(r#"{"version":1,"synapse":"unipolar","hidden":[{"excitatory":true}],
 //!     "connections":[{"from":"i0","to":"h0","weight":1.0},{"from":"h0","to":"o0","weight":1.0}],
 //!     "rates":{"mu":0,"tau":0,"omega":0,"psi":0}}"#).unwrap();

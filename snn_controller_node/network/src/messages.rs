@@ -8,9 +8,9 @@
 //! operations as the simulator's kinematics). Pure: no DDS, no clock.
 //!
 //! ```
-//! use snn_controller_node::action::Action;
-//! use snn_controller_node::messages::{controller_messages, inputs_from_standard};
-//! use snn_controller_node::network::StepReport;
+//! use snn_network::action::Action;
+//! use snn_network::messages::{controller_messages, inputs_from_standard};
+//! use snn_network::network::StepReport;
 //! let report = StepReport { action: Action::Left, output_spikes: [3, 0], mean_weight: 0.5, weight_changes: 1, lrs_synapses: 2 };
 //! let m = controller_messages(&report, 7, (1.0, 2.0), 448_000_000);
 //! assert_eq!((m.wheel_cmd.step, m.wheel_cmd.action.as_str()), (7, "left"));

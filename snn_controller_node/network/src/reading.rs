@@ -24,8 +24,8 @@
 //! in `SetGenome.reading` (`""` or `spec` = MODEL.md).
 //!
 //! ```
-//! use snn_controller_node::reading::{CoincidenceRule, InputRule, NetworkReading};
-//! use snn_controller_node::genome::SiteRule;
+//! use snn_network::reading::{CoincidenceRule, InputRule, NetworkReading};
+//! use snn_network::genome::SiteRule;
 //! let r: NetworkReading = "coincidence=consecutive,sites=io,input=mean-in".parse().unwrap();
 //! assert_eq!(r.input, InputRule::MeanIn);
 //! assert_eq!(r.coincidence, CoincidenceRule::Consecutive);

@@ -46,7 +46,7 @@ pub enum InputsError {
 /// (MODEL.md §5, in [0, 1]) per robot step. Blank lines are skipped.
 ///
 /// ```
-/// use snn_controller_node::simulate::parse_inputs;
+/// use snn_network::simulate::parse_inputs;
 /// let rows = parse_inputs("s0,s1,s2,s3,s4,s5\n0,0.5,1,0,0,0.25\n").unwrap();
 /// assert_eq!(rows, vec![[0.0, 0.5, 1.0, 0.0, 0.0, 0.25]]);
 /// let err = parse_inputs("s0,s1,s2,s3,s4,s5\n0,0,0,0,0,x\n").unwrap_err();
@@ -110,7 +110,7 @@ pub fn simulate(
 /// 12 decimals.
 ///
 /// ```
-/// use snn_controller_node::{action::Action, network::StepReport, simulate::format_reports};
+/// use snn_network::{action::Action, network::StepReport, simulate::format_reports};
 /// let r = StepReport { action: Action::Left, output_spikes: [11, 3], mean_weight: 0.5,
 ///                      weight_changes: 7, lrs_synapses: 0 };
 /// assert_eq!(format_reports(&[r]).lines().nth(1), Some("0,11,3,left,0.500000000000,7"));

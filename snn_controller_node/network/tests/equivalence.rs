@@ -9,11 +9,11 @@ use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use reference::Reference;
-use snn_controller_node::genome::{
+use snn_network::genome::{
     sites, Connection, Genome, HiddenNeuron, NodeRef, Rates, SiteRule, SynapseType,
 };
-use snn_controller_node::network::Network;
-use snn_controller_node::reading::{CoincidenceRule, InputRule, NetworkReading};
+use snn_network::network::Network;
+use snn_network::reading::{CoincidenceRule, InputRule, NetworkReading};
 
 /// A random valid genome: H hidden neurons, each of MODEL.md's sites occupied with
 /// P = `density`.

@@ -18,7 +18,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence, TestRunner};
-use snn_controller_node::genome::{Genome, MAX_GENOME_JSON_BYTES};
+use snn_network::genome::{Genome, MAX_GENOME_JSON_BYTES};
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 
 #[global_allocator]
@@ -59,12 +59,12 @@ fn check(text: &str) {
 }
 
 fn seeds() -> Vec<String> {
-    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/..");
+    let root = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
     let mut out: Vec<String> = [
-        "snn_controller_node/tests/vectors/1-unipolar.genome.json",
-        "snn_controller_node/tests/vectors/2-bipolar.genome.json",
-        "snn_controller_node/tests/vectors/3-constant.genome.json",
-        "snn_controller_node/tests/vectors/4-unipolar.genome.json",
+        "snn_controller_node/network/tests/vectors/1-unipolar.genome.json",
+        "snn_controller_node/network/tests/vectors/2-bipolar.genome.json",
+        "snn_controller_node/network/tests/vectors/3-constant.genome.json",
+        "snn_controller_node/network/tests/vectors/4-unipolar.genome.json",
         "bags/tmaze_unipolar_genome.json",
     ]
     .iter()

@@ -1,7 +1,7 @@
 //! Genome JSON loading and validation (MODEL.md §1, §2, §8): every refusal names the
 //! field and the value, valid genomes round-trip exactly.
 
-use snn_controller_node::genome::{
+use snn_network::genome::{
     Connection, Genome, GenomeError, HiddenNeuron, NodeRef, Rates, SiteRule, SynapseType,
     MAX_GENOME_JSON_BYTES, MAX_HIDDEN,
 };

@@ -12,11 +12,9 @@ use std::alloc::System;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use snn_controller_node::genome::{
-    sites, Connection, Genome, HiddenNeuron, Rates, SiteRule, SynapseType,
-};
-use snn_controller_node::network::Network;
-use snn_controller_node::reading::NetworkReading;
+use snn_network::genome::{sites, Connection, Genome, HiddenNeuron, Rates, SiteRule, SynapseType};
+use snn_network::network::Network;
+use snn_network::reading::NetworkReading;
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 
 #[global_allocator]

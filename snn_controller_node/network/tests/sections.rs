@@ -1,9 +1,9 @@
 //! Hand-worked checks of MODEL.md §2–§4, one small network each. Neuron baseline with
 //! no input: m = 0.3, 0.585, 0.85575 → spikes at steps 2, 5, 8, … (a = 0.3, b = 0.05).
 
-use snn_controller_node::action::Action;
-use snn_controller_node::genome::{Genome, NodeRef, NodeRef::*};
-use snn_controller_node::network::Network;
+use snn_network::action::Action;
+use snn_network::genome::{Genome, NodeRef, NodeRef::*};
+use snn_network::network::Network;
 
 /// A genome of `synapse` type; `hidden` is a string of 'e'/'i'; connections as
 /// (from, to, weight).
@@ -308,8 +308,8 @@ fn section4_robot_step_is_21_processing_steps() {
 /// gives 0.3 + ((0.02 + 0.3) − 0.015) = 0.605 > 0.6 (a spike, m = 0), 0.59 and 0.595.
 #[test]
 fn section3_1_input_readings_divide_the_ordered_sum_once() {
-    use snn_controller_node::network::{A, B};
-    use snn_controller_node::reading::{InputRule, NetworkReading};
+    use snn_network::network::{A, B};
+    use snn_network::reading::{InputRule, NetworkReading};
     let conns: Vec<(&str, &str, f64)> = ["i0", "i1", "i2", "i3"]
         .iter()
         .map(|i| (*i, "h0", 0.01))
@@ -345,7 +345,7 @@ fn section3_1_input_readings_divide_the_ordered_sum_once() {
 /// S_c stays 0 and the synapse stays in the LRS.
 #[test]
 fn section3_5_consecutive_coincidences_leave_out_same_step_spikes() {
-    use snn_controller_node::reading::{CoincidenceRule, NetworkReading};
+    use snn_network::reading::{CoincidenceRule, NetworkReading};
     let g = genome("unipolar", "e", &[("i0", "h0", 0.5), ("h0", "o0", 0.5)]);
     for (coincidence, counts, weight) in [
         (CoincidenceRule::Any, [0, 1, 2, 3, 0], 0.1),
@@ -378,8 +378,8 @@ fn section3_5_consecutive_coincidences_leave_out_same_step_spikes() {
 /// it built under `spec` has no synapse.
 #[test]
 fn section1_sites_io_input_to_output_delay_is_one_step() {
-    use snn_controller_node::genome::SiteRule;
-    use snn_controller_node::reading::NetworkReading;
+    use snn_network::genome::SiteRule;
+    use snn_network::reading::NetworkReading;
     let text = r#"{"version":1,"synapse":"constant","hidden":[{"excitatory":true}],
         "connections":[{"from":"i0","to":"o0","weight":1}],
         "rates":{"mu":0,"tau":0,"omega":0,"psi":0}}"#;

@@ -7,8 +7,8 @@ use std::time::Duration;
 use anyhow::Context as _;
 use graph_runtime::cli::GraphArgs;
 use graph_runtime::{EnvSettings, GraphOptions, Parameters, RosArgs, Shutdown};
-use snn_controller_node::genome::Genome;
 use snn_msgs::SetGenomeRequest;
+use snn_network::genome::Genome;
 
 use super::state::NodeState;
 use super::{InputMode, OutputSet};

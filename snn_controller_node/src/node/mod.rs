@@ -38,7 +38,7 @@ use snn_msgs::{
 
 use graph_runtime::publish_or_drop;
 use sim_time::SimTicks;
-use snn_controller_node::messages::StandardInput;
+use snn_network::messages::StandardInput;
 use state::{Answer, FrameOutcome, NodeState, INPUT_TOPICS};
 
 /// Where the network's inputs come from.

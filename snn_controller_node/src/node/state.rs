@@ -3,16 +3,16 @@
 //! (`Genome::from_json`, [`Controller::step`]), encode the answer. The node loop (`super`)
 //! only moves messages.
 
-use snn_controller_node::action::LowLow;
-use snn_controller_node::controller::Controller;
-use snn_controller_node::genome::{Genome, SynapseType};
-use snn_controller_node::messages::{
-    controller_messages, inputs_from_standard, ControllerMessages, InputWarning,
-};
-use snn_controller_node::reading::{ControllerReading, NetworkReading};
 use snn_msgs::topics;
 use snn_msgs::units::Clamped;
 use snn_msgs::{SensorFrame, SetGenomeRequest, SetGenomeResponse};
+use snn_network::action::LowLow;
+use snn_network::controller::Controller;
+use snn_network::genome::{Genome, SynapseType};
+use snn_network::messages::{
+    controller_messages, inputs_from_standard, ControllerMessages, InputWarning,
+};
+use snn_network::reading::{ControllerReading, NetworkReading};
 
 /// The loaded controller and its genome id, with the trial it is driving (frame mode: a
 /// new trial id starts a new trial of the controller, [`Controller::new_trial`]; the

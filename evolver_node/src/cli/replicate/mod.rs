@@ -35,11 +35,11 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use anyhow::{bail, Context};
-use arena_sim_node::Task;
 use clap::Args;
 use evolver::mutation::NodeRule;
 use evolver::replicate::{ReplicationConfig, RunList, RunSpec, Selection, Shard};
-use snn_controller_node::genome::SynapseType;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 use super::files::temp_sibling;
 use super::{say, ReadingArgs};

@@ -13,14 +13,14 @@ use std::fs;
 use std::path::{Path, PathBuf};
 
 use anyhow::Context;
-use arena_sim_node::reading::ArenaReading;
-use arena_sim_node::Task;
 use clap::Args;
 use evolver::reading::Reading;
 use evolver_report::figures::{self, DrawResult, Trace};
 use evolver_report::RunData;
 use plotters::prelude::*;
-use snn_controller_node::genome::SynapseType;
+use snn_arena::reading::ArenaReading;
+use snn_arena::Task;
+use snn_network::genome::SynapseType;
 
 use super::files::{load_genome, write_atomic};
 use evolver::run_folder::{

@@ -124,7 +124,7 @@ pub struct Rates {
 /// A controller's genome.
 ///
 /// ```
-/// use snn_controller_node::genome::{Genome, SynapseType};
+/// use snn_network::genome::{Genome, SynapseType};
 /// let text = r#"{"version":1,"synapse":"constant","hidden":[{"excitatory":true}],
 ///   "connections":[{"from":"i0","to":"h0","weight":0.5},{"from":"h0","to":"o1","weight":1}],
 ///   "rates":{"mu":0.1,"tau":0.1,"omega":0.1,"psi":0.1}}"#;

@@ -38,7 +38,7 @@ pub const OUTPUTS: usize = 2;
 /// Written as `i0`–`i5`, `h0`–`h{H−1}` (hidden position order) and `o0`, `o1`.
 ///
 /// ```
-/// use snn_controller_node::genome::NodeRef;
+/// use snn_network::genome::NodeRef;
 /// let r: NodeRef = "h3".parse().unwrap();
 /// assert_eq!(r, NodeRef::Hidden(3));
 /// assert_eq!(r.to_string(), "h3");
@@ -117,7 +117,7 @@ impl TryFrom<String> for NodeRef {
 /// (input-major). MODEL.md §1.
 ///
 /// ```
-/// use snn_controller_node::genome::{sites, site_count, NodeRef::*, SiteRule};
+/// use snn_network::genome::{sites, site_count, NodeRef::*, SiteRule};
 /// let all: Vec<_> = sites(2, SiteRule::NoIo).collect();
 /// assert_eq!(all.len(), site_count(2, SiteRule::NoIo));
 /// assert_eq!(all[0], (Input(0), Hidden(0)));

@@ -92,9 +92,9 @@ pub struct StepCounts {
 /// A running network: the genome's structure plus §3 state.
 ///
 /// ```
-/// use snn_controller_node::genome::Genome;
-/// use snn_controller_node::network::Network;
-/// use snn_controller_node::action::Action;
+/// use snn_network::genome::Genome;
+/// use snn_network::network::Network;
+/// use snn_network::action::Action;
 /// let g = Genome::from_json(r#"{"version":1,"synapse":"unipolar",
 ///   "hidden":[{"excitatory":true}],
 ///   "connections":[{"from":"i0","to":"h0","weight":0.5},{"from":"h0","to":"o0","weight":0.5}],

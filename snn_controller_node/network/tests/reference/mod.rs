@@ -1,16 +1,16 @@
 //! A slow, plain implementation of MODEL.md §3–§4, written straight from the text, to
 //! check the fast `Network` against bit for bit. Spikes in flight are a list of
 //! (arrival step, synapse) events; LS and S_c are plain integers. The readings of §3.1 and
-//! §3.5 (`snn_controller_node::reading`) are written from their definitions too: the mean
+//! §3.5 (`snn_network::reading`) are written from their definitions too: the mean
 //! inputs divide today's ordered sum once, a consecutive coincidence is LS_i + LS_j = 5.
 
-use snn_controller_node::action::Action;
-use snn_controller_node::genome::{Genome, NodeRef, SynapseType};
-use snn_controller_node::network::{
+use snn_network::action::Action;
+use snn_network::genome::{Genome, NodeRef, SynapseType};
+use snn_network::network::{
     StepReport, A, B, BIPOLAR_START, C, DELTA_W, HIGH_SPIKES, LS_ON_SPIKE, M_THETA,
     STEPS_PER_ROBOT_STEP, S_N, THETA_LS, UNIPOLAR_HRS, UNIPOLAR_LRS,
 };
-use snn_controller_node::reading::{CoincidenceRule, InputRule, NetworkReading};
+use snn_network::reading::{CoincidenceRule, InputRule, NetworkReading};
 
 struct Synapse {
     pre: usize,
