@@ -14,7 +14,9 @@
 //!   ago unanswered (lost or late on the way) steps with the previous command: a *missed*
 //!   step, counted per trial (`trial_end`'s `missed_steps`, with a warning) and in the summary.
 //!
-//! The loop takes one [`Event`] at a time (STYLE.md: no logic in stream closures). Stdout
+//! The loop takes one [`Event`] at a time (STYLE.md: no logic in stream closures) and hands
+//! it, decoded, to [`state::SimState`] (the reactions, DDS-free and unit-tested there), then
+//! sends the reply, publishes what the reaction says (`publish`) and prints its lines. Stdout
 //! carries JSON lines: `{"ready":…}` once the endpoints exist, `{"trial_start":…}` per accepted
 //! start_trial, `{"trial_end":…}` per finished trial (fitness, steps, final pose, f64 printed round-trip exact), `{"summary":…}` at exit.
 //!
@@ -25,25 +27,23 @@
 
 pub mod app;
 mod publish;
+mod state;
 mod stats;
 
 use std::str::FromStr;
 use std::time::{Duration, Instant};
 
 use futures::{FutureExt, StreamExt};
+use graph_runtime::foxglove::FoxgloveSink;
 use graph_runtime::service::reply;
 use graph_runtime::{GraphNode, GraphOptions, Shutdown};
 use ros2_client::service::RmwRequestId;
 use ros2_client::Server;
-use snn_arena::live_view::LiveView;
-use snn_arena::{ArenaReading, Task, Trial, TrialPhases, WheelSpeeds};
-use snn_msgs::units::wheels_from_twist;
-use snn_msgs::{topics, StartTrialRequest, StartTrialResponse, Twist, WheelCommand};
+use snn_msgs::{topics, StartTrialRequest, StartTrialResponse};
 
-use graph_runtime::foxglove::FoxgloveSink;
 use publish::Outputs;
 pub use publish::TopicSet;
-use stats::Samples;
+use state::{Input, Reaction, SimState};
 
 /// How the simulator advances a trial.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -78,48 +78,34 @@ pub struct SimSettings {
     pub topics: TopicSet,
 }
 
-/// What the loop reacts to.
+/// What the loop reacts to: a decoded input for the state, a start request with the id its
+/// reply goes to, or the loop's own ends.
 enum Event {
     StartTrial(RmwRequestId, StartTrialRequest),
-    Wheels(WheelCommand),
-    CmdVel(Twist),
-    Period(Instant),
-    ResendCheck,
+    Input(Input, Instant),
     Shutdown,
     Lost(String),
-}
-
-/// The running trial.
-struct Running {
-    trial: Trial,
-    id: u32,
-    seed: u64,
-    mode: Mode,
-    sent_at: Instant,
-    resends: u64,
-    live: LiveView,
-    /// Realtime: whether the step last sent has had its wheel_cmd.
-    answered: bool,
-    /// Realtime: ticks that found their step unanswered.
-    missed: u64,
 }
 
 // Field order is drop order: endpoints before the node that owns their participant.
 struct Sim {
     out: Outputs,
-    settings: SimSettings,
-    running: Option<Running>,
-    latest: WheelSpeeds,
-    latency_us: Samples,
-    period_us: Samples,
-    last_tick: Option<Instant>,
-    trials: u64,
-    steps: u64,
-    resends: u64,
-    realtime_steps: u64,
-    missed: u64,
+    state: SimState,
     /// Participants that stopped and were replaced.
     rebuilds: u64,
+}
+
+impl Sim {
+    /// Publishes what `reaction` says (its reply is the caller's) and prints its lines.
+    fn emit(&self, reaction: Reaction) -> anyhow::Result<()> {
+        for stamped in reaction.publish {
+            self.out.send(stamped)?;
+        }
+        for line in reaction.lines {
+            println!("{line}");
+        }
+        Ok(())
+    }
 }
 
 /// Starts the node and runs it until SIGINT/SIGTERM; with `fox` (`--foxglove`), every message
@@ -131,20 +117,10 @@ pub fn run(
     shutdown: &Shutdown,
 ) -> anyhow::Result<()> {
     let mut node = GraphNode::start(opts)?;
-    let out = Outputs::new(&mut node, settings.topics, fox)?;
+    let out = Outputs::new(&mut node, fox)?;
     let mut sim = Sim {
         out,
-        settings,
-        running: None,
-        latest: WheelSpeeds::default(),
-        latency_us: Samples::default(),
-        period_us: Samples::default(),
-        last_tick: None,
-        trials: 0,
-        steps: 0,
-        resends: 0,
-        realtime_steps: 0,
-        missed: 0,
+        state: SimState::new(settings),
         rebuilds: 0,
     };
     println!(
@@ -167,7 +143,7 @@ pub fn run(
             serde_json::json!({"participant_rebuilt": node.node().fully_qualified_name(), "rebuilds": sim.rebuilds})
         );
     }
-    println!("{}", sim.summary());
+    println!("{}", sim.state.summary(sim.rebuilds));
     drop(sim);
     drop(node);
     Ok(())
@@ -190,8 +166,8 @@ fn serve(node: &mut GraphNode, sim: &mut Sim, shutdown: &Shutdown) -> anyhow::Re
         let mut wheels = Box::pin(wheel_in.async_stream());
         let mut twists = Box::pin(twist_in.async_stream());
         let mut requests = Box::pin(server.receive_request_stream());
-        let mut period = smol::Timer::interval(sim.settings.period);
-        let mut resend = smol::Timer::interval(sim.settings.resend / 2);
+        let mut period = smol::Timer::interval(sim.state.settings().period);
+        let mut resend = smol::Timer::interval(sim.state.settings().resend / 2);
         let mut stop = Box::pin(shutdown.wait().fuse());
         let mut lost = Box::pin(node.lost().fuse());
         loop {
@@ -203,11 +179,11 @@ fn serve(node: &mut GraphNode, sim: &mut Sim, shutdown: &Shutdown) -> anyhow::Re
             // (`wheel_cmd` has no trial id; docs/model-notes/graph.md).
             let event = futures::select_biased! {
                 w = wheels.select_next_some() => match w {
-                    Ok((cmd, _)) => Event::Wheels(cmd),
+                    Ok((cmd, _)) => Event::Input(Input::Wheels(cmd), Instant::now()),
                     Err(e) => { tracing::warn!(error = ?e, "undecodable wheel_cmd"); continue }
                 },
                 t = twists.select_next_some() => match t {
-                    Ok((twist, _)) => Event::CmdVel(twist),
+                    Ok((twist, _)) => Event::Input(Input::CmdVel(twist), Instant::now()),
                     Err(e) => { tracing::warn!(error = ?e, "undecodable cmd_vel"); continue }
                 },
                 r = requests.select_next_some() => match r {
@@ -215,8 +191,8 @@ fn serve(node: &mut GraphNode, sim: &mut Sim, shutdown: &Shutdown) -> anyhow::Re
                     Err(e) => { tracing::warn!(error = ?e, "undecodable start_trial request"); continue }
                 },
                 // the wake-up time, not the timer's deadline: the period figures measure jitter
-                _ = period.next().fuse() => Event::Period(Instant::now()),
-                _ = resend.next().fuse() => Event::ResendCheck,
+                _ = period.next().fuse() => Event::Input(Input::Period, Instant::now()),
+                _ = resend.next().fuse() => Event::Input(Input::ResendCheck, Instant::now()),
                 () = stop => Event::Shutdown,
                 thread = lost => Event::Lost(thread),
             };
@@ -224,237 +200,19 @@ fn serve(node: &mut GraphNode, sim: &mut Sim, shutdown: &Shutdown) -> anyhow::Re
                 Event::Shutdown => break Ok(Served::Shutdown),
                 Event::Lost(thread) => break Ok(Served::Lost(thread)),
                 Event::StartTrial(id, req) => {
-                    let response = sim.start(&req);
-                    reply(&server, "start_trial", id, response).await;
-                    sim.publish_first_step()?;
+                    let mut reaction = sim.state.react(Input::StartTrial(req), Instant::now());
+                    if let Some(response) = reaction.reply.take() {
+                        reply(&server, "start_trial", id, response).await;
+                    }
+                    sim.emit(reaction)?;
                 }
-                other => sim.handle(other)?,
+                Event::Input(input, at) => {
+                    let reaction = sim.state.react(input, at);
+                    sim.emit(reaction)?;
+                }
             }
         }
     });
     drop((wheel_in, twist_in, server));
     served
-}
-
-impl Sim {
-    fn handle(&mut self, event: Event) -> anyhow::Result<()> {
-        match event {
-            Event::Wheels(cmd) => self.on_wheels(cmd)?,
-            Event::CmdVel(t) => {
-                let (left, right) = wheels_from_twist(t.linear.x, t.angular.z);
-                self.latest = WheelSpeeds::new(left, right);
-            }
-            Event::Period(at) => self.on_period(at)?,
-            Event::ResendCheck => self.on_resend_check()?,
-            Event::StartTrial(..) | Event::Shutdown | Event::Lost(_) => {}
-        }
-        Ok(())
-    }
-
-    /// After a start reply: step 0 goes out.
-    fn publish_first_step(&mut self) -> anyhow::Result<()> {
-        if let Some(r) = &mut self.running {
-            self.out.step(r.id, &r.trial, &mut r.live)?;
-            r.sent_at = Instant::now();
-        }
-        Ok(())
-    }
-
-    /// Decodes a start request into a fresh trial (or says why not).
-    fn start(&mut self, req: &StartTrialRequest) -> StartTrialResponse {
-        let refuse = |message: String| {
-            tracing::warn!(%message, "start_trial refused");
-            StartTrialResponse {
-                accepted: false,
-                message,
-                ..StartTrialResponse::default()
-            }
-        };
-        let task = match Task::from_str(&req.task) {
-            Ok(t) => t,
-            Err(e) => return refuse(e.to_string()),
-        };
-        let mode = if req.mode.is_empty() {
-            Ok(self.settings.default_mode)
-        } else {
-            Mode::from_str(&req.mode)
-        };
-        let mode = match mode {
-            Ok(m) => m,
-            Err(e) => return refuse(e),
-        };
-        let reading: ArenaReading = match req.reading.parse() {
-            Ok(r) => r,
-            Err(e) => return refuse(e.to_string()),
-        };
-        let phases = match TrialPhases::from_name(&req.phases) {
-            Ok(p) if p.fits(task) => p,
-            Ok(p) => {
-                return refuse(format!(
-                    "a {task} trial takes whole phases, not `{}`",
-                    p.name()
-                ))
-            }
-            Err(e) => return refuse(e),
-        };
-        if let Some(old) = self.running.take() {
-            tracing::warn!(
-                trial_id = old.id,
-                step = old.trial.observation().step,
-                "trial replaced before it ended"
-            );
-        }
-        let trial = Trial::with_phases(task, req.seed, reading, phases);
-        let live = LiveView::start(task, trial.reading(), req.trial_id);
-        let pose = trial.observation().pose;
-        self.latest = WheelSpeeds::default();
-        self.last_tick = None;
-        self.running = Some(Running {
-            trial,
-            id: req.trial_id,
-            seed: req.seed,
-            mode,
-            sent_at: Instant::now(),
-            resends: 0,
-            live,
-            answered: false,
-            missed: 0,
-        });
-        self.trials += 1;
-        let mut line = serde_json::json!({"trial_start": {"trial_id": req.trial_id, "task": task.as_str(), "seed": req.seed,
-            "mode": format!("{mode:?}").to_lowercase()}});
-        if reading != ArenaReading::spec() {
-            line["trial_start"]["reading"] = reading.to_string().into();
-        }
-        if phases != TrialPhases::Whole {
-            line["trial_start"]["phases"] = phases.name().into();
-        }
-        println!("{line}");
-        StartTrialResponse {
-            accepted: true,
-            message: format!(
-                "trial {} started: {} seed {} {}, reading {reading}",
-                req.trial_id,
-                task.as_str(),
-                req.seed,
-                format!("{mode:?}").to_lowercase(),
-            ),
-            start_x: pose.x,
-            start_y: pose.y,
-            start_theta: pose.heading,
-        }
-    }
-
-    fn on_wheels(&mut self, cmd: WheelCommand) -> anyhow::Result<()> {
-        let Some(r) = &mut self.running else {
-            return Ok(());
-        };
-        let answers_current = cmd.step == r.trial.observation().step;
-        let wheels = WheelSpeeds::new(cmd.left, cmd.right);
-        match r.mode {
-            Mode::Lockstep if answers_current => self.advance(wheels),
-            Mode::Lockstep => {
-                tracing::debug!(
-                    got = cmd.step,
-                    want = r.trial.observation().step,
-                    "wheel_cmd for another step ignored"
-                );
-                Ok(())
-            }
-            Mode::Realtime => {
-                if answers_current && !r.answered {
-                    r.answered = true;
-                    self.latency_us
-                        .push(r.sent_at.elapsed().as_secs_f64() * 1e6);
-                }
-                self.latest = wheels;
-                Ok(())
-            }
-        }
-    }
-
-    fn on_period(&mut self, at: Instant) -> anyhow::Result<()> {
-        let Some(r) = self.running.as_mut().filter(|r| r.mode == Mode::Realtime) else {
-            return Ok(());
-        };
-        self.realtime_steps += 1;
-        if !r.answered {
-            r.missed += 1;
-            self.missed += 1;
-        }
-        if let Some(last) = self.last_tick {
-            self.period_us
-                .push(at.duration_since(last).as_secs_f64() * 1e6);
-        }
-        self.last_tick = Some(at);
-        self.advance(self.latest)
-    }
-
-    fn on_resend_check(&mut self) -> anyhow::Result<()> {
-        let Some(r) = &mut self.running else {
-            return Ok(());
-        };
-        if r.mode == Mode::Lockstep && r.sent_at.elapsed() >= self.settings.resend {
-            tracing::info!(
-                trial_id = r.id,
-                step = r.trial.observation().step,
-                "no wheel_cmd yet: sending the frame again"
-            );
-            self.out.resend_frame(r.id, &r.trial)?;
-            r.sent_at = Instant::now();
-            r.resends += 1;
-            self.resends += 1;
-        }
-        Ok(())
-    }
-
-    /// One robot step with `wheels`, then publish the next step (or the end).
-    fn advance(&mut self, wheels: WheelSpeeds) -> anyhow::Result<()> {
-        let Some(r) = &mut self.running else {
-            return Ok(());
-        };
-        r.trial.step(wheels);
-        self.steps += 1;
-        self.out.step(r.id, &r.trial, &mut r.live)?;
-        r.sent_at = Instant::now();
-        r.answered = false;
-        if r.trial.is_done() {
-            if r.missed > 0 {
-                tracing::warn!(
-                    trial_id = r.id,
-                    missed = r.missed,
-                    steps = r.trial.observation().step,
-                    "realtime trial: steps taken with the previous command (their wheel_cmd was late or lost)"
-                );
-            }
-            let line = trial_end(r);
-            println!("{line}");
-            self.running = None;
-        }
-        Ok(())
-    }
-
-    fn summary(&self) -> serde_json::Value {
-        serde_json::json!({"summary": {
-            "trials": self.trials, "steps": self.steps, "resends": self.resends,
-            "realtime": {
-                "steps": self.realtime_steps, "missed_steps": self.missed,
-                "answer_latency_us": self.latency_us.figures(),
-                "step_period_us": self.period_us.figures(),
-            },
-            "participant_rebuilds": self.rebuilds,
-            "rss_kib": stats::rss_kib(),
-        }})
-    }
-}
-
-fn trial_end(r: &Running) -> serde_json::Value {
-    let s = r.trial.status();
-    let pose = r.trial.observation().pose;
-    serde_json::json!({"trial_end": {
-        "trial_id": r.id, "task": s.task.as_str(), "seed": r.seed, "fitness": s.fitness, "steps": s.step,
-        "reached_r1": s.reached_r1, "reached_goal": s.reached_goal,
-        "steps_phase1": s.steps_phase1, "steps_phase2": s.steps_phase2,
-        "x": pose.x, "y": pose.y, "heading": pose.heading, "resends": r.resends, "missed_steps": r.missed,
-    }})
 }

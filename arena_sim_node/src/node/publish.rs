@@ -1,24 +1,21 @@
-//! Publishing one robot step of a [`Trial`] on the sim's topics. The messages themselves come
-//! from the library's [`snn_arena::messages::sensor_messages`] and its run's
-//! [`LiveView`] (one encoding for the node and the in-process bag recorder); this file only
-//! chooses topics and publishes: on DDS, and with `--foxglove` also to the Foxglove live sink
-//! (`graph_runtime::foxglove`), every message on the same topic, stamped with its sim time.
+//! The sim's publishers, and publishing what the state's reaction says. The messages and
+//! which topics a step goes out on are [`super::state`]'s (the library's
+//! `snn_arena::messages::sensor_messages` and its run's `LiveView`: one encoding for the node
+//! and the in-process bag recorder); this file only holds the endpoints and publishes: on
+//! DDS, and with `--foxglove` also to the Foxglove live sink (`graph_runtime::foxglove`),
+//! every message on the same topic, stamped with its sim time.
 
 use graph_runtime::foxglove::{FoxgloveSink, SinkChannel};
 use graph_runtime::publish_or_drop;
 use graph_runtime::GraphNode;
 use ros2_client::{Message, Publisher};
-use snn_arena::live_view::LiveView;
-use snn_arena::messages::sensor_messages;
-use snn_arena::{Trial, ROBOT_STEP_SECONDS};
 use snn_msgs::{topics, RosMessage, Topic};
 use snn_msgs::{
     Bumper, Clock, Illuminance, MarkerArray, Odometry, Path, Range, SensorFrame, TFMessage,
     TrialStatus,
 };
 
-/// Nanoseconds of sim time per robot step (64 ms).
-pub const STEP_NS: u64 = (ROBOT_STEP_SECONDS * 1e9 + 0.5) as u64;
+use super::state::{Message as Out, Stamped};
 
 /// Which topics a step is published on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -27,7 +24,7 @@ pub enum TopicSet {
     /// trial_status, and the live view: tf, tf_static, arena_markers, path).
     All,
     /// Only sensor_frame, and trial_status at step 0, a phase switch, the end and every
-    /// [`FRAME_STATUS_EVERY`] steps (the lock-step minimum; faster).
+    /// [`super::state::FRAME_STATUS_EVERY`] steps (the lock-step minimum; faster).
     Frame,
 }
 
@@ -87,22 +84,11 @@ pub struct Outputs {
     tf_static: Output<TFMessage>,
     markers: Output<MarkerArray>,
     path: Output<Path>,
-    set: TopicSet,
-    /// Frame set: the phase of the last trial_status sent (see [`Outputs::step`]).
-    status_phase: std::cell::Cell<u8>,
 }
-
-/// Frame set: trial_status goes out at step 0, at a phase switch, at the end, and every this
-/// many steps between (so a subscriber sees progress; the evolver's stall limit is seconds).
-pub const FRAME_STATUS_EVERY: u64 = 64;
 
 impl Outputs {
     /// Creates every publisher on `node`, and a channel of `fox` for each.
-    pub fn new(
-        node: &mut GraphNode,
-        set: TopicSet,
-        fox: Option<&FoxgloveSink>,
-    ) -> anyhow::Result<Outputs> {
+    pub fn new(node: &mut GraphNode, fox: Option<&FoxgloveSink>) -> anyhow::Result<Outputs> {
         let ps = [
             Output::new(node, &topics::PS0, fox)?,
             Output::new(node, &topics::PS2, fox)?,
@@ -125,13 +111,11 @@ impl Outputs {
             tf_static: Output::new(node, &topics::TF_STATIC, fox)?,
             markers: Output::new(node, &topics::ARENA_MARKERS, fox)?,
             path: Output::new(node, &topics::PATH, fox)?,
-            set,
-            status_phase: std::cell::Cell::new(0),
         })
     }
 
     /// Replaces every DDS publisher with one on `node` (a new participant, after the old one
-    /// stopped); the Foxglove channels and the frame set's status phase stay.
+    /// stopped); the Foxglove channels stay.
     pub fn renew(&mut self, node: &mut GraphNode) -> anyhow::Result<()> {
         for (output, topic) in self
             .ps
@@ -159,58 +143,21 @@ impl Outputs {
         Ok(())
     }
 
-    /// Publishes the current step of `trial`: its sensors (unless the trial is over), pose,
-    /// clock, the run's live view (`live`, fed every step; with every topic only) and status
-    /// (the status last, so a subscriber that sees `done` has seen the rest).
-    pub fn step(&self, trial_id: u32, trial: &Trial, live: &mut LiveView) -> anyhow::Result<()> {
-        let obs = trial.observation();
-        let status = trial.status();
-        let stamp = obs.step * STEP_NS;
-        let m = sensor_messages(obs, &status, trial_id, stamp);
-        if self.set == TopicSet::All {
-            self.clock.send(m.clock, stamp)?;
-            self.odom.send(m.odom, stamp)?;
-            let view = live.observe(obs, &status, stamp);
-            self.tf.send(view.tf, stamp)?;
-            if let Some(mounts) = view.tf_static {
-                self.tf_static.send(mounts, stamp)?;
-            }
-            if let Some(markers) = view.markers {
-                self.markers.send(markers, stamp)?;
-            }
-            if let Some(path) = view.path {
-                self.path.send(path, stamp)?;
-            }
+    /// Publishes one message of a reaction on its topic.
+    pub fn send(&self, stamped: Stamped) -> anyhow::Result<()> {
+        let t = stamped.stamp_ns;
+        match stamped.message {
+            Out::Range(k, m) => self.ps[k].send(m, t),
+            Out::Illuminance(k, m) => self.ls[k].send(m, t),
+            Out::Bumper(m) => self.bumper.send(m, t),
+            Out::Frame(m) => self.frame.send(m, t),
+            Out::Odom(m) => self.odom.send(m, t),
+            Out::Clock(m) => self.clock.send(m, t),
+            Out::Status(m) => self.status.send(m, t),
+            Out::Tf(m) => self.tf.send(m, t),
+            Out::TfStatic(m) => self.tf_static.send(m, t),
+            Out::Markers(m) => self.markers.send(m, t),
+            Out::Path(m) => self.path.send(m, t),
         }
-        if !trial.is_done() {
-            if self.set == TopicSet::All {
-                for (k, (range, lux)) in m.ps.into_iter().zip(m.ls).enumerate() {
-                    self.ps[k].send(range, stamp)?;
-                    self.ls[k].send(lux, stamp)?;
-                }
-                self.bumper.send(m.bumper, stamp)?;
-            }
-            self.frame.send(m.sensor_frame, stamp)?;
-        }
-        // With every topic, a status per step (INTERFACES.md). With the frame set only what a
-        // client needs: the first phase-2 status (its step = steps in phase 1), the final one,
-        // and a heartbeat: one DDS write fewer per step.
-        let wanted = self.set == TopicSet::All
-            || obs.step == 0
-            || obs.phase != self.status_phase.get()
-            || trial.is_done()
-            || obs.step.is_multiple_of(FRAME_STATUS_EVERY);
-        if wanted {
-            self.status_phase.set(obs.phase);
-            self.status.send(m.trial_status, stamp)?;
-        }
-        Ok(())
-    }
-
-    /// Re-sends the sensor frame of the current step (lock-step, answer overdue).
-    pub fn resend_frame(&self, trial_id: u32, trial: &Trial) -> anyhow::Result<()> {
-        let obs = trial.observation();
-        let m = sensor_messages(obs, &trial.status(), trial_id, obs.step * STEP_NS);
-        self.frame.send(m.sensor_frame, obs.step * STEP_NS)
     }
 }
