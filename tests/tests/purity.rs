@@ -96,33 +96,32 @@ fn workspace_root() -> PathBuf {
         .to_path_buf()
 }
 
-/// `cargo tree -e normal` of a package, with extra arguments (`--no-default-features`): the
-/// crates it really links, one per line (`name vX.Y.Z …`).
-fn cargo_tree(package: &str, extra: &[&str]) -> String {
+/// The standard output of `cargo <command> --manifest-path <workspace> --offline --locked
+/// <args>`, which must succeed.
+fn cargo(command: &str, args: &[&str]) -> String {
     let manifest = workspace_root().join("Cargo.toml");
     let out = Command::new(env!("CARGO"))
-        .arg("tree")
+        .arg(command)
         .arg("--manifest-path")
         .arg(&manifest)
-        .args([
-            "--offline",
-            "--locked",
-            "-e",
-            "normal",
-            "--prefix",
-            "none",
-            "-p",
-            package,
-        ])
-        .args(extra)
+        .args(["--offline", "--locked"])
+        .args(args)
         .output()
-        .expect("run cargo tree");
+        .unwrap_or_else(|e| panic!("run cargo {command}: {e}"));
     assert!(
         out.status.success(),
-        "cargo tree -p {package}: {}",
+        "cargo {command} {args:?}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
     String::from_utf8(out.stdout).expect("utf-8")
+}
+
+/// `cargo tree -e normal` of a package, with extra arguments (`--no-default-features`): the
+/// crates it really links, one per line (`name vX.Y.Z …`).
+fn cargo_tree(package: &str, extra: &[&str]) -> String {
+    let mut args = vec!["-e", "normal", "--prefix", "none", "-p", package];
+    args.extend_from_slice(extra);
+    cargo("tree", &args)
 }
 
 /// The forbidden crates `tree` links: every line that names one of `forbidden`.
@@ -201,26 +200,8 @@ fn rust_files(dir: &Path, into: &mut Vec<PathBuf>) {
 /// The kinds of the targets of `package` beside its tests, benches and examples
 /// (`cargo metadata`, offline): `["lib"]` for a pure library.
 fn target_kinds(package: &str) -> Vec<String> {
-    let manifest = workspace_root().join("Cargo.toml");
-    let out = Command::new(env!("CARGO"))
-        .arg("metadata")
-        .arg("--manifest-path")
-        .arg(&manifest)
-        .args([
-            "--offline",
-            "--locked",
-            "--no-deps",
-            "--format-version",
-            "1",
-        ])
-        .output()
-        .expect("run cargo metadata");
-    assert!(
-        out.status.success(),
-        "cargo metadata: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let metadata: serde_json::Value = serde_json::from_slice(&out.stdout).expect("metadata JSON");
+    let out = cargo("metadata", &["--no-deps", "--format-version", "1"]);
+    let metadata: serde_json::Value = serde_json::from_str(&out).expect("metadata JSON");
     let packages = metadata["packages"].as_array().expect("packages");
     let found = packages
         .iter()
