@@ -34,7 +34,7 @@ fn genomes() -> Vec<Genome> {
             let path = std::path::PathBuf::from(path);
             let text = std::fs::read_to_string(&path)
                 .unwrap_or_else(|e| panic!("SNN_BENCH_GENOME {}: {e}", path.display()));
-            let genome = Genome::from_json(&text)
+            let genome = Genome::from_json(&text, SiteRule::NoIo)
                 .unwrap_or_else(|e| panic!("SNN_BENCH_GENOME {}: {e}", path.display()));
             vec![genome]
         }

@@ -119,7 +119,7 @@ fn new_weight(synapse: SynapseType, rng: &mut impl Rng) -> f64 {
 /// use snn_network::genome::{SiteRule, SynapseType};
 /// let g = random_genome(SynapseType::Constant, SiteRule::NoIo, &mut experiment_rng(1));
 /// assert_eq!(g.hidden_count(), 9);
-/// assert!(g.validate().is_ok());
+/// assert!(g.validate(SiteRule::NoIo).is_ok());
 /// ```
 pub fn random_genome(synapse: SynapseType, sites_rule: SiteRule, rng: &mut impl Rng) -> Genome {
     let mut rate = || rng.random::<f64>() * INITIAL_RATE_MAX;

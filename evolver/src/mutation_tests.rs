@@ -49,7 +49,7 @@ fn random_genomes_follow_the_creation_probabilities() {
         let g = random_genome(SynapseType::Constant, SiteRule::NoIo, &mut rng);
         assert_eq!(g.hidden_count(), 9);
         assert_eq!(site_count(9, SiteRule::NoIo), 144);
-        g.validate().unwrap();
+        g.validate(SiteRule::NoIo).unwrap();
         occupied += g.connections.len();
         excitatory += g.hidden.iter().filter(|h| h.excitatory).count();
         for r in [g.rates.mu, g.rates.tau, g.rates.omega, g.rates.psi] {
@@ -121,7 +121,7 @@ fn removing_a_neuron_renumbers_positions() {
             (Hidden(1), Output(1))
         ]
     );
-    g.validate().unwrap();
+    g.validate(SiteRule::NoIo).unwrap();
 }
 
 /// §8 step 3: inserting at position 0 shifts h0, h1 to h1, h2; every other new
@@ -138,7 +138,7 @@ fn adding_a_neuron_renumbers_positions() {
         );
         add_neuron(&mut g, 0, &mut rng);
         assert_eq!(g.hidden_count(), 3);
-        g.validate().unwrap();
+        g.validate(SiteRule::NoIo).unwrap();
         let p = pairs(&g);
         assert!(p.contains(&(Hidden(1), Hidden(2))));
         assert!(p.contains(&(Hidden(2), Output(1))));
@@ -209,7 +209,7 @@ proptest! {
         let mut g = random_genome(synapse, sites, &mut rng);
         for _ in 0..steps {
             mutate(&mut g, rule, sites, &mut rng);
-            prop_assert!(g.validate_under(sites).is_ok(), "{:?}", g.validate_under(sites));
+            prop_assert!(g.validate(sites).is_ok(), "{:?}", g.validate(sites));
             prop_assert!(g.hidden_count() >= 1);
             let h = g.hidden_count();
             let idx: Vec<usize> = g.connections.iter().map(|c| site_index(c.from, c.to, h, sites).unwrap()).collect();
@@ -328,14 +328,16 @@ fn io_sites_are_drawn_after_model_sites() {
         for synapse in SynapseType::ALL {
             let no_io = random_genome(synapse, SiteRule::NoIo, &mut experiment_rng(seed));
             let io = random_genome(synapse, SiteRule::Io, &mut experiment_rng(seed));
-            io.validate_under(SiteRule::Io).unwrap();
+            io.validate(SiteRule::Io).unwrap();
             io_total += io_sites(&io).len();
             let mut rest = io.clone();
             rest.connections
                 .retain(|c| !matches!((c.from, c.to), (Input(_), Output(_))));
             assert_eq!(rest, no_io, "seed {seed} {synapse}");
             if !io_sites(&io).is_empty() {
-                assert!(no_io.validate().is_ok() && io.validate().is_err());
+                assert!(
+                    no_io.validate(SiteRule::NoIo).is_ok() && io.validate(SiteRule::NoIo).is_err()
+                );
             }
             // One mutation from the same generator state.
             let (mut a, mut b) = (no_io.clone(), rest.clone());
@@ -372,7 +374,7 @@ fn io_mutation_adds_and_removes_input_to_output_connections() {
         ],
         rates,
     );
-    start.validate_under(SiteRule::Io).unwrap();
+    start.validate(SiteRule::Io).unwrap();
     let (mut removed, mut added) = (false, false);
     for seed in 0..40 {
         let mut g = start.clone();
@@ -382,7 +384,7 @@ fn io_mutation_adds_and_removes_input_to_output_connections() {
             SiteRule::Io,
             &mut experiment_rng(seed),
         );
-        g.validate_under(SiteRule::Io).unwrap();
+        g.validate(SiteRule::Io).unwrap();
         let io = io_sites(&g);
         removed |= !io.contains(&(Input(0), Output(0)));
         added |= io.iter().any(|&p| p != (Input(0), Output(0)));

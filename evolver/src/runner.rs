@@ -59,7 +59,7 @@ impl<'r> InProcessRuns<'r> {
     ) -> Result<InProcessRuns<'r>, EvolverError> {
         let sites = plan.reading.network.sites;
         genome
-            .validate_under(sites)
+            .validate(sites)
             .map_err(|source| EvolverError::Genome {
                 individual: plan.individual,
                 source,

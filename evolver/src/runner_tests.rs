@@ -124,6 +124,7 @@ fn silent_genome() -> Genome {
     Genome::from_json(
         r#"{"version":1,"synapse":"constant","hidden":[{"excitatory":true}],
         "connections":[],"rates":{"mu":0,"tau":0,"omega":0,"psi":0}}"#,
+        SiteRule::NoIo,
     )
     .unwrap()
 }

@@ -125,7 +125,7 @@ fn evaluate_on(
     reading: &Reading,
 ) -> Result<Evaluation, EvolverError> {
     genome
-        .validate_under(reading.network.sites)
+        .validate(reading.network.sites)
         .map_err(|source| EvolverError::Genome { individual, source })?;
     let plan = Plan::new(task, seed, individual).under(reading);
     evaluate(&plan, &mut WorkerRuns::new(worker, genome, reading))

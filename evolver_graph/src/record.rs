@@ -146,7 +146,7 @@ impl Worker {
         };
         let individual = plan.individual;
         genome
-            .validate_under(plan.reading.network.sites)
+            .validate(plan.reading.network.sites)
             .map_err(|source| failed(EvolverError::Genome { individual, source }))?;
         let backend = |message: String| EvolverError::Backend {
             backend: BACKEND,

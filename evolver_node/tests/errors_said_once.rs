@@ -9,6 +9,7 @@ use evolver::error::Chain;
 use evolver::EvolverError;
 use evolver_record::replay::{RecordedTrial, ReplayError};
 use snn_network::genome::Genome;
+use snn_network::genome::SiteRule;
 
 /// Each link's message must not contain the next one's; returns the chain as printed.
 fn said_once(e: &(dyn Error + 'static)) -> String {
@@ -52,7 +53,7 @@ fn every_error_type_of_the_cli_says_each_cause_once() {
     let cdr = snn_msgs::cdr::from_cdr::<snn_msgs::TrialStatus>(&[0, 1, 0, 0, 7]).unwrap_err();
     assert!(said_once(&cdr).contains("TrialStatus"));
 
-    let genome = Genome::from_json("{").unwrap_err();
+    let genome = Genome::from_json("{", SiteRule::NoIo).unwrap_err();
     let e = EvolverError::Genome {
         individual: 3,
         source: genome,

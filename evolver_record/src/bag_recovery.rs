@@ -152,7 +152,7 @@ mod tests {
     #[test]
     fn rebuilt_runs_match_what_the_recorder_wrote_for_finished_runs() {
         let text = include_str!("../../bags/tmaze_unipolar_genome.json");
-        let genome = Genome::from_json(text).unwrap();
+        let genome = Genome::from_json(text, snn_network::genome::SiteRule::NoIo).unwrap();
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path().join("whole");
         let info = TrialInfo {

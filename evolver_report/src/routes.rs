@@ -217,8 +217,11 @@ mod tests {
 
     #[test]
     fn routes_follow_the_phase_2_poses_of_a_real_evaluation() {
-        let genome = Genome::from_json(include_str!("../../bags/tmaze_unipolar_genome.json"))
-            .expect("shipped genome");
+        let genome = Genome::from_json(
+            include_str!("../../bags/tmaze_unipolar_genome.json"),
+            snn_network::genome::SiteRule::NoIo,
+        )
+        .expect("shipped genome");
         let mut vec = VecRecorder::default();
         let evaluation = evaluate_in_process(&genome, &Plan::new(Task::TMaze, 1, 0), &mut vec)
             .expect("evaluation");

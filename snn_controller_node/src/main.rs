@@ -44,7 +44,7 @@ fn parse_args() -> anyhow::Result<(Cli, RosArgs, Parameters)> {
 fn run_simulate(args: &SimulateArgs) -> anyhow::Result<()> {
     let genome_text = std::fs::read_to_string(&args.genome)
         .with_context(|| format!("reading genome {}", args.genome.display()))?;
-    let genome = Genome::from_json_under(&genome_text, args.reading.sites)
+    let genome = Genome::from_json(&genome_text, args.reading.sites)
         .with_context(|| format!("genome {}", args.genome.display()))?;
     let inputs_text = std::fs::read_to_string(&args.inputs)
         .with_context(|| format!("reading inputs {}", args.inputs.display()))?;

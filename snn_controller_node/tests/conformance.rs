@@ -11,6 +11,7 @@ use std::process::Command;
 mod reference;
 
 use snn_network::genome::Genome;
+use snn_network::genome::SiteRule;
 use snn_network::reading::NetworkReading;
 use snn_network::simulate::{format_reports, parse_inputs, simulate, OUTPUT_HEADER};
 
@@ -62,7 +63,7 @@ fn assert_same_table(case: &Path, got: &str, expected: &str) {
 #[test]
 fn vectors_match_as_library_calls() {
     for case in vectors() {
-        let genome = Genome::from_json(&file(&case, ".genome.json")).unwrap();
+        let genome = Genome::from_json(&file(&case, ".genome.json"), SiteRule::NoIo).unwrap();
         let inputs = parse_inputs(&file(&case, ".inputs.csv")).unwrap();
         let reports = simulate(&genome, NetworkReading::spec(), &inputs).unwrap();
         assert_same_table(
@@ -110,7 +111,7 @@ fn simulate_under_network_readings_is_the_reference() {
         let reading: NetworkReading = text.parse().unwrap();
         let mut changed = false;
         for case in vectors() {
-            let genome = Genome::from_json(&file(&case, ".genome.json")).unwrap();
+            let genome = Genome::from_json(&file(&case, ".genome.json"), SiteRule::NoIo).unwrap();
             let inputs = parse_inputs(&file(&case, ".inputs.csv")).unwrap();
             let mut slow = reference::Reference::with_reading(&genome, reading);
             let want = format_reports(

@@ -25,6 +25,7 @@ use snn_arena::{ArenaReading, Task};
 use snn_msgs::{topics, SensorFrame, SetGenomeRequest, StartTrialRequest};
 use snn_network::controller::Controller;
 use snn_network::genome::Genome;
+use snn_network::genome::SiteRule;
 
 const NS: &str = "/w0";
 /// A service call's limit, copies sent again included (graph_runtime::service::Resend): a
@@ -62,7 +63,7 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
     let intruder_set_genome = intruder.client_of(&topics::SET_GENOME).unwrap();
 
     let old = vector("1-unipolar.genome.json");
-    let genome = Genome::from_json(&old).unwrap();
+    let genome = Genome::from_json(&old, SiteRule::NoIo).unwrap();
     let request = |json: &str, synapse: &str| SetGenomeRequest {
         genome_json: json.to_owned(),
         synapse_type: synapse.to_owned(),

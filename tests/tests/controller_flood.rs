@@ -25,6 +25,7 @@ use snn_msgs::{cdr, topics, RosMessage, RosService, SensorFrame, SetGenome, SetG
 use snn_network::action::LowLow;
 use snn_network::controller::Controller;
 use snn_network::genome::Genome;
+use snn_network::genome::SiteRule;
 
 const NS: &str = "/w0";
 const ANSWER: Duration = Duration::from_secs(5);
@@ -166,7 +167,7 @@ fn a_flood_of_malformed_and_oversized_input_leaves_good_frames_answered() {
         env!("CARGO_MANIFEST_DIR")
     ))
     .unwrap();
-    let genome = Genome::from_json(&json).unwrap();
+    let genome = Genome::from_json(&json, SiteRule::NoIo).unwrap();
     let good_request = SetGenomeRequest {
         genome_json: json.clone(),
         synapse_type: "unipolar".into(),

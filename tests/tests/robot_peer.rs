@@ -20,6 +20,7 @@ use snn_msgs::{topics, SetGenomeRequest};
 use snn_network::action::LowLow;
 use snn_network::controller::Controller;
 use snn_network::genome::Genome;
+use snn_network::genome::SiteRule;
 use snn_network::messages::{controller_messages, inputs_from_standard};
 
 const NS: &str = "/w0";
@@ -85,7 +86,7 @@ fn a_python_robot_gets_the_commands_the_genome_computes_in_process() {
         root.join("snn_controller_node/network/tests/vectors/1-unipolar.genome.json"),
     )
     .unwrap();
-    let genome = Genome::from_json(&text).unwrap();
+    let genome = Genome::from_json(&text, SiteRule::NoIo).unwrap();
     let opts = GraphOptions::new("robot_peer_test")
         .with_domain_id(Some(domains::ROBOT_PEER))
         .with_namespace(NS);

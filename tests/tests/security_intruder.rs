@@ -43,6 +43,7 @@ use snn_msgs::{
 use snn_network::action::LowLow;
 use snn_network::controller::Controller;
 use snn_network::genome::Genome;
+use snn_network::genome::SiteRule;
 
 const NS: &str = "/w0";
 const CALL: Duration = Duration::from_secs(20);
@@ -291,7 +292,7 @@ fn an_unsecured_participant_is_never_acted_on() {
     let end = line_with(&sim, "trial_end", Duration::from_secs(120), "trial_end").unwrap();
     stop.store(true, Ordering::Relaxed);
     forger.join().unwrap();
-    let genome = Genome::from_json(&genome_a).unwrap();
+    let genome = Genome::from_json(&genome_a, SiteRule::NoIo).unwrap();
     assert_eq!(
         from_line(&end),
         in_process(&genome, seed),
@@ -482,7 +483,7 @@ fn the_python_cyclone_peer_without_credentials_is_never_acted_on() {
             "the controller answered the peer's frame: {cmd:?}"
         );
     }
-    let genome = Genome::from_json(&genome_a).unwrap();
+    let genome = Genome::from_json(&genome_a, SiteRule::NoIo).unwrap();
     assert_eq!(
         from_line(&end),
         in_process(&genome, seed),

@@ -12,6 +12,7 @@ use evolver::evaluation::Plan;
 use evolver::ga::initial_genomes;
 use evolver::run_folder::{RunFolder, RunSummary};
 use snn_arena::Task;
+use snn_network::genome::SiteRule;
 use snn_network::genome::{Genome, SynapseType};
 
 /// One genome to evaluate, with what its evaluation needs.
@@ -69,7 +70,7 @@ fn summary(run: &RunFolder) -> RunSummary {
 fn best_genome(run: &RunFolder) -> Genome {
     let path = run.best_genome();
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    Genome::from_json(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+    Genome::from_json(&text, SiteRule::NoIo).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// The six cells (phototaxis then T-maze; unipolar, bipolar, constant) with `choice`'s

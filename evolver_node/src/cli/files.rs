@@ -22,8 +22,7 @@ pub fn load_genome(path: &Path, sites: SiteRule) -> anyhow::Result<Genome> {
     }
     let text = fs::read_to_string(path)
         .with_context(|| format!("cannot read genome file {}", path.display()))?;
-    Genome::from_json_under(&text, sites)
-        .with_context(|| format!("invalid genome in {}", path.display()))
+    Genome::from_json(&text, sites).with_context(|| format!("invalid genome in {}", path.display()))
 }
 
 /// Makes sure `dir` exists and is empty, unless `force` allows writing into a non-empty one.

@@ -130,7 +130,11 @@ fn bag_holds_every_step_record_and_is_self_contained() {
     let att = reader.attachments().unwrap();
     let genome_att = att.iter().find(|a| a.name == GENOME_ATTACHMENT).unwrap();
     assert_eq!(
-        Genome::from_json(std::str::from_utf8(&genome_att.data).unwrap()).unwrap(),
+        Genome::from_json(
+            std::str::from_utf8(&genome_att.data).unwrap(),
+            SiteRule::NoIo
+        )
+        .unwrap(),
         g
     );
 }

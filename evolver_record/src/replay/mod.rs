@@ -102,7 +102,7 @@ impl RecordedTrial {
                 key: GENOME_ATTACHMENT.into(),
                 reason: "missing".into(),
             })?;
-        let genome = Genome::from_json_under(
+        let genome = Genome::from_json(
             &String::from_utf8_lossy(&genome_text.data),
             reading.network.sites,
         )?;

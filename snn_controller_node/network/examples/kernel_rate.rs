@@ -23,6 +23,7 @@ use std::time::Instant;
 
 use reference::Reference;
 use snn_network::genome::Genome;
+use snn_network::genome::SiteRule;
 use snn_network::network::{Network, StepReport};
 use snn_network::simulate::parse_inputs;
 
@@ -105,7 +106,8 @@ fn parse_args() -> Result<Args, String> {
 fn main() -> Result<(), String> {
     let args = parse_args()?;
     let read = |p: &str| std::fs::read_to_string(p).map_err(|e| format!("{p}: {e}"));
-    let genome = Genome::from_json(&read(&args.genome)?).map_err(|e| e.to_string())?;
+    let genome =
+        Genome::from_json(&read(&args.genome)?, SiteRule::NoIo).map_err(|e| e.to_string())?;
     let rows = parse_inputs(&read(&args.inputs)?).map_err(|e| e.to_string())?;
     if rows.is_empty() {
         return Err("the inputs table has no rows".into());

@@ -17,7 +17,7 @@
 //! use snn_network::genome::Genome;
 //! let genome = Genome::from_json(r#"{"version":1,"synapse":"unipolar","hidden":[{"excitatory":true}],
 //!     "connections":[{"from":"i0","to":"h0","weight":1.0},{"from":"h0","to":"o0","weight":1.0}],
-//!     "rates":{"mu":0,"tau":0,"omega":0,"psi":0}}"#).unwrap();
+//!     "rates":{"mu":0,"tau":0,"omega":0,"psi":0}}"#, snn_network::genome::SiteRule::NoIo).unwrap();
 //! let mut c = Controller::new(&genome, LowLow::Forward);
 //! let step = c.step(&[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
 //! assert_eq!(step.report.action.as_str(), "left");
@@ -58,13 +58,13 @@ impl Controller {
     }
 
     /// Like [`Controller::new`], but refuses a genome that is not valid under the
-    /// reading's sites ([`Genome::validate_under`]).
+    /// reading's sites ([`Genome::validate`]).
     pub fn try_new(
         genome: &Genome,
         reading: impl Into<ControllerReading>,
     ) -> Result<Controller, GenomeError> {
         let reading = reading.into();
-        genome.validate_under(reading.network.sites)?;
+        genome.validate(reading.network.sites)?;
         Ok(Controller::new(genome, reading))
     }
 
@@ -125,6 +125,7 @@ mod tests {
             r#"{"version":1,"synapse":"unipolar","hidden":[{"excitatory":true}],
             "connections":[{"from":"i0","to":"h0","weight":0.5},{"from":"h0","to":"o0","weight":0.5}],
             "rates":{"mu":0,"tau":0,"omega":0,"psi":0}}"#,
+            crate::genome::SiteRule::NoIo,
         )
         .unwrap()
     }

@@ -18,7 +18,7 @@
 //!   synapse is like any other: its spike arrives one step later (d = 1, as input→hidden
 //!   and hidden→output), its weight adds into the output's sum in the sender's place
 //!   (inputs before hidden neurons), and it is plastic under the network's type. It also
-//!   decides which genomes are valid ([`crate::genome::Genome::validate_under`]).
+//!   decides which genomes are valid ([`crate::genome::Genome::validate`]).
 //!
 //! The text form is the grammar of [`snn_msgs::reading`]; it travels to the controller node
 //! in `SetGenome.reading` (`""` or `spec` = MODEL.md).

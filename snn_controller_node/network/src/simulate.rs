@@ -101,7 +101,7 @@ pub fn simulate(
     reading: NetworkReading,
     inputs: &[[f64; 6]],
 ) -> Result<Vec<StepReport>, GenomeError> {
-    genome.validate_under(reading.sites)?;
+    genome.validate(reading.sites)?;
     let mut net = Network::with_reading(genome, reading);
     Ok(inputs.iter().map(|row| net.robot_step(row)).collect())
 }

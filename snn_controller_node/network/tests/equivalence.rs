@@ -57,7 +57,7 @@ fn random_genome_under(
         connections,
         rates,
     };
-    g.validate_under(rule).expect("random genome is valid");
+    g.validate(rule).expect("random genome is valid");
     g
 }
 
@@ -392,7 +392,7 @@ fn input_to_output_synapses_step_as_the_reference() {
             r#"{{"version":1,"synapse":"{synapse}","hidden":[{{"excitatory":true}},{{"excitatory":false}}],
             "connections":{connections},"rates":{{"mu":0,"tau":0,"omega":0,"psi":0}}}}"#
         );
-        let g = Genome::from_json_under(&text, SiteRule::Io).unwrap();
+        let g = Genome::from_json(&text, SiteRule::Io).unwrap();
         for reading in [io, io_mean] {
             check_same_under(&g, reading, &rows)
                 .unwrap_or_else(|e| panic!("{synapse} {reading}: {e}"));

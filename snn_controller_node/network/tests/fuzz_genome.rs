@@ -18,6 +18,7 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, FileFailurePersistence, TestRunner};
+use snn_network::genome::SiteRule;
 use snn_network::genome::{Genome, MAX_GENOME_JSON_BYTES};
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 
@@ -30,7 +31,7 @@ static MAX_ALLOC: AtomicU64 = AtomicU64::new(0);
 
 fn check(text: &str) {
     let region = Region::new(GLOBAL);
-    let parsed = Genome::from_json(text);
+    let parsed = Genome::from_json(text, SiteRule::NoIo);
     let allocated = region.change().bytes_allocated;
     let limit = 64 * text.len() + (4 << 20);
     assert!(
@@ -42,14 +43,15 @@ fn check(text: &str) {
     match parsed {
         Ok(g) => {
             ACCEPTED.fetch_add(1, Ordering::Relaxed);
-            g.validate().expect("an accepted genome is valid");
+            g.validate(SiteRule::NoIo)
+                .expect("an accepted genome is valid");
             // Its canonical JSON (connections in canonical order, whatever order the input
             // had) loads, and writes the same text again: a fixed point. Comparing the
             // genomes themselves would also compare the input's connection order, which
             // `to_json` does not keep (the fuzzer found one: a deletion that left a
             // hidden -> hidden connection out of canonical order).
             let json = g.to_json();
-            let again = Genome::from_json(&json).expect("its own JSON loads");
+            let again = Genome::from_json(&json, SiteRule::NoIo).expect("its own JSON loads");
             assert_eq!(again.to_json(), json, "round trip");
         }
         Err(_) => {
@@ -194,7 +196,7 @@ fn fuzz_genome_json() {
     // Over the size limit: refused before parsing, having allocated nearly nothing.
     let big = format!("{{\"pad\":\"{}\"}}", " ".repeat(MAX_GENOME_JSON_BYTES));
     let region = Region::new(GLOBAL);
-    assert!(Genome::from_json(&big).is_err());
+    assert!(Genome::from_json(&big, SiteRule::NoIo).is_err());
     assert!(region.change().bytes_allocated < 4096);
 
     let cases = runner().config().cases;

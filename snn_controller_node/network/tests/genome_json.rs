@@ -15,7 +15,7 @@ const VALID: &str = r#"{"version":1,"synapse":"unipolar",
  "rates":{"mu":0.1,"tau":0.2,"omega":0.3,"psi":0.4}}"#;
 
 fn err(text: &str) -> GenomeError {
-    Genome::from_json(text).expect_err("must be refused")
+    Genome::from_json(text, SiteRule::NoIo).expect_err("must be refused")
 }
 
 /// Replaces exactly one occurrence, so each test changes the one thing it means to.
@@ -26,7 +26,7 @@ fn with(from: &str, to: &str) -> String {
 
 #[test]
 fn valid_genome_loads() {
-    let g = Genome::from_json(VALID).unwrap();
+    let g = Genome::from_json(VALID, SiteRule::NoIo).unwrap();
     assert_eq!(g.synapse, SynapseType::Unipolar);
     assert_eq!(
         g.hidden,
@@ -242,10 +242,10 @@ fn section1_input_to_output_only_under_sites_io() {
         "{e}"
     );
     assert!(e.to_string().contains("sites=io adds them"), "{e}");
-    let g = Genome::from_json_under(&text, SiteRule::Io).unwrap();
-    assert!(g.validate().is_err());
-    g.validate_under(SiteRule::Io).unwrap();
-    let back = Genome::from_json_under(&g.to_json(), SiteRule::Io).unwrap();
+    let g = Genome::from_json(&text, SiteRule::Io).unwrap();
+    assert!(g.validate(SiteRule::NoIo).is_err());
+    g.validate(SiteRule::Io).unwrap();
+    let back = Genome::from_json(&g.to_json(), SiteRule::Io).unwrap();
     let pairs: Vec<String> = back
         .connections
         .iter()
@@ -255,7 +255,7 @@ fn section1_input_to_output_only_under_sites_io() {
     assert!((back.connectivity_percent(SiteRule::Io) - 4.0 / 42.0 * 100.0).abs() < 1e-12);
     let twice = text.replace(r#""from":"i0","to":"h0""#, r#""from":"i3","to":"o0""#);
     assert!(matches!(
-        Genome::from_json_under(&twice, SiteRule::Io),
+        Genome::from_json(&twice, SiteRule::Io),
         Err(GenomeError::DuplicateSite { .. })
     ));
 }
@@ -314,15 +314,15 @@ fn weights_and_rates_outside_unit_interval() {
 
 #[test]
 fn non_finite_values_refused_by_validate() {
-    let mut g = Genome::from_json(VALID).unwrap();
+    let mut g = Genome::from_json(VALID, SiteRule::NoIo).unwrap();
     g.connections[2].weight = f64::NAN;
     assert!(
-        matches!(g.validate(), Err(GenomeError::OutOfRange { ref field, .. }) if field == "connections[2].weight")
+        matches!(g.validate(SiteRule::NoIo), Err(GenomeError::OutOfRange { ref field, .. }) if field == "connections[2].weight")
     );
-    let mut g = Genome::from_json(VALID).unwrap();
+    let mut g = Genome::from_json(VALID, SiteRule::NoIo).unwrap();
     g.rates.psi = f64::INFINITY;
     assert!(
-        matches!(g.validate(), Err(GenomeError::OutOfRange { ref field, .. }) if field == "rates.psi")
+        matches!(g.validate(SiteRule::NoIo), Err(GenomeError::OutOfRange { ref field, .. }) if field == "rates.psi")
     );
 }
 
@@ -348,16 +348,21 @@ fn hidden_count_limits() {
     );
     let exactly = vec![r#"{"excitatory":true}"#; MAX_HIDDEN].join(",");
     let text = none.replace(r#""hidden":[]"#, &format!(r#""hidden":[{exactly}]"#));
-    assert_eq!(Genome::from_json(&text).unwrap().hidden_count(), MAX_HIDDEN);
+    assert_eq!(
+        Genome::from_json(&text, SiteRule::NoIo)
+            .unwrap()
+            .hidden_count(),
+        MAX_HIDDEN
+    );
 }
 
 #[test]
 fn to_json_round_trips_exactly_in_canonical_order() {
-    let mut g = Genome::from_json(VALID).unwrap();
+    let mut g = Genome::from_json(VALID, SiteRule::NoIo).unwrap();
     g.connections[0].weight = 0.1 + 0.2; // 0.30000000000000004
     g.rates.mu = 1.0 / 3.0;
     let text = g.to_json();
-    let back = Genome::from_json(&text).unwrap();
+    let back = Genome::from_json(&text, SiteRule::NoIo).unwrap();
     assert_eq!(
         back.connections[0].weight.to_bits(),
         (0.1f64 + 0.2).to_bits()
@@ -396,10 +401,14 @@ fn spec_vectors_load() {
         let path = entry.unwrap().path();
         if path.to_string_lossy().ends_with(".genome.json") {
             let text = std::fs::read_to_string(&path).unwrap();
-            let g = Genome::from_json(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            let g = Genome::from_json(&text, SiteRule::NoIo)
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             let mut sorted = g.clone();
             sorted.sort_connections();
-            assert_eq!(Genome::from_json(&g.to_json()).unwrap(), sorted);
+            assert_eq!(
+                Genome::from_json(&g.to_json(), SiteRule::NoIo).unwrap(),
+                sorted
+            );
             loaded += 1;
         }
     }

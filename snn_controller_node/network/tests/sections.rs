@@ -2,7 +2,7 @@
 //! no input: m = 0.3, 0.585, 0.85575 → spikes at steps 2, 5, 8, … (a = 0.3, b = 0.05).
 
 use snn_network::action::Action;
-use snn_network::genome::{Genome, NodeRef, NodeRef::*};
+use snn_network::genome::{Genome, NodeRef, NodeRef::*, SiteRule};
 use snn_network::network::Network;
 
 /// A genome of `synapse` type; `hidden` is a string of 'e'/'i'; connections as
@@ -16,12 +16,15 @@ fn genome(synapse: &str, hidden: &str, connections: &[(&str, &str, f64)]) -> Gen
         .iter()
         .map(|(f, t, w)| format!(r#"{{"from":"{f}","to":"{t}","weight":{w}}}"#))
         .collect();
-    Genome::from_json(&format!(
-        r#"{{"version":1,"synapse":"{synapse}","hidden":[{}],"connections":[{}],
+    Genome::from_json(
+        &format!(
+            r#"{{"version":1,"synapse":"{synapse}","hidden":[{}],"connections":[{}],
             "rates":{{"mu":0,"tau":0,"omega":0,"psi":0}}}}"#,
-        hidden.join(","),
-        conns.join(",")
-    ))
+            hidden.join(","),
+            conns.join(",")
+        ),
+        SiteRule::NoIo,
+    )
     .unwrap()
 }
 
@@ -378,14 +381,15 @@ fn section3_5_consecutive_coincidences_leave_out_same_step_spikes() {
 /// it built under `spec` has no synapse.
 #[test]
 fn section1_sites_io_input_to_output_delay_is_one_step() {
-    use snn_network::genome::SiteRule;
     use snn_network::reading::NetworkReading;
     let text = r#"{"version":1,"synapse":"constant","hidden":[{"excitatory":true}],
         "connections":[{"from":"i0","to":"o0","weight":1}],
         "rates":{"mu":0,"tau":0,"omega":0,"psi":0}}"#;
-    let e = Genome::from_json(text).unwrap_err().to_string();
+    let e = Genome::from_json(text, SiteRule::NoIo)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("sites=io"), "{e}");
-    let g = Genome::from_json_under(text, SiteRule::Io).unwrap();
+    let g = Genome::from_json(text, SiteRule::Io).unwrap();
     let io: NetworkReading = "sites=io".parse().unwrap();
     let mut net = Network::with_reading(&g, io);
     assert_eq!(net.synapse_count(), 1);

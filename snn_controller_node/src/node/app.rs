@@ -12,6 +12,7 @@ use snn_network::genome::Genome;
 
 use super::state::NodeState;
 use super::{InputMode, OutputSet};
+use snn_network::genome::SiteRule;
 
 /// Options of `run`.
 #[derive(Debug, Clone, clap::Args)]
@@ -50,8 +51,8 @@ pub fn run(args: &RunArgs, ros: &RosArgs, declared: Parameters) -> anyhow::Resul
     if let Some(path) = &args.genome {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("reading genome {}", path.display()))?;
-        let genome =
-            Genome::from_json(&text).with_context(|| format!("genome {}", path.display()))?;
+        let genome = Genome::from_json(&text, SiteRule::NoIo)
+            .with_context(|| format!("genome {}", path.display()))?;
         let req = SetGenomeRequest {
             genome_json: text,
             synapse_type: genome.synapse.as_str().to_owned(),

@@ -147,7 +147,7 @@ impl NodeState {
             Ok(r) => r,
             Err(e) => return refuse(format!("reading: {e}")),
         };
-        let genome = match Genome::from_json_under(&req.genome_json, network.sites) {
+        let genome = match Genome::from_json(&req.genome_json, network.sites) {
             Ok(g) => g,
             Err(e) => return refuse(format!("genome refused: {e}")),
         };

@@ -102,7 +102,7 @@ pub(super) fn from_value(value: &Value, sites: SiteRule) -> Result<Genome, Genom
         connections,
         rates,
     };
-    genome.validate_under(sites)?;
+    genome.validate(sites)?;
     Ok(genome)
 }
 

@@ -9,10 +9,10 @@
 //! ```
 //! [`Genome::from_json`] validates everything and never panics; [`Genome::to_json`]
 //! writes connections in canonical site order with weights as shortest round-trip f64.
-//! Which sites are legal is the reading `sites` ([`SiteRule`]): [`Genome::from_json`] and
-//! [`Genome::validate`] check MODEL.md's (`no-io`), [`Genome::from_json_under`] and
-//! [`Genome::validate_under`] the given rule, so a genome with input→output connections
-//! loads only where the reading it was made under is known to be `sites=io`.
+//! Which sites are legal is the reading `sites` ([`SiteRule`]), and [`Genome::from_json`]
+//! and [`Genome::validate`] take it, always: MODEL.md's is [`SiteRule::NoIo`], so a genome
+//! with input→output connections loads only where the reading it was made under is known to
+//! be `sites=io`.
 
 mod error;
 mod json;
@@ -128,13 +128,13 @@ pub struct Rates {
 /// let text = r#"{"version":1,"synapse":"constant","hidden":[{"excitatory":true}],
 ///   "connections":[{"from":"i0","to":"h0","weight":0.5},{"from":"h0","to":"o1","weight":1}],
 ///   "rates":{"mu":0.1,"tau":0.1,"omega":0.1,"psi":0.1}}"#;
-/// let g = Genome::from_json(text).unwrap();
+/// let g = Genome::from_json(text, snn_network::genome::SiteRule::NoIo).unwrap();
 /// assert_eq!(g.synapse, SynapseType::Constant);
 /// assert_eq!(g.node_count(), 9);
-/// assert_eq!(Genome::from_json(&g.to_json()).unwrap(), g);
+/// assert_eq!(Genome::from_json(&g.to_json(), snn_network::genome::SiteRule::NoIo).unwrap(), g);
 /// // errors name the field:
 /// let bad = text.replace("\"o1\"", "\"i1\"");
-/// assert!(Genome::from_json(&bad).unwrap_err().to_string().starts_with("connections[1]"));
+/// assert!(Genome::from_json(&bad, snn_network::genome::SiteRule::NoIo).unwrap_err().to_string().starts_with("connections[1]"));
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Genome {
@@ -149,15 +149,9 @@ pub struct Genome {
 }
 
 impl Genome {
-    /// Parses and validates genome JSON under MODEL.md's sites (`sites=no-io`): it is
-    /// [`Genome::from_json_under`] with [`SiteRule::NoIo`]. Never panics.
-    pub fn from_json(text: &str) -> Result<Genome, GenomeError> {
-        json::from_json(text, SiteRule::NoIo)
-    }
-
-    /// Parses and validates genome JSON with the connection sites of `sites` legal.
-    /// Never panics.
-    pub fn from_json_under(text: &str, sites: SiteRule) -> Result<Genome, GenomeError> {
+    /// Parses and validates genome JSON with the connection sites of `sites` legal (MODEL.md's
+    /// are [`SiteRule::NoIo`]; a reading's are `reading.sites`). Never panics.
+    pub fn from_json(text: &str, sites: SiteRule) -> Result<Genome, GenomeError> {
         json::from_json(text, sites)
     }
 
@@ -167,15 +161,10 @@ impl Genome {
     }
 
     /// Checks everything [`Genome::from_json`] checks after parsing: hidden count,
-    /// references, sites (MODEL.md's, `sites=no-io`), duplicates, weights and rates in
-    /// [0, 1] and finite. [`Genome::validate_under`] with [`SiteRule::NoIo`].
-    pub fn validate(&self) -> Result<(), GenomeError> {
-        self.validate_under(SiteRule::NoIo)
-    }
-
-    /// [`Genome::validate`] with the connection sites of `sites` legal: an input→output
-    /// connection is refused under [`SiteRule::NoIo`], naming the reading that allows it.
-    pub fn validate_under(&self, sites: SiteRule) -> Result<(), GenomeError> {
+    /// references, sites (those `sites` makes legal: an input→output connection is refused
+    /// under [`SiteRule::NoIo`], naming the reading that allows it), duplicates, weights and
+    /// rates in [0, 1] and finite.
+    pub fn validate(&self, sites: SiteRule) -> Result<(), GenomeError> {
         let rule = sites;
         let h = self.hidden.len();
         if h == 0 || h > MAX_HIDDEN {

@@ -61,6 +61,7 @@ pub const BIPOLAR_START: f64 = 0.5;
 pub const STEPS_PER_ROBOT_STEP: u32 = 21;
 // The §4 threshold of an output's spikes: the action mapping's (`action.rs`), named here too.
 pub use crate::action::HIGH_SPIKES;
+use crate::genome::SiteRule;
 
 /// What one robot step produced (MODEL.md §4).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -98,7 +99,7 @@ pub struct StepCounts {
 /// let g = Genome::from_json(r#"{"version":1,"synapse":"unipolar",
 ///   "hidden":[{"excitatory":true}],
 ///   "connections":[{"from":"i0","to":"h0","weight":0.5},{"from":"h0","to":"o0","weight":0.5}],
-///   "rates":{"mu":0,"tau":0,"omega":0,"psi":0}}"#).unwrap();
+///   "rates":{"mu":0,"tau":0,"omega":0,"psi":0}}"#, snn_network::genome::SiteRule::NoIo).unwrap();
 /// let mut net = Network::new(&g);
 /// let report = net.robot_step(&[1.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
 /// // o1 has no input, so it spikes only every third step (a = 0.3): low. o0 is high.
@@ -178,7 +179,7 @@ impl Network {
 
     /// Like [`Network::new`], under a reading of §1/§3.1/§3.5 ([`NetworkReading`]; `spec`
     /// is [`Network::new`] exactly). The genome should be valid under the reading's sites
-    /// ([`Genome::validate_under`]).
+    /// ([`Genome::validate`]).
     pub fn with_reading(genome: &Genome, reading: NetworkReading) -> Network {
         Network::with_kernel(genome, reading, Choice::Auto)
     }
@@ -200,7 +201,7 @@ impl Network {
 
     /// Like [`Network::new`], but refuses an invalid genome.
     pub fn try_new(genome: &Genome) -> Result<Network, GenomeError> {
-        genome.validate()?;
+        genome.validate(SiteRule::NoIo)?;
         Ok(Network::new(genome))
     }
 

@@ -130,7 +130,7 @@ fn set(bits: &mut [u64], s: usize) {
 impl Topology {
     /// Compiles a genome. Connections at sites that are not legal for the genome under
     /// the reading's `sites`, and repeated sites after the first, are ignored
-    /// ([`Genome::validate_under`] refuses both). An input→output synapse (`sites=io`)
+    /// ([`Genome::validate`] refuses both). An input→output synapse (`sites=io`)
     /// is one more synapse of its output, first in its sum with the other inputs'.
     pub fn new(genome: &Genome, reading: NetworkReading) -> Topology {
         let h = genome.hidden.len();
