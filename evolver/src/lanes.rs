@@ -1,5 +1,5 @@
 //! The lane evaluator: a batch's evaluations stepped [`LANES`] at a time, each lane's network
-//! one lane of `snn_controller_node::network::lanes` (the lane kernel, bit for bit the
+//! one lane of `snn_network::network::lanes` (the lane kernel, bit for bit the
 //! scalar network), each lane's arena its own scalar `Trial`.
 //!
 //! Each lane is driven by its evaluation's [`Course`], as the [`crate::evaluation`] seam's
@@ -21,10 +21,10 @@
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use arena_sim_node::{ArenaReading, Task, Trial, WheelSpeeds};
-use snn_controller_node::action::{Drive, LowLow, WHEEL_SPEED_MAX};
-use snn_controller_node::genome::{Genome, INPUTS};
-use snn_controller_node::network::lanes::{bucket, LaneNetworks, LANES};
+use snn_arena::{ArenaReading, Task, Trial, WheelSpeeds};
+use snn_network::action::{Drive, LowLow, WHEEL_SPEED_MAX};
+use snn_network::genome::{Genome, INPUTS};
+use snn_network::network::lanes::{bucket, LaneNetworks, LANES};
 
 use crate::evaluation::{Course, Evaluation, NetworkStart, Plan, RunMade};
 use crate::evaluator::{Evaluator, Job};
@@ -109,7 +109,7 @@ pub fn evaluate_plans(
         (0..items.len()).map(|_| None).collect();
     let mut groups: Vec<(Group, Vec<usize>)> = Vec::new();
     for (k, (genome, plan)) in items.iter().enumerate() {
-        if let Err(source) = genome.validate_under(plan.reading.network.sites) {
+        if let Err(source) = genome.validate(plan.reading.network.sites) {
             let individual = plan.individual;
             results[k] = Some(Err(EvolverError::Genome { individual, source }));
             continue;
@@ -140,9 +140,9 @@ pub fn evaluate_plans(
 /// What the networks of one lane set share.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Group {
-    synapse: snn_controller_node::genome::SynapseType,
+    synapse: snn_network::genome::SynapseType,
     capacity: usize,
-    network: snn_controller_node::reading::NetworkReading,
+    network: snn_network::reading::NetworkReading,
 }
 
 /// One lane's evaluation under way: its item, its course, and the run being made.

@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use arena_sim_node::Task;
+use snn_arena::Task;
 use evolver::cutoff::Cutoff;
 use evolver::evaluation::cutoff_holds;
 use evolver::evaluator::{Evaluator, InProcess, Job};
@@ -16,7 +16,7 @@ use evolver::mutation::random_genome;
 use evolver::reading::Reading;
 use evolver::run_folder::{RunFolder, RunSummary};
 use evolver::seeds::experiment_rng;
-use snn_controller_node::genome::{Genome, SynapseType};
+use snn_network::genome::{Genome, SynapseType};
 
 /// `count` random genomes of `synapse` under `reading`'s sites (generation 0's kind).
 fn genomes(synapse: SynapseType, reading: &Reading, count: usize, seed: u64) -> Vec<Genome> {

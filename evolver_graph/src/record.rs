@@ -26,8 +26,8 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use futures::StreamExt;
-use snn_controller_node::genome::Genome;
 use snn_msgs::{AnyMessage, TrialStatus};
+use snn_network::genome::Genome;
 
 use super::runs::{run_error, BACKEND};
 use super::tap::Tap;
@@ -146,7 +146,7 @@ impl Worker {
         };
         let individual = plan.individual;
         genome
-            .validate_under(plan.reading.network.sites)
+            .validate(plan.reading.network.sites)
             .map_err(|source| failed(EvolverError::Genome { individual, source }))?;
         let backend = |message: String| EvolverError::Backend {
             backend: BACKEND,

@@ -15,9 +15,9 @@
 //! assert_eq!(counts.of(Phase2Route::ViaR1), 1);
 //! ```
 
-use arena_sim_node::reading::ArenaReading;
-use arena_sim_node::task::in_r1_under;
-use arena_sim_node::{Observation, TrialStatus};
+use snn_arena::reading::ArenaReading;
+use snn_arena::task::in_r1_under;
+use snn_arena::{Observation, TrialStatus};
 
 use evolver::recorder::RunResult;
 use evolver::recorder::{Recorder, RunStart, StepRecord};
@@ -180,8 +180,8 @@ impl RouteCounts {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use arena_sim_node::{Pose, Task};
-    use snn_controller_node::genome::Genome;
+    use snn_arena::{Pose, Task};
+    use snn_network::genome::Genome;
 
     use evolver::evaluation::Plan;
     use evolver::recorder::VecRecorder;
@@ -217,8 +217,11 @@ mod tests {
 
     #[test]
     fn routes_follow_the_phase_2_poses_of_a_real_evaluation() {
-        let genome = Genome::from_json(include_str!("../../bags/tmaze_unipolar_genome.json"))
-            .expect("shipped genome");
+        let genome = Genome::from_json(
+            include_str!("../../bags/tmaze_unipolar_genome.json"),
+            snn_network::genome::SiteRule::NoIo,
+        )
+        .expect("shipped genome");
         let mut vec = VecRecorder::default();
         let evaluation = evaluate_in_process(&genome, &Plan::new(Task::TMaze, 1, 0), &mut vec)
             .expect("evaluation");

@@ -1,4 +1,5 @@
-//! The `snn_controller_node` binary: parses the command line and runs a subcommand.
+//! The `snn_controller_node` binary, the whole of this crate (the network is `snn_network`):
+//! parses the command line and runs a subcommand.
 //! The only place that turns an outcome into an exit code.
 
 mod cli;
@@ -8,8 +9,8 @@ use std::io::Write as _;
 use std::process::ExitCode;
 
 use anyhow::Context as _;
-use snn_controller_node::genome::Genome;
-use snn_controller_node::simulate::{format_reports, parse_inputs, simulate};
+use snn_network::genome::Genome;
+use snn_network::simulate::{format_reports, parse_inputs, simulate};
 
 use cli::{Cli, Command, SimulateArgs};
 use graph_runtime::cli::{parse_with_parameters, NodeCliError};
@@ -43,7 +44,7 @@ fn parse_args() -> anyhow::Result<(Cli, RosArgs, Parameters)> {
 fn run_simulate(args: &SimulateArgs) -> anyhow::Result<()> {
     let genome_text = std::fs::read_to_string(&args.genome)
         .with_context(|| format!("reading genome {}", args.genome.display()))?;
-    let genome = Genome::from_json_under(&genome_text, args.reading.sites)
+    let genome = Genome::from_json(&genome_text, args.reading.sites)
         .with_context(|| format!("genome {}", args.genome.display()))?;
     let inputs_text = std::fs::read_to_string(&args.inputs)
         .with_context(|| format!("reading inputs {}", args.inputs.display()))?;

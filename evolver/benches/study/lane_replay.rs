@@ -1,5 +1,5 @@
 //! The network part of the study bench in lanes: the recorded evaluations replayed four at
-//! a time by the lane kernel (`snn_controller_node::network::lanes`), one recording per
+//! a time by the lane kernel (`snn_network::network::lanes`), one recording per
 //! lane, run by run (a fresh run resets its lane), a lane refilled with the next recording
 //! as its own ends, as the lane evaluator refills lanes. Recordings of one bucket share a
 //! lane set.
@@ -7,7 +7,7 @@
 use std::hint::black_box;
 
 use evolver::evaluation::NetworkStart;
-use snn_controller_node::network::lanes::{bucket, LaneNetworks, LANES};
+use snn_network::network::lanes::{bucket, LaneNetworks, LANES};
 
 use crate::network::Recorded;
 

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
 use anyhow::{bail, Context};
-use snn_controller_node::genome::{Genome, SiteRule, MAX_GENOME_JSON_BYTES};
+use snn_network::genome::{Genome, SiteRule, MAX_GENOME_JSON_BYTES};
 
 /// Reads and validates a genome JSON file with the connection sites of `sites` (the
 /// reading's) legal, refusing files over the genome size limit before reading them.
@@ -22,8 +22,7 @@ pub fn load_genome(path: &Path, sites: SiteRule) -> anyhow::Result<Genome> {
     }
     let text = fs::read_to_string(path)
         .with_context(|| format!("cannot read genome file {}", path.display()))?;
-    Genome::from_json_under(&text, sites)
-        .with_context(|| format!("invalid genome in {}", path.display()))
+    Genome::from_json(&text, sites).with_context(|| format!("invalid genome in {}", path.display()))
 }
 
 /// Makes sure `dir` exists and is empty, unless `force` allows writing into a non-empty one.
