@@ -19,7 +19,11 @@
 //!   at each step their schedule names (a reliable keep-last-10 writer may still overwrite
 //!   what a reader more than ten samples behind has not acknowledged); otherwise
 //!   the run is made again. A run is a pure function of genome and seed, so the repeat
-//!   yields the same messages.
+//!   yields the same messages;
+//! - **a lost participant**: a recording process stopped and continued (SIGSTOP/SIGCONT,
+//!   Ctrl-Z) loses its DDS participant (`graph_runtime::GraphNode::participant_lost`); the
+//!   run under way then stalls and is made again, on a new participant with a new tap, as the
+//!   nodes and the evolution's workers rebuild theirs (docs/model-notes/graph.md, "Faults").
 
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -126,6 +130,19 @@ impl Worker {
         }
     }
 
+    /// A tap on this worker's participant, every topic matched with a publisher. The pair is
+    /// reachable (its services answered), so its publishers are known within a second or
+    /// two; a topic without one is a sim started with `--topics frame`.
+    fn open_tap(&mut self) -> Result<Tap, AttemptError> {
+        let tap = Tap::subscribe(self.graph_node_mut()).map_err(|e| AttemptError::Dds {
+            what: "a tap",
+            reason: e.to_string(),
+        })?;
+        let publishers = self.timeouts().reachable.min(TAP_MATCH);
+        smol::block_on(tap.matched(self.graph_node().node(), publishers))?;
+        Ok(tap)
+    }
+
     /// Records the evaluation of `genome` (task, experiment seed, individual, reading as
     /// the plan says; in full) from the graph into `sink`, one run after another, each made
     /// again until it is complete (the seam's retry policy, up to the worker's attempts; a
@@ -153,16 +170,12 @@ impl Worker {
             individual,
             message,
         };
-        let tap =
-            Tap::subscribe(self.graph_node_mut()).map_err(|e| failed(backend(e.to_string())))?;
-        // The pair is reachable (its services answered), so its publishers are known within
-        // a second or two; a topic without one is a sim started with `--topics frame`.
-        let publishers = self.timeouts().reachable.min(TAP_MATCH);
-        smol::block_on(tap.matched(self.graph_node().node(), publishers))
+        let tap = self
+            .open_tap()
             .map_err(|e| failed(backend(e.to_string())))?;
         let mut runs = RecordingRuns {
             worker: self,
-            tap: &tap,
+            tap,
             genome,
             genome_json: genome.to_json(),
             reading: &plan.reading,
@@ -184,7 +197,8 @@ impl Worker {
 /// written to the sink on the bag's evaluation clock.
 struct RecordingRuns<'a> {
     worker: &'a mut Worker,
-    tap: &'a Tap,
+    /// On the worker's participant: closed and opened again when that is replaced.
+    tap: Tap,
     genome: &'a Genome,
     genome_json: String,
     reading: &'a Reading,
@@ -194,6 +208,23 @@ struct RecordingRuns<'a> {
 }
 
 impl RecordingRuns<'_> {
+    /// If the worker's participant has stopped (this process was stopped and continued:
+    /// `GraphNode::participant_lost`), the tap closed, the participant replaced
+    /// ([`Worker::renew_if_lost`]), the pair awaited on the new one and a new tap opened on
+    /// it, as the nodes and the evolution's workers do; the runs written so far stay in the
+    /// sink. A no-op while it runs.
+    fn renew_if_lost(&mut self) -> Result<(), AttemptError> {
+        if self.worker.graph_node().participant_lost().is_none() {
+            return Ok(());
+        }
+        // the tap's subscriptions before the participant they are on
+        self.tap.close();
+        self.worker.renew_if_lost()?;
+        smol::block_on(self.worker.reachable())?;
+        self.tap = self.worker.open_tap()?;
+        Ok(())
+    }
+
     /// Writes a complete run's messages to the sink after the runs before it.
     fn write(&mut self, result: &RunResult, messages: RunMessages) -> Result<(), EvolverError> {
         let start_ns = self
@@ -224,9 +255,11 @@ impl RunMaker for RecordingRuns<'_> {
         if self.stop.is_some_and(|s| s.load(Ordering::SeqCst)) {
             return Err(EvolverError::Stopped { what: "recording" }.into());
         }
+        self.renew_if_lost()
+            .map_err(|e| run_error(self.worker.namespace(), order, e))?;
         let load = (order.network == NetworkStart::Fresh).then_some(self.genome_json.as_str());
         let attempt = self.worker.record_attempt(
-            self.tap,
+            &self.tap,
             load,
             self.genome,
             &order.start,
@@ -251,6 +284,8 @@ impl RunMaker for RecordingRuns<'_> {
         tracing::warn!(worker = %self.worker.namespace(), run = order.start.run, error = %evolver::error::Chain(failure),
             "recorded run incomplete: making it again");
         self.worker.reruns += 1;
+        self.renew_if_lost()
+            .map_err(|e| run_error(self.worker.namespace(), order, e).error)?;
         let reachable = self.worker.timeouts().reachable;
         smol::block_on(self.tap.matched(self.worker.graph_node().node(), reachable))
             .map_err(|e| run_error(self.worker.namespace(), order, e).error)

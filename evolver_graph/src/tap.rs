@@ -111,6 +111,11 @@ impl Tap {
         Ok(())
     }
 
+    /// Drops every subscription (before the participant they are on is replaced).
+    pub fn close(&mut self) {
+        self.topics.clear();
+    }
+
     /// Discards whatever is queued (leftovers of earlier trials); returns how many.
     pub fn drain(&self) -> usize {
         self.topics.iter().map(|t| t.drain()).sum()

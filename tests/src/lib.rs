@@ -78,6 +78,8 @@ pub mod domains {
     pub const STUDIO: u16 = 77;
     /// An evolution whose evolver is frozen (tests/faults.rs).
     pub const FAULTS_EVOLVER: u16 = 78;
+    /// A recording from the graph whose recorder is frozen (tests/faults_bags.rs).
+    pub const FAULTS_RECORD: u16 = 79;
     /// DDS Security: two secured participants talk, an unsecured one hears nothing.
     pub const SECURE_TALK: u16 = 100;
     /// DDS Security: `evolve --backend graph` over a secured worker pair.
