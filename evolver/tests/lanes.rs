@@ -6,7 +6,6 @@
 
 use std::path::Path;
 
-use snn_arena::Task;
 use evolver::cutoff::Cutoff;
 use evolver::evaluation::cutoff_holds;
 use evolver::evaluator::{Evaluator, InProcess, Job};
@@ -16,6 +15,7 @@ use evolver::mutation::random_genome;
 use evolver::reading::Reading;
 use evolver::run_folder::{RunFolder, RunSummary};
 use evolver::seeds::experiment_rng;
+use snn_arena::Task;
 use snn_network::genome::{Genome, SynapseType};
 
 /// `count` random genomes of `synapse` under `reading`'s sites (generation 0's kind).
