@@ -21,7 +21,9 @@
 //!   as types;
 //! - [`trial_record`]: a trial bag's metadata records (`trial_header`, `trial`, `runs`) as types;
 //! - [`replicate`]: the paper's study as a plan of runs;
-//! - [`error`]: [`EvolverError`], the one error type of the evolver crates.
+//! - [`error`]: [`EvolverError`], the error of what goes through the GA and the evaluation
+//!   seam (the other evolver crates' own operations, replay, plots, playing a bag, the
+//!   report's re-runs, have error types of their own).
 //!
 //! What this crate does NOT know: DDS and the ROS 2 graph (`evolver_graph`), bags and
 //! plots (`evolver_record`), the report (`evolver_report`), command lines, files, clocks

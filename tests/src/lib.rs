@@ -8,6 +8,7 @@
 //! `target/<profile>/examples/`), so build them first:
 //! `cargo build -p graph_runtime --examples` (CI builds everything before it runs the tests).
 
+pub mod bags;
 pub mod faults;
 pub mod foxglove;
 pub mod graph;

@@ -12,26 +12,13 @@ use std::path::{Path, PathBuf};
 use std::process::Stdio;
 use std::time::Duration;
 
+use graph_tests::bags::messages;
 use graph_tests::faults::Freeze;
 use graph_tests::graph::{bin as built, evolver, pair, strings, trial_starts, workspace};
 use graph_tests::{domains, require_loopback_netns, Proc};
 
 fn bin(name: &str) -> PathBuf {
     built(name).unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// `(relative topic, log time, CDR bytes)` of every message, in file order.
-fn messages(bag: &Path) -> Vec<(String, u64, Vec<u8>)> {
-    let reader = snn_bag::BagReader::open(bag).expect("open the bag");
-    reader
-        .messages()
-        .expect("read the messages")
-        .map(|m| {
-            let m = m.expect("a message");
-            let topic = m.topic.rsplit('/').next().unwrap_or("").to_string();
-            (topic, m.log_time, m.data)
-        })
-        .collect()
 }
 
 /// `evolver_node args…` with stderr into `log`, as a guarded process.

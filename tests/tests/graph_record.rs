@@ -9,24 +9,11 @@
 
 use std::path::Path;
 
+use graph_tests::bags::messages;
 use graph_tests::graph::{evolver, pair, workspace};
 use graph_tests::{domains, require_loopback_netns};
 
 const DOMAIN: u16 = domains::RECORD;
-
-/// `(relative topic, log time, CDR bytes)` of every message, in file order.
-fn messages(bag: &Path) -> Vec<(String, u64, Vec<u8>)> {
-    let reader = snn_bag::BagReader::open(bag).expect("open the bag");
-    reader
-        .messages()
-        .expect("read the messages")
-        .map(|m| {
-            let m = m.expect("a message");
-            let topic = m.topic.rsplit('/').next().unwrap_or("").to_string();
-            (topic, m.log_time, m.data)
-        })
-        .collect()
-}
 
 #[test]
 fn a_graph_recorded_trial_holds_the_same_messages_as_the_in_process_recording() {

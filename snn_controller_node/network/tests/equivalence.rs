@@ -3,69 +3,22 @@
 //! must give identical StepReports, membranes and weights, bit for bit; under the
 //! reading `sites=io` with input→output synapses too.
 
+mod genomes;
 mod reference;
 
+use genomes::nodes;
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use reference::Reference;
-use snn_network::genome::{
-    sites, Connection, Genome, HiddenNeuron, NodeRef, Rates, SiteRule, SynapseType,
-};
+use snn_network::genome::{Genome, NodeRef, SiteRule, SynapseType};
 use snn_network::network::Network;
 use snn_network::reading::{CoincidenceRule, InputRule, NetworkReading};
 
 /// A random valid genome: H hidden neurons, each of MODEL.md's sites occupied with
 /// P = `density`.
 fn random_genome(seed: u64, synapse: SynapseType, hidden: usize, density: f64) -> Genome {
-    random_genome_under(seed, synapse, hidden, density, SiteRule::NoIo)
-}
-
-/// [`random_genome`] over the sites of `rule` (`io`: the input→output sites last).
-fn random_genome_under(
-    seed: u64,
-    synapse: SynapseType,
-    hidden: usize,
-    density: f64,
-    rule: SiteRule,
-) -> Genome {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let hidden_neurons = (0..hidden)
-        .map(|_| HiddenNeuron {
-            excitatory: rng.random_bool(0.5),
-        })
-        .collect();
-    let mut connections = Vec::new();
-    for (from, to) in sites(hidden, rule) {
-        if rng.random_bool(density) {
-            connections.push(Connection {
-                from,
-                to,
-                weight: rng.random::<f64>(),
-            });
-        }
-    }
-    let rates = Rates {
-        mu: 0.1,
-        tau: 0.1,
-        omega: 0.1,
-        psi: 0.1,
-    };
-    let g = Genome {
-        synapse,
-        hidden: hidden_neurons,
-        connections,
-        rates,
-    };
-    g.validate(rule).expect("random genome is valid");
-    g
-}
-
-fn nodes(hidden: usize) -> impl Iterator<Item = NodeRef> {
-    (0..6u8)
-        .map(NodeRef::Input)
-        .chain((0..hidden as u16).map(NodeRef::Hidden))
-        .chain((0..2u8).map(NodeRef::Output))
+    genomes::random_genome(seed, synapse, hidden, density, SiteRule::NoIo)
 }
 
 fn input_row() -> impl Strategy<Value = [f64; 6]> {
@@ -195,7 +148,7 @@ proptest! {
         density in 0.0..=1.0f64,
         rows in proptest::collection::vec(input_row(), 1..12),
     ) {
-        let g = random_genome_under(seed, synapse, hidden, density, reading.sites);
+        let g = genomes::random_genome(seed, synapse, hidden, density, reading.sites);
         check_same_under(&g, reading, &rows)?;
     }
 }

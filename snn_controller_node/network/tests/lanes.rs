@@ -4,61 +4,18 @@
 //! refilled and reset at different times, bipolar weights at their clamps, and the
 //! inputs at the edges of IEEE arithmetic (NaN, ±0, ±∞, the threshold ± 1 ulp).
 
+mod genomes;
 mod reference;
 
+use genomes::{nodes, random_genome};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use reference::Reference;
-use snn_network::genome::{
-    sites, Connection, Genome, HiddenNeuron, NodeRef, Rates, SiteRule, SynapseType,
-};
+use snn_network::genome::{Genome, SiteRule, SynapseType};
 use snn_network::network::lanes::{bucket, LaneNetworks, LaneRefusal, LANES};
 use snn_network::network::Network;
 use snn_network::reading::{CoincidenceRule, InputRule, NetworkReading};
-
-/// A random valid genome over the sites of `rule`, each occupied with P = `density`.
-fn random_genome(
-    seed: u64,
-    synapse: SynapseType,
-    hidden: usize,
-    density: f64,
-    rule: SiteRule,
-) -> Genome {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let hidden_neurons = (0..hidden)
-        .map(|_| HiddenNeuron {
-            excitatory: rng.random_bool(0.5),
-        })
-        .collect();
-    let mut connections = Vec::new();
-    for (from, to) in sites(hidden, rule) {
-        if rng.random_bool(density) {
-            let weight = rng.random::<f64>();
-            connections.push(Connection { from, to, weight });
-        }
-    }
-    let g = Genome {
-        synapse,
-        hidden: hidden_neurons,
-        connections,
-        rates: Rates {
-            mu: 0.1,
-            tau: 0.1,
-            omega: 0.1,
-            psi: 0.1,
-        },
-    };
-    g.validate(rule).expect("random genome is valid");
-    g
-}
-
-fn nodes(hidden: usize) -> impl Iterator<Item = NodeRef> {
-    (0..6u8)
-        .map(NodeRef::Input)
-        .chain((0..hidden as u16).map(NodeRef::Hidden))
-        .chain((0..2u8).map(NodeRef::Output))
-}
 
 /// One lane's network beside its reference and its scalar network.
 struct Lane {
