@@ -6,14 +6,14 @@
 mod genomes;
 mod reference;
 
-use genomes::nodes;
+use genomes::{network_reading, nodes};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use reference::Reference;
 use snn_network::genome::{Genome, NodeRef, SiteRule, SynapseType};
 use snn_network::network::Network;
-use snn_network::reading::{CoincidenceRule, InputRule, NetworkReading};
+use snn_network::reading::NetworkReading;
 
 /// A random valid genome: H hidden neurons, each of MODEL.md's sites occupied with
 /// P = `density`.
@@ -112,24 +112,6 @@ proptest! {
     ) {
         check_same(&random_genome(seed, synapse, hidden, density), &rows)?;
     }
-}
-
-fn network_reading() -> impl Strategy<Value = NetworkReading> {
-    let input = prop_oneof![
-        Just(InputRule::Sum),
-        Just(InputRule::MeanIn),
-        Just(InputRule::MeanArrived)
-    ];
-    let coincidence = prop_oneof![
-        Just(CoincidenceRule::Any),
-        Just(CoincidenceRule::Consecutive)
-    ];
-    let sites = prop_oneof![Just(SiteRule::NoIo), Just(SiteRule::Io)];
-    (input, coincidence, sites).prop_map(|(input, coincidence, sites)| NetworkReading {
-        input,
-        coincidence,
-        sites,
-    })
 }
 
 proptest! {

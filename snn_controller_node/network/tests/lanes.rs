@@ -7,7 +7,7 @@
 mod genomes;
 mod reference;
 
-use genomes::{nodes, random_genome};
+use genomes::{network_reading, nodes, random_genome};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -15,7 +15,7 @@ use reference::Reference;
 use snn_network::genome::{Genome, SiteRule, SynapseType};
 use snn_network::network::lanes::{bucket, LaneNetworks, LaneRefusal, LANES};
 use snn_network::network::Network;
-use snn_network::reading::{CoincidenceRule, InputRule, NetworkReading};
+use snn_network::reading::NetworkReading;
 
 /// One lane's network beside its reference and its scalar network.
 struct Lane {
@@ -123,24 +123,6 @@ fn synapse_type() -> impl Strategy<Value = SynapseType> {
         Just(SynapseType::Bipolar),
         Just(SynapseType::Constant)
     ]
-}
-
-fn network_reading() -> impl Strategy<Value = NetworkReading> {
-    let input = prop_oneof![
-        Just(InputRule::Sum),
-        Just(InputRule::MeanIn),
-        Just(InputRule::MeanArrived)
-    ];
-    let coincidence = prop_oneof![
-        Just(CoincidenceRule::Any),
-        Just(CoincidenceRule::Consecutive)
-    ];
-    let sites = prop_oneof![Just(SiteRule::NoIo), Just(SiteRule::Io)];
-    (input, coincidence, sites).prop_map(|(input, coincidence, sites)| NetworkReading {
-        input,
-        coincidence,
-        sites,
-    })
 }
 
 fn rows(count: usize) -> impl Strategy<Value = Vec<[[f64; 6]; LANES]>> {

@@ -1,11 +1,13 @@
-//! Random genomes for the kernels' equivalence tests (`equivalence.rs`, `lanes.rs`): one
-//! generator, so both suites draw the same genomes from the same seeds.
+//! Random genomes and network readings for the kernels' equivalence tests (`equivalence.rs`,
+//! `lanes.rs`): one generator of each, so both suites draw the same cases from the same seeds.
 
+use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use snn_network::genome::{
     sites, Connection, Genome, HiddenNeuron, NodeRef, Rates, SiteRule, SynapseType,
 };
+use snn_network::reading::{CoincidenceRule, InputRule, NetworkReading};
 
 /// A random valid genome over the sites of `rule`, each occupied with P = `density`.
 pub fn random_genome(
@@ -49,4 +51,23 @@ pub fn nodes(hidden: usize) -> impl Iterator<Item = NodeRef> {
         .map(NodeRef::Input)
         .chain((0..hidden as u16).map(NodeRef::Hidden))
         .chain((0..2u8).map(NodeRef::Output))
+}
+
+/// Every network reading (§1's sites, §3.1's input, §3.5's coincidence), drawn evenly.
+pub fn network_reading() -> impl Strategy<Value = NetworkReading> {
+    let input = prop_oneof![
+        Just(InputRule::Sum),
+        Just(InputRule::MeanIn),
+        Just(InputRule::MeanArrived)
+    ];
+    let coincidence = prop_oneof![
+        Just(CoincidenceRule::Any),
+        Just(CoincidenceRule::Consecutive)
+    ];
+    let sites = prop_oneof![Just(SiteRule::NoIo), Just(SiteRule::Io)];
+    (input, coincidence, sites).prop_map(|(input, coincidence, sites)| NetworkReading {
+        input,
+        coincidence,
+        sites,
+    })
 }
