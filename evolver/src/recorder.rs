@@ -18,7 +18,7 @@
 use std::io::Write;
 
 use serde::{Deserialize, Serialize};
-use snn_arena::{Observation, Pose, SensorReadings, Task, TrialStatus, WheelSpeeds};
+use snn_arena::{Observation, Pose, SensorValues, Task, TrialStatus, WheelSpeeds};
 use snn_network::network::StepReport;
 
 use crate::EvolverError;
@@ -75,8 +75,8 @@ pub struct StepRecord {
     pub step: u64,
     /// Simulated time at the end of this step since the run started, ns (64 ms per step).
     pub sim_time_ns: u64,
-    /// Scaled sensor readings fed to the network (§5).
-    pub sensors: SensorReadings,
+    /// Scaled sensor values fed to the network (§5).
+    pub sensors: SensorValues,
     /// The network's six inputs (§1 order).
     pub inputs: [f64; 6],
     /// The network's answer: action, output spikes, mean weight, weight changes, LRS count.

@@ -327,8 +327,14 @@ fn the_step_that_reaches_r1_records_its_arrival() {
     for s in &arrivals {
         let arrival = s.arrival.unwrap();
         assert_eq!((s.phase, s.observation.phase), (1, 2));
-        assert!(snn_arena::task::in_r1(&arrival), "{arrival:?}");
-        assert!(!snn_arena::task::in_r1(&s.observation.pose));
+        assert!(
+            snn_arena::task::in_r1(&arrival, &ArenaReading::spec()),
+            "{arrival:?}"
+        );
+        assert!(!snn_arena::task::in_r1(
+            &s.observation.pose,
+            &ArenaReading::spec()
+        ));
     }
     let mut csv = crate::recorder::CsvPathRecorder::new(Vec::new()).unwrap();
     evaluate_in_process(&genome, &plan, &mut csv).unwrap();

@@ -17,7 +17,7 @@ use snn_arena::Task;
 use snn_network::genome::SynapseType;
 
 use super::paper::{Claim, CLAIMS};
-use super::tables::{cannot_be_tested, claim_verdicts, num, pval, Verdict, MIN_SOLVED};
+use super::tables::{cannot_be_tested, claim_verdicts, num, pval, Verdict, ALPHA, MIN_SOLVED};
 use super::Metric;
 use crate::censored::SolveComparison;
 use crate::fingerprint::StudyFingerprints;
@@ -380,7 +380,71 @@ fn conclusion(out: &mut String, studies: &[Study<'_>], screen: Option<&[ReadingS
             let _ = writeln!(out, "  - {}: {line}", claim_text(&v.claim));
         }
     }
+    across_studies(out, studies);
     out.push('\n');
+}
+
+/// The last bullet: the headline's four comparisons over every complete study, counted by
+/// the test that takes every run (the log-rank test at p < 0.05), so that a study where few
+/// runs solve still counts.
+fn across_studies(out: &mut String, studies: &[Study<'_>]) {
+    let complete: Vec<&Study<'_>> = studies
+        .iter()
+        .filter(|s| !s.pilot && s.complete())
+        .collect();
+    if complete.is_empty() {
+        return;
+    }
+    let verdicts: Vec<Vec<Verdict>> = complete
+        .iter()
+        .map(|s| claim_verdicts(s.runs, s.synapses))
+        .collect();
+    let holds = verdicts
+        .iter()
+        .filter(|vs| {
+            let (held, of) = headline_holds(vs);
+            held == of && of > 0
+        })
+        .count();
+    let mut parts = Vec::new();
+    let headline: Vec<&Claim> = verdicts[0]
+        .iter()
+        .map(|v| &v.claim)
+        .filter(|c| is_headline(c))
+        .collect();
+    for claim in headline {
+        let (mut sooner, mut later) = (0, 0);
+        for vs in &verdicts {
+            let Some(c) = vs
+                .iter()
+                .find(|v| v.claim == *claim)
+                .and_then(|v| v.every_run.as_ref())
+            else {
+                continue;
+            };
+            let significant = c.log_rank.filter(|t| t.p_value < ALPHA);
+            match significant {
+                Some(t) if t.first_sooner() => sooner += 1,
+                Some(_) => later += 1,
+                None => {}
+            }
+        }
+        let short = |s: SynapseType| cell_name(Task::Phototaxis, s)[1..].to_owned();
+        parts.push(format!(
+            "{}: {} sooner in {sooner}, {} sooner in {later}, no difference in {}",
+            claim_text(claim),
+            short(claim.a),
+            short(claim.b),
+            complete.len() - sooner - later
+        ));
+    }
+    let _ = writeln!(
+        out,
+        "- **Over the {} complete studies**: the headline holds in {holds}. By the log-rank \
+         test of every run (p < {ALPHA}): {}.",
+        complete.len(),
+        parts.join("; ")
+    );
 }
 
 #[cfg(test)]

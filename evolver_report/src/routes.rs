@@ -16,7 +16,7 @@
 //! ```
 
 use snn_arena::reading::ArenaReading;
-use snn_arena::task::in_r1_under;
+use snn_arena::task::in_r1;
 use snn_arena::{Observation, TrialStatus};
 
 use evolver::recorder::RunResult;
@@ -115,7 +115,7 @@ impl Recorder for RouteRecorder {
     }
     fn step(&mut self, record: &StepRecord) -> Result<(), EvolverError> {
         // The step that reaches R1 is a phase-1 step, so a phase-2 pose in R1 is a return.
-        self.back_in_r1 |= record.phase == 2 && in_r1_under(&record.observation.pose, &self.arena);
+        self.back_in_r1 |= record.phase == 2 && in_r1(&record.observation.pose, &self.arena);
         Ok(())
     }
     fn run_end(&mut self, result: &RunResult) -> Result<(), EvolverError> {

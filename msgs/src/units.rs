@@ -7,7 +7,7 @@
 //! `snn_arena::messages` checks them against the simulator's, bit for bit.
 //!
 //! - **IR** (`ps0/2/5`, `sensor_msgs/Range.range`, metres from the body shell): what a real
-//!   e-puck driver publishes — the distance its IR lookup table gives for the raw reading.
+//!   e-puck driver publishes — the distance its IR lookup table gives for the raw value.
 //!   The table is the Webots e-puck table the simulator's IR curve uses ([`IR_TABLE`]), so
 //!   [`range_from_ir`] is the exact inverse of the curve and [`ir_from_range`] is the curve
 //!   itself (the same float operations as `snn_arena::sensors::ir_scaled`). Scaled 0
@@ -41,7 +41,7 @@ pub const AXLE_LENGTH: f64 = 0.052;
 /// controller drives at it (`snn_network::action`), the simulator reverses at it
 /// under the reading `reverse=vmax`.
 pub const WHEEL_SPEED_MAX: f64 = 2.85;
-/// The e-puck IR lookup table: (distance from the shell in m, raw reading), decreasing raw.
+/// The e-puck IR lookup table: (distance from the shell in m, raw value), decreasing raw.
 pub const IR_TABLE: [(f64, f64); 10] = [
     (0.0, 4095.0),
     (0.005, 2133.33),
@@ -58,7 +58,7 @@ pub const IR_TABLE: [(f64, f64); 10] = [
 pub const IR_MAX_RANGE: f64 = 0.07;
 /// `Range.field_of_view` of the e-puck IR sensors, rad (about 15°).
 pub const IR_FIELD_OF_VIEW: f32 = 0.26;
-/// Illuminance of a scaled light reading of 1, lux (a power of two: exact round trips).
+/// Illuminance of a scaled light value of 1, lux (a power of two: exact round trips).
 pub const LIGHT_FULL_SCALE_LUX: f64 = 1024.0;
 
 /// A scaled input and whether the reading had to be clamped to get it.
@@ -74,7 +74,7 @@ fn ir_floor_top() -> (f64, f64) {
     (IR_TABLE[IR_TABLE.len() - 1].1, IR_TABLE[0].1)
 }
 
-/// The range (m from the shell) whose scaled IR reading is `scaled` (clamped to [0, 1];
+/// The range (m from the shell) whose scaled IR value is `scaled` (clamped to [0, 1];
 /// NaN reads as 0): the inverse of the piecewise-linear table.
 pub fn range_from_ir(scaled: f64) -> f64 {
     let s = if scaled.is_nan() {
@@ -123,7 +123,7 @@ pub fn ir_from_range(range: f64) -> Clamped {
     }
 }
 
-/// The illuminance (lux) published for a scaled light reading.
+/// The illuminance (lux) published for a scaled light value.
 pub fn lux_from_light(scaled: f64) -> f64 {
     scaled * LIGHT_FULL_SCALE_LUX
 }

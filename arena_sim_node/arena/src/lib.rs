@@ -35,7 +35,7 @@ pub mod world;
 pub use error::ArenaError;
 pub use reading::ArenaReading;
 pub use robot::{Pose, WheelSpeeds, ROBOT_STEP_SECONDS};
-pub use sensors::SensorReadings;
+pub use sensors::SensorValues;
 /// Declares a reading option (the grammar's, [`snn_msgs::reading`]).
 pub use snn_msgs::reading_choice;
 pub use task::Task;

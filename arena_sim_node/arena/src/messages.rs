@@ -67,7 +67,7 @@ fn header(stamp: Time, frame: &str) -> Header {
     }
 }
 
-/// The `sensor_msgs/Range` of one IR reading (scaled `ir`).
+/// The `sensor_msgs/Range` of one IR value (scaled `ir`).
 pub fn range_message(ir: f64, frame: &str, stamp: Time) -> Range {
     Range {
         header: header(stamp, frame),
@@ -80,7 +80,7 @@ pub fn range_message(ir: f64, frame: &str, stamp: Time) -> Range {
     }
 }
 
-/// The `sensor_msgs/Illuminance` of one light reading (scaled `light`); variance 0 (unknown).
+/// The `sensor_msgs/Illuminance` of one light value (scaled `light`); variance 0 (unknown).
 pub fn illuminance_message(light: f64, frame: &str, stamp: Time) -> Illuminance {
     Illuminance {
         header: header(stamp, frame),
@@ -179,7 +179,7 @@ pub fn sensor_messages(
 mod tests {
     use super::*;
     use crate::robot::Pose;
-    use crate::sensors::SensorReadings;
+    use crate::sensors::SensorValues;
 
     fn obs() -> Observation {
         Observation {
@@ -187,7 +187,7 @@ mod tests {
             phase: 2,
             pose: Pose::new(0.25, -0.5, std::f64::consts::FRAC_PI_2),
             velocity: (0.05, -0.25),
-            sensors: SensorReadings {
+            sensors: SensorValues {
                 light: [0.5, 0.25, 0.0],
                 ir: [1.0, 0.0, 0.5],
                 bump_left: true,

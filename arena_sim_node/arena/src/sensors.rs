@@ -26,7 +26,7 @@ pub const LIGHT_FAR: f64 = 2.9;
 /// Distance whose irradiance maps to light 1 (about the closest a sensor gets), m.
 pub const LIGHT_NEAR: f64 = 0.05;
 
-/// The Webots-e-puck-shaped IR table: (distance from the shell in m, raw reading). Defined once
+/// The Webots-e-puck-shaped IR table: (distance from the shell in m, raw value). Defined once
 /// in `snn_msgs::units`, which the controller's standard mode also inverts.
 pub use snn_msgs::units::IR_TABLE;
 
@@ -78,12 +78,12 @@ static SHELL_OFFSETS: LazyLock<[f64; 3]> = LazyLock::new(|| MOUNTS.map(|m| m.she
 /// Sensor values scaled to [0, 1] as fed to the network, plus the bump flags.
 ///
 /// ```
-/// use snn_arena::SensorReadings;
-/// let r = SensorReadings { light: [0.1, 0.2, 0.3], ir: [0.4, 0.5, 0.6], bump_left: false, bump_right: false };
+/// use snn_arena::SensorValues;
+/// let r = SensorValues { light: [0.1, 0.2, 0.3], ir: [0.4, 0.5, 0.6], bump_left: false, bump_right: false };
 /// assert_eq!(r.network_inputs(), [0.1, 0.2, 0.3, 0.4, 0.5, 0.6]);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct SensorReadings {
+pub struct SensorValues {
     /// Light at positions 0, 2, 5.
     pub light: [f64; 3],
     /// IR at positions 0, 2, 5.
@@ -94,7 +94,7 @@ pub struct SensorReadings {
     pub bump_right: bool,
 }
 
-impl SensorReadings {
+impl SensorValues {
     /// The six network inputs in §1 order: light 0, 2, 5, then IR 0, 2, 5.
     pub fn network_inputs(&self) -> [f64; 6] {
         let (l, i) = (self.light, self.ir);
@@ -102,7 +102,7 @@ impl SensorReadings {
     }
 }
 
-/// Raw IR reading for an obstacle `distance` m from the shell (linear interpolation of
+/// Raw IR value for an obstacle `distance` m from the shell (linear interpolation of
 /// [`IR_TABLE`]); `None` or beyond range reads like the range end.
 pub fn ir_raw(distance: Option<f64>) -> f64 {
     let last = IR_TABLE[IR_TABLE.len() - 1];
@@ -259,7 +259,7 @@ fn sense_clean_with(
 
 /// Full sensing at `pose` with noise: six draws from `rng` in the fixed order light 0, 2,
 /// 5, IR 0, 2, 5; each noisy value is clamped to [0, 1]. Bump flags are left false.
-pub fn sense<R: Rng>(arena: &Arena, pose: &Pose, rng: &mut R) -> SensorReadings {
+pub fn sense<R: Rng>(arena: &Arena, pose: &Pose, rng: &mut R) -> SensorValues {
     sense_in(arena, pose, &ArenaReading::spec(), rng)
 }
 
@@ -270,7 +270,7 @@ pub fn sense_in<R: Rng>(
     pose: &Pose,
     reading: &ArenaReading,
     rng: &mut R,
-) -> SensorReadings {
+) -> SensorValues {
     let axes = sensor_axes(pose.heading);
     sense_with(arena, pose, pose.heading.sin_cos(), &axes, reading, rng)
 }
@@ -283,7 +283,7 @@ pub(crate) fn sense_with<R: Rng>(
     axes: &[Vector2<f64>; 3],
     reading: &ArenaReading,
     rng: &mut R,
-) -> SensorReadings {
+) -> SensorValues {
     let (mut light, mut ir) = sense_clean_with(arena, pose, heading_trig, axes, reading);
     for v in &mut light {
         *v = noisy(reading.noise, *v, LIGHT_NOISE, rng);
@@ -291,7 +291,7 @@ pub(crate) fn sense_with<R: Rng>(
     for v in &mut ir {
         *v = noisy(reading.noise, *v, IR_NOISE, rng);
     }
-    SensorReadings {
+    SensorValues {
         light,
         ir,
         bump_left: false,

@@ -108,24 +108,16 @@ pub fn in_phototaxis_goal(pose: &Pose) -> bool {
     pose.x + pose.y > PHOTOTAXIS_GOAL
 }
 
-/// R1: the left end of the cross-bar, x < −0.8 (§7).
-pub fn in_r1(pose: &Pose) -> bool {
-    in_r1_under(pose, &ArenaReading::spec())
-}
-
-/// R2: the right end of the cross-bar, x > 0.8 (§7).
-pub fn in_r2(pose: &Pose) -> bool {
-    in_r2_under(pose, &ArenaReading::spec())
-}
-
-/// R1 under `reading`'s zone size: x < −[`ArenaReading::reward_zone_edge`] (MODEL.md 0.8,
-/// `zones=small` 0.9) and y > 0.2 (only the cross-bar reaches |x| > 0.4).
-pub fn in_r1_under(pose: &Pose, reading: &ArenaReading) -> bool {
+/// R1, the left end of the cross-bar (§7), under `reading`'s zone size:
+/// x < −[`ArenaReading::reward_zone_edge`] (MODEL.md 0.8, `zones=small` 0.9) and y > 0.2 (only
+/// the cross-bar reaches |x| > 0.4).
+pub fn in_r1(pose: &Pose, reading: &ArenaReading) -> bool {
     pose.x < -reading.reward_zone_edge() && pose.y > 0.2
 }
 
-/// R2 under `reading`'s zone size: x > [`ArenaReading::reward_zone_edge`] and y > 0.2.
-pub fn in_r2_under(pose: &Pose, reading: &ArenaReading) -> bool {
+/// R2, the right end of the cross-bar (§7), under `reading`'s zone size:
+/// x > [`ArenaReading::reward_zone_edge`] and y > 0.2.
+pub fn in_r2(pose: &Pose, reading: &ArenaReading) -> bool {
     pose.x > reading.reward_zone_edge() && pose.y > 0.2
 }
 

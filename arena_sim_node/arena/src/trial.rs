@@ -8,11 +8,10 @@ use rand_chacha::ChaCha8Rng;
 use crate::geometry::Arena;
 use crate::reading::{ArenaReading, R1InPhase2};
 use crate::robot::{Pose, WheelSpeeds};
-use crate::sensors::SensorReadings;
+use crate::sensors::SensorValues;
 use crate::task::{
-    in_phototaxis_goal, in_r1_under, in_r2_under, phototaxis_step_fitness, sample_start,
-    tmaze_fitness, Task, DISTANCE_TERM_CAP, GOAL_BONUS, PHOTOTAXIS_GOAL, PHOTOTAXIS_MAX_STEPS,
-    TMAZE_PHASE_STEPS,
+    in_phototaxis_goal, in_r1, in_r2, phototaxis_step_fitness, sample_start, tmaze_fitness, Task,
+    DISTANCE_TERM_CAP, GOAL_BONUS, PHOTOTAXIS_GOAL, PHOTOTAXIS_MAX_STEPS, TMAZE_PHASE_STEPS,
 };
 use crate::world::World;
 
@@ -28,7 +27,7 @@ pub struct Observation {
     /// (linear m/s, angular rad/s) of the motion made in the last step (0 when refused).
     pub velocity: (f64, f64),
     /// Sensors at `pose` (already sensed, with noise) and the bump flags of the last step.
-    pub sensors: SensorReadings,
+    pub sensors: SensorValues,
     /// The last step was a reversing step after a bump.
     pub reversing: bool,
 }
@@ -232,7 +231,7 @@ impl Trial {
             }
             (Task::TMaze, 1) => {
                 self.steps_phase1 += 1;
-                let r1 = in_r1_under(&pose, self.world.reading());
+                let r1 = in_r1(&pose, self.world.reading());
                 if r1 && self.phases == TrialPhases::Phase1Only {
                     self.reached_r1 = true;
                     self.done = true;
@@ -248,9 +247,9 @@ impl Trial {
             (Task::TMaze, _) => {
                 self.steps_phase2 += 1;
                 let reading = self.world.reading();
-                self.reached_goal = in_r2_under(&pose, reading);
+                self.reached_goal = in_r2(&pose, reading);
                 let ends_in_r1 =
-                    reading.r1_in_phase2 == R1InPhase2::EndsRun && in_r1_under(&pose, reading);
+                    reading.r1_in_phase2 == R1InPhase2::EndsRun && in_r1(&pose, reading);
                 self.done =
                     self.reached_goal || ends_in_r1 || self.steps_phase2 >= TMAZE_PHASE_STEPS;
             }

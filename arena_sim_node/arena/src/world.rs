@@ -10,7 +10,7 @@ use crate::robot::{
     integrate_from, wrap_angle, Pose, WheelSpeeds, BODY_RADIUS, REVERSE_STEPS, ROBOT_STEP_SECONDS,
     SUB_STEPS, WHEEL_RADIUS, WHEEL_SPEED_LIMIT,
 };
-use crate::sensors::{sense_with, sensor_axes, SensorReadings};
+use crate::sensors::{sense_with, sensor_axes, SensorValues};
 use crate::task::{sample_start, Task};
 
 /// `(sin, cos)` of `heading`: `trig` if `bits` are the heading's (it was computed for
@@ -163,7 +163,7 @@ impl World {
     }
 
     /// Senses at the current pose (six noise draws, §5).
-    pub fn sense(&mut self) -> SensorReadings {
+    pub fn sense(&mut self) -> SensorValues {
         let trig = self.heading_trig();
         let heading = self.pose.heading;
         if self.axes.0 != heading.to_bits() {

@@ -13,7 +13,7 @@ use snn_arena::reading::{
 };
 use snn_arena::robot::{wrap_angle, REVERSE_PER_STEP_VMAX};
 use snn_arena::sensors::{irradiance, noisy, sense_clean_in, LIGHT_FAR, LIGHT_NEAR};
-use snn_arena::task::{in_r1_under, in_r2_under};
+use snn_arena::task::{in_r1, in_r2};
 use snn_arena::world::World;
 use snn_arena::{Pose, Task, Trial, WheelSpeeds};
 
@@ -238,11 +238,11 @@ fn small_zones_are_the_arms_last_tenth_of_a_metre() {
         (0.75, false, false),
     ] {
         let (left, right) = (Pose::new(-x, 0.6, 0.0), Pose::new(x, 0.6, 0.0));
-        assert_eq!(in_r1_under(&left, &spec()), in_spec, "{x}");
-        assert_eq!(in_r2_under(&right, &spec()), in_spec, "{x}");
-        assert_eq!(in_r1_under(&left, &small), in_small, "{x}");
-        assert_eq!(in_r2_under(&right, &small), in_small, "{x}");
-        assert!(!in_r1_under(&right, &small) && !in_r2_under(&left, &small));
+        assert_eq!(in_r1(&left, &spec()), in_spec, "{x}");
+        assert_eq!(in_r2(&right, &spec()), in_spec, "{x}");
+        assert_eq!(in_r1(&left, &small), in_small, "{x}");
+        assert_eq!(in_r2(&right, &small), in_small, "{x}");
+        assert!(!in_r1(&right, &small) && !in_r2(&left, &small));
     }
     let steps_to_r1 = |reading| {
         let mut trial = Trial::with_reading(Task::TMaze, 4, reading);

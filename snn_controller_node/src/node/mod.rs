@@ -266,7 +266,7 @@ fn serve(
                 },
                 r = readings.select_next_some() => match r {
                     Ok((k, v)) => Event::Reading(k, v),
-                    Err(e) => { tracing::warn!(error = ?e, "undecodable sensor reading"); continue }
+                    Err(e) => { tracing::warn!(error = ?e, "undecodable sensor message"); continue }
                 },
                 _ = timer.next().fuse() => Event::Tick,
                 c = next_clock(&mut clock).fuse() => match c {
