@@ -114,7 +114,10 @@ pub fn evaluate_plans(
             results[k] = Some(Err(EvolverError::Genome { individual, source }));
             continue;
         }
-        let Some(capacity) = bucket(genome.hidden.len()) else {
+        // A genome too wide for every bucket, or under device models (which run on the
+        // device kernel only), is evaluated by the scalar kernels: the same result.
+        let lanes_fit = plan.reading.network.device.models_off();
+        let Some(capacity) = bucket(genome.hidden.len()).filter(|_| lanes_fit) else {
             results[k] = Some(evaluate_in_process(genome, plan, &mut NullRecorder));
             continue;
         };

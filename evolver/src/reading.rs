@@ -12,7 +12,10 @@
 //! list of `key=value` changes from `spec`, each key at most once, e.g.
 //! `lowlow=stop,light=unoccluded`. [`Reading`]'s `Display` gives the canonical form: the
 //! changed keys in the order of [`Reading::keys`], or `spec`. An unknown key or value is
-//! refused with the list of valid ones.
+//! refused with the list of valid ones. The network's device models
+//! (`snn_network::reading::device`: `d2d=…`, `stuck-hrs=…`, `levels=…`, `sn=…`,
+//! `device-seed=…`; numbers, not choices, so outside [`Reading::keys`]) are part of the
+//! text too, after the keys, in their own canonical order.
 //!
 //! ```
 //! use evolver::reading::Reading;
@@ -32,7 +35,7 @@ use snn_arena::reading::{split_reading_text, ArenaReading, Choice};
 use snn_arena::{reading_choice, Task};
 use snn_network::action::LowLow;
 use snn_network::reading::{
-    CoincidenceRule, ControllerReading, InputRule, NetworkReading, SiteRule,
+    CoincidenceRule, ControllerReading, DeviceReading, InputRule, NetworkReading, SiteRule,
 };
 
 use crate::EvolverError;
@@ -288,7 +291,7 @@ impl Reading {
     /// The tasks whose generation-0 fitness this reading can change (`spec`: both, as
     /// the baseline; a reading of only study-level options: none).
     pub fn gen0_tasks(&self) -> Vec<Task> {
-        if self.is_spec() {
+        if self.is_spec() || !self.network.device.models_off() {
             return Gen0Effect::BothTasks.tasks().to_vec();
         }
         [Task::Phototaxis, Task::TMaze]
@@ -317,14 +320,13 @@ impl Reading {
 
 impl fmt::Display for Reading {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let changed = self.changed_keys();
-        if changed.is_empty() {
+        let parts: Vec<String> = (self.changed_keys().iter())
+            .map(|k| format!("{}={}", k.name, k.value_in(self)))
+            .chain((self.network.device.parts().into_iter()).map(|(k, v)| format!("{k}={v}")))
+            .collect();
+        if parts.is_empty() {
             return f.write_str("spec");
         }
-        let parts: Vec<String> = changed
-            .iter()
-            .map(|k| format!("{}={}", k.name, k.value_in(self)))
-            .collect();
         f.write_str(&parts.join(","))
     }
 }
@@ -345,11 +347,18 @@ impl FromStr for Reading {
                 "empty: write `spec`, or key=value[,key=value…]".to_owned(),
             ));
         }
-        let names: Vec<&str> = KEYS.iter().map(|k| k.name).collect();
+        let names: Vec<&str> = (KEYS.iter().map(|k| k.name))
+            .chain(DeviceReading::KEYS)
+            .collect();
         let parts =
             split_reading_text(text, &names).map_err(|e| reading_error(&e.text, e.problem))?;
         let mut reading = Reading::spec();
         for (name, value) in parts {
+            if DeviceReading::KEYS.contains(&name) {
+                (reading.network.device.set(name, value))
+                    .map_err(|problem| reading_error(text.trim(), problem))?;
+                continue;
+            }
             let Some(key) = KEYS.iter().find(|k| k.name == name) else {
                 unreachable!("split_reading_text passes only the keys it was given");
             };
@@ -363,6 +372,7 @@ impl FromStr for Reading {
                 ));
             }
         }
+        (reading.network.device.check()).map_err(|problem| reading_error(text.trim(), problem))?;
         Ok(reading)
     }
 }
@@ -448,6 +458,30 @@ mod tests {
                 assert_eq!(wire, r.to_string());
             }
         }
+    }
+
+    /// The device models travel in the reading's text, after the keys, and in the
+    /// controller's part of it (the network reading the node gets with the genome).
+    #[test]
+    fn device_models_are_part_of_the_text() {
+        let text = "lowlow=stop,d2d=0.1,stuck-hrs=0.05,device-seed=2";
+        let r: Reading = text.parse().unwrap();
+        assert_eq!(r.to_string(), text);
+        assert_eq!(r.network.device.seed, 2);
+        let wire = r.controller().network.to_string();
+        assert_eq!(wire, "d2d=0.1,stuck-hrs=0.05,device-seed=2");
+        assert_eq!(wire.parse::<NetworkReading>().unwrap(), r.network);
+        let only: Reading = "levels=16".parse().unwrap();
+        assert!(!only.is_spec());
+        assert_eq!(only.to_string(), "levels=16");
+        assert_eq!(only.gen0_tasks(), vec![Task::Phototaxis, Task::TMaze]);
+        let e = "levels=x".parse::<Reading>().unwrap_err().to_string();
+        assert!(e.contains("`levels`"), "{e}");
+        let e = "stuck-lrs=1,stuck-hrs=0.5"
+            .parse::<Reading>()
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`stuck-lrs` + `stuck-hrs`"), "{e}");
     }
 
     #[test]

@@ -20,6 +20,10 @@
 //!   (inputs before hidden neurons), and it is plastic under the network's type. It also
 //!   decides which genomes are valid ([`crate::genome::Genome::validate`]).
 //!
+//! - the device models ([`device::DeviceReading`], keys `d2d`, `c2c`, `stuck-lrs`,
+//!   `stuck-hrs`, `levels`, `sn`, `device-seed`): the memristors as imperfect devices,
+//!   every model off by default; a network with any on runs on the device kernel.
+//!
 //! The text form is the grammar of [`snn_msgs::reading`]; it travels to the controller node
 //! in `SetGenome.reading` (`""` or `spec` = MODEL.md).
 //!
@@ -41,6 +45,9 @@ use std::str::FromStr;
 use snn_msgs::reading::{split_reading_text, Choice, ReadingTextError};
 
 use crate::action::LowLow;
+pub use device::DeviceReading;
+
+pub mod device;
 pub use crate::genome::SiteRule;
 use snn_msgs::reading_choice;
 
@@ -76,6 +83,8 @@ pub struct NetworkReading {
     pub coincidence: CoincidenceRule,
     /// §1 connection sites.
     pub sites: SiteRule,
+    /// §2–§3.5 device models (every one off by default).
+    pub device: DeviceReading,
 }
 
 impl NetworkReading {
@@ -92,14 +101,17 @@ impl NetworkReading {
         *self == NetworkReading::spec()
     }
 
-    /// Whether a processing step is MODEL.md's §3 (`input` and `coincidence` at `spec`'s;
-    /// `sites` changes which synapses there are, not how one is stepped).
+    /// Whether a processing step is MODEL.md's §3 (`input` and `coincidence` at `spec`'s,
+    /// every device model off; `sites` changes which synapses there are, not how one is
+    /// stepped, and the device seed alone changes nothing).
     pub fn steps_as_spec(&self) -> bool {
         NetworkReading {
             sites: SiteRule::NoIo,
+            device: DeviceReading::default(),
             ..*self
         }
         .is_spec()
+            && self.device.models_off()
     }
 
     /// The value of option `key` (one of [`NetworkReading::KEYS`]).
@@ -140,6 +152,12 @@ impl fmt::Display for NetworkReading {
             .iter()
             .filter(|k| self.value(k) != spec.value(k))
             .map(|k| format!("{k}={}", self.value(k).unwrap_or_default()))
+            .chain(
+                self.device
+                    .parts()
+                    .into_iter()
+                    .map(|(k, v)| format!("{k}={v}")),
+            )
             .collect();
         if parts.is_empty() {
             return f.write_str("spec");
@@ -152,7 +170,19 @@ impl FromStr for NetworkReading {
     type Err = ReadingTextError;
     fn from_str(text: &str) -> Result<NetworkReading, ReadingTextError> {
         let mut reading = NetworkReading::spec();
-        for (key, value) in split_reading_text(text, &NetworkReading::KEYS)? {
+        let keys: Vec<&str> = (NetworkReading::KEYS.iter())
+            .chain(&DeviceReading::KEYS)
+            .copied()
+            .collect();
+        let refuse = |problem| ReadingTextError {
+            text: text.trim().to_owned(),
+            problem,
+        };
+        for (key, value) in split_reading_text(text, &keys)? {
+            if DeviceReading::KEYS.contains(&key) {
+                reading.device.set(key, value).map_err(refuse)?;
+                continue;
+            }
             let (ok, valid) = match key {
                 "input" => (reading.input.set_named(value), InputRule::names()),
                 "sites" => (reading.sites.set_named(value), SiteRule::names()),
@@ -162,15 +192,13 @@ impl FromStr for NetworkReading {
                 ),
             };
             if !ok {
-                return Err(ReadingTextError {
-                    text: text.trim().to_owned(),
-                    problem: format!(
-                        "unknown value `{value}` for `{key}`: expected one of {}",
-                        valid.join(", ")
-                    ),
-                });
+                return Err(refuse(format!(
+                    "unknown value `{value}` for `{key}`: expected one of {}",
+                    valid.join(", ")
+                )));
             }
         }
+        reading.device.check().map_err(refuse)?;
         Ok(reading)
     }
 }
@@ -188,6 +216,7 @@ mod tests {
                         input: *input,
                         coincidence: *coincidence,
                         sites: *sites,
+                        device: DeviceReading::default(),
                     };
                     assert_eq!(r.to_string().parse::<NetworkReading>().unwrap(), r);
                     assert_eq!(
@@ -211,5 +240,23 @@ mod tests {
         assert!(e.problem.contains("sum, mean-in, mean-arrived"), "{e}");
         let e = "lowlow=keep".parse::<NetworkReading>().unwrap_err();
         assert!(e.problem.contains("input, coincidence, sites"), "{e}");
+    }
+
+    #[test]
+    fn device_options_travel_in_the_network_text() {
+        let text = "input=mean-in,d2d=0.2,stuck-hrs=0.1,device-seed=3";
+        let r: NetworkReading = text.parse().unwrap();
+        assert_eq!(r.input, InputRule::MeanIn);
+        assert_eq!(r.device.seed, 3);
+        assert_eq!(r.to_string(), text);
+        assert!(!r.steps_as_spec());
+        let seed_only: NetworkReading = "device-seed=3".parse().unwrap();
+        assert!(seed_only.steps_as_spec() && !seed_only.is_spec());
+        let e = "levels=0".parse::<NetworkReading>().unwrap_err();
+        assert!(e.problem.contains("`levels`"), "{e}");
+        let e = "stuck-lrs=0.7,stuck-hrs=0.7"
+            .parse::<NetworkReading>()
+            .unwrap_err();
+        assert!(e.problem.contains("`stuck-lrs` + `stuck-hrs`"), "{e}");
     }
 }

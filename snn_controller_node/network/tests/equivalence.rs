@@ -6,7 +6,7 @@
 mod genomes;
 mod reference;
 
-use genomes::{network_reading, nodes};
+use genomes::{device_reading, network_reading, nodes};
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -132,6 +132,25 @@ proptest! {
     ) {
         let g = genomes::random_genome(seed, synapse, hidden, density, reading.sites);
         check_same_under(&g, reading, &rows)?;
+    }
+
+    /// Under device models (`reading::device`, with every other reading), every
+    /// constructor takes the device kernel and it equals the reference built from the
+    /// models' definitions; with every model off the device kernel equals the others.
+    #[test]
+    fn device_kernel_equals_reference(
+        seed in any::<u64>(),
+        synapse in synapse_type(),
+        reading in network_reading(),
+        device in device_reading(),
+        hidden in 1usize..=14,
+        density in 0.0..=1.0f64,
+        rows in proptest::collection::vec(input_row(), 1..12),
+    ) {
+        let reading = NetworkReading { device, ..reading };
+        let g = genomes::random_genome(seed, synapse, hidden, density, reading.sites);
+        check_same_under(&g, reading, &rows)?;
+        check_reading(Network::new_device(&g, reading), &g, reading, &rows)?;
     }
 }
 

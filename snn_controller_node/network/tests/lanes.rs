@@ -337,3 +337,27 @@ fn lanes_refuse_what_they_do_not_hold() {
     let io = random_genome(1, SynapseType::Unipolar, 3, 1.0, SiteRule::Io);
     assert!(matches!(lanes.load(0, &io), Err(LaneRefusal::Invalid(_))));
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+
+    /// Device models run on the device kernel only: lanes under a reading with any model
+    /// on refuse every genome, naming the models; with every model off (a seed alone
+    /// changes nothing) they take it.
+    #[test]
+    fn lanes_refuse_device_models(device in genomes::device_reading(), seed in any::<u64>()) {
+        let reading = NetworkReading { device, ..NetworkReading::spec() };
+        let mut lanes = LaneNetworks::<LANES>::new(SynapseType::Unipolar, 8, reading);
+        let g = random_genome(seed, SynapseType::Unipolar, 3, 0.5, SiteRule::NoIo);
+        match lanes.load(0, &g) {
+            Err(LaneRefusal::Devices { device: text }) => {
+                prop_assert!(!device.models_off());
+                prop_assert_eq!(text, device.to_string());
+            }
+            other => {
+                prop_assert!(device.models_off());
+                prop_assert_eq!(other, Ok(()));
+            }
+        }
+    }
+}

@@ -24,7 +24,10 @@
 //! `tests/reference/` holds a plain implementation; a property test checks both agree
 //! bit for bit. [`lanes`] steps several networks together, one per SIMD lane, bit for bit
 //! this kernel per lane (the lane evaluator's).
+//! A network whose reading has a device model on runs on the device kernel (`device`),
+//! one synapse at a time.
 
+pub mod device;
 mod input;
 pub mod lanes;
 mod small;
@@ -128,6 +131,7 @@ pub struct Network {
 enum Kernel {
     Small(small::State),
     Wide(step::State),
+    Device(device::State),
 }
 
 /// Which kernel a network gets.
@@ -136,10 +140,16 @@ enum Choice {
     Auto,
     Small,
     Wide,
+    Device,
 }
 
 impl Kernel {
     fn new(topo: &Topology, choice: Choice) -> Kernel {
+        // Device models run on the device kernel whatever the choice: the bit planes of the
+        // others hold MODEL.md's ideal devices only.
+        if choice == Choice::Device || !topo.reading.device.models_off() {
+            return Kernel::Device(device::State::new(topo));
+        }
         let small = match choice {
             Choice::Auto if topo.synapse != SynapseType::Constant => None,
             // The neuron-major kernel runs MODEL.md's §3 only (its delay-1 arrivals include
@@ -168,6 +178,14 @@ impl Network {
     #[doc(hidden)]
     pub fn new_wide(genome: &Genome, reading: NetworkReading) -> Network {
         Network::with_kernel(genome, reading, Choice::Wide)
+    }
+
+    /// Like [`Network::with_reading`], but always with the device kernel, which networks
+    /// with a device model on use (`device`), even with every model off; for tests that
+    /// check it equals the others there.
+    #[doc(hidden)]
+    pub fn new_device(genome: &Genome, reading: NetworkReading) -> Network {
+        Network::with_kernel(genome, reading, Choice::Device)
     }
 
     /// Like [`Network::with_reading`], but with the neuron-major kernel whenever the
@@ -244,6 +262,10 @@ impl Network {
                 state.set_inputs(inputs);
                 state.run(&self.topo, STEPS_PER_ROBOT_STEP)
             }
+            Kernel::Device(state) => {
+                state.set_inputs(inputs);
+                state.run(&self.topo, STEPS_PER_ROBOT_STEP)
+            }
         };
         StepCounts {
             action: Action::from_outputs(
@@ -261,6 +283,7 @@ impl Network {
         match &mut self.state {
             Kernel::Small(state) => state.weight_stats(self.topo.synapse),
             Kernel::Wide(state) => state.weight_stats(&self.topo),
+            Kernel::Device(state) => state.weight_stats(),
         }
     }
 
@@ -274,6 +297,10 @@ impl Network {
                 state.run(self.topo.synapse, 1)
             }
             Kernel::Wide(state) => {
+                state.set_inputs(inputs);
+                state.run(&self.topo, 1)
+            }
+            Kernel::Device(state) => {
                 state.set_inputs(inputs);
                 state.run(&self.topo, 1)
             }
@@ -296,6 +323,7 @@ impl Network {
         match &self.state {
             Kernel::Small(state) => state.t,
             Kernel::Wide(state) => state.t,
+            Kernel::Device(state) => state.t,
         }
     }
 
@@ -304,6 +332,7 @@ impl Network {
         self.topo.neuron(node).map(|k| match &self.state {
             Kernel::Small(state) => state.membrane(k),
             Kernel::Wide(state) => state.membrane(k),
+            Kernel::Device(state) => state.membrane(k),
         })
     }
 
@@ -312,6 +341,7 @@ impl Network {
         self.topo.neuron(node).map(|k| match &self.state {
             Kernel::Small(state) => state.ls(k),
             Kernel::Wide(state) => state.ls(k),
+            Kernel::Device(state) => state.ls(k),
         })
     }
 
@@ -327,6 +357,7 @@ impl Network {
                 state.counter(self.topo.pre[s] as usize, self.topo.post[s] as usize)
             }
             Kernel::Wide(state) => state.counter(s),
+            Kernel::Device(state) => state.counter(s),
         })
     }
 
@@ -339,6 +370,7 @@ impl Network {
                 self.topo.post[s] as usize,
             ),
             Kernel::Wide(state) => state.weight(&self.topo, s),
+            Kernel::Device(state) => state.weight(s),
         }
     }
 

@@ -77,6 +77,8 @@ pub(super) struct Topology {
     pub post: Vec<u32>,
     pub sign: Vec<f64>,
     pub genome_weight: Vec<f64>,
+    /// Per synapse, its delay (§3.4; for the device kernel, `device`).
+    pub delay: Vec<u32>,
     /// Unipolar: per synapse, sign × (0.1, 0.9), the signed weight in HRS and LRS;
     /// padded by `WINDOW` entries (see `sum`).
     pub signed_states: Vec<[f64; 2]>,
@@ -232,6 +234,7 @@ impl Topology {
                 .collect(),
             sign,
             genome_weight: syn.iter().map(|s| s.3).collect(),
+            delay: syn.iter().map(|s| s.2).collect(),
             widest: spans.iter().map(|s| s.len as usize).max().unwrap_or(0),
             spans,
             out,

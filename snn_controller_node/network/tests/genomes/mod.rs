@@ -7,6 +7,7 @@ use rand_chacha::ChaCha8Rng;
 use snn_network::genome::{
     sites, Connection, Genome, HiddenNeuron, NodeRef, Rates, SiteRule, SynapseType,
 };
+use snn_network::reading::device::{DeviceReading, Magnitude, SwitchThreshold};
 use snn_network::reading::{CoincidenceRule, InputRule, NetworkReading};
 
 /// A random valid genome over the sites of `rule`, each occupied with P = `density`.
@@ -69,5 +70,45 @@ pub fn network_reading() -> impl Strategy<Value = NetworkReading> {
         input,
         coincidence,
         sites,
+        device: DeviceReading::default(),
     })
+}
+
+/// Device models (`snn_network::reading::device`): each model off or on with a value
+/// from a small set (so that cases hit zero spreads, full shares and the extremes), and a
+/// seed.
+pub fn device_reading() -> impl Strategy<Value = DeviceReading> {
+    let sigma = prop_oneof![Just(0.0), Just(0.05), Just(0.5), 0.0..=1.0f64];
+    let share = prop_oneof![Just(0.0), Just(1.0), 0.0..=0.5f64];
+    let levels = prop_oneof![
+        Just(None),
+        Just(Some(2)),
+        Just(Some(16)),
+        (2u32..=1001u32).prop_map(Some)
+    ];
+    let sn = prop_oneof![
+        Just(SwitchThreshold::Fixed(4)),
+        (1u8..=8).prop_map(SwitchThreshold::Fixed),
+        (1u8..=4, 0u8..=4).prop_map(|(lo, n)| SwitchThreshold::Drawn(lo, lo + n)),
+    ];
+    (
+        (sigma.clone(), sigma),
+        (share.clone(), share),
+        levels,
+        sn,
+        any::<u64>(),
+    )
+        .prop_map(|((d2d, c2c), (lrs, hrs), levels, sn, seed)| {
+            let m = |x: f64| Magnitude::new(x).expect("a finite share or σ ≥ 0");
+            DeviceReading {
+                d2d: m(d2d),
+                c2c: m(c2c),
+                stuck_lrs: m(lrs),
+                // The two shares add up to at most every device.
+                stuck_hrs: m(hrs.min(1.0 - lrs)),
+                levels,
+                sn,
+                seed,
+            }
+        })
 }

@@ -3,9 +3,13 @@
 //! (arrival step, synapse) events; LS and S_c are plain integers. The readings of §3.1 and
 //! §3.5 (`snn_network::reading`) are written from their definitions too: the mean
 //! inputs divide today's ordered sum once, a consecutive coincidence is LS_i + LS_j = 5.
+//! The device models (`snn_network::reading::device`) are written from their definitions:
+//! each device's values are the model's draws (`Device::draw`, `c2c_factor`, shared with
+//! the library as the definition of the models), the rules applied to them here.
 
 use snn_network::action::Action;
 use snn_network::genome::{Genome, NodeRef, SynapseType};
+use snn_network::network::device::{c2c_factor, Device, Stuck};
 use snn_network::network::{
     StepReport, A, B, BIPOLAR_START, C, DELTA_W, HIGH_SPIKES, LS_ON_SPIKE, M_THETA,
     STEPS_PER_ROBOT_STEP, S_N, THETA_LS, UNIPOLAR_HRS, UNIPOLAR_LRS,
@@ -18,6 +22,12 @@ struct Synapse {
     delay: u64,
     w: f64,
     sc: u8,
+    /// The device's values, its state (unipolar: in the LRS; bipolar under `levels`: its
+    /// level) and its events so far (switches, bipolar steps taken).
+    dev: Device,
+    in_lrs: bool,
+    level: u32,
+    events: u64,
 }
 
 /// The reference network.
@@ -41,22 +51,49 @@ impl Reference {
             NodeRef::Hidden(p) => 6 + p as usize,
             NodeRef::Output(o) => 6 + h + o as usize,
         };
+        let devices = !reading.device.models_off();
         let mut synapses: Vec<Synapse> = g
             .connections
             .iter()
-            .map(|c| Synapse {
-                pre: index(c.from),
-                post: index(c.to),
-                delay: match (c.from, c.to) {
-                    (NodeRef::Hidden(a), NodeRef::Hidden(b)) => u64::from(a.abs_diff(b)),
-                    _ => 1,
-                },
-                w: match g.synapse {
-                    SynapseType::Unipolar => UNIPOLAR_LRS,
-                    SynapseType::Bipolar => BIPOLAR_START,
+            .map(|c| {
+                let (pre, post) = (index(c.from), index(c.to));
+                let dev = Device::draw(&reading.device, pre, post);
+                let mut level = 0;
+                let w = match g.synapse {
+                    SynapseType::Unipolar if !devices => UNIPOLAR_LRS,
+                    SynapseType::Bipolar if !devices => BIPOLAR_START,
                     SynapseType::Constant => c.weight,
-                },
-                sc: 0,
+                    // A device stuck low starts (and stays) in the HRS, any other in the LRS.
+                    SynapseType::Unipolar if dev.stuck == Stuck::Low => dev.hrs,
+                    SynapseType::Unipolar => dev.lrs,
+                    SynapseType::Bipolar => match (reading.device.levels, dev.stuck) {
+                        (None, Stuck::No) => dev.high / 2.0,
+                        (None, Stuck::High) => dev.high,
+                        (None, Stuck::Low) => 0.0,
+                        (Some(l), stuck) => {
+                            level = match stuck {
+                                Stuck::No => (l - 1) / 2,
+                                Stuck::High => l - 1,
+                                Stuck::Low => 0,
+                            };
+                            dev.level_weight(l, level)
+                        }
+                    },
+                };
+                Synapse {
+                    pre,
+                    post,
+                    delay: match (c.from, c.to) {
+                        (NodeRef::Hidden(a), NodeRef::Hidden(b)) => u64::from(a.abs_diff(b)),
+                        _ => 1,
+                    },
+                    w,
+                    sc: 0,
+                    in_lrs: dev.stuck != Stuck::Low,
+                    dev,
+                    level,
+                    events: 0,
+                }
             })
             .collect();
         synapses.sort_by_key(|s| (s.post, s.pre));
@@ -122,6 +159,8 @@ impl Reference {
         }
         // 5. Plasticity.
         let mut changes = 0;
+        let device = self.reading.device;
+        let devices = !device.models_off();
         for syn in &mut self.synapses {
             let (li, lj) = (self.ls[syn.pre], self.ls[syn.post]);
             let coincidence = match self.reading.coincidence {
@@ -130,6 +169,48 @@ impl Reference {
             };
             match self.synapse {
                 SynapseType::Constant => {}
+                SynapseType::Unipolar if devices => {
+                    syn.sc = if coincidence {
+                        syn.sc + 1
+                    } else {
+                        syn.sc.saturating_sub(1)
+                    };
+                    if syn.sc == syn.dev.s_n {
+                        syn.sc = 0;
+                        // A stuck device counts, but never switches.
+                        if syn.dev.stuck == Stuck::No {
+                            syn.in_lrs = !syn.in_lrs;
+                            let g = if syn.in_lrs { syn.dev.lrs } else { syn.dev.hrs };
+                            syn.w = g * c2c_factor(&device, syn.pre, syn.post, syn.events);
+                            syn.events += 1;
+                            changes += 1;
+                        }
+                    }
+                }
+                SynapseType::Bipolar if devices => {
+                    if coincidence && li != lj && syn.dev.stuck == Stuck::No {
+                        let up = lj > li;
+                        let old = syn.w;
+                        if let Some(l) = device.levels {
+                            syn.level = match up {
+                                true => (syn.level + 1).min(l - 1),
+                                false => syn.level.saturating_sub(1),
+                            };
+                            syn.w = syn.dev.level_weight(l, syn.level);
+                        } else {
+                            let f = c2c_factor(&device, syn.pre, syn.post, syn.events);
+                            syn.events += 1;
+                            let step = syn.dev.delta * f;
+                            syn.w = match up {
+                                true => (syn.w + step).min(syn.dev.high),
+                                false => (syn.w - step).max(0.0),
+                            };
+                        }
+                        if syn.w != old {
+                            changes += 1;
+                        }
+                    }
+                }
                 SynapseType::Unipolar => {
                     syn.sc = if coincidence {
                         syn.sc + 1

@@ -80,6 +80,13 @@ pub enum LaneRefusal {
     /// The genome is not valid under the lanes' reading.
     #[error("invalid genome")]
     Invalid(#[source] GenomeError),
+    /// The lanes' reading has a device model on: those run on the device kernel only
+    /// (`Network::with_reading` chooses it), not in lanes.
+    #[error("device models (`{device}`) run on the device kernel, not in lanes: evaluate with the in-process backend")]
+    Devices {
+        /// The device models' text.
+        device: String,
+    },
 }
 
 /// `L` networks of one synapse type, bucket and reading, stepped together.
@@ -170,6 +177,11 @@ impl<const L: usize> LaneNetworks<L> {
             return Err(LaneRefusal::TooWide {
                 hidden,
                 capacity: self.layout.hidden,
+            });
+        }
+        if !self.reading.device.models_off() {
+            return Err(LaneRefusal::Devices {
+                device: self.reading.device.to_string(),
             });
         }
         if genome.synapse != self.synapse {
