@@ -48,5 +48,6 @@ pub mod screen;
 pub mod seeds;
 pub mod stats;
 pub mod trial_record;
+pub mod wear;
 
 pub use error::EvolverError;

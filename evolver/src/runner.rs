@@ -86,6 +86,13 @@ impl<'r> InProcessRuns<'r> {
     }
 }
 
+impl InProcessRuns<'_> {
+    /// The controller the runs step (after an evaluation: as its last run left it).
+    pub fn controller(&self) -> &Controller {
+        &self.controller
+    }
+}
+
 impl RunMaker for InProcessRuns<'_> {
     fn make(&mut self, order: &RunOrder<'_>) -> Result<RunMade, RunFailure> {
         if order.network == NetworkStart::Fresh {

@@ -11,6 +11,7 @@ mod record;
 mod replay;
 mod replicate;
 mod report;
+mod robustness;
 mod scorer;
 mod screen;
 mod search;
@@ -26,7 +27,8 @@ pub struct ReadingArgs {
     /// key=value changes from it, e.g. `lowlow=stop,light=unoccluded`. Keys: lowlow, input,
     /// coincidence, light, noise, ir, bump, bulb, crossbar, r1-in-phase2, retests, solved,
     /// gens-to-solve, light-map, reverse, zones, roulette, tmaze-fitness, sites
-    /// (docs/model-notes/readings.md).
+    /// (docs/model-notes/readings.md); and the device models d2d, c2c, stuck-lrs,
+    /// stuck-hrs, levels, sn, device-seed (docs/model-notes/devices.md).
     #[arg(long, default_value = "spec")]
     pub reading: Reading,
 }
@@ -65,6 +67,9 @@ pub enum Command {
     Readings(readings::ReadingsArgs),
     /// Bag tools: `bag reindex` recovers a bag whose recording was killed.
     Bag(bag::BagArgs),
+    /// Re-evaluate a genome on fresh seeds under increasing device-model levels (variation,
+    /// faults) and print CSV: the robustness study's instrument.
+    Robustness(robustness::RobustnessArgs),
 }
 
 /// Validates the arguments of the chosen subcommand and runs it.
@@ -78,6 +83,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Report(args) => report::run(args),
         Command::Screen(args) => screen::run(args.validate()?),
         Command::Search(args) => search::run(args),
+        Command::Robustness(args) => robustness::run(args),
         Command::Readings(args) => readings::run(args),
         Command::Bag(args) => bag::run(args),
     }

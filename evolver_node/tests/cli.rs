@@ -184,6 +184,56 @@ fn trial_reruns_identically_and_writes_its_path() {
     let mut lines = csv.lines();
     assert_eq!(lines.next(), Some("step,run,phase,x,y,heading,action"));
     assert_eq!(lines.count() as u64, steps);
+    // `--wear` gives the same evaluation (on the device kernel) and the wear beside it.
+    let worn = run(
+        &[&args[..9], &["--wear", "--endurance", "1000"]].concat(),
+        "1",
+    );
+    assert!(
+        worn.status.success(),
+        "{}",
+        String::from_utf8_lossy(&worn.stderr)
+    );
+    let mut worn: serde_json::Value = serde_json::from_slice(&worn.stdout).unwrap();
+    let wear = worn["wear"].take();
+    worn.as_object_mut().unwrap().remove("wear");
+    assert_eq!(worn, report);
+    let per_synapse = wear["per_synapse"].as_array().unwrap();
+    let total: u64 = per_synapse.iter().map(|c| c.as_u64().unwrap()).sum();
+    assert_eq!(wear["total"].as_u64(), Some(total));
+    assert_eq!(wear["endurance"].as_u64(), Some(1000));
+    // The robustness instrument: level `off`, fresh seed 0, is the trial of individual
+    // 2⁶³ (the report's first re-evaluation); a device level is another evaluation.
+    let robust = run(
+        &[
+            &["robustness"],
+            &args[1..7],
+            &["--seeds", "2", "--levels", "off;stuck-hrs=1"],
+        ]
+        .concat(),
+        "1",
+    );
+    assert!(
+        robust.status.success(),
+        "{}",
+        String::from_utf8_lossy(&robust.stderr)
+    );
+    let csv = String::from_utf8(robust.stdout).unwrap();
+    let rows: Vec<&str> = csv.lines().collect();
+    assert_eq!(rows[0], "level,k,device_seed,fitness,solved");
+    assert_eq!(rows.len(), 5);
+    let fresh = run(
+        &[&args[..7], &["--individual", "9223372036854775808"]].concat(),
+        "1",
+    );
+    let fresh: serde_json::Value = serde_json::from_slice(&fresh.stdout).unwrap();
+    let fields: Vec<&str> = rows[1].split(',').collect();
+    assert_eq!(fields[..3], ["\"off\"", "0", "0"]);
+    assert_eq!(
+        fields[3].parse::<f64>().unwrap(),
+        fresh["fitness"].as_f64().unwrap()
+    );
+    assert!(rows[3].starts_with("\"stuck-hrs=1\",0,0,"));
     // A missing genome file is a clean error, not a panic.
     let bad = run(
         &[

@@ -40,6 +40,15 @@ pub struct TrialArgs {
     /// The reading of the paper's open choices.
     #[command(flatten)]
     pub reading: ReadingArgs,
+    /// Also count each synapse's weight changes (its wear: switches or steps) and add them
+    /// to the JSON as `wear`, with their total, maximum, Gini coefficient, the busiest
+    /// 10 %'s share and a projected life (evaluated in process on the device kernel: the
+    /// same evaluation). Not with --record, --path or --backend graph.
+    #[arg(long)]
+    pub wear: bool,
+    /// The device endurance (switching cycles) `wear`'s projected life is for.
+    #[arg(long, default_value_t = 1_000_000, value_parser = clap::value_parser!(u64).range(1..), requires = "wear")]
+    pub endurance: u64,
 }
 
 /// A validated `trial`: the genome is loaded and valid.
@@ -53,6 +62,8 @@ pub struct TrialConfig {
     record: Option<PathBuf>,
     backend: BackendArgs,
     reading: Reading,
+    /// `--wear`'s endurance, when wear is counted.
+    wear: Option<u64>,
 }
 
 impl TrialArgs {
@@ -62,6 +73,13 @@ impl TrialArgs {
         let genome = load_genome(&self.job.genome, reading.network.sites)?;
         if self.record.is_some() && self.path.is_some() {
             anyhow::bail!("--record and --path both record the trial: choose one");
+        }
+        if self.wear
+            && (self.record.is_some()
+                || self.path.is_some()
+                || self.backend.backend == Backend::Graph)
+        {
+            anyhow::bail!("--wear counts in process on the device kernel: drop --record, --path and --backend graph");
         }
         if self.backend.backend == Backend::Graph && self.path.is_some() {
             anyhow::bail!("--path records in process only: drop it with --backend graph (record the graph with a bag instead)");
@@ -75,6 +93,7 @@ impl TrialArgs {
             backend: self.backend,
             record: self.record,
             reading,
+            wear: self.wear.then_some(self.endurance),
         })
     }
 }
@@ -125,6 +144,14 @@ pub fn run(config: TrialConfig) -> anyhow::Result<()> {
             "{}",
             serde_json::to_string_pretty(&report(&config, &bag.evaluation))?
         ));
+        return Ok(());
+    }
+    if let Some(endurance) = config.wear {
+        let plan = Plan::new(config.task, config.seed, config.individual).under(&config.reading);
+        let (eval, wear) = evolver::wear::evaluate_with_wear(&config.genome, &plan, endurance)?;
+        let mut json = report(&config, &eval);
+        json["wear"] = serde_json::to_value(&wear)?;
+        super::say(format_args!("{}", serde_json::to_string_pretty(&json)?));
         return Ok(());
     }
     let eval = match &config.path {

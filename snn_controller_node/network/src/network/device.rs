@@ -167,6 +167,9 @@ pub(super) struct State {
     lrs: Vec<bool>,
     level: Vec<u32>,
     events: Vec<u64>,
+    /// Per synapse, its weight changes since the network was built (its wear: a reset of
+    /// the state does not renew the device, [`State::keep_wear`]).
+    changes: Vec<u64>,
 }
 
 impl State {
@@ -201,6 +204,7 @@ impl State {
             sc: vec![0; n],
             level,
             events: vec![0; n],
+            changes: vec![0; n],
         }
     }
 
@@ -269,7 +273,11 @@ impl State {
         let changes = match topo.synapse {
             SynapseType::Constant => 0,
             kind => (0..topo.synapses())
-                .map(|s| u32::from(self.plasticity(topo, kind, s)))
+                .map(|s| {
+                    let changed = self.plasticity(topo, kind, s);
+                    self.changes[s] += u64::from(changed);
+                    u32::from(changed)
+                })
                 .sum(),
         };
         self.t += 1;
@@ -346,6 +354,16 @@ impl State {
             }
         };
         self.w[s] != old
+    }
+
+    /// Per synapse, its weight changes since the network was built.
+    pub fn wear(&self) -> &[u64] {
+        &self.changes
+    }
+
+    /// Carries `old`'s wear into this (trial-start) state: the same devices, reset.
+    pub fn keep_wear(&mut self, old: State) {
+        self.changes = old.changes;
     }
 
     /// Weight of synapse `s` now.

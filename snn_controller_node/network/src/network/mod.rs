@@ -181,9 +181,9 @@ impl Network {
     }
 
     /// Like [`Network::with_reading`], but always with the device kernel, which networks
-    /// with a device model on use (`device`), even with every model off; for tests that
-    /// check it equals the others there.
-    #[doc(hidden)]
+    /// with a device model on use (`device`), even with every model off (then it is the
+    /// other kernels bit for bit, only slower): the kernel that counts each synapse's
+    /// weight changes ([`Network::wear`]).
     pub fn new_device(genome: &Genome, reading: NetworkReading) -> Network {
         Network::with_kernel(genome, reading, Choice::Device)
     }
@@ -228,7 +228,22 @@ impl Network {
     /// Back to the trial-start state: membranes, LS, S_c 0, no spikes in flight,
     /// weights per §2.
     pub fn reset(&mut self) {
-        self.state = Kernel::new(&self.topo, self.choice);
+        let old = std::mem::replace(&mut self.state, Kernel::new(&self.topo, self.choice));
+        if let (Kernel::Device(old), Kernel::Device(new)) = (old, &mut self.state) {
+            new.keep_wear(old);
+        }
+    }
+
+    /// Per synapse (storage order, as [`Network::weights`]), its weight changes (unipolar
+    /// switches, bipolar steps that changed w) since the network was built, across
+    /// [`Network::reset`]s: the devices' wear. Counted by the device kernel only
+    /// ([`Network::new_device`], or a reading with a device model on); `None` on the
+    /// others, which count changes per robot step only ([`StepReport::weight_changes`]).
+    pub fn wear(&self) -> Option<&[u64]> {
+        match &self.state {
+            Kernel::Device(state) => Some(state.wear()),
+            _ => None,
+        }
     }
 
     /// One robot step: 21 processing steps with the same scaled inputs (§3, §4), and
