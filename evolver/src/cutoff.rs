@@ -84,8 +84,20 @@ impl Cutoff {
     /// Run fitnesses are whole numbers of steps, so these sums are exact, and the mean §7
     /// takes is at least the bound's.
     pub fn stops(&self, done: &[RunResult], retests: u32, trial: &Trial) -> Option<f64> {
-        let run = trial.fitness_bound();
-        let bound = match self.task {
+        let bound = self.evaluation_bound(
+            done,
+            retests,
+            trial.fitness_bound(),
+            trial.observation().phase,
+        );
+        self.deletes(bound).then_some(bound)
+    }
+
+    /// The evaluation's bound of [`Cutoff::stops`] when the run under way (run index
+    /// `done.len()`) can still end with `run` at best and is in `phase`: what a maker that
+    /// learnt the run's bound from elsewhere (the simulator of a worker pair) reports.
+    pub fn evaluation_bound(&self, done: &[RunResult], retests: u32, run: f64, phase: u8) -> f64 {
+        match self.task {
             Task::Phototaxis => run,
             Task::TMaze => {
                 let retests = retests as usize;
@@ -94,12 +106,129 @@ impl Cutoff {
                     + run
                     + to_come as f64 * TMAZE_MIN_RUN_FITNESS;
                 let with_retests = at_least / (1 + retests) as f64;
-                match done.is_empty() && trial.observation().phase == 1 {
+                match done.is_empty() && phase == 1 {
                     true => with_retests.min(tmaze_fitness(None, None)),
                     false => with_retests,
                 }
             }
-        };
-        self.deletes(bound).then_some(bound)
+        }
+    }
+
+    /// The run's own threshold: the run under way (run index `done.len()`) is stopped by
+    /// [`Cutoff::stops`] exactly when its `Trial::fitness_bound` is strictly worse than this
+    /// (`Trial::bound_is_worse`), so a simulator that owns the `Trial` can stop it at the
+    /// same robot step without knowing the runs made or how §7 combines them.
+    ///
+    /// Phototaxis: the worst fitness itself. T-maze: the largest float64 whose evaluation
+    /// bound (the runs made, plus it, plus 2 for each run to come, over 6) is not deleted,
+    /// found by bisection over the floats' bit patterns: the bound is a sum and a division,
+    /// each monotone in IEEE arithmetic, so every larger run bound is deleted and no smaller
+    /// one is. That is the phase-2 (and later-run) form; in phase 1 of run 0 `stops` also
+    /// takes the lesser with 8000, which never binds: a run's bound is at most 8000, so
+    /// (bound + 10) / 6 < 8000 (the tests check both phases).
+    pub fn run_threshold(&self, done: &[RunResult], retests: u32) -> f64 {
+        if self.task == Task::Phototaxis {
+            return self.worst;
+        }
+        let deleted = |run: f64| self.deletes(self.evaluation_bound(done, retests, run, 2));
+        if deleted(0.0) {
+            return f64::NEG_INFINITY;
+        }
+        if !deleted(f64::INFINITY) {
+            return f64::INFINITY;
+        }
+        // kept at lo, deleted at hi; the bits of non-negative floats order as the floats
+        let (mut lo, mut hi) = (0.0f64.to_bits(), f64::INFINITY.to_bits());
+        while hi - lo > 1 {
+            let mid = lo + (hi - lo) / 2;
+            match deleted(f64::from_bits(mid)) {
+                true => hi = mid,
+                false => lo = mid,
+            }
+        }
+        f64::from_bits(lo)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+    use snn_arena::WheelSpeeds;
+
+    fn run(fitness: f64) -> RunResult {
+        RunResult {
+            run: 0,
+            seed: 0,
+            fitness,
+            steps: fitness as u64,
+            reached_r1: true,
+            reached_goal: true,
+            steps_phase1: 0,
+            steps_phase2: 0,
+        }
+    }
+
+    proptest! {
+        /// The run's threshold stops a T-maze run at exactly the bounds `stops` stops it at,
+        /// in phase 1 and 2, whatever the runs made and the worst fitness: every whole run
+        /// bound a trial can have (0..=8000) and any float.
+        #[test]
+        fn the_tmaze_run_threshold_is_the_cutoff(
+            worst in prop_oneof![1.0..8000.0f64, (2u32..8000).prop_map(f64::from),
+                (12u32..48000).prop_map(|n| f64::from(n) / 6.0)],
+            done in proptest::collection::vec((2u32..8000).prop_map(f64::from), 0..6),
+            floats in proptest::collection::vec(0.0..9000.0f64, 20),
+        ) {
+            let cutoff = Cutoff::new(Task::TMaze, worst);
+            let done: Vec<RunResult> = done.into_iter().map(run).collect();
+            let x = cutoff.run_threshold(&done, 5);
+            let bounds = (0..=8001u32).map(f64::from).chain(floats);
+            for b in bounds {
+                for phase in [1, 2] {
+                    let stops = cutoff.deletes(cutoff.evaluation_bound(&done, 5, b, phase));
+                    prop_assert_eq!(stops, b > x, "bound {} phase {} threshold {}", b, phase, x);
+                }
+            }
+        }
+    }
+
+    /// On real trials: `Trial::bound_is_worse` of the run's threshold is `stops`, step for
+    /// step, in both tasks (a robot that circles, one that drives straight).
+    #[test]
+    fn a_trial_is_stopped_by_its_threshold_where_the_cutoff_stops_it() {
+        let cases = [
+            (Task::Phototaxis, 9_000.0, vec![]),
+            (Task::Phototaxis, 12_000.0, vec![]),
+            (Task::TMaze, 700.0, vec![]),
+            (Task::TMaze, 900.0, vec![run(300.0), run(4000.0)]),
+            (Task::TMaze, 8_000.0, vec![]),
+        ];
+        for (task, worst, done) in cases {
+            let cutoff = Cutoff::new(task, worst);
+            let x = cutoff.run_threshold(&done, 5);
+            for (seed, wheels) in [(1, (0.3, 1.0)), (2, (1.0, 1.0)), (3, (0.0, 0.0))] {
+                let mut trial = Trial::new(task, seed);
+                let mut stopped = false;
+                while !trial.is_done() {
+                    trial.step(WheelSpeeds::new(wheels.0, wheels.1));
+                    if trial.is_done() {
+                        break;
+                    }
+                    let stops = cutoff.stops(&done, 5, &trial);
+                    assert_eq!(trial.bound_is_worse(x), stops.is_some(), "{task} {worst}");
+                    if let Some(bound) = stops {
+                        let phase = trial.observation().phase;
+                        let again = cutoff.evaluation_bound(&done, 5, trial.fitness_bound(), phase);
+                        assert_eq!(again.to_bits(), bound.to_bits());
+                        stopped = true;
+                        break;
+                    }
+                }
+                if task == Task::Phototaxis && worst == 12_000.0 {
+                    assert!(stopped, "a robot short of the goal is stopped");
+                }
+            }
+        }
     }
 }

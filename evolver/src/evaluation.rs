@@ -156,6 +156,23 @@ impl RunOrder<'_> {
             .and_then(|c| c.stops(self.done, TMAZE_RETESTS, trial))
     }
 
+    /// The run's own cutoff for a maker that does not hold the `Trial` (a worker pair's
+    /// simulator): stop after the first robot step that does not end the run whose
+    /// `Trial::fitness_bound` is strictly worse than this (`Trial::bound_is_worse`), which is
+    /// where [`RunOrder::stops`] stops it ([`Cutoff::run_threshold`]). `None`: in full.
+    pub fn run_threshold(&self) -> Option<f64> {
+        self.cutoff
+            .map(|c| c.run_threshold(self.done, TMAZE_RETESTS))
+    }
+
+    /// The evaluation's bound for a run stopped at [`RunOrder::run_threshold`] whose
+    /// `Trial::fitness_bound` was `run` in `phase`: [`RunOrder::stops`]' answer at that step
+    /// (`None` without a cutoff).
+    pub fn bound_from_run(&self, run: f64, phase: u8) -> Option<f64> {
+        self.cutoff
+            .map(|c| c.evaluation_bound(self.done, TMAZE_RETESTS, run, phase))
+    }
+
     /// Whether a cutoff is asked at all (a maker that cannot stop a run may ignore it: the
     /// GA's run is the same, `crate::cutoff`).
     pub fn has_cutoff(&self) -> bool {

@@ -28,7 +28,6 @@ use std::sync::Mutex;
 
 use graph_runtime::GraphOptions;
 use snn_arena::Task;
-use snn_network::genome::Genome;
 
 use evolver::evaluation::{evaluate, Evaluation, Plan};
 use evolver::evaluator::{Evaluator, Job};
@@ -118,16 +117,18 @@ impl GraphEvaluator {
 
 fn evaluate_on(
     worker: &mut Worker,
-    genome: &Genome,
+    job: &Job<'_>,
     task: Task,
     seed: u64,
-    individual: u64,
     reading: &Reading,
 ) -> Result<Evaluation, EvolverError> {
+    let (genome, individual) = (job.genome, job.individual);
     genome
         .validate(reading.network.sites)
         .map_err(|source| EvolverError::Genome { individual, source })?;
-    let plan = Plan::new(task, seed, individual).under(reading);
+    let plan = Plan::new(task, seed, individual)
+        .under(reading)
+        .with_cutoff(job.cutoff);
     evaluate(&plan, &mut WorkerRuns::new(worker, genome, reading))
 }
 
@@ -136,8 +137,8 @@ impl Evaluator for GraphEvaluator {
         BACKEND
     }
 
-    /// In full: a trial over the graph runs to its end (the job's cutoff is not used,
-    /// which changes no result, see `evolver::cutoff`).
+    /// With the job's cutoff, as in process: the pair's simulator stops the run at the
+    /// step the in-process cutoff would ([`WorkerRuns`]).
     fn evaluate_job(
         &mut self,
         job: &Job<'_>,
@@ -146,10 +147,9 @@ impl Evaluator for GraphEvaluator {
     ) -> Result<Evaluation, EvolverError> {
         evaluate_on(
             &mut self.workers[0],
-            job.genome,
+            job,
             task,
             experiment_seed,
-            job.individual,
             &self.reading,
         )
     }
@@ -170,14 +170,7 @@ impl Evaluator for GraphEvaluator {
                 scope.spawn(move || loop {
                     let k = next.fetch_add(1, Ordering::SeqCst);
                     let Some(job) = jobs.get(k) else { break };
-                    let r = evaluate_on(
-                        worker,
-                        job.genome,
-                        task,
-                        experiment_seed,
-                        job.individual,
-                        reading,
-                    );
+                    let r = evaluate_on(worker, job, task, experiment_seed, reading);
                     let failed = r.is_err();
                     if let Ok(mut slot) = results[k].lock() {
                         *slot = Some(r);

@@ -74,7 +74,7 @@ impl Worker {
         tap.drain();
         let trial_id = start.run;
         let mut incoming = tap.messages();
-        self.begin(genome_json, genome, start, phases, trial_id, reading)
+        self.begin(genome_json, genome, start, phases, None, trial_id, reading)
             .await?;
         let mut capture = Capture::default();
         let mut last: Option<TrialStatus> = None;

@@ -62,24 +62,45 @@ impl<'w> WorkerRuns<'w> {
 
 impl RunMaker for WorkerRuns<'_> {
     /// set_genome (which resets the network; skipped for a run from a carried network
-    /// state), start_trial in lock-step taking the order's phases, `trial_status` until
-    /// done. In full: the order's
-    /// cutoff is not asked (the GA's run is the same, `evolver::cutoff`).
+    /// state), start_trial in lock-step taking the order's phases and its run's cutoff
+    /// ([`RunOrder::run_threshold`]: the simulator stops the run after the robot step at
+    /// which the in-process maker's [`RunOrder::stops`] would), `trial_status` until done.
     fn make(&mut self, order: &RunOrder<'_>) -> Result<RunMade, RunFailure> {
         if let Err(e) = self.worker.renew_if_lost() {
             return Err(run_error(self.worker.namespace(), order, e));
         }
         let load = (order.network == NetworkStart::Fresh).then_some(self.genome_json.as_str());
-        let attempt =
-            self.worker
-                .attempt(load, self.genome, &order.start, order.phases, self.reading);
-        match smol::block_on(attempt) {
-            Ok(result) => {
-                self.first_failure = None;
-                Ok(result.into())
-            }
-            Err(e) => Err(run_error(self.worker.namespace(), order, e)),
-        }
+        let cutoff = order.run_threshold();
+        let attempt = self.worker.attempt(
+            load,
+            self.genome,
+            &order.start,
+            order.phases,
+            cutoff,
+            self.reading,
+        );
+        let ended = match smol::block_on(attempt) {
+            Ok(ended) => ended,
+            Err(e) => return Err(run_error(self.worker.namespace(), order, e)),
+        };
+        self.first_failure = None;
+        let cut = match ended.cut {
+            None => None,
+            Some(run) => match order.bound_from_run(run, ended.phase) {
+                Some(bound) => Some(bound),
+                None => {
+                    let e = AttemptError::Refused {
+                        service: "start_trial",
+                        message: format!("the trial was cut at bound {run} without a cutoff"),
+                    };
+                    return Err(run_error(self.worker.namespace(), order, e));
+                }
+            },
+        };
+        Ok(RunMade {
+            result: ended.result,
+            cut,
+        })
     }
 
     fn attempts(&self) -> u32 {

@@ -20,7 +20,8 @@ use graph_runtime::service::{call_idempotent, CallError, Resend};
 use graph_runtime::{GraphNode, GraphOptions};
 use ros2_client::{Client, Subscription};
 use snn_msgs::{
-    topics, SetGenomeRequest, SetGenomeResponse, StartTrialRequest, StartTrialResponse, TrialStatus,
+    topics, SetGenomeRequest, SetGenomeResponse, StartTrialRequest, StartTrialResponse,
+    TrialStatus, TRIAL_CUT_FRAME,
 };
 use snn_network::genome::{Genome, MAX_GENOME_JSON_BYTES};
 
@@ -51,6 +52,15 @@ impl Default for Timeouts {
             attempts: 5,
         }
     }
+}
+
+/// How a run over the graph ended: its result (an unfinished run's when it was cut), the
+/// phase it ended in, and the run's fitness bound if the simulator stopped it at its cutoff.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct TrialEnd {
+    pub(crate) result: RunResult,
+    pub(crate) phase: u8,
+    pub(crate) cut: Option<f64>,
 }
 
 /// Why one attempt of a run failed.
@@ -309,20 +319,23 @@ impl Worker {
 
     /// Starts run `start` of `genome` as trial `trial_id` under `reading`: set_genome (which
     /// also resets the network; skipped when `genome_json` is `None`, the network going on
-    /// as it is), then start_trial in lock-step.
+    /// as it is), then start_trial in lock-step, stopped at the run's `cutoff` threshold if
+    /// one is given.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) async fn begin(
         &self,
         genome_json: Option<&str>,
         genome: &Genome,
         start: &RunStart,
         phases: RunPhases,
+        cutoff: Option<f64>,
         trial_id: u32,
         reading: &Reading,
     ) -> Result<(), AttemptError> {
         if let Some(json) = genome_json {
             self.load(json, genome, reading).await?;
         }
-        self.start(start, phases, trial_id, reading).await
+        self.start(start, phases, cutoff, trial_id, reading).await
     }
 
     /// set_genome with the reading's (low, low) mapping and network options.
@@ -372,11 +385,13 @@ impl Worker {
         Ok(())
     }
 
-    /// start_trial in lock-step with the reading's arena options, taking `phases`.
+    /// start_trial in lock-step with the reading's arena options, taking `phases`, with the
+    /// run's `cutoff` threshold (`StartTrialRequest::cutoff`) if one is given.
     async fn start(
         &self,
         start: &RunStart,
         phases: RunPhases,
+        cutoff: Option<f64>,
         trial_id: u32,
         reading: &Reading,
     ) -> Result<(), AttemptError> {
@@ -391,6 +406,8 @@ impl Worker {
                 RunPhases::Whole => String::new(),
                 other => other.name().to_owned(),
             },
+            // Display is the shortest text that parses back to the same float64
+            cutoff: cutoff.map(|x| x.to_string()).unwrap_or_default(),
         };
         let resp = within(
             call,
@@ -412,20 +429,31 @@ impl Worker {
     }
 
     /// One attempt at run `start`: a new trial id, [`Worker::begin`], then `trial_status`
-    /// until done (no status of the trial for `stall`: a timeout).
+    /// until done (no status of the trial for `stall`: a timeout). With a `cutoff`
+    /// threshold the simulator may end the trial early: its last status says so
+    /// ([`TRIAL_CUT_FRAME`]) and [`TrialEnd::cut`] holds the run's bound there.
     pub(crate) async fn attempt(
         &mut self,
         genome_json: Option<&str>,
         genome: &Genome,
         start: &RunStart,
         phases: RunPhases,
+        cutoff: Option<f64>,
         reading: &Reading,
-    ) -> Result<RunResult, AttemptError> {
+    ) -> Result<TrialEnd, AttemptError> {
         self.next_trial_id = self.next_trial_id.wrapping_add(1);
         let trial_id = self.next_trial_id;
         let mut statuses = Box::pin(self.status.async_stream());
-        self.begin(genome_json, genome, start, phases, trial_id, reading)
-            .await?;
+        self.begin(
+            genome_json,
+            genome,
+            start,
+            phases,
+            cutoff,
+            trial_id,
+            reading,
+        )
+        .await?;
         let mut phase2_from = None;
         let mut last_seen = Instant::now();
         loop {
@@ -445,12 +473,24 @@ impl Worker {
                 phase2_from = Some(status.step);
             }
             if status.done {
-                return run_result(start, phases, &status, phase2_from).ok_or(
+                let result = run_result(start, phases, &status, phase2_from).ok_or(
                     AttemptError::Timeout {
                         what: "the phase-switch status (missed: the run is made again)",
                         seconds: 0.0,
                     },
-                );
+                )?;
+                let cut = match status.header.frame_id.strip_prefix(TRIAL_CUT_FRAME) {
+                    None => None,
+                    Some(text) => Some(text.parse::<f64>().map_err(|_| AttemptError::Refused {
+                        service: topics::TRIAL_STATUS.name(),
+                        message: format!("a cut trial's bound `{text}` is not a float64"),
+                    })?),
+                };
+                return Ok(TrialEnd {
+                    result,
+                    phase: status.phase,
+                    cut,
+                });
             }
         }
     }

@@ -36,7 +36,7 @@ pub use error::MsgError;
 pub use message::{RosMessage, RosService, TypeInfo, SCHEMA_SEPARATOR};
 pub use project::{
     Bumper, NetworkActivity, SensorFrame, SetGenome, SetGenomeRequest, SetGenomeResponse,
-    StartTrial, StartTrialRequest, StartTrialResponse, TrialStatus, WheelCommand,
+    StartTrial, StartTrialRequest, StartTrialResponse, TrialStatus, WheelCommand, TRIAL_CUT_FRAME,
 };
 pub use scene::{
     ColorRGBA, CompressedImage, Duration, Marker, MarkerArray, MeshFile, Path, PoseStamped,

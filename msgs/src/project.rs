@@ -159,7 +159,7 @@ pub const SET_GENOME_RESPONSE_DEFINITION: &str =
     "bool accepted\nstring message\nstring genome_id\n";
 /// Request half of `srv/StartTrial.srv`.
 pub const START_TRIAL_REQUEST_DEFINITION: &str =
-    "string task\nuint64 seed\nuint32 trial_id\nstring mode\nstring reading\nstring phases\n";
+    "string task\nuint64 seed\nuint32 trial_id\nstring mode\nstring reading\nstring phases\nstring cutoff\n";
 /// Response half of `srv/StartTrial.srv`.
 pub const START_TRIAL_RESPONSE_DEFINITION: &str =
     "bool accepted\nstring message\nfloat64 start_x\nfloat64 start_y\nfloat64 start_theta\n";
@@ -234,7 +234,19 @@ pub struct StartTrialRequest {
     /// The phases the trial takes: `""` or `"whole"`, `"phase1"`, `"phase2"` (T-maze only;
     /// `snn_arena::TrialPhases`).
     pub phases: String,
+    /// The evolver's cutoff of this run: `""` (the trial runs to its end), or a float64 in
+    /// text (shortest round trip): the trial ends, cut short, after the first robot step that
+    /// does not end it and whose fitness bound (`snn_arena::Trial::fitness_bound`) is strictly
+    /// worse than it (`snn_arena::Trial::bound_is_worse`). Its last `trial_status` then says
+    /// so in its frame id ([`TRIAL_CUT_FRAME`]).
+    pub cutoff: String,
 }
+
+/// The `header.frame_id` prefix of the last `trial_status` of a trial ended at its cutoff
+/// (`StartTrialRequest::cutoff`), followed by the run's fitness bound at that step as text
+/// (shortest round trip, so it reads back to the same float64); every other status has an
+/// empty frame id.
+pub const TRIAL_CUT_FRAME: &str = "cutoff=";
 ros_message!(
     StartTrialRequest,
     "snn_msgs",

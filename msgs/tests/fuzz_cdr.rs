@@ -151,6 +151,7 @@ fn seeds() -> Vec<Vec<u8>> {
             mode: "lockstep".into(),
             reading: "light=unoccluded".into(),
             phases: "phase2".into(),
+            cutoff: "1234.5".into(),
         })
         .unwrap(),
         cdr::to_cdr(&StartTrialResponse {

@@ -140,6 +140,7 @@ fn cdr_bytes_equal_rosbags_serialize_cdr() {
         mode: "lockstep".into(),
         reading: "light=unoccluded,bump=refuse".into(),
         phases: "phase1".into(),
+        cutoff: "0.1".into(),
     };
     let start_resp = StartTrialResponse {
         accepted: true,

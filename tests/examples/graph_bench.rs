@@ -203,6 +203,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 mode: mode.into(),
                 reading: String::new(),
                 phases: String::new(),
+                cutoff: String::new(),
             };
             let r = within(call_limit, start_trial.async_call_service(req))
                 .await

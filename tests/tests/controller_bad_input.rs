@@ -173,6 +173,7 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
             mode: "lockstep".into(),
             reading: String::new(),
             phases: String::new(),
+            cutoff: String::new(),
         };
         let resp = within(CALL, start_trial.async_call_service(req))
             .await

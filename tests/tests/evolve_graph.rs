@@ -2,7 +2,9 @@
 //! pairs (`/w0`, `/w1`) writes the same generations.csv, byte for byte, as the in-process run
 //! (population 10, 3 generations, T-maze): the graph only changes where runs are made. A pair
 //! that never becomes reachable is left out with a warning, and the others make every run;
-//! with none reachable the evolver stops with each pair's reason.
+//! with none reachable the evolver stops with each pair's reason. With children stopped at
+//! the population's worst fitness (the cutoff, which the pairs' simulators apply), the
+//! graph stops the same evaluations at the same robot steps as in process.
 //!
 //! Real processes inside a loopback-only namespace; needs the workspace binaries built.
 
@@ -55,6 +57,85 @@ fn graph_evolution_writes_the_same_generations_csv_as_in_process() {
         ],
     );
     assert_same_generations(&local, &graph);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The cutoff over the graph (`evolver::cutoff`, applied by each pair's arena_sim at the
+/// step the in-process runner stops at): a phototaxis run whose small population has a good
+/// worst member soon (15 of 34 evaluations stopped in process) writes the generations.csv of
+/// the in-process run with the cutoff and of the one without, byte for byte, and reports the
+/// same evaluations stopped and the same robot steps as in process.
+#[test]
+fn a_graph_evolution_stops_children_where_the_in_process_one_does() {
+    if let Err(e) = require_loopback_netns() {
+        panic!("{e}");
+    }
+    let d = DOMAIN.to_string();
+    let mut nodes = Vec::new();
+    for ns in ["/w2", "/w3"] {
+        nodes.push(pair(DOMAIN, ns, &["--topics", "frame"], &["--topics", "frame"]).unwrap());
+    }
+    let dir = std::env::temp_dir().join(format!("graph-evolve-cut-{}", std::process::id()));
+    let run = |name: &str, extra: &[&str]| {
+        let out = dir.join(name);
+        let mut args = vec![
+            "evolve",
+            "--task",
+            "phototaxis",
+            "--synapse",
+            "constant",
+            "--population",
+            "4",
+            "--generations",
+            "15",
+            "--seed",
+            "1",
+        ];
+        let o = out.display().to_string();
+        args.extend(["--out", o.as_str()]);
+        args.extend(extra);
+        let done = Command::new(bin("evolver_node"))
+            .args(&args)
+            .env("NO_COLOR", "1")
+            .output()
+            .expect("run evolver_node");
+        let stderr = String::from_utf8_lossy(&done.stderr).into_owned();
+        assert!(
+            done.status.success(),
+            "evolver_node {args:?} failed: {stderr}"
+        );
+        let counts = stderr
+            .lines()
+            .find(|l| l.contains("of them stopped"))
+            .unwrap_or_else(|| panic!("no counts in {stderr}"))
+            .to_owned();
+        (
+            std::fs::read_to_string(out.join("generations.csv")).unwrap(),
+            counts,
+        )
+    };
+    let (local, local_counts) = run("local", &[]);
+    let (full, full_counts) = run("full", &["--full-evaluations"]);
+    let graph_args = [
+        "--backend",
+        "graph",
+        "--workers",
+        "/w2,/w3",
+        "--domain-id",
+        &d,
+    ];
+    let (graph, graph_counts) = run("graph", &graph_args);
+    assert_eq!(local.lines().count(), 17, "header + generations 0..=15");
+    assert_eq!(full, local, "the cutoff changes no generation in process");
+    assert_eq!(graph, local, "over the graph with the cutoff");
+    assert_eq!(
+        graph_counts, local_counts,
+        "the same evaluations stopped, the same steps"
+    );
+    assert!(
+        local_counts.contains(", 15 of them stopped") && !full_counts.contains(" 15 of them"),
+        "{local_counts} / {full_counts}"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 

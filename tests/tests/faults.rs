@@ -177,6 +177,7 @@ fn a_realtime_trial_under_loss_keeps_answering_and_reports_its_missed_steps() {
         mode: "realtime".into(),
         reading: String::new(),
         phases: String::new(),
+        cutoff: String::new(),
     };
     let r = smol::block_on(within(
         Duration::from_secs(30),

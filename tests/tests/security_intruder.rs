@@ -116,6 +116,7 @@ impl SecuredEvolver {
                 mode: "lockstep".into(),
                 reading: String::new(),
                 phases: String::new(),
+                cutoff: String::new(),
             }),
         ))
         .expect("start_trial answered")

@@ -363,6 +363,26 @@ impl Trial {
         }
     }
 
+    /// Whether [`Trial::fitness_bound`] is strictly worse than `threshold` (phototaxis:
+    /// lower, §6; T-maze: higher, §7): the run's own cutoff, which `arena_sim` applies after
+    /// every robot step that does not end a trial started with one (the evolver's
+    /// `Cutoff::run_threshold` makes it stop where the evolver's cutoff stops it in process).
+    ///
+    /// ```
+    /// use snn_arena::{Task, Trial};
+    /// let trial = Trial::new(Task::TMaze, 3);
+    /// // at step 0 of phase 1 the T-maze run can still end with 2 steps
+    /// assert_eq!(trial.fitness_bound(), 2.0);
+    /// assert!(trial.bound_is_worse(1.5) && !trial.bound_is_worse(2.0));
+    /// ```
+    pub fn bound_is_worse(&self, threshold: f64) -> bool {
+        let bound = self.fitness_bound();
+        match self.task {
+            Task::Phototaxis => bound < threshold,
+            Task::TMaze => bound > threshold,
+        }
+    }
+
     /// [`World::max_move_per_step`] of this run's world.
     pub fn max_move_per_step(&self) -> f64 {
         self.world.max_move_per_step()

@@ -15,7 +15,7 @@ use snn_arena::{ArenaReading, Task, Trial, TrialPhases, WheelSpeeds, ROBOT_STEP_
 use snn_msgs::units::wheels_from_twist;
 use snn_msgs::{
     Bumper, Clock, Illuminance, MarkerArray, Odometry, Path, Range, SensorFrame, StartTrialRequest,
-    StartTrialResponse, TFMessage, TrialStatus, Twist, WheelCommand,
+    StartTrialResponse, TFMessage, TrialStatus, Twist, WheelCommand, TRIAL_CUT_FRAME,
 };
 
 use super::stats::{rss_kib, Samples};
@@ -109,6 +109,8 @@ struct Running {
     answered: bool,
     /// Realtime: ticks that found their step unanswered.
     missed: u64,
+    /// The run's cutoff threshold (`StartTrialRequest::cutoff`), if it has one.
+    cutoff: Option<f64>,
 }
 
 /// The node's state between events.
@@ -159,7 +161,8 @@ impl SimState {
             Input::StartTrial(req) => {
                 out.reply = Some(self.start(&req, now, &mut out));
                 if let Some(r) = &mut self.running {
-                    out.publish = step_messages(r, self.settings.topics, &mut self.status_phase);
+                    let set = self.settings.topics;
+                    out.publish = step_messages(r, set, &mut self.status_phase, None);
                 }
             }
             Input::Wheels(cmd) => self.on_wheels(cmd, now, &mut out),
@@ -205,6 +208,17 @@ impl SimState {
             Ok(r) => r,
             Err(e) => return refuse(e.to_string()),
         };
+        let cutoff = match req.cutoff.as_str() {
+            "" => None,
+            text => match text.parse::<f64>() {
+                Ok(x) if !x.is_nan() => Some(x),
+                _ => {
+                    return refuse(format!(
+                        "cutoff `{text}` is not a float64 (\"\" runs the trial to its end)"
+                    ))
+                }
+            },
+        };
         let phases = match TrialPhases::from_name(&req.phases) {
             Ok(p) if p.fits(task) => p,
             Ok(p) => {
@@ -237,6 +251,7 @@ impl SimState {
             live,
             answered: false,
             missed: 0,
+            cutoff,
         });
         self.trials += 1;
         let mode_name = format!("{mode:?}").to_lowercase();
@@ -247,6 +262,9 @@ impl SimState {
         }
         if phases != TrialPhases::Whole {
             line["trial_start"]["phases"] = phases.name().into();
+        }
+        if let Some(x) = cutoff {
+            line["trial_start"]["cutoff"] = x.into();
         }
         out.lines.push(line);
         StartTrialResponse {
@@ -331,17 +349,30 @@ impl SimState {
         }
     }
 
-    /// One robot step with `wheels`, then the next step's messages (or the end's).
+    /// One robot step with `wheels`, then the next step's messages (or the end's: the
+    /// trial's, or its cutoff's, after a step that did not end it but whose fitness bound is
+    /// strictly worse than the cutoff's threshold, as the evolver's in-process runs stop).
     fn advance(&mut self, wheels: WheelSpeeds, now: Instant, out: &mut Reaction) {
         let Some(r) = &mut self.running else {
             return;
         };
         r.trial.step(wheels);
         self.steps += 1;
-        out.publish = step_messages(r, self.settings.topics, &mut self.status_phase);
+        let cut = match r.cutoff {
+            Some(x) if !r.trial.is_done() && r.trial.bound_is_worse(x) => {
+                Some(r.trial.fitness_bound())
+            }
+            _ => None,
+        };
+        out.publish = step_messages(r, self.settings.topics, &mut self.status_phase, cut);
         r.sent_at = now;
         r.answered = false;
-        if r.trial.is_done() {
+        if let Some(bound) = cut {
+            let mut line = trial_end(r);
+            line["trial_end"]["cut_at_bound"] = bound.into();
+            out.lines.push(line);
+            self.running = None;
+        } else if r.trial.is_done() {
             if r.missed > 0 {
                 tracing::warn!(
                     trial_id = r.id,
@@ -373,13 +404,26 @@ impl SimState {
 /// The messages of the current step of `r`'s trial: its sensors (unless the trial is over),
 /// pose, clock, the run's live view (fed every step; with every topic only) and status (the
 /// status last, so a subscriber that sees `done` has seen the rest). With the frame set,
-/// `status_phase` is the phase of the last status sent.
-fn step_messages(r: &mut Running, set: TopicSet, status_phase: &mut u8) -> Vec<Stamped> {
+/// `status_phase` is the phase of the last status sent. `cut`: the trial ends here at its
+/// cutoff with this fitness bound (no sensors; the status `done`, its frame id
+/// [`TRIAL_CUT_FRAME`] and the bound).
+fn step_messages(
+    r: &mut Running,
+    set: TopicSet,
+    status_phase: &mut u8,
+    cut: Option<f64>,
+) -> Vec<Stamped> {
     let trial = &r.trial;
     let obs = trial.observation();
     let status = trial.status();
     let stamp_ns = obs.step * STEP_NS;
-    let m = sensor_messages(obs, &status, r.id, stamp_ns);
+    let mut m = sensor_messages(obs, &status, r.id, stamp_ns);
+    let ended = trial.is_done() || cut.is_some();
+    if let Some(bound) = cut {
+        m.trial_status.done = true;
+        // Display: the shortest text that parses back to the same float64
+        m.trial_status.header.frame_id = format!("{TRIAL_CUT_FRAME}{bound}");
+    }
     let mut out = Vec::with_capacity(16);
     let mut push = |message| out.push(Stamped { message, stamp_ns });
     if set == TopicSet::All {
@@ -397,7 +441,7 @@ fn step_messages(r: &mut Running, set: TopicSet, status_phase: &mut u8) -> Vec<S
             push(Message::Path(path));
         }
     }
-    if !trial.is_done() {
+    if !ended {
         if set == TopicSet::All {
             for (k, (range, lux)) in m.ps.into_iter().zip(m.ls).enumerate() {
                 push(Message::Range(k, range));
@@ -413,7 +457,7 @@ fn step_messages(r: &mut Running, set: TopicSet, status_phase: &mut u8) -> Vec<S
     let wanted = set == TopicSet::All
         || obs.step == 0
         || obs.phase != *status_phase
-        || trial.is_done()
+        || ended
         || obs.step.is_multiple_of(FRAME_STATUS_EVERY);
     if wanted {
         *status_phase = obs.phase;

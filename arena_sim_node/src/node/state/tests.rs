@@ -329,3 +329,74 @@ fn realtime_ticks_step_with_the_latest_command_and_count_the_missed() {
     assert_eq!(summary["summary"]["realtime"]["missed_steps"], 1);
     assert_eq!(summary["summary"]["realtime"]["step_period_us"]["n"], 1);
 }
+
+/// A lock-step trial started with a cutoff ends, cut short, after the first step that does
+/// not end it whose fitness bound is worse than the threshold, as an in-process `Trial`
+/// stepped with the same wheels: no frame after it, the last status `done` with the bound in
+/// its frame id, and a `trial_end` line that says so. A bad cutoff is refused.
+#[test]
+fn a_trial_with_a_cutoff_ends_where_its_bound_passes_it() {
+    for (task, threshold) in [("phototaxis", 9_990.0), ("tmaze", 300.0)] {
+        let mut s = state(TopicSet::Frame);
+        let request = StartTrialRequest {
+            task: task.into(),
+            seed: 5,
+            trial_id: 2,
+            cutoff: threshold.to_string(),
+            ..StartTrialRequest::default()
+        };
+        assert!(
+            s.react(Input::StartTrial(request), Instant::now())
+                .reply
+                .unwrap()
+                .accepted
+        );
+        let mut twin = Trial::new(task.parse().unwrap(), 5);
+        let mut step = 0;
+        let last = loop {
+            let r = s.react(wheels(step, pilot(step)), Instant::now());
+            twin.step(pilot(step));
+            step += 1;
+            let cut = !twin.is_done() && twin.bound_is_worse(threshold);
+            if cut || twin.is_done() {
+                assert!(cut, "{task}: the cutoff stopped it before its end");
+                assert!(frames(&r).is_empty(), "no frame after the cut");
+                assert_eq!(
+                    r.lines[0]["trial_end"]["cut_at_bound"],
+                    twin.fitness_bound()
+                );
+                break statuses(&r)[0].clone();
+            }
+            assert_eq!(frames(&r)[0].step, step, "{task}");
+        };
+        assert!(last.done && last.step == step && last.fitness == twin.fitness());
+        let bound = last
+            .header
+            .frame_id
+            .strip_prefix(snn_msgs::TRIAL_CUT_FRAME)
+            .unwrap();
+        assert_eq!(
+            bound.parse::<f64>().unwrap().to_bits(),
+            twin.fitness_bound().to_bits()
+        );
+        assert!(s
+            .react(wheels(step, pilot(step)), Instant::now())
+            .publish
+            .is_empty());
+    }
+    let mut s = state(TopicSet::Frame);
+    let bad = StartTrialRequest {
+        task: "tmaze".into(),
+        cutoff: "soon".into(),
+        ..StartTrialRequest::default()
+    };
+    let reply = s
+        .react(Input::StartTrial(bad), Instant::now())
+        .reply
+        .unwrap();
+    assert!(
+        !reply.accepted && reply.message.contains("cutoff"),
+        "{}",
+        reply.message
+    );
+}
