@@ -9,35 +9,45 @@
 #   POPULATION=100 GENERATIONS=500 scripts/run.sh   # the paper's size (hours)
 #
 # Settings (environment): TASK (tmaze), SYNAPSE (unipolar), POPULATION (20), GENERATIONS (20),
-# SEED (1), WORKERS (worker pairs, 1), OUT (results/graph-$TASK-$SYNAPSE), ROS_DOMAIN_ID (0).
+# SEED (1), WORKERS (worker pairs: the CPUs this may use, at most 2, the children a generation
+# evaluates), OUT (results/graph-$TASK-$SYNAPSE), ROS_DOMAIN_ID (0).
 # DDS stays on 127.0.0.1 (export ROS_AUTOMATIC_DISCOVERY_RANGE=SUBNET to widen it).
+# The evolving pairs carry only the lock-step topics; the best is recorded from one more pair
+# that carries every topic (docs/model-notes/graph.md, "The main job").
 set -euo pipefail
 cd "$(dirname "$0")/.."
+source scripts/cpus.sh
 
 task="${TASK:-tmaze}" synapse="${SYNAPSE:-unipolar}"
 population="${POPULATION:-20}" generations="${GENERATIONS:-20}" seed="${SEED:-1}"
-workers="${WORKERS:-1}"
+# One pair per CPU (each pinned to its own, scripts/cpus.sh), at most two: after generation 0
+# the steady-state GA evaluates two children at a time (MODEL.md §9).
+cpus=$(allowed_cpus | wc -l)
+workers="${WORKERS:-$(( cpus < 1 ? 1 : (cpus > 2 ? 2 : cpus) ))}"
 out="${OUT:-results/graph-$task-$synapse}"
 target="${CARGO_TARGET_DIR:-target}/release"
 
 echo "== build (release)"
 cargo build --release -p arena_sim_node -p snn_controller_node -p evolver_node --bins
 
-record=()
-if "$target/evolver_node" evolve --help | grep -q -- '--record'; then
-  record=(--record best)
+record=() record_pair=()
+if "$target/evolver_node" evolve --help | grep -q -- '--record-worker'; then
+  record=(--record best) record_pair=(--record-pair)
 fi
 
-echo "== evolve over the graph: $task, $synapse, population $population, $generations generations, seed $seed"
+echo "== evolve over the graph: $task, $synapse, population $population, $generations generations, seed $seed, $workers worker pair(s)"
 start=$(date +%s)
-# --topics all: every INTERFACES.md topic, so that the best trial is recorded from the graph.
-scripts/run_graph.sh --workers "$workers" --topics all -- --task "$task" --synapse "$synapse" \
-  --population "$population" --generations "$generations" --seed "$seed" --out "$out" --force "${record[@]}"
+# The evolving pairs with the lock-step topics only; the best trial is recorded from the graph
+# on a pair of its own with every INTERFACES.md topic (--record-pair).
+scripts/run_graph.sh --workers "$workers" --topics frame ${record_pair[@]+"${record_pair[@]}"} -- \
+  --task "$task" --synapse "$synapse" --population "$population" --generations "$generations" \
+  --seed "$seed" --out "$out" --force ${record[@]+"${record[@]}"}
 echo "== evolved in $(( $(date +%s) - start )) s"
 
 bag_dir="$out/bags"
 if [[ ${#record[@]} -eq 0 ]]; then
-  # This evolver has no `evolve --record`: record the best genome's evaluation with `trial`.
+  # This evolver cannot record from a pair of its own: record the best genome's evaluation
+  # in process with `trial`.
   best_id="$(sed -n 's/.*"id": *\([0-9]*\).*/\1/p' "$out/summary.json" | head -1)"
   mkdir -p "$bag_dir"
   rm -rf "$bag_dir/best"

@@ -38,6 +38,11 @@ pub struct BackendArgs {
     /// Graph options (domain id, discovery, service mapping).
     #[command(flatten)]
     pub graph: graph_runtime::cli::GraphArgs,
+    /// Graph: the worker pair that recordings (`--record`) are made from, whose nodes run with
+    /// `--topics all` (default: the first of --workers). With one of its own, the pairs that
+    /// evolve may carry only the lock-step topics (`--topics frame`, faster).
+    #[arg(long)]
+    pub record_worker: Option<String>,
     /// Graph: seconds without progress of a run before it is made again.
     #[arg(long, default_value_t = 3.0, value_parser = graph_runtime::cli::timeout_seconds)]
     pub stall_s: f64,
@@ -91,12 +96,13 @@ impl BackendArgs {
         }
     }
 
-    /// The first worker pair of `--workers`, connected as node `node_name` (graph recording
-    /// uses one pair).
-    pub fn first_worker(&self, node_name: &str) -> anyhow::Result<evolver_graph::Worker> {
+    /// The worker pair recordings are made from (`--record-worker`, else the first of
+    /// `--workers`), connected as node `node_name` (graph recording uses one pair).
+    pub fn recording_worker(&self, node_name: &str) -> anyhow::Result<evolver_graph::Worker> {
         let (mut opts, timeouts) = self.graph_setup()?;
         opts.name = node_name.to_owned();
-        let ns = self.workers.first().map_or("/", String::as_str);
+        let first = self.workers.first().map_or("/", String::as_str);
+        let ns = self.record_worker.as_deref().unwrap_or(first);
         evolver_graph::Worker::connect(&opts, ns, timeouts).map_err(anyhow::Error::msg)
     }
 }
@@ -216,7 +222,7 @@ fn run_with<E: Evaluator>(config: EvolveConfig, evaluator: E) -> anyhow::Result<
     bar.set_message("evaluating generation 0");
     let rerun: Box<dyn Rerun> =
         if config.backend.backend == Backend::Graph && config.record != RecordMode::None {
-            Box::new(config.backend.first_worker("evolver_recorder")?)
+            Box::new(config.backend.recording_worker("evolver_recorder")?)
         } else {
             Box::new(InProcessRerun)
         };

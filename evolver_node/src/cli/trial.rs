@@ -107,7 +107,7 @@ pub fn run(config: TrialConfig) -> anyhow::Result<()> {
             )
         };
         let (bag, from) = if config.backend.backend == Backend::Graph {
-            let mut worker = config.backend.first_worker("evolver")?;
+            let mut worker = config.backend.recording_worker("evolver")?;
             let info = info("evolver_node trial --backend graph --record");
             let bag = evolver_graph::record_bag(&mut worker, dir, info, Some(&signals))?;
             (bag, " from the graph")
