@@ -307,9 +307,10 @@ impl Worker {
         Ok(())
     }
 
-    /// Starts run `start` of `genome` as trial `trial_id` under `reading`: set_genome (which
-    /// also resets the network; skipped when `genome_json` is `None`, the network going on
-    /// as it is), then start_trial in lock-step.
+    /// Starts run `start` of `genome` as trial `trial_id` under `reading`: set_genome for
+    /// trial `trial_id` (which also resets the network; skipped when `genome_json` is `None`,
+    /// the network going on as it is: the controller takes the next trial id after the one
+    /// it was loaded for), then start_trial in lock-step.
     pub(crate) async fn begin(
         &self,
         genome_json: Option<&str>,
@@ -320,16 +321,21 @@ impl Worker {
         reading: &Reading,
     ) -> Result<(), AttemptError> {
         if let Some(json) = genome_json {
-            self.load(json, genome, reading).await?;
+            self.load(json, genome, trial_id, reading).await?;
         }
         self.start(start, phases, trial_id, reading).await
     }
 
-    /// set_genome with the reading's (low, low) mapping and network options.
+    /// set_genome with the reading's (low, low) mapping and network options, for trial
+    /// `trial_id`: the controller steps only that trial's frames (and the retests' that go on
+    /// from it), so a frame of an attempt given up before, whose start_trial the sim serves
+    /// late, never steps the network loaded for this one (docs/model-notes/graph.md, "Trial
+    /// identity").
     async fn load(
         &self,
         genome_json: &str,
         genome: &Genome,
+        trial_id: u32,
         reading: &Reading,
     ) -> Result<(), AttemptError> {
         let call = self.timeouts.call;
@@ -338,6 +344,8 @@ impl Worker {
             synapse_type: genome.synapse.as_str().to_owned(),
             low_low: reading.low_low.to_string(),
             reading: reading.network.to_string(),
+            for_trial: true,
+            trial_id,
         };
         if req.genome_json.len() > MAX_GENOME_JSON_BYTES {
             return Err(AttemptError::Refused {

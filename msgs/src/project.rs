@@ -153,7 +153,7 @@ ros_message!(
 
 /// Request half of `srv/SetGenome.srv` (kept equal to the file by a test).
 pub const SET_GENOME_REQUEST_DEFINITION: &str =
-    "string genome_json\nstring synapse_type\nstring low_low\nstring reading\n";
+    "string genome_json\nstring synapse_type\nstring low_low\nstring reading\nbool for_trial\nuint32 trial_id\n";
 /// Response half of `srv/SetGenome.srv`.
 pub const SET_GENOME_RESPONSE_DEFINITION: &str =
     "bool accepted\nstring message\nstring genome_id\n";
@@ -177,6 +177,13 @@ pub struct SetGenomeRequest {
     /// The network's reading of §3.1/§3.5 in the readings' text form: `""` or `"spec"`
     /// (MODEL.md), e.g. `"input=mean-in,coincidence=consecutive"`.
     pub reading: String,
+    /// Whether the network is loaded for trial [`Self::trial_id`]: the controller then steps
+    /// only that trial's frames, from step 0 on, each once and in order, then the next trial
+    /// id's the same way (a retest on the network as it is), and drops every other frame until
+    /// the next `set_genome` or `reset`. `false` (the default): frames of any trial, as before.
+    pub for_trial: bool,
+    /// The trial the network is loaded for, when [`Self::for_trial`].
+    pub trial_id: u32,
 }
 ros_message!(
     SetGenomeRequest,

@@ -136,6 +136,8 @@ fn seeds() -> Vec<Vec<u8>> {
             synapse_type: "unipolar".into(),
             low_low: "keep".into(),
             reading: "input=mean-in".into(),
+            for_trial: true,
+            trial_id: 7,
         })
         .unwrap(),
         cdr::to_cdr(&SetGenomeResponse {

@@ -2,8 +2,10 @@
 //! topic table and every type it refers to, against the `type_hashes` of the `*.json` type
 //! descriptions that colcon's build of `msgs/` writes (snn_msgs, and tf2_msgs built beside it
 //! from its definition) and that the Jazzy interface wheels ship (std_msgs, geometry_msgs,
-//! sensor_msgs, nav_msgs, visualization_msgs, rosgraph_msgs, builtin_interfaces). Needs
-//! `.venv` from `scripts/python-env.sh` (it runs that colcon build): without it the test fails.
+//! sensor_msgs, nav_msgs, visualization_msgs, rosgraph_msgs, builtin_interfaces); and the
+//! halves of the project's two services (`srv/*.json`). Needs `.venv` from
+//! `scripts/python-env.sh` (it runs that colcon build), or the virtualenv `SNN_VENV` names
+//! (as `scripts/rclpy-tests.sh` takes it): without it the test fails.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -12,7 +14,9 @@ use snn_msgs::topics::{visit_topics, TableMessage, Topic, TopicVisitor};
 use snn_msgs::{RosMessage, TypeInfo};
 
 fn venv() -> PathBuf {
-    let venv = Path::new(env!("CARGO_MANIFEST_DIR")).join("../.venv");
+    let venv = std::env::var_os("SNN_VENV")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| Path::new(env!("CARGO_MANIFEST_DIR")).join("../.venv"));
     assert!(
         venv.join("snn_msgs/install/snn_msgs").is_dir(),
         "{} has no colcon build of msgs/: run scripts/python-env.sh",
@@ -21,13 +25,17 @@ fn venv() -> PathBuf {
     venv
 }
 
-/// Every `(type_name, hash_string)` of the `*.json` files under `share`'s `<pkg>/msg/`.
+/// Every `(type_name, hash_string)` of the `*.json` files under `share`'s `<pkg>/msg/` and
+/// `<pkg>/srv/`.
 fn generated_hashes(share: &Path, out: &mut BTreeMap<String, String>) {
     let Ok(packages) = std::fs::read_dir(share) else {
         return;
     };
-    for package in packages.flatten() {
-        let Ok(files) = std::fs::read_dir(package.path().join("msg")) else {
+    let folders = packages
+        .flatten()
+        .flat_map(|p| ["msg", "srv"].map(|kind| p.path().join(kind)));
+    for folder in folders {
+        let Ok(files) = std::fs::read_dir(folder) else {
             continue;
         };
         for file in files.flatten() {
@@ -74,6 +82,13 @@ fn type_hashes_equal_the_rosidl_generators() {
     }
     let mut types = Types(Vec::new());
     visit_topics(&mut types).unwrap();
+    // The services' halves, which no topic of the table carries as a message.
+    types.0.extend([
+        snn_msgs::SetGenomeRequest::INFO,
+        snn_msgs::SetGenomeResponse::INFO,
+        snn_msgs::StartTrialRequest::INFO,
+        snn_msgs::StartTrialResponse::INFO,
+    ]);
     assert!(types.0.len() >= 30, "{} types", types.0.len());
     for info in &types.0 {
         let name = info.ros_type();

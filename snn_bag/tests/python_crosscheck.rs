@@ -127,6 +127,8 @@ fn cdr_bytes_equal_rosbags_serialize_cdr() {
         synapse_type: "unipolar".into(),
         low_low: "keep".into(),
         reading: "input=mean-in".into(),
+        for_trial: true,
+        trial_id: 3,
     };
     let set_resp = SetGenomeResponse {
         accepted: true,

@@ -188,6 +188,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 synapse_type: "unipolar".into(),
                 low_low: String::new(),
                 reading: String::new(),
+                for_trial: false,
+                trial_id: 0,
             };
             let r = within(call_limit, set_genome.async_call_service(req))
                 .await

@@ -148,6 +148,9 @@ class SetGenomeRequest(IdlStruct, typename="snn_msgs::srv::dds_::SetGenome_Reque
     synapse_type: str
     low_low: str
     reading: str
+    # no trial named (issue 32's trial identity): frames of any trial are stepped
+    for_trial: bool
+    trial_id: t.uint32
 
 
 @dataclass
@@ -258,7 +261,7 @@ def intruder(args, qos):
         sent["cmd_vel"] += 1
         if time.monotonic() >= next_request:
             seq += 1
-            requests.write(SetGenomeRequest(guid, 0, seq, genome, args.synapse, "", ""))
+            requests.write(SetGenomeRequest(guid, 0, seq, genome, args.synapse, "", "", False, 0))
             sent["set_genome"] += 1
             next_request = time.monotonic() + 0.2
         for r in data(replies.take(N=16)):

@@ -57,7 +57,7 @@ def first_call(domain, try_index, genome):
     )
     assert matched, f"client {try_index}: the server was not matched within {STARTUP_S} s"
     client_id = list((try_index + 1).to_bytes(8, "little"))
-    requests.write(dds_peer.SetGenomeRequest(client_id, 0, 1, genome, "unipolar", "", ""))
+    requests.write(dds_peer.SetGenomeRequest(client_id, 0, 1, genome, "unipolar", "", "", False, 0))
     sent = time.monotonic()
     while time.monotonic() < sent + ANSWER_S:
         for reply in dds_peer.data(replies.take(N=16)):

@@ -1,6 +1,6 @@
 //! Faults for a test's graph, through the project's injectors in `scripts/faults/`: a share of
 //! the UDP datagrams of one ROS domain dropped ([`Loss`], `loss.sh`), a node frozen for a while
-//! ([`Freeze`], `freeze.sh`). Each is bounded in time twice over: by the limit the script is
+//! ([`Freeze`], `freeze.sh`), a node that hears nothing for a while ([`Block`], `block.sh`). Each is bounded in time twice over: by the limit the script is
 //! given, and by the guard, whose drop stops the script (SIGTERM), which then undoes the
 //! fault (the rule removed, the process continued). Killing a node, restarting it, or a pair
 //! that never comes back are a test's own [`Proc`]s dropped or started again.
@@ -92,5 +92,29 @@ impl Freeze {
         let mut i = self.0.take().expect("present until waited for");
         i.0.wait(Duration::from_secs_f64(seconds) + SETUP)?;
         Ok(())
+    }
+}
+
+/// Every UDP datagram to process `pid`'s unicast ports of ROS domain `domain` dropped, until
+/// stopped or `limit`: the process runs on but hears nothing, and what reliable writers sent it
+/// meanwhile is repaired, in order, once the block ends.
+pub struct Block(Option<Injector>);
+
+impl Block {
+    /// Starts the block and returns once the rule is in place.
+    pub fn start(pid: u32, domain: u16, limit: Duration) -> Result<Block, ProcError> {
+        let args = [
+            pid.to_string(),
+            limit.as_secs().max(1).to_string(),
+            "--domain".into(),
+            domain.to_string(),
+        ];
+        Injector::start("block.sh", &args, "the block rule in place").map(|i| Block(Some(i)))
+    }
+
+    /// Ends the block; how many datagrams it dropped.
+    pub fn stop(mut self) -> Result<u64, ProcError> {
+        let last = self.0.take().expect("present until stopped").stop()?;
+        Ok(last["dropped"].as_u64().unwrap_or(0))
     }
 }

@@ -69,6 +69,8 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
         synapse_type: synapse.to_owned(),
         low_low: String::new(),
         reading: String::new(),
+        for_trial: false,
+        trial_id: 0,
     };
     // Every call below is idempotent (a refusal, or the same genome again): sent again while
     // unanswered, as the evolver does (graph_runtime::service).

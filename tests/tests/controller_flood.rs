@@ -173,6 +173,8 @@ fn a_flood_of_malformed_and_oversized_input_leaves_good_frames_answered() {
         synapse_type: "unipolar".into(),
         low_low: String::new(),
         reading: String::new(),
+        for_trial: false,
+        trial_id: 0,
     };
     let set = |req: &SetGenomeRequest| {
         smol::block_on(call_idempotent(
@@ -205,6 +207,8 @@ fn a_flood_of_malformed_and_oversized_input_leaves_good_frames_answered() {
         synapse_type: "unipolar".into(),
         low_low: String::new(),
         reading: String::new(),
+        for_trial: false,
+        trial_id: 0,
     };
 
     let mut oversized_ids = Vec::new();

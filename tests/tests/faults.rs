@@ -167,6 +167,8 @@ fn a_realtime_trial_under_loss_keeps_answering_and_reports_its_missed_steps() {
         synapse_type: "unipolar".into(),
         low_low: String::new(),
         reading: String::new(),
+        for_trial: false,
+        trial_id: 0,
     };
     let r = smol::block_on(call_idempotent(&set_genome, "set_genome", &genome, call)).unwrap();
     assert!(r.accepted, "{r:?}");

@@ -109,6 +109,8 @@ fn a_python_robot_gets_the_commands_the_genome_computes_in_process() {
             synapse_type: "unipolar".into(),
             low_low: String::new(),
             reading: String::new(),
+            for_trial: false,
+            trial_id: 0,
         };
         let resp = client.async_call_service(req).await.unwrap();
         assert!(resp.accepted, "{resp:?}");

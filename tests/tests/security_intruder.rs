@@ -54,6 +54,8 @@ fn request(json: &str, synapse: &str) -> SetGenomeRequest {
         synapse_type: synapse.to_owned(),
         low_low: String::new(),
         reading: String::new(),
+        for_trial: false,
+        trial_id: 0,
     }
 }
 

@@ -77,6 +77,8 @@ fn a_reply_written_before_the_client_reply_reader_matched_still_arrives() {
         synapse_type: "unipolar".into(),
         low_low: String::new(),
         reading: String::new(),
+        for_trial: false,
+        trial_id: 0,
     };
     let identity = writer
         .write_with_options(request, Default::default())

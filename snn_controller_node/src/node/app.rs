@@ -58,6 +58,8 @@ pub fn run(args: &RunArgs, ros: &RosArgs, declared: Parameters) -> anyhow::Resul
             synapse_type: genome.synapse.as_str().to_owned(),
             low_low: String::new(),
             reading: String::new(),
+            for_trial: false,
+            trial_id: 0,
         };
         let resp = controller.set_genome(&req);
         anyhow::ensure!(resp.accepted, "genome {}: {}", path.display(), resp.message);

@@ -305,6 +305,12 @@ fn serve(
                         "sensor_frame of the trial that ran before set_genome/reset (a late \
                          re-send or step of it): dropped (a new trial needs a new trial_id)"
                     ),
+                    FrameOutcome::NotItsTrial => tracing::info!(
+                        trial_id = frame.trial_id,
+                        step = frame.step,
+                        "sensor_frame that does not go on from the trial set_genome named (a \
+                         trial given up, or its trial started again): dropped"
+                    ),
                 },
                 Event::Frame(_) => {}
                 Event::Reading(k, v) if standard => controller.on_reading(k, v),

@@ -23,6 +23,42 @@ struct Loaded {
     id: String,
     /// Frame mode: the trial the controller is driving.
     trial: Option<u32>,
+    /// The trial the network was loaded for (`SetGenome.for_trial`), if the client named one.
+    armed: Option<Armed>,
+}
+
+/// The trial a `set_genome` named (`for_trial`, `trial_id`) and how far the network has
+/// stepped it: only frames that go on from there are stepped (see [`Armed::admits`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Armed {
+    /// The trial whose frames the network steps now: the one named, or a later one that went
+    /// on from it (a kept-state retest, the next trial id).
+    trial: u32,
+    /// The last step of `trial` stepped, if any.
+    stepped: Option<u64>,
+}
+
+impl Armed {
+    /// Whether the frame (`trial_id`, `step`) goes on from where the network is: the next
+    /// step of the trial (step 0 first, then any later step, each once), or step 0 of the
+    /// next trial id once this one has stepped (a retest that goes on with the network as it
+    /// is). Everything else belongs to a trial the client gave up or to an earlier start of
+    /// this one: stepping it would run the network ahead of the trial it was loaded for.
+    fn admits(&self, trial_id: u32, step: u64) -> bool {
+        if trial_id == self.trial {
+            return match self.stepped {
+                None => step == 0,
+                Some(last) => step > last,
+            };
+        }
+        self.stepped.is_some() && trial_id == self.trial.wrapping_add(1) && step == 0
+    }
+
+    /// The frame (`trial_id`, `step`), admitted, was stepped.
+    fn stepped(&mut self, trial_id: u32, step: u64) {
+        self.trial = trial_id;
+        self.stepped = Some(step);
+    }
 }
 
 /// Everything one robot step sends out (wheel_cmd, cmd_vel, network_activity).
@@ -51,6 +87,13 @@ pub enum FrameOutcome {
     /// `reset` came with nothing but dropped frames in between), the frame is forgotten at
     /// that second request.
     LateDuplicate,
+    /// The network was loaded for a named trial (`SetGenome.for_trial`) and this frame does
+    /// not go on from where that trial is: a frame of another trial (one the client gave up:
+    /// its `start_trial` was served late, after the next attempt's `set_genome`), a step of
+    /// the trial that is not after the last one stepped (the trial was started again by a
+    /// late request), or a trial id that is not the next one. Dropped: only the client's own
+    /// trial steps the network, from step 0, each step once.
+    NotItsTrial,
 }
 
 /// The names of the six standard inputs, in MODEL.md §1 order.
@@ -176,6 +219,10 @@ impl NodeState {
             controller,
             id: id.clone(),
             trial: None,
+            armed: req.for_trial.then_some(Armed {
+                trial: req.trial_id,
+                stepped: None,
+            }),
         });
         self.after_reset();
         SetGenomeResponse {
@@ -185,7 +232,8 @@ impl NodeState {
         }
     }
 
-    /// `reset`: the network back to its trial-start state. Err when no genome is loaded.
+    /// `reset`: the network back to its trial-start state, for any trial (a trial named by
+    /// `set_genome` is forgotten: `reset` names none). Err when no genome is loaded.
     pub fn reset(&mut self) -> Result<String, String> {
         let loaded = self
             .loaded
@@ -193,6 +241,7 @@ impl NodeState {
             .ok_or_else(|| "no genome loaded: call set_genome first".to_owned())?;
         loaded.controller.reset();
         loaded.trial = None;
+        loaded.armed = None;
         let id = loaded.id.clone();
         self.after_reset();
         Ok(format!("network {id} reset"))
@@ -213,7 +262,8 @@ impl NodeState {
     /// Frame mode: the answer to `frame`, and which inputs had to be clamped. A frame equal
     /// in (trial id, step) to the last one gets the same answer; one of the trial that ran
     /// before `set_genome`/`reset`, at or after its last frame received then, is dropped
-    /// ([`FrameOutcome::LateDuplicate`]).
+    /// ([`FrameOutcome::LateDuplicate`]); with a network loaded for a named trial, every
+    /// frame that does not go on from that trial is ([`FrameOutcome::NotItsTrial`]).
     pub fn on_frame(&mut self, frame: &SensorFrame) -> FrameOutcome {
         let key = (frame.trial_id, frame.step);
         if let Some((k, a)) = &self.last {
@@ -221,7 +271,14 @@ impl NodeState {
                 return FrameOutcome::Answered(a.clone(), Vec::new());
             }
         }
-        if let Some((trial, step)) = self.retired {
+        if let Some(armed) = self.loaded.as_mut().and_then(|l| l.armed.as_mut()) {
+            // The named trial decides alone: the retired key below is for clients that name
+            // none (a frame of the trial before set_genome is never the named trial's next).
+            if !armed.admits(frame.trial_id, frame.step) {
+                return FrameOutcome::NotItsTrial;
+            }
+            armed.stepped(frame.trial_id, frame.step);
+        } else if let Some((trial, step)) = self.retired {
             if frame.trial_id == trial && frame.step >= step {
                 self.dropped_since_reset = true;
                 return FrameOutcome::LateDuplicate;

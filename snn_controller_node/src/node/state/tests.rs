@@ -16,6 +16,8 @@ fn req(json: &str, synapse: &str) -> SetGenomeRequest {
         synapse_type: synapse.to_owned(),
         low_low: String::new(),
         reading: String::new(),
+        for_trial: false,
+        trial_id: 0,
     }
 }
 
@@ -291,6 +293,8 @@ fn input_to_output_genomes_need_the_sites_io_reading() {
     assert_eq!(s.genome_id(), Some(plain.genome_id.as_str()));
     let io = s.set_genome(&SetGenomeRequest {
         reading: "sites=io".to_owned(),
+        for_trial: false,
+        trial_id: 0,
         ..req(&json, "unipolar")
     });
     assert!(io.accepted, "{}", io.message);
@@ -299,4 +303,146 @@ fn input_to_output_genomes_need_the_sites_io_reading() {
         "{}",
         io.message
     );
+}
+
+/// `req` for trial `trial_id` (`SetGenome.for_trial`).
+fn for_trial(genome: &SetGenomeRequest, trial_id: u32) -> SetGenomeRequest {
+    SetGenomeRequest {
+        for_trial: true,
+        trial_id,
+        ..genome.clone()
+    }
+}
+
+/// The answers of a controller that got only `set_genome` for `trial_id` and then the
+/// frames of `steps` in that trial.
+fn reference(genome: &SetGenomeRequest, trial_id: u32, steps: &[(u64, f64)]) -> Vec<Answer> {
+    let mut fresh = NodeState::default();
+    assert!(fresh.set_genome(&for_trial(genome, trial_id)).accepted);
+    steps
+        .iter()
+        .map(|&(step, light0)| answered(fresh.on_frame(&in_trial(trial_id, frame(step, light0)))).0)
+        .collect()
+}
+
+/// Issue 32's soak: attempt 2 loaded the network for trial 9 and its start_trial timed out
+/// at a frozen sim; attempt 3 loaded it again for trial 10 and asked for trial 10. The sim,
+/// continued, served trial 9's request first and its step-0 frame (and a re-send of it)
+/// reached the controller after attempt 3's set_genome. Named trials: that frame is dropped
+/// and trial 10 is step for step a fresh controller's. A client that names no trial keeps
+/// the old reaction (the frame of a new trial id is stepped).
+#[test]
+fn a_frame_of_a_trial_given_up_never_steps_the_network_loaded_for_the_next() {
+    let genome = req(&genome_json("bipolar"), "bipolar");
+    let steps = [(0, 0.9), (1, 0.2), (2, 1.0)];
+    let want = reference(&genome, 10, &steps);
+    let mut c = NodeState::default();
+    assert!(c.set_genome(&for_trial(&genome, 9)).accepted);
+    assert!(c.set_genome(&for_trial(&genome, 10)).accepted);
+    for _ in 0..2 {
+        assert!(matches!(
+            c.on_frame(&in_trial(9, frame(0, 1.0))),
+            FrameOutcome::NotItsTrial
+        ));
+    }
+    for (k, &(step, light0)) in steps.iter().enumerate() {
+        assert_eq!(
+            answered(c.on_frame(&in_trial(10, frame(step, light0)))).0,
+            want[k],
+            "step {step}"
+        );
+    }
+    // a late frame of trial 9 after trial 10 began: dropped too
+    assert!(matches!(
+        c.on_frame(&in_trial(9, frame(1, 0.4))),
+        FrameOutcome::NotItsTrial
+    ));
+    // no trial named: trial 9's frame steps the network, as before issue 32
+    let mut old = NodeState::default();
+    assert!(old.set_genome(&genome).accepted);
+    assert!(old.set_genome(&genome).accepted);
+    answered(old.on_frame(&in_trial(9, frame(0, 1.0))));
+}
+
+/// The named trial steps from step 0, each step once and in order; its frames from before
+/// (a later step of an attempt given up with the same trial id, as the recorder's attempts
+/// have) and a second start of it (a late start_trial served after the trial began) are
+/// dropped; the repeat of the last frame gets its cached answer.
+#[test]
+fn the_named_trial_steps_from_step_0_in_order_and_a_second_start_of_it_is_dropped() {
+    let genome = req(&genome_json("bipolar"), "bipolar");
+    let want = reference(&genome, 4, &[(0, 0.9), (1, 0.2), (2, 1.0)]);
+    let mut c = NodeState::default();
+    assert!(c.set_genome(&for_trial(&genome, 4)).accepted);
+    assert!(matches!(
+        c.on_frame(&in_trial(4, frame(3, 0.5))),
+        FrameOutcome::NotItsTrial
+    ));
+    assert_eq!(answered(c.on_frame(&in_trial(4, frame(0, 0.9)))).0, want[0]);
+    assert_eq!(answered(c.on_frame(&in_trial(4, frame(0, 0.9)))).0, want[0]);
+    assert_eq!(answered(c.on_frame(&in_trial(4, frame(1, 0.2)))).0, want[1]);
+    assert!(matches!(
+        c.on_frame(&in_trial(4, frame(0, 0.9))),
+        FrameOutcome::NotItsTrial
+    ));
+    assert_eq!(answered(c.on_frame(&in_trial(4, frame(1, 0.2)))).0, want[1]);
+    assert_eq!(answered(c.on_frame(&in_trial(4, frame(2, 1.0)))).0, want[2]);
+}
+
+/// A retest under `retests=kept-state` (no set_genome) goes on with the next trial id, from
+/// its step 0, once the named trial has stepped; no other id, and the named trial no more
+/// once its retest began. The ids wrap as the evolver's do.
+#[test]
+fn a_retest_goes_on_with_the_next_trial_id_only() {
+    let genome = req(&genome_json("bipolar"), "bipolar");
+    let mut kept = NodeState::default();
+    assert!(kept.set_genome(&genome).accepted);
+    let mut want = Vec::new();
+    for (trial, step, light0) in [(4, 0, 0.9), (4, 1, 0.2), (5, 0, 1.0), (5, 1, 0.3)] {
+        want.push(answered(kept.on_frame(&in_trial(trial, frame(step, light0)))).0);
+    }
+    let mut c = NodeState::default();
+    assert!(c.set_genome(&for_trial(&genome, 4)).accepted);
+    assert!(matches!(
+        c.on_frame(&in_trial(5, frame(0, 1.0))),
+        FrameOutcome::NotItsTrial
+    ));
+    assert_eq!(answered(c.on_frame(&in_trial(4, frame(0, 0.9)))).0, want[0]);
+    assert_eq!(answered(c.on_frame(&in_trial(4, frame(1, 0.2)))).0, want[1]);
+    for (trial, step) in [(6, 0), (3, 0), (5, 1)] {
+        assert!(
+            matches!(
+                c.on_frame(&in_trial(trial, frame(step, 1.0))),
+                FrameOutcome::NotItsTrial
+            ),
+            "trial {trial} step {step}"
+        );
+    }
+    assert_eq!(answered(c.on_frame(&in_trial(5, frame(0, 1.0)))).0, want[2]);
+    assert!(matches!(
+        c.on_frame(&in_trial(4, frame(2, 0.5))),
+        FrameOutcome::NotItsTrial
+    ));
+    assert_eq!(answered(c.on_frame(&in_trial(5, frame(1, 0.3)))).0, want[3]);
+    let mut w = NodeState::default();
+    assert!(w.set_genome(&for_trial(&genome, u32::MAX)).accepted);
+    answered(w.on_frame(&in_trial(u32::MAX, frame(0, 0.9))));
+    answered(w.on_frame(&in_trial(0, frame(0, 0.9))));
+}
+
+/// `reset` names no trial: after it, frames of any trial are stepped again; a refused
+/// set_genome keeps the genome and the trial named before.
+#[test]
+fn reset_forgets_the_named_trial_and_a_refused_set_genome_keeps_it() {
+    let genome = req(&genome_json("bipolar"), "bipolar");
+    let mut c = NodeState::default();
+    assert!(c.set_genome(&for_trial(&genome, 4)).accepted);
+    let refused = for_trial(&req(&genome_json("bipolar"), "unipolar"), 8);
+    assert!(!c.set_genome(&refused).accepted);
+    assert!(matches!(
+        c.on_frame(&in_trial(8, frame(0, 0.9))),
+        FrameOutcome::NotItsTrial
+    ));
+    c.reset().unwrap();
+    answered(c.on_frame(&in_trial(8, frame(0, 0.9))));
 }
