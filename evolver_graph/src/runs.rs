@@ -7,7 +7,9 @@
 //! ([`Timeouts::attempts`](crate::Timeouts)), how long to keep waiting past them for a pair
 //! that comes back ([`Timeouts::reachable`](crate::Timeouts) since the run's first failure:
 //! a killed controller's reader stays matched until its participant lease ends, 50 s with
-//! rustdds, and until then a restarted controller gets no frame), and waiting until the
+//! rustdds, and until then a restarted controller gets no frame), how long an attempt waits
+//! for a status (longer with each failed attempt of the run:
+//! [`Timeouts::stall_of_attempt`](crate::Timeouts::stall_of_attempt)), and waiting until the
 //! pair is reachable again before the next attempt.
 
 use std::time::Instant;
@@ -44,6 +46,9 @@ pub struct WorkerRuns<'w> {
     genome_json: String,
     reading: &'w Reading,
     first_failure: Option<Instant>,
+    /// Attempts of the current run that failed: the next one's stall limit grows with them
+    /// ([`Timeouts::stall_of_attempt`](crate::Timeouts::stall_of_attempt)).
+    failed_attempts: u32,
 }
 
 impl<'w> WorkerRuns<'w> {
@@ -56,6 +61,7 @@ impl<'w> WorkerRuns<'w> {
             genome_json: genome.to_json(),
             reading,
             first_failure: None,
+            failed_attempts: 0,
         }
     }
 }
@@ -70,12 +76,22 @@ impl RunMaker for WorkerRuns<'_> {
             return Err(run_error(self.worker.namespace(), order, e));
         }
         let load = (order.network == NetworkStart::Fresh).then_some(self.genome_json.as_str());
-        let attempt =
-            self.worker
-                .attempt(load, self.genome, &order.start, order.phases, self.reading);
+        let stall = self
+            .worker
+            .timeouts()
+            .stall_of_attempt(self.failed_attempts.saturating_add(1));
+        let attempt = self.worker.attempt(
+            load,
+            self.genome,
+            &order.start,
+            order.phases,
+            self.reading,
+            stall,
+        );
         match smol::block_on(attempt) {
             Ok(result) => {
                 self.first_failure = None;
+                self.failed_attempts = 0;
                 Ok(result.into())
             }
             Err(e) => Err(run_error(self.worker.namespace(), order, e)),
@@ -97,6 +113,7 @@ impl RunMaker for WorkerRuns<'_> {
         order: &RunOrder<'_>,
     ) -> Result<(), EvolverError> {
         self.first_failure.get_or_insert_with(Instant::now);
+        self.failed_attempts = self.failed_attempts.saturating_add(1);
         tracing::warn!(worker = %self.worker.namespace(), individual = order.start.individual, run = order.start.run, error = %evolver::error::Chain(failure),
             "run failed: waiting for the worker pair, then making the run again");
         self.worker.reruns += 1;
@@ -112,6 +129,7 @@ impl RunMaker for WorkerRuns<'_> {
             "a kept-state retest failed: making the evaluation again from run 0");
         self.worker.reruns += 1;
         self.first_failure = None;
+        self.failed_attempts = 0;
         Ok(())
     }
 }

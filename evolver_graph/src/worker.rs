@@ -36,10 +36,21 @@ pub struct Timeouts {
     pub reachable: Duration,
     /// One service call.
     pub call: Duration,
-    /// No `trial_status` of the running trial for this long ⇒ the run failed.
+    /// No `trial_status` of the running trial for this long ⇒ the run failed (the first
+    /// attempt of a run; attempt k of an evolution's run waits k times as long:
+    /// [`Timeouts::stall_of_attempt`]).
     pub stall: Duration,
     /// Attempts of one run before the evaluation fails.
     pub attempts: u32,
+}
+
+impl Timeouts {
+    /// The stall limit of attempt `attempt` (1 for the first) of a run: `attempt` × `stall`.
+    /// A pair that is only slow (a loaded machine, a burst of loss) gets longer each time
+    /// instead of the same limit five times over; a killed node still costs one `stall`.
+    pub fn stall_of_attempt(&self, attempt: u32) -> Duration {
+        self.stall.saturating_mul(attempt.max(1))
+    }
 }
 
 impl Default for Timeouts {
@@ -428,6 +439,7 @@ impl Worker {
         start: &RunStart,
         phases: RunPhases,
         reading: &Reading,
+        stall: Duration,
     ) -> Result<RunResult, AttemptError> {
         self.next_trial_id = self.next_trial_id.wrapping_add(1);
         let trial_id = self.next_trial_id;
@@ -437,7 +449,7 @@ impl Worker {
         let mut phase2_from = None;
         let mut last_seen = Instant::now();
         loop {
-            let left = self.timeouts.stall.saturating_sub(last_seen.elapsed());
+            let left = stall.saturating_sub(last_seen.elapsed());
             let next = within(
                 left,
                 "trial_status of the running trial",
@@ -461,5 +473,17 @@ impl Worker {
                 );
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_stall_limit_grows_with_the_attempts_of_a_run() {
+        let t = Timeouts::default();
+        let limits: Vec<_> = (0..=5).map(|k| t.stall_of_attempt(k).as_secs()).collect();
+        assert_eq!(limits, [3, 3, 6, 9, 12, 15]);
     }
 }

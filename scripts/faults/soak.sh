@@ -8,7 +8,10 @@
 #   - freeze: any node (either pair's sim or controller) or the evolver frozen 1–5 s,
 #   - loss:   a burst of 1–5 % UDP loss on the soak's domain for 5–15 s.
 # /w0's nodes are never killed, so the same two processes run the whole soak: their RSS at
-# the start (after round 1) and at the end says whether a freeze's participant rebuild leaks.
+# the start (after round 1) and at the end says whether a freeze's participant rebuild leaks,
+# and OUT/rss.csv samples every node's RSS before each fault and at each round's end (seconds
+# since the start, round, then KiB of w0_sim, w0_ctl, w1_sim, w1_ctl), so that a plateau (the
+# dead readers' samples freed when their leases end) can be told from a slope (a leak).
 # Checks: every round's generations.csv equals the in-process evolution of the same seed and
 # size (no lost or wrong evaluation); every process this script started has exited at the end
 # (none leaked) and no loss rule is left; the final best, recorded from a fresh /rec pair
@@ -66,6 +69,12 @@ start_node() { # slot namespace kind topics
 slot_ns() { echo "/${1%%_*}"; }
 slot_kind() { echo "${1##*_}"; }
 rss_kib() { awk '/^VmRSS:/ { print $2 }' "/proc/$1/status" 2>/dev/null || echo null; }
+# one row of OUT/rss.csv: seconds since the start, the round, each node's RSS in KiB
+sample_rss() {
+  local row="$(($(now) - t0)),$round" sl
+  for sl in "${nodes[@]}"; do row+=",$(rss_kib "${pid[$sl]}")"; done
+  echo "$row" >>"$out/rss.csv"
+}
 
 evo=""
 cleanup() {
@@ -86,6 +95,7 @@ size=(evolve --task tmaze --synapse unipolar --population 12 --generations 6)
 nodes=(w0_sim w0_ctl w1_sim w1_ctl)
 round=0 failed=0 kills=0 freezes=0 losses=0 dropped=0
 declare -A rss_start=() pid_start=()
+echo "t_s,round,${nodes[*]}" | tr ' ' ',' >"$out/rss.csv"
 
 inject() { # one fault, drawn
   local what=$((RANDOM % 3)) slot target secs pct line
@@ -125,8 +135,9 @@ while (($(now) < deadline)); do
       kill -KILL "$evo" 2>/dev/null || true
       say "{\"round\": $round, \"stopped\": \"over 15 minutes\"}"
     fi
-    kill -0 "$evo" 2>/dev/null && inject
+    kill -0 "$evo" 2>/dev/null && sample_rss && inject
   done
+  sample_rss
   rc=0; wait "$evo" || rc=$?
   evo=""
   same=false
@@ -175,7 +186,7 @@ rules="$(iptables -S INPUT 2>/dev/null | grep -c 'snn-faults' || true)"
 load_end="$(cut -d' ' -f1-3 /proc/loadavg)"
 ok=true
 ((failed == 0 && leaked == 0 && rules == 0)) && $recorded && $replayed || ok=false
-summary="{\"soak\": {\"ok\": $ok, \"seed\": $seed, \"minutes\": $minutes, \"elapsed_s\": $elapsed, \"rounds\": $round, \"rounds_not_identical\": $failed, \"kills\": $kills, \"freezes\": $freezes, \"loss_bursts\": $losses, \"datagrams_dropped\": $dropped, \"node_rebuilds\": {$rebuilds_json}, \"rss\": {$rss_json}, \"best_recorded_identical\": $recorded, \"best_replay_identical\": $replayed, \"processes_leaked\": $leaked, \"loss_rules_left\": $rules, \"load_start\": \"$load_start\", \"load_end\": \"$load_end\", \"out\": \"$out\"}}"
+summary="{\"soak\": {\"ok\": $ok, \"seed\": $seed, \"minutes\": $minutes, \"elapsed_s\": $elapsed, \"rounds\": $round, \"rounds_not_identical\": $failed, \"kills\": $kills, \"freezes\": $freezes, \"loss_bursts\": $losses, \"datagrams_dropped\": $dropped, \"node_rebuilds\": {$rebuilds_json}, \"rss\": {$rss_json}, \"rss_samples\": $(($(wc -l <"$out/rss.csv") - 1)), \"best_recorded_identical\": $recorded, \"best_replay_identical\": $replayed, \"processes_leaked\": $leaked, \"loss_rules_left\": $rules, \"load_start\": \"$load_start\", \"load_end\": \"$load_end\", \"out\": \"$out\"}}"
 say "$summary"
 echo "$summary" >"$out/summary.json"
 $ok
