@@ -37,10 +37,21 @@ pub struct Timeouts {
     pub reachable: Duration,
     /// One service call.
     pub call: Duration,
-    /// No `trial_status` of the running trial for this long ⇒ the run failed.
+    /// No `trial_status` of the running trial for this long ⇒ the run failed (the first
+    /// attempt of a run; attempt k of an evolution's run waits k times as long:
+    /// [`Timeouts::stall_of_attempt`]).
     pub stall: Duration,
     /// Attempts of one run before the evaluation fails.
     pub attempts: u32,
+}
+
+impl Timeouts {
+    /// The stall limit of attempt `attempt` (1 for the first) of a run: `attempt` × `stall`.
+    /// A pair that is only slow (a loaded machine, a burst of loss) gets longer each time
+    /// instead of the same limit five times over; a killed node still costs one `stall`.
+    pub fn stall_of_attempt(&self, attempt: u32) -> Duration {
+        self.stall.saturating_mul(attempt.max(1))
+    }
 }
 
 impl Default for Timeouts {
@@ -317,10 +328,11 @@ impl Worker {
         Ok(())
     }
 
-    /// Starts run `start` of `genome` as trial `trial_id` under `reading`: set_genome (which
-    /// also resets the network; skipped when `genome_json` is `None`, the network going on
-    /// as it is), then start_trial in lock-step, stopped at the run's `cutoff` threshold if
-    /// one is given.
+    /// Starts run `start` of `genome` as trial `trial_id` under `reading`: set_genome for
+    /// trial `trial_id` (which also resets the network; skipped when `genome_json` is `None`,
+    /// the network going on as it is: the controller takes the next trial id after the one
+    /// it was loaded for), then start_trial in lock-step, stopped at the run's `cutoff`
+    /// threshold if one is given.
     #[allow(clippy::too_many_arguments)]
     pub(crate) async fn begin(
         &self,
@@ -333,16 +345,21 @@ impl Worker {
         reading: &Reading,
     ) -> Result<(), AttemptError> {
         if let Some(json) = genome_json {
-            self.load(json, genome, reading).await?;
+            self.load(json, genome, trial_id, reading).await?;
         }
         self.start(start, phases, cutoff, trial_id, reading).await
     }
 
-    /// set_genome with the reading's (low, low) mapping and network options.
+    /// set_genome with the reading's (low, low) mapping and network options, for trial
+    /// `trial_id`: the controller steps only that trial's frames (and the retests' that go on
+    /// from it), so a frame of an attempt given up before, whose start_trial the sim serves
+    /// late, never steps the network loaded for this one (docs/model-notes/graph.md, "Trial
+    /// identity").
     async fn load(
         &self,
         genome_json: &str,
         genome: &Genome,
+        trial_id: u32,
         reading: &Reading,
     ) -> Result<(), AttemptError> {
         let call = self.timeouts.call;
@@ -351,6 +368,8 @@ impl Worker {
             synapse_type: genome.synapse.as_str().to_owned(),
             low_low: reading.low_low.to_string(),
             reading: reading.network.to_string(),
+            for_trial: true,
+            trial_id,
         };
         if req.genome_json.len() > MAX_GENOME_JSON_BYTES {
             return Err(AttemptError::Refused {
@@ -440,6 +459,7 @@ impl Worker {
         phases: RunPhases,
         cutoff: Option<f64>,
         reading: &Reading,
+        stall: Duration,
     ) -> Result<TrialEnd, AttemptError> {
         self.next_trial_id = self.next_trial_id.wrapping_add(1);
         let trial_id = self.next_trial_id;
@@ -457,7 +477,7 @@ impl Worker {
         let mut phase2_from = None;
         let mut last_seen = Instant::now();
         loop {
-            let left = self.timeouts.stall.saturating_sub(last_seen.elapsed());
+            let left = stall.saturating_sub(last_seen.elapsed());
             let next = within(
                 left,
                 "trial_status of the running trial",
@@ -493,5 +513,17 @@ impl Worker {
                 });
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_stall_limit_grows_with_the_attempts_of_a_run() {
+        let t = Timeouts::default();
+        let limits: Vec<_> = (0..=5).map(|k| t.stall_of_attempt(k).as_secs()).collect();
+        assert_eq!(limits, [3, 3, 6, 9, 12, 15]);
     }
 }
