@@ -451,6 +451,7 @@ impl Worker {
     /// until done (no status of the trial for `stall`: a timeout). With a `cutoff`
     /// threshold the simulator may end the trial early: its last status says so
     /// ([`TRIAL_CUT_FRAME`]) and [`TrialEnd::cut`] holds the run's bound there.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) async fn attempt(
         &mut self,
         genome_json: Option<&str>,

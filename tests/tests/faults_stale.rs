@@ -44,6 +44,7 @@ fn start(trial_id: u32) -> StartTrialRequest {
         mode: "lockstep".into(),
         reading: String::new(),
         phases: String::new(),
+        cutoff: String::new(),
     }
 }
 
