@@ -402,15 +402,17 @@ impl FoxgloveArgs {
             .transpose()
     }
 
-    /// Starts the sink if `--foxglove` was given, and says where on stderr.
+    /// Starts the sink if `--foxglove` was given, and says where on stderr; `rate`: how many
+    /// times faster than recorded the caller sends (`FoxgloveSink::start_at_rate`).
     pub fn start(
         &self,
         name: &str,
+        rate: f64,
     ) -> Result<Option<crate::foxglove::FoxgloveSink>, crate::foxglove::FoxgloveError> {
         let Some(addr) = self.address()? else {
             return Ok(None);
         };
-        let sink = crate::foxglove::FoxgloveSink::start(addr, name)?;
+        let sink = crate::foxglove::FoxgloveSink::start_at_rate(addr, name, rate)?;
         eprintln!("foxglove: serving on ws://{}", sink.address());
         Ok(Some(sink))
     }

@@ -55,6 +55,15 @@ pub const MESSAGE_ENCODING: &str = "cdr";
 pub const SCHEMA_ENCODING: &str = "ros2msg";
 /// The port of `--foxglove` when only a host is meant: Foxglove's usual 8765.
 pub const DEFAULT_PORT: u16 = 8765;
+/// How long a player keeps the sink after its last message: the server drops what its
+/// clients' queues still hold when it stops, and a client that keeps up has them in well
+/// under this.
+pub const DRAIN: Duration = Duration::from_secs(1);
+/// Messages the crate's server queues for a client before it drops the oldest (the crate's
+/// default, a few seconds of a trial's topics at robot speed).
+pub const BACKLOG: usize = 1024;
+/// The largest factor [`FoxgloveSink::start_at_rate`] scales [`BACKLOG`] by.
+const MAX_BACKLOG_SCALE: f64 = 64.0;
 /// Largest HTTP upgrade request or answer head the bridge reads.
 const MAX_HEAD: usize = 16 * 1024;
 
@@ -285,6 +294,31 @@ impl FoxgloveSink {
     /// Starts the crate's server on an ephemeral 127.0.0.1 port and the bridge on `addr`
     /// (module docs), named `name` in the server info.
     pub fn start(addr: SocketAddr, name: &str) -> Result<FoxgloveSink, FoxgloveError> {
+        FoxgloveSink::start_with_backlog(addr, name, BACKLOG)
+    }
+
+    /// [`FoxgloveSink::start`] for a player that sends its messages `rate` times faster than
+    /// recorded: each client's queue holds [`BACKLOG`] × `rate` messages (at most 64 times,
+    /// at least once), so that a viewer that falls behind has the same seconds of slack
+    /// before messages are dropped at any rate.
+    pub fn start_at_rate(
+        addr: SocketAddr,
+        name: &str,
+        rate: f64,
+    ) -> Result<FoxgloveSink, FoxgloveError> {
+        let scale = if rate.is_finite() {
+            rate.clamp(1.0, MAX_BACKLOG_SCALE)
+        } else {
+            1.0
+        };
+        FoxgloveSink::start_with_backlog(addr, name, (BACKLOG as f64 * scale).ceil() as usize)
+    }
+
+    fn start_with_backlog(
+        addr: SocketAddr,
+        name: &str,
+        backlog: usize,
+    ) -> Result<FoxgloveSink, FoxgloveError> {
         let listener =
             TcpListener::bind(addr).map_err(|source| FoxgloveError::Bind { addr, source })?;
         let address = listener
@@ -297,6 +331,7 @@ impl FoxgloveSink {
             .bind("127.0.0.1", 0)
             .context(&context)
             .supported_encodings([MESSAGE_ENCODING])
+            .message_backlog_size(backlog)
             .listener(subscriptions.clone())
             .start_blocking()?;
         let inner = SocketAddr::from(([127, 0, 0, 1], server.port()));

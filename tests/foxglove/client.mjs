@@ -1,7 +1,8 @@
-// A Foxglove WebSocket client for the sink's tests (tests/tests/foxglove_sink.rs), built on
-// the official npm client `@foxglove/ws-protocol` (installed by scripts/foxglove-env.sh).
+// A Foxglove WebSocket client for the sink's tests (tests/tests/foxglove_sink.rs,
+// tests/tests/foxglove_live.rs), built on the official npm client `@foxglove/ws-protocol`
+// (installed by scripts/foxglove-env.sh).
 //
-//   node --experimental-websocket tests/foxglove/client.mjs URL PROTOCOL TOPIC[,TOPIC…] SECONDS
+//   node --experimental-websocket tests/foxglove/client.mjs URL PROTOCOL TOPIC[,TOPIC…] SECONDS [FILE]
 //
 // Connects offering subprotocol PROTOCOL only (the client's own `foxglove.websocket.v1`, or
 // `foxglove.sdk.v1`), subscribes to every advertised channel and prints `{"subscribed": N}`,
@@ -10,6 +11,11 @@
 // plus, for tf2_msgs/msg/TFMessage, the first transform's frame ids read by the small CDR
 // reader below (independent of the Rust decoder). Exits 1 (after printing what it has) if
 // SECONDS pass first.
+//
+// With FILE: subscribes to the TOPICs only and writes every message they deliver to FILE, one
+// JSON line each (`{"topic", "timestamp", "hex"}`, in the order received), until the server
+// closes the connection; then prints the second line (as above) and exits 0.
+import fs from "node:fs";
 import { createRequire } from "node:module";
 
 const require = createRequire(import.meta.url);
@@ -20,8 +26,9 @@ if (!modules) {
 }
 const { FoxgloveClient } = require(`${modules}/@foxglove/ws-protocol`);
 
-const [url, protocol, topicList, seconds] = process.argv.slice(2);
+const [url, protocol, topicList, seconds, file] = process.argv.slice(2);
 const wanted = topicList.split(",");
+const all = file ? fs.createWriteStream(file) : null;
 
 /** The first transform's (frame_id, child_frame_id) of a TFMessage's CDR bytes. */
 function tfFrames(bytes) {
@@ -61,9 +68,13 @@ let done = false;
 function finish(code) {
   if (done) return;
   done = true;
-  console.log(JSON.stringify(out));
-  client.close();
-  process.exit(code);
+  const report = () => {
+    console.log(JSON.stringify(out));
+    client.close();
+    process.exit(code);
+  };
+  if (all) all.end(report);
+  else report();
 }
 
 client.on("open", () => {
@@ -75,21 +86,26 @@ client.on("serverInfo", (info) => {
 client.on("error", (e) => {
   console.error(`client error: ${e}`);
 });
-client.on("close", () => finish(1));
+client.on("close", () => finish(all ? 0 : 1));
 client.on("advertise", (channels) => {
+  let subscribed = 0;
   for (const c of channels) {
     out.channels.push(c);
+    if (all && !wanted.includes(c.topic)) continue;
     byId.set(client.subscribe(c.id), c);
+    subscribed += 1;
   }
-  console.log(JSON.stringify({ subscribed: channels.length }));
+  console.log(JSON.stringify({ subscribed }));
 });
 client.on("message", ({ subscriptionId, timestamp, data }) => {
   const c = byId.get(subscriptionId);
-  if (!c || out.first[c.topic]) return;
+  if (!c) return;
   const bytes = new Uint8Array(data.buffer, data.byteOffset, data.byteLength);
-  const first = { timestamp: timestamp.toString(), hex: Buffer.from(bytes).toString("hex") };
-  if (c.schemaName === "tf2_msgs/msg/TFMessage") first.tf = tfFrames(bytes);
-  out.first[c.topic] = first;
-  if (wanted.every((t) => out.first[t])) finish(0);
+  const message = { timestamp: timestamp.toString(), hex: Buffer.from(bytes).toString("hex") };
+  if (all) all.write(JSON.stringify({ topic: c.topic, ...message }) + "\n");
+  if (out.first[c.topic]) return;
+  if (c.schemaName === "tf2_msgs/msg/TFMessage") message.tf = tfFrames(bytes);
+  out.first[c.topic] = message;
+  if (!all && wanted.every((t) => out.first[t])) finish(0);
 });
 setTimeout(() => finish(1), Number(seconds) * 1000);

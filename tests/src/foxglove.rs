@@ -17,6 +17,56 @@ use crate::Proc;
 /// `node --experimental-websocket tests/foxglove/client.mjs url protocol topics seconds`,
 /// started; returns once it has subscribed to every channel (its first line).
 pub fn start_client(url: &str, protocol: &str, topics: &[String], seconds: u64) -> Proc {
+    start(url, protocol, topics, seconds, None)
+}
+
+/// The client started with a FILE: it subscribes to `topics` only and writes every message
+/// they deliver to `file` until the server closes the connection (read it with
+/// [`recorded_messages`] after [`report`]).
+pub fn start_recording_client(
+    url: &str,
+    protocol: &str,
+    topics: &[String],
+    seconds: u64,
+    file: &Path,
+) -> Proc {
+    start(url, protocol, topics, seconds, Some(file))
+}
+
+/// A message the recording client received: its topic, time and bytes.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Received {
+    /// The channel's topic.
+    pub topic: String,
+    /// The message time, ns.
+    pub time: u64,
+    /// The payload (CDR with its encapsulation header).
+    pub data: Vec<u8>,
+}
+
+/// What [`start_recording_client`] wrote to `file`, in the order received.
+pub fn recorded_messages(file: &Path) -> Vec<Received> {
+    let text = std::fs::read_to_string(file).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
+    text.lines()
+        .map(|line| {
+            let m: Value = serde_json::from_str(line).unwrap_or_else(|e| panic!("{e}: {line}"));
+            Received {
+                topic: m["topic"].as_str().unwrap().to_string(),
+                time: m["timestamp"].as_str().unwrap().parse().unwrap(),
+                data: unhex(m["hex"].as_str().unwrap()),
+            }
+        })
+        .collect()
+}
+
+fn unhex(hex: &str) -> Vec<u8> {
+    (0..hex.len())
+        .step_by(2)
+        .map(|i| u8::from_str_radix(&hex[i..i + 2], 16).unwrap())
+        .collect()
+}
+
+fn start(url: &str, protocol: &str, topics: &[String], seconds: u64, file: Option<&Path>) -> Proc {
     let root = workspace();
     let modules = root.join(".foxglove-env/node_modules");
     assert!(
@@ -35,6 +85,8 @@ pub fn start_client(url: &str, protocol: &str, topics: &[String], seconds: u64) 
     ]
     .map(String::from)
     .to_vec();
+    let mut args = args;
+    args.extend(file.map(|f| f.display().to_string()));
     let modules = modules.display().to_string();
     let env = [("FOXGLOVE_NODE_MODULES", modules.as_str())];
     let node = Proc::spawn("client.mjs", &PathBuf::from("node"), &args, &env).unwrap();
@@ -93,11 +145,10 @@ pub fn assert_channel(report: &Value, topic: &str, ros_type: &str, schema: &str)
 pub fn first(report: &Value, topic: &str) -> (Vec<u8>, u64) {
     let f = &report["first"][topic];
     let hex = f["hex"].as_str().unwrap_or_else(|| panic!("no {topic}"));
-    let bytes = (0..hex.len())
-        .step_by(2)
-        .map(|i| u8::from_str_radix(&hex[i..i + 2], 16).unwrap())
-        .collect();
-    (bytes, f["timestamp"].as_str().unwrap().parse().unwrap())
+    (
+        unhex(hex),
+        f["timestamp"].as_str().unwrap().parse().unwrap(),
+    )
 }
 
 /// The transforms' frames as the client's own CDR reader read them.

@@ -41,6 +41,6 @@ fn run() -> anyhow::Result<()> {
         topics: args.topics,
     };
     // Before the node, so that "foxglove: serving on" comes before the ready line.
-    let fox = args.foxglove.start("arena_sim")?;
+    let fox = args.foxglove.start("arena_sim", 1.0)?;
     super::run(&opts, settings, fox.as_ref(), &shutdown)
 }

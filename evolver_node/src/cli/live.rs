@@ -11,14 +11,19 @@
 //! evolution's results are the same with and without `--live`.
 //!
 //! **Switching.** After generation 0 and after every step, [`LiveView::offer`] hands over the
-//! best individual when it changed. The player finishes the run (trial) under way and starts
-//! the new best's evaluation at the next run start (also when the new best came while the
-//! player was setting up the old one's evaluation, before its first run); without a new best
-//! it plays the same evaluation again. **Time**: each evaluation's messages keep the bag's log times, shifted so
-//! that the stream's message times only grow (the next evaluation starts one step after the
-//! last message); the stamps inside the messages are the bag's (sim time from each run's
-//! start). **End**: when the GA is done ([`LiveView::finish`]) with a client connected, the
-//! run under way plays to its end, then the process exits; with none, it exits at once.
+//! best individual when the best-so-far improved (as `--record improvements` records one: an
+//! individual that only ties the best is not a new best). The player finishes the run
+//! (trial) under way and starts the new best's evaluation at the next run start (also when
+//! the new best came while the player was setting up the old one's evaluation, before its
+//! first run); without a new best it plays the same evaluation again. **Time**: each
+//! evaluation's messages keep the bag's log times, shifted so that the stream's message times
+//! only grow (the next evaluation starts one step after the last message); the stamps inside
+//! the messages are the bag's (sim time from each run's start). `--live-rate` divides the
+//! times as `replay --rate` does. **Log**: each handover (`live: best individual ID
+//! (generation G)`) and each run start (`live: individual ID run R starts`) is written to
+//! stderr under the player's lock, so the log orders them as they happened. **End**: when the
+//! GA is done ([`LiveView::finish`]) with a client connected, the run under way plays to its
+//! end and the sink drains ([`DRAIN`]), then the process exits; with none, it exits at once.
 
 use std::collections::HashMap;
 use std::net::SocketAddr;
@@ -29,14 +34,14 @@ use std::time::Duration;
 use anyhow::{bail, Context as _};
 use evolver::evaluation::Plan;
 use evolver::evaluator::Evaluator;
-use evolver::ga::{Ga, GaConfig};
+use evolver::ga::{better, Ga, GaConfig};
 use evolver::reading::Reading;
 use evolver::recorder::{Recorder, RunResult, RunStart, StepRecord};
 use evolver::runner::{evaluate_in_process, ROBOT_STEP_NS};
 use evolver::EvolverError;
 use evolver_graph::play::Pacer;
 use evolver_record::bag_recorder::{MessageSink, TrialMessages};
-use graph_runtime::foxglove::{FoxgloveAddress, FoxgloveError, FoxgloveSink, SinkChannel};
+use graph_runtime::foxglove::{FoxgloveAddress, FoxgloveError, FoxgloveSink, SinkChannel, DRAIN};
 use snn_arena::{Observation, Task, TrialStatus};
 use snn_msgs::topics::{visit_topics, TableMessage, Topic, TopicVisitor};
 use snn_msgs::AnyMessage;
@@ -65,6 +70,11 @@ pub struct LiveArgs {
     #[arg(long, value_name = "SECONDS", default_value_t = 0.0, requires = "live",
           value_parser = graph_runtime::cli::seconds_non_negative)]
     pub live_wait: f64,
+    /// With --live: play the re-run this many times faster than robot speed (2: twice as
+    /// fast, 0.5: half). The results are the same at any rate.
+    #[arg(long, value_name = "RATE", default_value_t = 1.0, requires = "live",
+          value_parser = live_rate)]
+    pub live_rate: f64,
 }
 
 /// A validated `--live`: where to serve, and how long to wait for a viewer first.
@@ -74,11 +84,22 @@ pub struct LiveConfig {
     pub addr: SocketAddr,
     /// `--live-wait`.
     pub wait: Duration,
+    /// `--live-rate`.
+    pub rate: f64,
 }
 
 /// How long [`LiveView::start`] waits after the first subscription, so that a viewer's other
 /// subscriptions (sent together) are in place.
 const SETTLE: Duration = Duration::from_millis(500);
+
+fn live_rate(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(r) if r.is_finite() && r > 0.0 => Ok(r),
+        _ => Err(format!(
+            "wants a positive number (e.g. 2 or 0.5), not {text:?}"
+        )),
+    }
+}
 
 fn live_address(text: &str) -> Result<FoxgloveAddress, String> {
     text.parse()
@@ -92,8 +113,9 @@ impl LiveArgs {
             return Ok(None);
         };
         let wait = Duration::from_secs_f64(self.live_wait);
+        let rate = self.live_rate;
         match a.resolve(self.live_remote) {
-            Ok(addr) => Ok(Some(LiveConfig { addr, wait })),
+            Ok(addr) => Ok(Some(LiveConfig { addr, wait, rate })),
             Err(FoxgloveError::NotLoopback { host, addr }) => bail!(
                 "--live {host}: {addr} is not a loopback address, and the live view has no \
                  authentication; give --live-remote as well to serve it there"
@@ -137,7 +159,9 @@ impl Shared {
 pub struct LiveView {
     shared: Arc<Shared>,
     thread: Option<JoinHandle<Result<(), EvolverError>>>,
-    offered: Option<u64>,
+    /// The fitness of the best handed over last.
+    offered: Option<f64>,
+    task: Task,
     // last: the player's channels belong to it
     sink: FoxgloveSink,
 }
@@ -147,7 +171,10 @@ impl LiveView {
     /// a viewer as `config.wait` says, and starts the player for the GA `ga` (which waits for
     /// its first best).
     pub fn start(config: LiveConfig, ga: &GaConfig) -> anyhow::Result<LiveView> {
-        let sink = FoxgloveSink::start(config.addr, "evolver_node evolve --live")?;
+        // the sink's crate logs what it drops (`RUST_LOG`)
+        graph_runtime::init_logging(None);
+        let sink =
+            FoxgloveSink::start_at_rate(config.addr, "evolver_node evolve --live", config.rate)?;
         eprintln!("foxglove: serving on ws://{}", sink.address());
         let mut channels = Channels {
             sink: &sink,
@@ -170,6 +197,7 @@ impl LiveView {
             task: ga.task,
             seed: ga.seed,
             reading: ga.reading,
+            rate: config.rate,
         };
         let thread = std::thread::Builder::new()
             .name("live-view".into())
@@ -179,18 +207,28 @@ impl LiveView {
             shared,
             thread: Some(thread),
             offered: None,
+            task: ga.task,
             sink,
         })
     }
 
-    /// Hands the GA's best individual to the player when it is a new one.
+    /// Hands the GA's best individual to the player when the best-so-far improved (the rule
+    /// by which `--record improvements` records a bag: a new individual of the same fitness
+    /// is not handed over). Logged, under the player's lock, as
+    /// `live: best individual ID (generation G)`.
     pub fn offer<E: Evaluator>(&mut self, ga: &Ga<E>) {
         let best = ga.best();
-        if self.offered == Some(best.id) {
+        let fitness = best.evaluation.fitness;
+        if self.offered.is_some_and(|f| !better(self.task, fitness, f)) {
             return;
         }
-        self.offered = Some(best.id);
+        self.offered = Some(fitness);
         let mut state = self.shared.lock();
+        eprintln!(
+            "live: best individual {} (generation {})",
+            best.id,
+            ga.generation()
+        );
         state.best = Some(Arc::new(Best {
             genome: best.genome.clone(),
             individual: best.id,
@@ -212,7 +250,12 @@ impl LiveView {
         if clients > 0 {
             eprintln!("live: the evolution is done; the trial under way plays to its end");
         }
-        match self.thread.take().map(JoinHandle::join) {
+        let result = self.thread.take().map(JoinHandle::join);
+        if clients > 0 {
+            // the sink drops what its clients' queues still hold when it stops
+            std::thread::sleep(DRAIN);
+        }
+        match result {
             Some(Ok(result)) => Ok(result?),
             Some(Err(_)) => bail!("the live view's player panicked"),
             None => Ok(()),
@@ -254,6 +297,7 @@ struct Player {
     task: Task,
     seed: u64,
     reading: Reading,
+    rate: f64,
 }
 
 impl Player {
@@ -277,7 +321,7 @@ impl Player {
             let sink = LiveSink {
                 channels: &self.channels,
                 base,
-                pacer: Pacer::start(base, 1.0).map_err(|e| live_error(e.to_string()))?,
+                pacer: Pacer::start(base, self.rate).map_err(|e| live_error(e.to_string()))?,
                 last: base,
             };
             let mut recorder = Switching {
@@ -369,6 +413,12 @@ impl Recorder for Switching<'_, '_> {
             if switch || state.stop_now {
                 return Err(stopped());
             }
+            // logged under the lock, so that the log orders run starts and handovers as
+            // they happened
+            eprintln!(
+                "live: individual {} run {} starts",
+                start.individual, start.run
+            );
         }
         self.runs += 1;
         self.inner.run_start(start, first, status)
@@ -385,79 +435,4 @@ impl Recorder for Switching<'_, '_> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The switching rule: a run starts only while the best handed over is still the one
-    /// being played (run 0 too: a best handed over between the player's reading of the best
-    /// and the evaluation's first run start is played from that start), and a later run only
-    /// while the GA is not done; a stopped view stops at the next step too.
-    #[test]
-    fn a_new_best_or_the_end_stops_the_evaluation_at_its_next_run_start() {
-        let channels = HashMap::new();
-        let shared = Shared::default();
-        shared.lock().version = 1;
-        let switching = |version| Switching {
-            inner: TrialMessages::new(
-                LiveSink {
-                    channels: &channels,
-                    base: 0,
-                    pacer: Pacer::start(0, 1.0).unwrap(),
-                    last: 0,
-                },
-                snn_arena::ArenaReading::spec(),
-            ),
-            shared: &shared,
-            version,
-            runs: 0,
-        };
-        let start = |run| RunStart {
-            task: Task::TMaze,
-            experiment_seed: 1,
-            individual: 0,
-            run,
-            seed: 40 + u64::from(run),
-        };
-        let result = |run| RunResult {
-            run,
-            seed: 40 + u64::from(run),
-            fitness: 8000.0,
-            steps: 0,
-            reached_r1: false,
-            reached_goal: false,
-            steps_phase1: 0,
-            steps_phase2: 0,
-        };
-        let trial = snn_arena::Trial::new(Task::TMaze, 40);
-        let (obs, status) = (trial.observation(), trial.status());
-
-        // the same best: every run starts
-        let mut same = switching(1);
-        for run in 0..3 {
-            same.run_start(&start(run), obs, &status).unwrap();
-            same.run_end(&result(run)).unwrap();
-        }
-        // a new best handed over during run 0: run 1 does not start, the next evaluation's
-        // run 0 does
-        let mut old = switching(1);
-        old.run_start(&start(0), obs, &status).unwrap();
-        old.run_end(&result(0)).unwrap();
-        shared.lock().version = 2;
-        let stopped = old.run_start(&start(1), obs, &status);
-        assert!(matches!(stopped, Err(EvolverError::Stopped { .. })));
-        switching(2).run_start(&start(0), obs, &status).unwrap();
-        // a new best handed over after the player took the old one, before its run 0 started:
-        // run 0 does not start either (the player's loop then takes the new best)
-        shared.lock().version = 3;
-        let late = switching(2).run_start(&start(0), obs, &status);
-        assert!(matches!(late, Err(EvolverError::Stopped { .. })));
-        shared.lock().version = 2;
-        // the GA is done: the run under way ends, the next does not start
-        let mut last = switching(2);
-        last.run_start(&start(0), obs, &status).unwrap();
-        shared.lock().ending = true;
-        last.run_end(&result(0)).unwrap();
-        let ended = last.run_start(&start(1), obs, &status);
-        assert!(matches!(ended, Err(EvolverError::Stopped { .. })));
-    }
-}
+mod tests;

@@ -125,8 +125,6 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<()> {
 /// How long `--foxglove` waits after the first subscription before playing, so that a
 /// client's other subscriptions (sent together) are in place for the first messages.
 const FOXGLOVE_SETTLE: Duration = Duration::from_millis(500);
-/// How long `--foxglove` keeps the server after the last message (its queue drains).
-const FOXGLOVE_LINGER: Duration = Duration::from_secs(1);
 
 /// `--foxglove`: serves every channel of the bag with its stored schema, waits for a client to
 /// subscribe, and plays the stored CDR bytes at their log times (divided by --rate).
@@ -134,7 +132,7 @@ fn foxglove(args: &ReplayArgs) -> anyhow::Result<()> {
     // a bad --rate is refused before the wait for a client
     evolver_graph::play::Pacer::start(0, args.rate)?;
     let reader = snn_bag::BagReader::open(&args.bag)?;
-    let Some(sink) = args.foxglove.start("evolver_node replay")? else {
+    let Some(sink) = args.foxglove.start("evolver_node replay", args.rate)? else {
         return Ok(());
     };
     let mut channels = std::collections::BTreeMap::new();
@@ -166,7 +164,7 @@ fn foxglove(args: &ReplayArgs) -> anyhow::Result<()> {
             sent += 1;
         }
     }
-    std::thread::sleep(FOXGLOVE_LINGER);
+    std::thread::sleep(graph_runtime::foxglove::DRAIN);
     super::say(format_args!(
         "foxglove: {sent} messages in {:.1} s to {} client(s)",
         pacer.seconds(),
