@@ -212,7 +212,14 @@ def test_replay_publishes_the_shipped_bags_live_view(ros, start_node):
     mounts = {t.child_frame_id: t.header.frame_id for m in got["tf_static"] for t in m.transforms}
     assert mounts == {f: "base_link" for f in SENSOR_FRAMES}, mounts
     transforms = [t for m in got["tf"] for t in m.transforms]
-    assert len(transforms) > 2000, len(transforms)  # 2740 sent; a lagging reader may lose some
+    # 2740 sent, one a step. /tf is keep-last 100 (tf2_ros' broadcaster, and the bag's offered
+    # QoS, which `ros2 bag play` uses too): a reader that falls more than 100 behind the
+    # reliable writer loses the older ones, so how many arrive depends on the load (1195 at a
+    # load of 30) and is not asserted. What arrives is in order, one per step, ending with the
+    # run's last step (the writer keeps its newest until they are acknowledged).
+    steps = [stamp_ns(t.header.stamp) // 64_000_000 for t in transforms]
+    assert all(stamp_ns(t.header.stamp) % 64_000_000 == 0 for t in transforms)
+    assert steps == sorted(set(steps)) and steps[-1] == 2739, (len(steps), steps[-5:])
     assert {(t.header.frame_id, t.child_frame_id) for t in transforms} == {("odom", "base_link")}
     text = got["arena_markers"][-1].markers[-1].text
     assert "tmaze trial 0  phase 2  step 2739" in text and "(done)" in text, text
