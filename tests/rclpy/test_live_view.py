@@ -103,8 +103,17 @@ def test_tf_resolves_the_range_frames_and_markers_and_path_follow_the_trial(ros,
     for topic in ("/tf", "/odom", "/ps0", "/path", "/trial_status"):
         ros.spin_until(lambda: ros.node.count_publishers(topic) > 0, STARTUP_S, f"{topic} matched")
     start_lockstep_trial(ros, "phototaxis", 3, 5)
-    ros.spin_until(lambda: any(s.done for s in statuses), 120.0, "the trial's end")
-    ros.spin_for(1.0)
+    # about 17 000 callbacks (4236 steps of /tf, /odom, /ps0, /trial_status): more than 120 s
+    # of rclpy at a load of 45
+    ros.spin_until(lambda: any(s.done for s in statuses), 300.0, "the trial's end")
+    # Under load rclpy takes what DDS already holds for seconds after it came: wait for the
+    # final step's odometry and path (the path's current pose is the step's), not a time.
+    end_ns = stamp_ns(statuses[-1].header.stamp)
+    ros.spin_until(
+        lambda: end_ns in odom and paths and stamp_ns(paths[-1].poses[-1].header.stamp) == end_ns,
+        60.0,
+        "the final step's /odom and /path",
+    )
 
     # Latched: a viewer that joins after the trial still gets the mounts and the markers.
     markers = []
@@ -119,8 +128,14 @@ def test_tf_resolves_the_range_frames_and_markers_and_path_follow_the_trial(ros,
     )
     assert {buffer.static[f][0] for f in SENSOR_FRAMES} == {"base_link"}
     # rustdds 0.15.1 gives a late reader more of the history than keep-last 1 (54 of a trial's
-    # arrays, oldest first, were seen here); the last to arrive is the newest.
-    ros.spin_for(2.0)
+    # arrays, oldest first, were seen here); the last to arrive is the newest, the final
+    # step's. Wait for it, not a time (2 s was not enough at a load of 40).
+    final_step = f"step {statuses[-1].step} "
+    ros.spin_until(
+        lambda: final_step in next(m.text for m in markers[-1].markers if m.ns == "trial"),
+        60.0,
+        "the final step's /arena_markers",
+    )
 
     # Every Range frame resolves to odom at its stamp: the sensor where the robot's pose and
     # the mount put it.
@@ -208,15 +223,23 @@ def test_replay_publishes_the_shipped_bags_live_view(ros, start_node):
     )
     ros.spin_until(lambda: player.proc.poll() is not None, 120.0, "the replay's end")
     assert player.exit_code(5) == 0, player.stderr()
-    ros.spin_for(1.0)
+    # Under load rclpy takes what DDS already holds for seconds after it came: wait for the
+    # run's last /tf (step 2739) and final markers, not a time.
+    last_ns = 2739 * 64_000_000
+    ros.spin_until(
+        lambda: any(stamp_ns(t.header.stamp) == last_ns for m in got["tf"][-1:] for t in m.transforms)
+        and got["arena_markers"] and "(done)" in got["arena_markers"][-1].markers[-1].text
+        and got["path"] and stamp_ns(got["path"][-1].poses[-1].header.stamp) == last_ns,
+        60.0,
+        "the replay's last /tf, /arena_markers and /path",
+    )
     mounts = {t.child_frame_id: t.header.frame_id for m in got["tf_static"] for t in m.transforms}
     assert mounts == {f: "base_link" for f in SENSOR_FRAMES}, mounts
     transforms = [t for m in got["tf"] for t in m.transforms]
     # 2740 sent, one a step. /tf is keep-last 100 (tf2_ros' broadcaster, and the bag's offered
     # QoS, which `ros2 bag play` uses too): a reader that falls more than 100 behind the
-    # reliable writer loses the older ones, so how many arrive depends on the load (1195 at a
-    # load of 30) and is not asserted. What arrives is in order, one per step, ending with the
-    # run's last step (the writer keeps its newest until they are acknowledged).
+    # reliable writer may lose older ones, so the count is not asserted. What arrives is in
+    # order, one per step, ending with the run's last step.
     steps = [stamp_ns(t.header.stamp) // 64_000_000 for t in transforms]
     assert all(stamp_ns(t.header.stamp) % 64_000_000 == 0 for t in transforms)
     assert steps == sorted(set(steps)) and steps[-1] == 2739, (len(steps), steps[-5:])
