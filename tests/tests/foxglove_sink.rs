@@ -26,6 +26,7 @@ use graph_tests::foxglove::{
     assert_channel, assert_tf_frames, client, first, report, served_url, spawn_logged, start_client,
 };
 use graph_tests::graph::{bin, graph_args, workspace};
+use graph_tests::wait::settle;
 use graph_tests::{domains, require_loopback_netns};
 use serde_json::Value;
 use snn_msgs::{cdr, MarkerArray, Path as PathMsg, RosMessage, StartTrialRequest, TFMessage};
@@ -177,7 +178,8 @@ fn arena_sim_serves_its_topics_and_a_trials_first_step() {
         ..StartTrialRequest::default()
     };
     let answer = smol::block_on(async {
-        start.wait_for_service(node.node()).await;
+        // made again: ros2-client's match wait can miss an event and then waits forever
+        settle("start_trial", || start.wait_for_service(node.node())).await;
         call_idempotent(&start, "start_trial", &request, Resend::within(CALL)).await
     })
     .unwrap();

@@ -29,6 +29,7 @@ use graph_runtime::service::{call_idempotent, Resend};
 use graph_runtime::{GraphNode, GraphOptions};
 use graph_tests::foxglove::{served_url, spawn_logged};
 use graph_tests::graph::{bin, graph_args, node, strings, workspace};
+use graph_tests::wait::settle;
 use graph_tests::{domains, require_loopback_netns, Proc};
 use serde_json::Value;
 use snn_msgs::StartTrialRequest;
@@ -234,7 +235,8 @@ fn studio_shows_a_live_arena_sim_trial() {
         ..StartTrialRequest::default()
     };
     let answer = smol::block_on(async {
-        start.wait_for_service(client.node()).await;
+        // made again: ros2-client's match wait can miss an event and then waits forever
+        settle("start_trial", || start.wait_for_service(client.node())).await;
         call_idempotent(
             &start,
             "start_trial",
