@@ -16,41 +16,16 @@
 //! runs every case on that kernel (`Network::new_small` / `new_wide`) instead of the one
 //! `Network::new` picks, to compare the two.
 
+#[path = "../tests/genomes/mod.rs"]
+#[allow(dead_code)] // the bench uses one of its generators
+mod genomes;
+
 use criterion::{black_box, Criterion, Throughput};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use snn_network::genome::{sites, Connection, Genome, HiddenNeuron, Rates, SiteRule, SynapseType};
+use snn_network::genome::{SiteRule, SynapseType};
 use snn_network::network::Network;
 use snn_network::reading::NetworkReading;
-
-fn genome(synapse: SynapseType, rng: &mut ChaCha8Rng) -> Genome {
-    let hidden = (0..9)
-        .map(|_| HiddenNeuron {
-            excitatory: rng.random_bool(0.5),
-        })
-        .collect();
-    let mut connections = Vec::new();
-    for (from, to) in sites(9, SiteRule::NoIo) {
-        if rng.random_bool(0.5) {
-            connections.push(Connection {
-                from,
-                to,
-                weight: rng.random(),
-            });
-        }
-    }
-    Genome {
-        synapse,
-        hidden,
-        connections,
-        rates: Rates {
-            mu: 0.1,
-            tau: 0.1,
-            omega: 0.1,
-            psi: 0.1,
-        },
-    }
-}
 
 /// Input regimes: (name, light range, IR range), each s_k uniform in its range.
 /// "dense": everything U[0, 1] (most neurons spike at almost every step). "sparse":
@@ -73,7 +48,8 @@ fn cases() -> Vec<(String, Network, Vec<[f64; 6]>)> {
     let mut cases = Vec::new();
     for synapse in SynapseType::ALL {
         let mut rng = ChaCha8Rng::seed_from_u64(20240601);
-        let g = genome(synapse, &mut rng);
+        // The GA's random genome: 9 hidden neurons, every site occupied with P = 0.5.
+        let g = genomes::random_genome_from(&mut rng, synapse, 9, 0.5, SiteRule::NoIo);
         for (name, light, ir) in REGIMES {
             let rows: Vec<[f64; 6]> = (0..64)
                 .map(|_| {

@@ -8,45 +8,21 @@
 //! allocates while a test runs (it prints the test's name), and made the count fail at
 //! random, 2 runs in 12, with 4 allocations in the first window.
 
+#[path = "genomes/mod.rs"]
+#[allow(dead_code)] // this test uses one of its generators
+mod genomes;
+
 use std::alloc::System;
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use snn_network::genome::{sites, Connection, Genome, HiddenNeuron, Rates, SiteRule, SynapseType};
+use snn_network::genome::{SiteRule, SynapseType};
 use snn_network::network::Network;
 use snn_network::reading::NetworkReading;
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 
 #[global_allocator]
 static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
-
-/// H hidden neurons, every site occupied with P = 0.5 (the GA's random genome).
-fn genome(synapse: SynapseType, hidden: usize, seed: u64) -> Genome {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let hidden_neurons = (0..hidden)
-        .map(|_| HiddenNeuron {
-            excitatory: rng.random_bool(0.5),
-        })
-        .collect();
-    let mut connections = Vec::new();
-    for (from, to) in sites(hidden, SiteRule::NoIo) {
-        if rng.random_bool(0.5) {
-            let weight = rng.random();
-            connections.push(Connection { from, to, weight });
-        }
-    }
-    Genome {
-        synapse,
-        hidden: hidden_neurons,
-        connections,
-        rates: Rates {
-            mu: 0.1,
-            tau: 0.1,
-            omega: 0.1,
-            psi: 0.1,
-        },
-    }
-}
 
 fn main() {
     robot_step_makes_no_allocation();
@@ -62,7 +38,8 @@ fn robot_step_makes_no_allocation() {
             .into_iter()
             .flat_map(|c| [(c, false), (c, true)])
         {
-            let g = genome(synapse, hidden, seed);
+            // H hidden neurons, every site occupied with P = 0.5 (the GA's random genome).
+            let g = genomes::random_genome(seed, synapse, hidden, 0.5, SiteRule::NoIo);
             let mut rng = ChaCha8Rng::seed_from_u64(seed);
             let rows: Vec<[f64; 6]> = (0..64)
                 .map(|_| std::array::from_fn(|_| rng.random::<f64>()))

@@ -1,5 +1,6 @@
-//! Random genomes and network readings for the kernels' equivalence tests (`equivalence.rs`,
-//! `lanes.rs`): one generator of each, so both suites draw the same cases from the same seeds.
+//! Random genomes and network readings for the kernels' tests and the network bench
+//! (`equivalence.rs`, `lanes.rs`, `no_alloc.rs`, `benches/network.rs`): one generator of
+//! each, so every suite draws the same cases from the same seeds.
 
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
@@ -10,6 +11,14 @@ use snn_network::genome::{
 use snn_network::reading::device::{DeviceReading, Magnitude, SwitchThreshold};
 use snn_network::reading::{CoincidenceRule, InputRule, NetworkReading};
 
+/// The rates every random genome carries (μ = τ = ω = ψ = 0.1).
+pub const RATES: Rates = Rates {
+    mu: 0.1,
+    tau: 0.1,
+    omega: 0.1,
+    psi: 0.1,
+};
+
 /// A random valid genome over the sites of `rule`, each occupied with P = `density`.
 pub fn random_genome(
     seed: u64,
@@ -18,7 +27,25 @@ pub fn random_genome(
     density: f64,
     rule: SiteRule,
 ) -> Genome {
-    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    random_genome_from(
+        &mut ChaCha8Rng::seed_from_u64(seed),
+        synapse,
+        hidden,
+        density,
+        rule,
+    )
+}
+
+/// [`random_genome`] drawn from an RNG the caller goes on using (the network bench draws
+/// its inputs from the same stream): each hidden neuron's sign, then each site in
+/// [`sites`] order, occupied with P = `density` and then its weight.
+pub fn random_genome_from(
+    rng: &mut ChaCha8Rng,
+    synapse: SynapseType,
+    hidden: usize,
+    density: f64,
+    rule: SiteRule,
+) -> Genome {
     let hidden_neurons = (0..hidden)
         .map(|_| HiddenNeuron {
             excitatory: rng.random_bool(0.5),
@@ -35,12 +62,7 @@ pub fn random_genome(
         synapse,
         hidden: hidden_neurons,
         connections,
-        rates: Rates {
-            mu: 0.1,
-            tau: 0.1,
-            omega: 0.1,
-            psi: 0.1,
-        },
+        rates: RATES,
     };
     g.validate(rule).expect("random genome is valid");
     g
