@@ -7,7 +7,7 @@ use snn_arena::Task;
 use snn_network::genome::SynapseType;
 
 use crate::fisher::fisher_exact;
-use crate::survival::{log_rank, KaplanMeier, LogRank, Median};
+use crate::survival::{log_rank, KaplanMeier, LogRank, Median, Observation};
 use crate::{observations, RunData};
 
 /// One cell's generations to solve with every run counted.
@@ -63,17 +63,21 @@ pub fn compare_solving(
     a: SynapseType,
     b: SynapseType,
 ) -> SolveComparison {
-    let (oa, ob) = (observations(runs, task, a), observations(runs, task, b));
-    let solved = |o: &[crate::survival::Observation]| o.iter().filter(|x| x.solved).count();
-    let (sa, sb) = (solved(&oa), solved(&ob));
+    compare_observations(&observations(runs, task, a), &observations(runs, task, b))
+}
+
+/// Two samples of generations to solve (`a` first), each run solved or censored.
+pub fn compare_observations(a: &[Observation], b: &[Observation]) -> SolveComparison {
+    let solved = |o: &[Observation]| o.iter().filter(|x| x.solved).count();
+    let (sa, sb) = (solved(a), solved(b));
     let table = [
-        [sa as u64, (oa.len() - sa) as u64],
-        [sb as u64, (ob.len() - sb) as u64],
+        [sa as u64, (a.len() - sa) as u64],
+        [sb as u64, (b.len() - sb) as u64],
     ];
     SolveComparison {
-        a: (sa, oa.len()),
-        b: (sb, ob.len()),
-        log_rank: log_rank(&oa, &ob),
+        a: (sa, a.len()),
+        b: (sb, b.len()),
+        log_rank: log_rank(a, b),
         fisher_p: fisher_exact(table),
     }
 }

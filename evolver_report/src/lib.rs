@@ -26,6 +26,7 @@ pub mod figures;
 pub mod fingerprint;
 pub mod fisher;
 pub mod gen0;
+pub mod ordering;
 pub mod paper;
 pub mod readings;
 pub mod reevaluation;

@@ -110,7 +110,7 @@ pub struct Screen<'a> {
 }
 
 /// READINGS.md: the screen (if given), then every study against the paper: generation 0,
-/// evolvability ([`crate::evolvability`]), the plasticity fingerprint of its final bests
+/// evolvability ([`crate::evolvability`]), the T-maze ordering ([`crate::ordering`]), the plasticity fingerprint of its final bests
 /// (`fingerprints`, [`crate::fingerprint`]; the section is left out when empty), the claims.
 pub fn markdown(
     studies: &[Study<'_>],
@@ -138,6 +138,7 @@ pub fn markdown(
     }
     studies_section(&mut out, studies);
     crate::evolvability::section(&mut out, studies);
+    crate::ordering::section(&mut out, studies);
     if !fingerprints.is_empty() {
         crate::fingerprint::section(&mut out, fingerprints);
     }

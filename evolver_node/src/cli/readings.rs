@@ -25,13 +25,15 @@ pub struct ReadingsArgs {
     /// The study under MODEL.md's reading (`spec`), compared with the others.
     #[arg(long, default_value = "results")]
     pub spec: PathBuf,
-    /// The folder whose sub-folders are studies under other readings
-    /// (`replicate --reading R --out DIR/<name>`).
+    /// A folder whose sub-folders are studies under other readings
+    /// (`replicate --reading R --out DIR/<name>`); given more than once, the studies of
+    /// each, in that order (the T-maze ordering pools the studies of one reading across
+    /// folders, e.g. the one-type folders of `scripts/scan-tmaze.sh`).
     #[arg(long, default_value = "results/readings")]
-    pub studies: PathBuf,
+    pub studies: Vec<PathBuf>,
     /// The screen's folder (`screen --out`; its `screen.csv` is read). Default:
-    /// STUDIES/screen-30 (the default 30-repeat screen); the section is left out when it
-    /// has no screen.csv.
+    /// STUDIES/screen-30 of the first `--studies` (the default 30-repeat screen); the
+    /// section is left out when it has no screen.csv.
     #[arg(long)]
     pub screen: Option<PathBuf>,
     /// The file to write.
@@ -71,7 +73,14 @@ pub fn run(args: ReadingsArgs) -> anyhow::Result<()> {
         );
     }
     let mut loaded: Vec<(String, Inputs)> = vec![(args.spec.display().to_string(), spec)];
-    for dir in study_dirs(&args.studies)? {
+    for dir in args
+        .studies
+        .iter()
+        .map(|root| study_dirs(root))
+        .collect::<anyhow::Result<Vec<_>>>()?
+        .into_iter()
+        .flatten()
+    {
         if !has_a_complete_run(&dir) {
             eprintln!("{}: no complete run yet, left out", dir.display());
             continue;
@@ -81,7 +90,8 @@ pub fn run(args: ReadingsArgs) -> anyhow::Result<()> {
     let screen_dir = args
         .screen
         .clone()
-        .unwrap_or_else(|| args.studies.join("screen-30"));
+        .or_else(|| args.studies.first().map(|root| root.join("screen-30")))
+        .unwrap_or_else(|| PathBuf::from("results/readings/screen-30"));
     let screen_csv = screen_dir.join("screen.csv");
     let screen = if screen_csv.is_file() {
         let text = fs::read_to_string(&screen_csv)
