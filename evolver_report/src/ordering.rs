@@ -151,7 +151,8 @@ fn pooled<'a>(studies: &[Study<'a>], task: Task, reading: String) -> Option<Orde
     })
 }
 
-fn comparison_cell(c: Option<SolveComparison>) -> String {
+/// One comparison of unipolar with `other` ("B" or "C").
+fn comparison_cell(c: Option<SolveComparison>, other: &str) -> String {
     let Some(c) = c else {
         return "—".into();
     };
@@ -160,7 +161,7 @@ fn comparison_cell(c: Option<SolveComparison>) -> String {
             "χ² = {:.2}, p = {}, {} sooner",
             t.chi_square,
             pval(t.p_value),
-            if t.first_sooner() { "U" } else { "other" }
+            if t.first_sooner() { "U" } else { other }
         ),
         None => "no run solved".into(),
     };
@@ -211,8 +212,8 @@ pub fn section(out: &mut String, studies: &[Study<'_>]) {
             cell(r.cells[0]),
             cell(r.cells[1]),
             cell(r.cells[2]),
-            comparison_cell(r.vs_bipolar),
-            comparison_cell(r.vs_constant),
+            comparison_cell(r.vs_bipolar, "B"),
+            comparison_cell(r.vs_constant, "C"),
         );
     }
     let first: Vec<String> = rows
@@ -305,6 +306,8 @@ mod tests {
         let mut text = String::new();
         section(&mut text, &studies);
         assert!(text.contains("| `spec` | `pilot`, `full` | 50 | 12/12 | 0/12 | 12/12 |"));
+        assert!(text.contains("U sooner; Fisher p = "), "{text}");
+        assert!(text.contains(", C sooner; Fisher p = "), "{text}");
         assert!(text.contains("Unipolar significantly sooner than both others: under no reading."));
     }
 }
