@@ -34,20 +34,4 @@ while read -r _ local _ _ _ _ _ _ _ inode _; do
 done < <(tail -n +2 /proc/net/udp)
 [[ -n "$ports" ]] || faults_die "process $pid has bound no unicast port of domain $domain"
 
-# INPUT, as loss.sh: the datagrams are lost silently, the sender's sendto succeeds
-rule=(INPUT -i lo -p udp -m multiport --dports "$ports" -m comment --comment "snn-faults block $$" -j DROP)
-iptables -A "${rule[@]}"
-sleeper=""
-undo() {
-  local dropped
-  [[ -n "$sleeper" ]] && kill "$sleeper" 2>/dev/null || true
-  dropped="$(iptables -L INPUT -v -n -x | awk -v tag="snn-faults block $$" 'index($0, tag) { print $1 }')"
-  iptables -D "${rule[@]}" 2>/dev/null || true
-  echo "{\"block_end\": $pid, \"dropped\": ${dropped:-null}}"
-}
-trap undo EXIT
-trap 'exit 0' TERM INT
-echo "{\"block\": $pid, \"ports\": [$ports]}"
-sleep "$seconds" &
-sleeper=$!
-wait "$sleeper"
+faults_drop_for block "$pid" "$seconds" "{\"block\": $pid, \"ports\": [$ports]}" -m multiport --dports "$ports"

@@ -31,3 +31,39 @@ faults_domain_ports() {
   local first=$((7400 + 250 * $1))
   echo "$first:$((first + 249))"
 }
+
+# Drops, for SECONDS, the UDP datagrams arriving on loopback that the iptables match MATCH…
+# selects, then removes the rule; also on SIGTERM/SIGINT (the caller's exit). The rule is on
+# INPUT, not OUTPUT: a datagram dropped on output fails the sender's sendto (EPERM), which a
+# real network never does; dropped on input it is lost silently, as on a wire. It is tagged
+# `snn-faults KIND PID` (soak.sh counts the rules left by that prefix). Prints START_LINE once
+# the rule is in, so a caller can wait for it, and `{"KIND_end": END_VALUE, "dropped": N}` when
+# it is removed. Returns when the time is up; the caller should end with it.
+#   faults_drop_for KIND END_VALUE SECONDS START_LINE MATCH…
+faults_drop_for() {
+  faults_drop_kind="$1" faults_drop_end="$2"
+  local seconds="$3" start="$4"
+  shift 4
+  faults_drop_tag="snn-faults $faults_drop_kind $$"
+  faults_drop_rule=(INPUT -i lo -p udp "$@" -m comment --comment "$faults_drop_tag" -j DROP)
+  faults_drop_sleeper=""
+  # the traps before the rule, so no signal can leave it in place
+  trap faults_drop_undo EXIT
+  trap 'exit 0' TERM INT
+  iptables -A "${faults_drop_rule[@]}"
+  echo "$start"
+  # sleep in the background and wait for it, so a signal ends the wait at once
+  sleep "$seconds" &
+  faults_drop_sleeper=$!
+  wait "$faults_drop_sleeper"
+}
+
+# faults_drop_for's undo: how many datagrams the rule dropped, then the rule goes.
+faults_drop_undo() {
+  local dropped
+  # the timer too: left running it would hold the caller's stdout and stderr open
+  [[ -n "$faults_drop_sleeper" ]] && kill "$faults_drop_sleeper" 2>/dev/null || true
+  dropped="$(iptables -L INPUT -v -n -x | awk -v tag="$faults_drop_tag" 'index($0, tag) { print $1 }')"
+  iptables -D "${faults_drop_rule[@]}" 2>/dev/null || true
+  echo "{\"${faults_drop_kind}_end\": $faults_drop_end, \"dropped\": ${dropped:-null}}"
+}

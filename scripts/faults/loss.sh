@@ -26,27 +26,7 @@ faults_require_test_netns
 command -v iptables >/dev/null ||
   FAULTS_EXIT=69 faults_die "iptables is not installed (Debian package iptables; scripts/test.sh installs it)"
 
-# INPUT, not OUTPUT: a datagram dropped on output fails the sender's sendto (EPERM), which
-# a real network never does; dropped on input it is lost silently, as on a wire.
-rule=(INPUT -i lo -p udp)
-[[ -n "$domain" ]] && rule+=(--dport "$(faults_domain_ports "$domain")")
-rule+=(-m statistic --mode random --probability "$(awk -v p="$percent" 'BEGIN { printf "%.6f", p / 100 }')"
-  -m comment --comment "snn-faults loss $$" -j DROP)
-iptables -A "${rule[@]}"
-# at the end: how many datagrams the rule dropped, then the rule goes
-sleeper=""
-undo() {
-  local dropped
-  # the timer too: left running it would hold the caller's stdout and stderr open
-  [[ -n "$sleeper" ]] && kill "$sleeper" 2>/dev/null || true
-  dropped="$(iptables -L INPUT -v -n -x | awk -v tag="snn-faults loss $$" 'index($0, tag) { print $1 }')"
-  iptables -D "${rule[@]}" 2>/dev/null || true
-  echo "{\"loss_end\": $percent, \"dropped\": ${dropped:-null}}"
-}
-trap undo EXIT
-trap 'exit 0' TERM INT
-echo "{\"loss\": $percent, \"domain\": ${domain:-null}}"
-# sleep in the background and wait for it, so a signal ends the wait at once
-sleep "$seconds" &
-sleeper=$!
-wait "$sleeper"
+match=()
+[[ -n "$domain" ]] && match+=(--dport "$(faults_domain_ports "$domain")")
+match+=(-m statistic --mode random --probability "$(awk -v p="$percent" 'BEGIN { printf "%.6f", p / 100 }')")
+faults_drop_for loss "$percent" "$seconds" "{\"loss\": $percent, \"domain\": ${domain:-null}}" "${match[@]}"

@@ -2,7 +2,8 @@
 //! namespace check every DDS test begins with ([`require_loopback_netns`]), and a child process
 //! guard that kills on drop and reads JSON lines with timeouts ([`Proc`]), and a time limit on
 //! each test binary that turns a hang into a diagnosed failure ([`watchdog`]), and the faults
-//! a test injects into its graph ([`faults`]: packet loss on its domain, a frozen node).
+//! a test injects into its graph ([`faults`]: packet loss on its domain, a frozen node), and the
+//! test process as a pair's `set_genome`/`start_trial` client ([`trial_client`]).
 //!
 //! The binaries under test are found in the cargo target directory (`target/<profile>/` and
 //! `target/<profile>/examples/`), so build them first:
@@ -15,6 +16,7 @@ pub mod graph;
 mod netns;
 mod process;
 pub mod security;
+pub mod trial_client;
 pub mod wait;
 pub mod watchdog;
 

@@ -15,15 +15,15 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 use graph_runtime::service::{call_idempotent, Resend};
-use graph_runtime::{GraphNode, GraphOptions};
 use graph_tests::faults::{Freeze, Loss};
 use graph_tests::graph::{
     assert_same_generations, bin as built, controller, line_with, pair, strings, trial_starts,
     vector, SMALL_EVOLVE,
 };
-use graph_tests::wait::{settle, within};
+use graph_tests::trial_client::TrialClient;
+use graph_tests::wait::within;
 use graph_tests::{domains, require_loopback_netns, Proc};
-use snn_msgs::{topics, SetGenomeRequest, StartTrialRequest};
+use snn_msgs::{SetGenomeRequest, StartTrialRequest};
 
 /// Longer than any run of these tests: the loss undoes itself even if a test hangs.
 const LOSS_LIMIT: Duration = Duration::from_secs(900);
@@ -150,16 +150,8 @@ fn a_realtime_trial_under_loss_keeps_answering_and_reports_its_missed_steps() {
     let ns = "/rt";
     let frame = ["--topics", "frame"];
     let (sim, ctl) = pair(domain, ns, &frame, &frame).unwrap();
-    let opts = GraphOptions::new("realtime_test")
-        .with_domain_id(Some(domain))
-        .with_namespace(ns);
-    let mut node = GraphNode::start(&opts).unwrap();
-    let set_genome = node.client_of(&topics::SET_GENOME).unwrap();
-    let start_trial = node.client_of(&topics::START_TRIAL).unwrap();
-    smol::block_on(async {
-        settle("set_genome", || set_genome.wait_for_service(node.node())).await;
-        settle("start_trial", || start_trial.wait_for_service(node.node())).await;
-    });
+    let client = TrialClient::start("realtime_test", domain, ns).unwrap();
+    let set_genome = &client.set_genome;
     let loss = Loss::start(1.0, domain, LOSS_LIMIT).unwrap();
     let call = Resend::within(Duration::from_secs(30));
     let genome = SetGenomeRequest {
@@ -170,7 +162,7 @@ fn a_realtime_trial_under_loss_keeps_answering_and_reports_its_missed_steps() {
         for_trial: false,
         trial_id: 0,
     };
-    let r = smol::block_on(call_idempotent(&set_genome, "set_genome", &genome, call)).unwrap();
+    let r = smol::block_on(call_idempotent(set_genome, "set_genome", &genome, call)).unwrap();
     assert!(r.accepted, "{r:?}");
     let start = StartTrialRequest {
         task: "tmaze".into(),
@@ -183,7 +175,7 @@ fn a_realtime_trial_under_loss_keeps_answering_and_reports_its_missed_steps() {
     };
     let r = smol::block_on(within(
         Duration::from_secs(30),
-        start_trial.async_call_service(start),
+        client.start_trial.async_call_service(start),
     ))
     .expect("start_trial answered")
     .unwrap();

@@ -20,13 +20,13 @@ use std::time::Duration;
 use evolver::recorder::{RunStart, VecRecorder};
 use evolver::runner::run_trial;
 use graph_runtime::service::{call_idempotent, Resend};
-use graph_runtime::{GraphNode, GraphOptions};
 use graph_tests::faults::Block;
 use graph_tests::graph::{line_with, pair, vector};
-use graph_tests::wait::{settle, within};
+use graph_tests::trial_client::TrialClient;
+use graph_tests::wait::within;
 use graph_tests::{domains, require_loopback_netns};
 use snn_arena::{ArenaReading, Task};
-use snn_msgs::{topics, SetGenomeRequest, StartTrialRequest};
+use snn_msgs::{SetGenomeRequest, StartTrialRequest};
 use snn_network::controller::Controller;
 use snn_network::genome::{Genome, SiteRule};
 
@@ -56,16 +56,8 @@ fn a_start_trial_served_after_the_next_attempts_set_genome_does_not_step_its_net
     let domain = domains::FAULTS_STALE;
     let frame = ["--topics", "frame"];
     let (sim, _ctl) = pair(domain, NS, &frame, &frame).unwrap();
-    let opts = GraphOptions::new("stale_test")
-        .with_domain_id(Some(domain))
-        .with_namespace(NS);
-    let mut node = GraphNode::start(&opts).unwrap();
-    let set_genome = node.client_of(&topics::SET_GENOME).unwrap();
-    let start_trial = node.client_of(&topics::START_TRIAL).unwrap();
-    smol::block_on(async {
-        settle("set_genome", || set_genome.wait_for_service(node.node())).await;
-        settle("start_trial", || start_trial.wait_for_service(node.node())).await;
-    });
+    let client = TrialClient::start("stale_test", domain, NS).unwrap();
+    let (set_genome, start_trial) = (&client.set_genome, &client.start_trial);
     let json = vector("1-unipolar.genome.json");
     let load = |trial_id: u32| {
         let req = SetGenomeRequest {
@@ -77,7 +69,7 @@ fn a_start_trial_served_after_the_next_attempts_set_genome_does_not_step_its_net
             trial_id,
         };
         let r = smol::block_on(call_idempotent(
-            &set_genome,
+            set_genome,
             "set_genome",
             &req,
             Resend::within(CALL),
