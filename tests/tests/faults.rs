@@ -22,7 +22,7 @@ use graph_tests::graph::{
 };
 use graph_tests::trial_client::TrialClient;
 use graph_tests::wait::within;
-use graph_tests::{domains, require_loopback_netns, Proc};
+use graph_tests::{domains, require_loopback_netns, watchdog, Proc};
 use snn_msgs::{SetGenomeRequest, StartTrialRequest};
 
 /// Longer than any run of these tests: the loss undoes itself even if a test hangs.
@@ -74,7 +74,10 @@ fn an_evolution_under_loss_with_a_kill_and_a_freeze_writes_the_in_process_genera
     wait_trial_starts(&sim1, 4);
     Freeze::start(sim1.pid(), 4.0).unwrap().wait(4.0).unwrap();
 
-    let exit = evolver.wait(Duration::from_secs(600)).unwrap();
+    // As long as the binary's watchdog allows (GRAPH_TESTS_LIMIT_S), no fixed limit of its own:
+    // at load 25–40 on 2 cores this evolution ran past 600 s while still progressing; a hang
+    // is the watchdog's to diagnose (every thread's backtrace).
+    let exit = evolver.wait(watchdog::limit()).unwrap();
     let dropped = loss.stop().unwrap();
     assert!(exit.success(), "graph evolve failed: {exit}");
     assert!(dropped > 0, "the loss rule dropped no datagram");
@@ -120,7 +123,10 @@ fn an_evolution_whose_evolver_is_frozen_replaces_its_participants_and_writes_the
         .wait(2.0)
         .unwrap();
 
-    let exit = evolver.wait(Duration::from_secs(600)).unwrap();
+    // As long as the binary's watchdog allows (GRAPH_TESTS_LIMIT_S), no fixed limit of its own:
+    // at load 25–40 on 2 cores this evolution ran past 600 s while still progressing; a hang
+    // is the watchdog's to diagnose (every thread's backtrace).
+    let exit = evolver.wait(watchdog::limit()).unwrap();
     let log = std::fs::read_to_string(&log_path).unwrap();
     assert!(exit.success(), "graph evolve failed: {exit}\n{log}");
     assert!(

@@ -15,7 +15,7 @@ use std::time::Duration;
 use graph_tests::bags::messages;
 use graph_tests::faults::Freeze;
 use graph_tests::graph::{bin as built, evolver, pair, strings, trial_starts, workspace};
-use graph_tests::{domains, require_loopback_netns, Proc};
+use graph_tests::{domains, require_loopback_netns, watchdog, Proc};
 
 fn bin(name: &str) -> PathBuf {
     built(name).unwrap_or_else(|e| panic!("{e}"))
@@ -74,7 +74,10 @@ fn a_recording_whose_recorder_is_frozen_still_holds_the_in_process_bag() {
         .unwrap()
         .wait(2.0)
         .unwrap();
-    let exit = recorder.wait(Duration::from_secs(600)).unwrap();
+    // As long as the binary's watchdog allows (GRAPH_TESTS_LIMIT_S), no fixed limit of its own:
+    // at load 25–40 on 2 cores this recording ran past 600 s while still progressing; a hang
+    // is the watchdog's to diagnose (every thread's backtrace).
+    let exit = recorder.wait(watchdog::limit()).unwrap();
     let log = std::fs::read_to_string(&log_path).unwrap();
     assert!(exit.success(), "the recording failed: {exit}\n{log}");
     assert!(
