@@ -47,12 +47,12 @@ echo "== evolved in $(( $(date +%s) - start )) s"
 bag_dir="$out/bags"
 if [[ ${#record[@]} -eq 0 ]]; then
   # This evolver cannot record from a pair of its own: record the best genome's evaluation
-  # in process with `trial`.
+  # in process with `record`.
   best_id="$(sed -n 's/.*"id": *\([0-9]*\).*/\1/p' "$out/summary.json" | head -1)"
   mkdir -p "$bag_dir"
   rm -rf "$bag_dir/best"
-  "$target/evolver_node" trial --task "$task" --genome "$out/best_genome.json" --seed "$seed" \
-    --individual "${best_id:-0}" --record "$bag_dir/best" >"$out/best_trial.json"
+  "$target/evolver_node" record --task "$task" --genome "$out/best_genome.json" --seed "$seed" \
+    --individual "${best_id:-0}" "$bag_dir/best" >"$out/best_trial.json"
 fi
 
 bags=$(find "$bag_dir" -name metadata.yaml -printf '%h\n' 2>/dev/null | sort)

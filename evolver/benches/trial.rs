@@ -18,7 +18,7 @@ use std::hint::black_box;
 
 use criterion::{Criterion, Throughput};
 use evolver::mutation::random_genome;
-use evolver::recorder::{NullRecorder, RunResult, RunStart};
+use evolver::observer::{NullObserver, RunResult, RunStart};
 use evolver::runner::run_trial;
 use evolver::seeds::experiment_rng;
 use snn_arena::{ArenaReading, Task};
@@ -48,7 +48,7 @@ fn genomes() -> Vec<Genome> {
 /// One run of `start` to its end, unrecorded, in MODEL.md's arena.
 fn in_full(controller: &mut Controller, start: &RunStart) -> RunResult {
     let arena = ArenaReading::spec();
-    run_trial(controller, start, arena, &mut NullRecorder, |_| None)
+    run_trial(controller, start, arena, &mut NullObserver, |_| None)
         .unwrap()
         .0
 }

@@ -41,7 +41,7 @@
 use snn_arena::task::tmaze_fitness;
 use snn_arena::{Task, Trial};
 
-use crate::recorder::RunResult;
+use crate::observer::RunResult;
 
 /// The fewest steps a T-maze run can take to its fitness: one to R1 and one to R2.
 const TMAZE_MIN_RUN_FITNESS: f64 = 2.0;

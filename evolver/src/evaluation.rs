@@ -42,8 +42,8 @@ use serde::{Deserialize, Serialize};
 use snn_arena::{Task, Trial};
 
 use crate::cutoff::Cutoff;
+use crate::observer::{RunResult, RunStart};
 use crate::reading::{EvaluationReading, Reading, RetestState, TMazeFitness};
-use crate::recorder::{RunResult, RunStart};
 use crate::seeds::trial_seed;
 use crate::EvolverError;
 

@@ -16,8 +16,8 @@ use snn_network::genome::Genome;
 
 use crate::cutoff::Cutoff;
 use crate::evaluation::{Evaluation, Plan};
+use crate::observer::NullObserver;
 use crate::reading::Reading;
-use crate::recorder::NullRecorder;
 use crate::runner::evaluate_in_process;
 use crate::EvolverError;
 
@@ -152,7 +152,7 @@ impl InProcess {
         let plan = Plan::new(task, experiment_seed, job.individual)
             .under(&self.reading)
             .with_cutoff(job.cutoff);
-        evaluate_in_process(job.genome, &plan, &mut NullRecorder)
+        evaluate_in_process(job.genome, &plan, &mut NullObserver)
     }
 }
 

@@ -2,8 +2,8 @@
 
 use super::*;
 use crate::evaluator::InProcess;
+use crate::observer::RunResult;
 use crate::reading::Reading;
-use crate::recorder::RunResult;
 use snn_network::genome::SiteRule;
 
 fn individual(id: u64, fitness: f64) -> Individual {

@@ -28,8 +28,8 @@ use snn_network::network::lanes::{bucket, LaneNetworks, LANES};
 
 use crate::evaluation::{Course, Evaluation, NetworkStart, Plan, RunMade};
 use crate::evaluator::{Evaluator, Job};
+use crate::observer::{NullObserver, RunResult, RunStart};
 use crate::reading::Reading;
-use crate::recorder::{NullRecorder, RunResult, RunStart};
 use crate::runner::evaluate_in_process;
 use crate::EvolverError;
 
@@ -118,7 +118,7 @@ pub fn evaluate_plans(
         // device kernel only), is evaluated by the scalar kernels: the same result.
         let lanes_fit = plan.reading.network.device.models_off();
         let Some(capacity) = bucket(genome.hidden.len()).filter(|_| lanes_fit) else {
-            results[k] = Some(evaluate_in_process(genome, plan, &mut NullRecorder));
+            results[k] = Some(evaluate_in_process(genome, plan, &mut NullObserver));
             continue;
         };
         let group = Group {

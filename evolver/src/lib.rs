@@ -5,7 +5,7 @@
 //!   MODEL.md);
 //! - [`seeds`]: per-trial seeds and the experiment generator (§10);
 //! - [`mutation`]: random genomes and mutation (§8, §8a);
-//! - [`recorder`]: the [`recorder::Recorder`] trait the runner reports every robot step to;
+//! - [`observer`]: the [`observer::Observer`] trait the runner reports every robot step to;
 //! - [`evaluation`]: the evaluation seam, what §6, §7 and §10 say about one controller's
 //!   evaluation (runs, seeds, retests, the kept-state rule, the cutoff, the fitness, the
 //!   retry policy) with each run made by a [`evaluation::RunMaker`];
@@ -38,8 +38,8 @@ pub mod ga;
 pub mod generations_csv;
 pub mod lanes;
 pub mod mutation;
+pub mod observer;
 pub mod reading;
-pub mod recorder;
 pub mod replicate;
 pub mod roulette;
 pub mod run_folder;

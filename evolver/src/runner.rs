@@ -9,11 +9,11 @@
 //! their seeds, the network state each starts from and the fitness are the seam's.
 //!
 //! ```no_run
-//! use evolver::{evaluation::Plan, recorder::NullRecorder, runner::evaluate_in_process};
+//! use evolver::{evaluation::Plan, observer::NullObserver, runner::evaluate_in_process};
 //! use snn_arena::Task;
 //! # let genome: snn_network::genome::Genome = unimplemented!();
 //! let plan = Plan::new(Task::Phototaxis, 42, 0);
-//! let eval = evaluate_in_process(&genome, &plan, &mut NullRecorder).unwrap();
+//! let eval = evaluate_in_process(&genome, &plan, &mut NullObserver).unwrap();
 //! println!("fitness {} solved {}", eval.fitness, eval.solved);
 //! ```
 
@@ -24,7 +24,7 @@ use snn_network::genome::Genome;
 use crate::evaluation::{
     evaluate, Evaluation, NetworkStart, Plan, RunFailure, RunMade, RunMaker, RunOrder, RunPhases,
 };
-use crate::recorder::{Recorder, RunResult, RunStart, StepRecord};
+use crate::observer::{ObservedStep, Observer, RunResult, RunStart};
 use crate::EvolverError;
 
 /// Nanoseconds of simulated time per robot step (64 ms, §5).
@@ -35,7 +35,7 @@ pub const ROBOT_STEP_NS: u64 = (ROBOT_STEP_SECONDS * 1e9 + 0.5) as u64;
 pub fn evaluate_in_process(
     genome: &Genome,
     plan: &Plan,
-    recorder: &mut dyn Recorder,
+    recorder: &mut dyn Observer,
 ) -> Result<Evaluation, EvolverError> {
     let mut runs = InProcessRuns::new(genome, plan, recorder)?;
     evaluate(plan, &mut runs)
@@ -46,7 +46,7 @@ pub fn evaluate_in_process(
 pub struct InProcessRuns<'r> {
     controller: Controller,
     arena: ArenaReading,
-    recorder: &'r mut dyn Recorder,
+    recorder: &'r mut dyn Observer,
 }
 
 impl<'r> InProcessRuns<'r> {
@@ -55,7 +55,7 @@ impl<'r> InProcessRuns<'r> {
     pub fn new(
         genome: &Genome,
         plan: &Plan,
-        recorder: &'r mut dyn Recorder,
+        recorder: &'r mut dyn Observer,
     ) -> Result<InProcessRuns<'r>, EvolverError> {
         let sites = plan.reading.network.sites;
         genome
@@ -76,7 +76,7 @@ impl<'r> InProcessRuns<'r> {
     pub fn with_controller(
         controller: Controller,
         arena: ArenaReading,
-        recorder: &'r mut dyn Recorder,
+        recorder: &'r mut dyn Observer,
     ) -> InProcessRuns<'r> {
         InProcessRuns {
             controller,
@@ -121,7 +121,7 @@ pub fn run_trial(
     controller: &mut Controller,
     start: &RunStart,
     arena: ArenaReading,
-    recorder: &mut dyn Recorder,
+    recorder: &mut dyn Observer,
     stop: impl FnMut(&Trial) -> Option<f64>,
 ) -> Result<(RunResult, Option<f64>), EvolverError> {
     run_trial_taking(controller, start, arena, RunPhases::Whole, recorder, stop)
@@ -134,7 +134,7 @@ pub fn run_trial_taking(
     start: &RunStart,
     arena: ArenaReading,
     phases: RunPhases,
-    recorder: &mut dyn Recorder,
+    recorder: &mut dyn Observer,
     mut stop: impl FnMut(&Trial) -> Option<f64>,
 ) -> Result<(RunResult, Option<f64>), EvolverError> {
     controller.new_trial();
@@ -156,7 +156,7 @@ pub fn run_trial_taking(
         let wheels = WheelSpeeds { left, right };
         let observation = *trial.step(wheels);
         if let Some(answer) = answer {
-            let record = StepRecord {
+            let record = ObservedStep {
                 run: start.run,
                 phase,
                 step,

@@ -3,8 +3,8 @@
 use super::*;
 use crate::cutoff::Cutoff;
 use crate::mutation::random_genome;
+use crate::observer::{NullObserver, VecObserver};
 use crate::reading::Reading;
-use crate::recorder::{NullRecorder, VecRecorder};
 use crate::seeds::experiment_rng;
 use crate::seeds::trial_seed;
 use snn_arena::Task;
@@ -18,15 +18,15 @@ fn evaluation_reruns_bit_identically() {
         SiteRule::NoIo,
         &mut experiment_rng(21),
     );
-    let mut a = VecRecorder::default();
-    let mut b = VecRecorder::default();
+    let mut a = VecObserver::default();
+    let mut b = VecObserver::default();
     let ea = evaluate_in_process(&genome, &Plan::new(Task::Phototaxis, 9, 3), &mut a).unwrap();
     let eb = evaluate_in_process(&genome, &Plan::new(Task::Phototaxis, 9, 3), &mut b).unwrap();
     assert_eq!(ea.fitness.to_bits(), eb.fitness.to_bits());
     assert_eq!(format!("{:?}", a.steps), format!("{:?}", b.steps));
     assert_eq!(a.ends, b.ends);
     // Another individual id means other trial seeds, so another start and run.
-    let mut c = VecRecorder::default();
+    let mut c = VecObserver::default();
     evaluate_in_process(&genome, &Plan::new(Task::Phototaxis, 9, 4), &mut c).unwrap();
     assert_ne!(a.steps[0].observation.pose, c.steps[0].observation.pose);
 }
@@ -40,7 +40,7 @@ fn recorder_sees_every_step_of_every_run() {
         SiteRule::NoIo,
         &mut experiment_rng(22),
     );
-    let mut rec = VecRecorder::default();
+    let mut rec = VecObserver::default();
     let eval = evaluate_in_process(&genome, &Plan::new(Task::TMaze, 5, 17), &mut rec).unwrap();
     assert_eq!(rec.starts.len(), eval.runs.len());
     assert_eq!(rec.ends, eval.runs);
@@ -48,7 +48,7 @@ fn recorder_sees_every_step_of_every_run() {
     for (k, start) in rec.starts.iter().enumerate() {
         assert_eq!(start.run, k as u32);
         assert_eq!(start.seed, trial_seed(5, 17, k as u32));
-        let steps: Vec<&StepRecord> = rec.steps.iter().filter(|s| s.run == start.run).collect();
+        let steps: Vec<&ObservedStep> = rec.steps.iter().filter(|s| s.run == start.run).collect();
         assert_eq!(steps.len() as u64, eval.runs[k].steps);
         for (i, s) in steps.iter().enumerate() {
             assert_eq!(s.step, i as u64);
@@ -73,7 +73,7 @@ fn tmaze_retests_follow_a_run_that_reached_r1() {
         let eval = evaluate_in_process(
             &genome,
             &Plan::new(Task::TMaze, 1, individual),
-            &mut crate::recorder::NullRecorder,
+            &mut crate::observer::NullObserver,
         )
         .unwrap();
         if !eval.runs[0].reached_r1 {
@@ -101,7 +101,7 @@ fn tmaze_retests_follow_a_run_that_reached_r1() {
                 &mut Controller::new(&genome, snn_network::action::LowLow::Forward),
                 &start,
                 ArenaReading::spec(),
-                &mut crate::recorder::NullRecorder,
+                &mut crate::observer::NullObserver,
                 |_| None,
             )
             .unwrap()
@@ -132,7 +132,7 @@ fn silent_genome() -> Genome {
 /// The poses after every step of a phototaxis evaluation under `reading`.
 fn poses(genome: &Genome, reading: &str) -> Vec<snn_arena::Pose> {
     let reading: Reading = reading.parse().unwrap();
-    let mut rec = VecRecorder::default();
+    let mut rec = VecObserver::default();
     evaluate_in_process(
         genome,
         &Plan::new(Task::Phototaxis, 3, 0).under(&reading),
@@ -174,7 +174,7 @@ fn kept_state_retests_continue_the_network() {
         let fresh = evaluate_in_process(
             &genome,
             &Plan::new(Task::TMaze, 1, individual),
-            &mut NullRecorder,
+            &mut NullObserver,
         )
         .unwrap();
         if fresh.runs.len() < 6 {
@@ -183,7 +183,7 @@ fn kept_state_retests_continue_the_network() {
         let e = evaluate_in_process(
             &genome,
             &Plan::new(Task::TMaze, 1, individual).under(&kept),
-            &mut NullRecorder,
+            &mut NullObserver,
         )
         .unwrap();
         assert_eq!(e.runs[0], fresh.runs[0]);
@@ -201,7 +201,7 @@ fn kept_state_retests_continue_the_network() {
                     &mut controller,
                     &start,
                     ArenaReading::spec(),
-                    &mut NullRecorder,
+                    &mut NullObserver,
                     |_| None
                 )
                 .unwrap()
@@ -256,7 +256,7 @@ fn a_cut_evaluation_is_one_the_ga_deletes() {
     let (mut cut, mut kept) = (0, 0);
     for (task, genome, cutoffs) in &cases {
         let full =
-            evaluate_in_process(genome, &Plan::new(*task, 4, 17), &mut NullRecorder).unwrap();
+            evaluate_in_process(genome, &Plan::new(*task, 4, 17), &mut NullObserver).unwrap();
         for &worst in cutoffs {
             let cutoff = Cutoff::new(*task, worst);
             let spec = Reading::spec();
@@ -265,7 +265,7 @@ fn a_cut_evaluation_is_one_the_ga_deletes() {
                 &Plan::new(*task, 4, 17)
                     .under(&spec)
                     .with_cutoff(Some(cutoff)),
-                &mut NullRecorder,
+                &mut NullObserver,
             );
             let e = e.unwrap();
             if e.cut_short {
@@ -311,12 +311,12 @@ fn the_step_that_reaches_r1_records_its_arrival() {
         .find_map(|(run, individual)| {
             let genome = genome(run);
             let plan = Plan::new(Task::TMaze, 4, individual);
-            let mut rec = VecRecorder::default();
+            let mut rec = VecObserver::default();
             let eval = evaluate_in_process(&genome, &plan, &mut rec).unwrap();
             eval.runs[0].reached_r1.then_some((genome, plan, rec, eval))
         })
         .expect("an evolved controller reaches R1");
-    let arrivals: Vec<&StepRecord> = rec.steps.iter().filter(|s| s.arrival.is_some()).collect();
+    let arrivals: Vec<&ObservedStep> = rec.steps.iter().filter(|s| s.arrival.is_some()).collect();
     let reached = eval.runs.iter().filter(|r| r.reached_r1).count();
     assert!(reached >= 1);
     assert_eq!(
@@ -336,7 +336,7 @@ fn the_step_that_reaches_r1_records_its_arrival() {
             &ArenaReading::spec()
         ));
     }
-    let mut csv = crate::recorder::CsvPathRecorder::new(Vec::new()).unwrap();
+    let mut csv = crate::observer::PathCsvWriter::new(Vec::new()).unwrap();
     evaluate_in_process(&genome, &plan, &mut csv).unwrap();
     let text = String::from_utf8(csv.finish().unwrap()).unwrap();
     let first = arrivals[0];

@@ -25,7 +25,7 @@ use snn_network::genome::Genome;
 use snn_network::network::Network;
 
 use crate::evaluation::{evaluate, Evaluation, Plan};
-use crate::recorder::NullRecorder;
+use crate::observer::NullObserver;
 use crate::runner::InProcessRuns;
 use crate::EvolverError;
 
@@ -99,7 +99,7 @@ pub fn evaluate_with_wear(
         })?;
     let reading = plan.reading.controller();
     let network = Network::new_device(genome, reading.network);
-    let mut recorder = NullRecorder;
+    let mut recorder = NullObserver;
     let mut runs = InProcessRuns::with_controller(
         Controller::with_network(network, reading.low_low),
         plan.reading.arena,
@@ -133,7 +133,7 @@ mod tests {
         ] {
             let genome = random_genome(synapse, SiteRule::NoIo, &mut rng);
             let plan = Plan::new(task, 11, 2);
-            let fast = evaluate_in_process(&genome, &plan, &mut NullRecorder).unwrap();
+            let fast = evaluate_in_process(&genome, &plan, &mut NullObserver).unwrap();
             let (eval, wear) = evaluate_with_wear(&genome, &plan, 1_000_000).unwrap();
             assert_eq!(fast, eval, "{synapse:?}");
             assert_eq!(wear.per_synapse.len(), genome.connections.len());

@@ -7,7 +7,7 @@
 use std::alloc::System;
 
 use evolver::mutation::random_genome;
-use evolver::recorder::{NullRecorder, RunStart};
+use evolver::observer::{NullObserver, RunStart};
 use evolver::runner::run_trial;
 use evolver::seeds::experiment_rng;
 use snn_arena::{ArenaReading, Task};
@@ -40,7 +40,7 @@ fn a_trial_allocates_only_its_setup() {
                 &mut controller,
                 &start,
                 ArenaReading::spec(),
-                &mut NullRecorder,
+                &mut NullObserver,
                 |_| None,
             )
             .unwrap()

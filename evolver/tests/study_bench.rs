@@ -27,7 +27,7 @@ mod trials;
 
 use evolver::evaluation::Plan;
 use evolver::ga::initial_genomes;
-use evolver::recorder::NullRecorder;
+use evolver::observer::NullObserver;
 use evolver::run_folder::{RunFolder, RunSummary};
 use evolver::runner::evaluate_in_process;
 use kernel::Kernel;
@@ -82,7 +82,7 @@ fn the_bench_makes_its_runs_generation_0_again() {
         .enumerate()
         .map(|(k, g)| {
             let plan = Plan::new(c.task, c.seed, k as u64).under(&c.reading);
-            evaluate_in_process(g, &plan, &mut NullRecorder)
+            evaluate_in_process(g, &plan, &mut NullObserver)
                 .unwrap()
                 .fitness
         })

@@ -39,12 +39,12 @@ use super::worker::{run_result, within, AttemptError, Worker};
 use evolver::evaluation::{
     evaluate, Evaluation, NetworkStart, Plan, RunFailure, RunMade, RunMaker, RunOrder, RunPhases,
 };
+use evolver::observer::{RunResult, RunStart};
 use evolver::reading::Reading;
-use evolver::recorder::{RunResult, RunStart};
 use evolver::runner::ROBOT_STEP_NS;
 use evolver::EvolverError;
 use evolver_record::bag_recorder::{
-    finish_bag, Completion, MessageSink, RunSpan, TrialBag, TrialInfo,
+    finish_bag, Completion, EvaluationBag, EvaluationInfo, MessageSink, RunSpan,
 };
 use evolver_record::rerun::{in_bag, stop_reason, RecordedBag, RecordingStop, Rerun};
 
@@ -150,7 +150,7 @@ impl Worker {
     /// the runs before it). Returns the evaluation and each run's place on the bag's clock.
     /// With `stop` set, no further run is started; the runs done so far are kept and the
     /// error says so.
-    pub fn record(
+    pub fn evaluate_tapped(
         &mut self,
         genome: &Genome,
         plan: &Plan,
@@ -297,7 +297,7 @@ impl RunMaker for RecordingRuns<'_> {
     }
 }
 
-/// Why [`Worker::record`] ended early, with the runs recorded before it did.
+/// Why [`Worker::evaluate_tapped`] ended early, with the runs recorded before it did.
 #[derive(Debug)]
 pub enum RecordStop {
     /// The stop flag was set between runs.
@@ -323,14 +323,15 @@ pub enum RecordStop {
 pub fn record_bag(
     worker: &mut Worker,
     dir: &Path,
-    mut info: TrialInfo,
+    mut info: EvaluationInfo,
     stop: Option<&dyn RecordingStop>,
 ) -> Result<RecordedBag, EvolverError> {
     info.source = format!("{} (from the graph, {})", info.source, worker.namespace());
     let about = |action| move |e| in_bag(action, dir, e);
-    let mut bag = TrialBag::start(dir, worker.namespace(), &info).map_err(about("cannot start"))?;
+    let mut bag =
+        EvaluationBag::start(dir, worker.namespace(), &info).map_err(about("cannot start"))?;
     let plan = Plan::new(info.task, info.experiment_seed, info.individual).under(&info.reading);
-    let recorded = worker.record(
+    let recorded = worker.evaluate_tapped(
         &info.genome,
         &plan,
         &mut bag,
@@ -366,9 +367,9 @@ pub fn record_bag(
 
 /// A worker pair as a backend that `evolve --record` re-runs evaluations on.
 impl Rerun for Worker {
-    fn record(
+    fn record_bag(
         &mut self,
-        info: TrialInfo,
+        info: EvaluationInfo,
         dir: &Path,
         stop: Option<&dyn RecordingStop>,
     ) -> Result<RecordedBag, EvolverError> {

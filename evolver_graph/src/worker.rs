@@ -26,8 +26,8 @@ use snn_msgs::{
 use snn_network::genome::{Genome, MAX_GENOME_JSON_BYTES};
 
 use evolver::evaluation::RunPhases;
+use evolver::observer::{RunResult, RunStart};
 use evolver::reading::Reading;
-use evolver::recorder::{RunResult, RunStart};
 pub use evolver_record::run_status::run_result;
 
 mod error;

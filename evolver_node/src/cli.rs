@@ -1,7 +1,9 @@
 //! Command-line parsing (clap derive) and dispatch. Each subcommand lives in its own file
 //! under `src/cli/`: its arguments, their validation into a typed config, and its run.
 
+mod backend;
 mod bag;
+mod evaluate;
 mod evolve;
 mod files;
 mod job;
@@ -15,7 +17,6 @@ mod robustness;
 mod scorer;
 mod screen;
 mod search;
-mod trial;
 
 use clap::{Parser, Subcommand};
 use evolver::reading::Reading;
@@ -33,7 +34,7 @@ pub struct ReadingArgs {
     pub reading: Reading,
 }
 
-/// Evolve spiking controllers for the e-puck tasks, or run one trial.
+/// Evolve spiking controllers for the e-puck tasks, or make one evaluation.
 #[derive(Debug, Parser)]
 #[command(name = "evolver_node", version, about)]
 pub struct Cli {
@@ -45,13 +46,16 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Evaluate one genome (one run, or a T-maze run with its retests) and print JSON.
-    Trial(trial::TrialArgs),
+    /// Evaluate one genome as the GA does (its trials: one run, or a T-maze run with its
+    /// retests) and print JSON.
+    #[command(visible_alias = "trial")]
+    Evaluate(evaluate::EvaluateArgs),
     /// Run a steady-state GA experiment and write its results to a directory.
     Evolve(evolve::EvolveArgs),
     /// Replay a recorded trial bag: --check (re-run and compare), --drive, --plot OUT.
     Replay(replay::ReplayArgs),
-    /// Record one evaluation as a rosbag2 bag (all runs, or --runs first).
+    /// Record one evaluation as a rosbag2 bag (all runs, or --runs first), in process or from
+    /// the graph: the one way to write a bag of one evaluation.
     Record(record::RecordArgs),
     /// Run the paper's study (tasks × synapse types × repeats) in parallel, resumably.
     Replicate(replicate::ReplicateArgs),
@@ -75,7 +79,7 @@ pub enum Command {
 /// Validates the arguments of the chosen subcommand and runs it.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
-        Command::Trial(args) => trial::run(args.validate()?),
+        Command::Evaluate(args) => evaluate::run(args.validate()?),
         Command::Evolve(args) => evolve::run(args.validate()?),
         Command::Replay(args) => replay::run(args),
         Command::Record(args) => record::run(args),
@@ -89,7 +93,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
     }
 }
 
-/// Prints `text` and a newline on stdout. A closed stdout (`evolver_node trial … | head -1`)
+/// Prints `text` and a newline on stdout. A closed stdout (`evolver_node evaluate … | head -1`)
 /// ends the process quietly with status 0, as Unix tools do, instead of panicking as
 /// `println!` does; any other write error ends it with status 1.
 pub fn say(text: impl std::fmt::Display) {

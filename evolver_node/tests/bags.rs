@@ -1,6 +1,6 @@
 //! Bags made by the `evolver_node` binary with real processes (INTERFACES.md "Bags"):
 //! `evolve --record improvements` writes replayable bags (§10: a re-run is the same trial);
-//! SIGINT / SIGTERM during `trial --record` finish a valid bag marked incomplete and the
+//! SIGINT / SIGTERM during `record` finish a valid bag marked incomplete and the
 //! process exits on its own; SIGKILL leaves the bag being written under `.partial` and
 //! earlier bags byte for byte intact; the bag shipped in `bags/` replays identically.
 
@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use evolver_record::replay::{check, Outcome, RecordedTrial};
+use evolver_record::replay::{check, Outcome, RecordedEvaluation};
 
 const BIN: &str = env!("CARGO_BIN_EXE_evolver_node");
 const TIMEOUT: Duration = Duration::from_secs(600);
@@ -24,7 +24,7 @@ fn workspace() -> PathBuf {
 /// so the T-maze evaluation has 6 runs (24 430 robot steps): long enough to be signalled
 /// while it records.
 fn long_genome() -> PathBuf {
-    workspace().join("bags/tmaze_unipolar_genome.json")
+    workspace().join(graph_tests::bags::SHIPPED_GENOME)
 }
 
 fn spawn(args: &[&str]) -> Child {
@@ -76,21 +76,10 @@ fn signal(child: &Child, name: &str) {
     assert!(status.success(), "kill -s {name} failed");
 }
 
-fn trial_record(dir: &Path) -> Child {
-    let genome = long_genome();
-    spawn(&[
-        "trial",
-        "--task",
-        "tmaze",
-        "--genome",
-        genome.to_str().unwrap(),
-        "--seed",
-        "1",
-        "--individual",
-        "324",
-        "--record",
-        dir.to_str().unwrap(),
-    ])
+fn record_shipped(dir: &Path) -> Child {
+    let mut args = graph_tests::bags::shipped_evaluation("record");
+    args.push(dir.to_string_lossy().into_owned());
+    spawn(&args.iter().map(String::as_str).collect::<Vec<_>>())
 }
 
 fn partial(dir: &Path) -> PathBuf {
@@ -100,8 +89,8 @@ fn partial(dir: &Path) -> PathBuf {
     ))
 }
 
-fn assert_identical(dir: &Path) -> RecordedTrial {
-    let bag = RecordedTrial::load(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
+fn assert_identical(dir: &Path) -> RecordedEvaluation {
+    let bag = RecordedEvaluation::load(dir).unwrap_or_else(|e| panic!("{}: {e}", dir.display()));
     let outcome = check(&bag).unwrap();
     assert!(
         matches!(outcome, Outcome::Identical { compared } if compared == bag.messages.len()),
@@ -111,7 +100,7 @@ fn assert_identical(dir: &Path) -> RecordedTrial {
     bag
 }
 
-/// SIGINT and SIGTERM while `trial --record` writes: the process ends by itself (exit code 1,
+/// SIGINT and SIGTERM while `record` writes: the process ends by itself (exit code 1,
 /// the error names the signal), the bag has its final name, no `.partial`, reads back with
 /// `complete = false` and `stopped_by`, holds fewer messages than the whole evaluation, and
 /// its prefix equals the re-run message for message.
@@ -120,7 +109,7 @@ fn sigint_and_sigterm_finish_the_bag_marked_incomplete() {
     let tmp = tempfile::tempdir().unwrap();
     for sig in ["INT", "TERM"] {
         let dir = tmp.path().join(format!("stopped_{sig}"));
-        let mut child = trial_record(&dir);
+        let mut child = record_shipped(&dir);
         wait_for(&partial(&dir), &mut child);
         signal(&child, sig);
         let out = finish(child);
@@ -197,7 +186,7 @@ fn evolve_records_improvements_and_sigkill_spares_finished_bags() {
     );
     let summary: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("summary.json")).unwrap()).unwrap();
-    let last = RecordedTrial::load(bags.last().unwrap()).unwrap();
+    let last = RecordedEvaluation::load(bags.last().unwrap()).unwrap();
     assert_eq!(
         last.fitness,
         summary["best"]["fitness"].as_f64().unwrap(),
@@ -212,7 +201,7 @@ fn evolve_records_improvements_and_sigkill_spares_finished_bags() {
     }
 
     let killed = bags_dir.join("killed");
-    let mut child = trial_record(&killed);
+    let mut child = record_shipped(&killed);
     wait_for(&partial(&killed), &mut child);
     child.kill().unwrap(); // SIGKILL
     let out = finish(child);
@@ -339,10 +328,10 @@ fn run_bin(args: &[&str]) -> (bool, String, String) {
     )
 }
 
-/// Bags under a reading (issue 9): `trial --reading R --record DIR` records the evaluation
+/// Bags under a reading (issue 9): `record --reading R DIR` records the evaluation
 /// under R — a (low, low) reading, arena readings, retests that keep the network's state —
 /// writes R into the bag's trial metadata, prints the same JSON as the same
-/// `trial` without `--record`, and `replay --check --drive` of the bag runs under R and says
+/// `trial` without a bag, and `replay --check --drive` of the bag runs under R and says
 /// identical; `replay --reading` with another reading is refused. The shipped bag, which
 /// names no reading, still replays under `spec` (and `--reading spec` is accepted for it).
 #[test]
@@ -374,7 +363,8 @@ fn bags_record_and_replay_under_a_reading() {
         let (ok, plain, err) = run_bin(&trial);
         assert!(ok, "{reading}: {err}");
         let mut recorded = trial.to_vec();
-        recorded.extend(["--record", dir.to_str().unwrap()]);
+        recorded[0] = "record";
+        recorded.push(dir.to_str().unwrap());
         let (ok, json, err) = run_bin(&recorded);
         assert!(ok, "{reading}: {err}");
         assert_eq!(json, plain, "{reading}: recording changes nothing");

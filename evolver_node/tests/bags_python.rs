@@ -3,22 +3,22 @@
 //! every message, mcap + mcap_ros2 decode every message from the bag's own schema text with
 //! CRCs validated, through the zstd-compressed chunks. What they print (poses from odom,
 //! commands from wheel_cmd and cmd_vel, fitness from trial_status) must equal what the trial
-//! produced (VecRecorder), bit for bit. Needs `.venv` from `scripts/python-env.sh`: without it
+//! produced (VecObserver), bit for bit. Needs `.venv` from `scripts/python-env.sh`: without it
 //! the test fails.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use evolver::evaluation::Plan;
-use evolver::recorder::RunResult;
-use evolver::recorder::{Recorder, RunStart, StepRecord, VecRecorder};
+use evolver::observer::RunResult;
+use evolver::observer::{ObservedStep, Observer, RunStart, VecObserver};
 use evolver::runner::evaluate_in_process;
 use evolver::seeds::experiment_rng;
 use evolver::EvolverError;
-use evolver_record::bag_recorder::{BagRecorder, TrialInfo};
+use evolver_record::bag_recorder::{BagRecorder, EvaluationInfo};
 use serde_json::Value;
 use snn_arena::live_view::live_view_due;
-use snn_arena::{Observation, Task, TrialStatus};
+use snn_arena::{Observation, Task, TrialProgress};
 use snn_network::genome::SynapseType;
 use snn_network::messages::controller_messages;
 
@@ -40,18 +40,18 @@ fn python() -> PathBuf {
 }
 
 /// Feeds one evaluation to two recorders.
-struct Tee<'a>(&'a mut dyn Recorder, &'a mut dyn Recorder);
-impl Recorder for Tee<'_> {
+struct Tee<'a>(&'a mut dyn Observer, &'a mut dyn Observer);
+impl Observer for Tee<'_> {
     fn run_start(
         &mut self,
         s: &RunStart,
         first: &Observation,
-        status: &TrialStatus,
+        status: &TrialProgress,
     ) -> Result<(), EvolverError> {
         self.0.run_start(s, first, status)?;
         self.1.run_start(s, first, status)
     }
-    fn step(&mut self, r: &StepRecord) -> Result<(), EvolverError> {
+    fn step(&mut self, r: &ObservedStep) -> Result<(), EvolverError> {
         self.0.step(r)?;
         self.1.step(r)
     }
@@ -84,7 +84,7 @@ fn trial_bag_reads_back_in_rosbags_and_mcap_ros2_as_the_trial_ran() {
     );
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("trial");
-    let info = TrialInfo {
+    let info = EvaluationInfo {
         task: Task::TMaze,
         genome: genome.clone(),
         experiment_seed: 9,
@@ -93,7 +93,7 @@ fn trial_bag_reads_back_in_rosbags_and_mcap_ros2_as_the_trial_ran() {
         reading: evolver::reading::Reading::spec(),
     };
     let mut bag = BagRecorder::create(&dir, info).unwrap();
-    let mut vec = VecRecorder::default();
+    let mut vec = VecObserver::default();
     let plan = Plan::new(Task::TMaze, 9, 1);
     let eval = evaluate_in_process(&genome, &plan, &mut Tee(&mut vec, &mut bag)).unwrap();
     bag.finish().unwrap();

@@ -1,5 +1,5 @@
 //! End-to-end tests of the `evolver_node` binary (MODEL.md §9, §10): determinism of
-//! `evolve` across runs and thread counts, and of `trial` with `--path`.
+//! `evolve` across runs and thread counts, and of `evaluate` (alias `trial`) with `--path`.
 
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
@@ -140,9 +140,10 @@ fn evolve_with_full_evaluations_writes_the_same_files() {
     assert_same_results(&cut, &full);
 }
 
-/// §10: `trial` reruns bit-identically; `--path` writes one CSV row per robot step.
+/// §10: `evaluate` reruns bit-identically; `--path` writes one CSV row per robot step (the
+/// old name `trial`, which the other tests here spell, is the same subcommand).
 #[test]
-fn trial_reruns_identically_and_writes_its_path() {
+fn evaluate_reruns_identically_and_writes_its_path() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("evo");
     let r = evolve(&out, "2");
@@ -150,7 +151,7 @@ fn trial_reruns_identically_and_writes_its_path() {
     let genome = out.join("best_genome.json");
     let path = dir.path().join("path.csv");
     let args = [
-        "trial",
+        "evaluate",
         "--task",
         "tmaze",
         "--genome",

@@ -7,7 +7,7 @@ use std::error::Error;
 
 use evolver::error::Chain;
 use evolver::EvolverError;
-use evolver_record::replay::{RecordedTrial, ReplayError};
+use evolver_record::replay::{RecordedEvaluation, ReplayError};
 use snn_network::genome::Genome;
 use snn_network::genome::SiteRule;
 
@@ -34,7 +34,7 @@ fn a_cut_bag_names_its_file_and_says_the_cause_once() {
         .join("../bags/tmaze_unipolar/tmaze_unipolar_0.mcap");
     let bytes = std::fs::read(shipped).unwrap();
     std::fs::write(dir.join("cut_0.mcap"), &bytes[..bytes.len() / 2]).unwrap();
-    let e = RecordedTrial::load(&dir).unwrap_err();
+    let e = RecordedEvaluation::load(&dir).unwrap_err();
     let text = said_once(&e);
     assert_eq!(text.matches("Bad magic number").count(), 1, "{text}");
     assert!(text.contains("cut_0.mcap"), "{text}");
@@ -43,7 +43,7 @@ fn a_cut_bag_names_its_file_and_says_the_cause_once() {
 
 #[test]
 fn every_error_type_of_the_cli_says_each_cause_once() {
-    let missing = RecordedTrial::load("/nonexistent/bag".as_ref()).unwrap_err();
+    let missing = RecordedEvaluation::load("/nonexistent/bag".as_ref()).unwrap_err();
     let text = said_once(&missing);
     assert!(
         text.contains("/nonexistent/bag") && text.contains("No such file"),

@@ -1,4 +1,4 @@
-//! `evolver_node bag reindex` on bags of real, SIGKILLed recordings (`trial --record` of the
+//! `evolver_node bag reindex` on bags of real, SIGKILLed recordings (`record` of the
 //! shipped 6-run T-maze genome, 24 430 robot steps): killed once its header is on disk, and
 //! at about 1 MB and 3.5 MB of MCAP, and a finished bag's file cut with a byte count (as
 //! `head -c` does). Each comes back as a readable bag: `replay --check --drive` says
@@ -34,26 +34,13 @@ fn text(bytes: &[u8]) -> String {
     String::from_utf8_lossy(bytes).into_owned()
 }
 
-fn trial_args(dir: &Path) -> Vec<String> {
-    let genome = workspace().join("bags/tmaze_unipolar_genome.json");
-    [
-        "trial",
-        "--task",
-        "tmaze",
-        "--genome",
-        genome.to_str().unwrap(),
-        "--seed",
-        "1",
-        "--individual",
-        "324",
-        "--record",
-        dir.to_str().unwrap(),
-    ]
-    .map(String::from)
-    .to_vec()
+fn record_args(dir: &Path) -> Vec<String> {
+    let mut args = graph_tests::bags::shipped_evaluation("record");
+    args.push(dir.to_string_lossy().into_owned());
+    args
 }
 
-/// Starts `trial --record dir` and SIGKILLs it once its MCAP file has at least `bytes`
+/// Starts `record … dir` and SIGKILLs it once its MCAP file has at least `bytes`
 /// bytes (then waits `settle`, so the kill lands wherever the writer is by then).
 fn record_and_kill(dir: &Path, bytes: u64, settle: Duration) {
     let mcap = dir
@@ -66,7 +53,7 @@ fn record_and_kill(dir: &Path, bytes: u64, settle: Duration) {
             dir.file_name().unwrap().to_string_lossy()
         ));
     let mut child = Command::new(BIN)
-        .args(trial_args(dir))
+        .args(record_args(dir))
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -208,7 +195,7 @@ fn sigkilled_recordings_come_back_with_bag_reindex() {
 
     // A finished bag whose .mcap is cut to 60 % (the `head -c` case), given as the file.
     let full = tmp.path().join("full");
-    let out = run(&trial_args(&full)
+    let out = run(&record_args(&full)
         .iter()
         .map(String::as_str)
         .collect::<Vec<_>>());

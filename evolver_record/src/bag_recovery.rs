@@ -1,6 +1,6 @@
 //! What `evolver_node bag reindex` adds to a recovered trial bag: the `trial` and `runs`
 //! metadata records a killed recording never wrote, rebuilt from the `trial_header` record
-//! (written when the recording started, [`crate::bag_recorder::TrialBag::start`]) and from
+//! (written when the recording started, [`crate::bag_recorder::EvaluationBag::start`]) and from
 //! the messages recovered. The MCAP side (what is kept, where the files go) is
 //! [`snn_bag::recover`]; this module knows only what a trial bag means.
 //!
@@ -140,8 +140,8 @@ mod tests {
     use std::path::Path;
 
     use super::*;
-    use crate::bag_recorder::{BagRecorder, TrialInfo};
-    use evolver::recorder::Recorder;
+    use crate::bag_recorder::{BagRecorder, EvaluationInfo};
+    use evolver::observer::Observer;
     use snn_arena::Task;
     use snn_bag::recover::{locate, salvage};
     use snn_network::genome::Genome;
@@ -155,7 +155,7 @@ mod tests {
         let genome = Genome::from_json(text, snn_network::genome::SiteRule::NoIo).unwrap();
         let tmp = tempfile::tempdir().unwrap();
         let dir = tmp.path().join("whole");
-        let info = TrialInfo {
+        let info = EvaluationInfo {
             task: Task::TMaze,
             genome: genome.clone(),
             experiment_seed: 1,
@@ -167,7 +167,7 @@ mod tests {
         evolver::runner::evaluate_in_process(
             &genome,
             &evolver::evaluation::Plan::new(Task::TMaze, 1, 324),
-            &mut rec as &mut dyn Recorder,
+            &mut rec as &mut dyn Observer,
         )
         .unwrap();
         let done = rec.finish().unwrap();

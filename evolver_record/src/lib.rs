@@ -1,13 +1,13 @@
 //! `evolver_record`: trials as rosbag2 bags, and what is done with a bag afterwards
 //! (MODEL.md §10's recordings).
 //!
-//! - [`bag_recorder`]: a [`evolver::recorder::Recorder`] that writes the nodes' exact
+//! - [`bag_recorder`]: a [`evolver::observer::Observer`] that writes the nodes' exact
 //!   messages to a bag, from the runner's observations, under any reading;
 //! - [`bag_recovery`]: the `trial`/`runs` records `bag reindex` rebuilds for a recovered bag;
 //! - [`replay`]: `--check` and `--drive` against a bag, under the reading it was recorded
 //!   under;
 //! - [`plot`]: the arena and the recorded paths (Figure 9 style);
-//! - [`rerun`]: re-running an evaluation into a bag (`trial --record`, `evolve --record`),
+//! - [`rerun`]: re-running an evaluation into a bag (`record`, `evolve --record`),
 //!   in process or on a [`rerun::Rerun`] backend, stopped cleanly by a [`rerun::RecordingStop`];
 //! - [`run_status`]: a run's result read back from its `trial_status` messages (the graph's
 //!   live ones, a bag's recorded ones).

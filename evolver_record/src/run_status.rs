@@ -2,7 +2,7 @@
 //! (`evolver_graph`) or from a bag (replay's drive), one reading for both.
 
 use evolver::evaluation::RunPhases;
-use evolver::recorder::{RunResult, RunStart};
+use evolver::observer::{RunResult, RunStart};
 use snn_arena::Task;
 use snn_msgs::TrialStatus;
 

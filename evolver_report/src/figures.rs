@@ -16,7 +16,7 @@ use snn_network::genome::SynapseType;
 
 use super::{curve, Field, RunData};
 use crate::survival::KaplanMeier;
-use evolver::recorder::StepRecord;
+use evolver::observer::ObservedStep;
 
 /// What drawing returns (plotters' backend errors, boxed).
 pub type DrawResult = Result<(), Box<dyn std::error::Error>>;
@@ -279,7 +279,7 @@ pub struct Trace<'a> {
     /// Its synapse type.
     pub synapse: SynapseType,
     /// The steps of its run 0, in order.
-    pub steps: &'a [StepRecord],
+    pub steps: &'a [ObservedStep],
 }
 
 fn draw_tmaze<DB: DrawingBackend>(

@@ -22,7 +22,7 @@ use snn_network::network::StepReport;
 
 use crate::reruns::{rerun_best, BestGenome, RerunError};
 use crate::text::Inputs;
-use evolver::recorder::{Recorder, StepRecord};
+use evolver::observer::{ObservedStep, Observer};
 use evolver::EvolverError;
 
 /// Robot steps Figure 10 shows.
@@ -80,8 +80,8 @@ pub struct FingerprintRecorder {
     pub fingerprint: Fingerprint,
 }
 
-impl Recorder for FingerprintRecorder {
-    fn step(&mut self, record: &StepRecord) -> Result<(), EvolverError> {
+impl Observer for FingerprintRecorder {
+    fn step(&mut self, record: &ObservedStep) -> Result<(), EvolverError> {
         self.fingerprint.add(&record.report);
         Ok(())
     }

@@ -23,8 +23,8 @@ use snn_network::genome::Genome;
 use snn_network::network::HIGH_SPIKES;
 
 use evolver::evaluation::{Evaluation, Plan};
+use evolver::observer::{NullObserver, ObservedStep, Observer};
 use evolver::reading::Reading;
-use evolver::recorder::{NullRecorder, Recorder, StepRecord};
 use evolver::runner::evaluate_in_process;
 use evolver::EvolverError;
 
@@ -134,8 +134,8 @@ pub struct OutputMixRecorder {
     pub mix: OutputMix,
 }
 
-impl Recorder for OutputMixRecorder {
-    fn step(&mut self, record: &StepRecord) -> Result<(), EvolverError> {
+impl Observer for OutputMixRecorder {
+    fn step(&mut self, record: &ObservedStep) -> Result<(), EvolverError> {
         self.mix.count(record.report.output_spikes);
         Ok(())
     }
@@ -197,7 +197,7 @@ impl LowLowReading {
         evaluate_in_process(
             genome,
             &Plan::new(Task::Phototaxis, experiment_seed, individual).under(&self.reading()),
-            &mut NullRecorder,
+            &mut NullObserver,
         )
     }
 }

@@ -9,8 +9,8 @@
 
 use evolver::evaluation::{Evaluation, Plan};
 use evolver::ga::initial_genomes;
+use evolver::observer::{NullObserver, Observer, VecObserver};
 use evolver::reading::Reading;
-use evolver::recorder::{NullRecorder, Recorder, VecRecorder};
 use evolver::runner::evaluate_in_process;
 use evolver::EvolverError;
 use rayon::prelude::*;
@@ -72,7 +72,7 @@ pub fn rerun_best(
     best_genome: &BestGenome<'_>,
     run: &RunData,
     reading: &Reading,
-    recorder: &mut dyn Recorder,
+    recorder: &mut dyn Observer,
 ) -> Result<(Evaluation, Genome), RerunError> {
     let genome = best_genome(run).map_err(|source| RerunError::Genome {
         run: run.name(),
@@ -107,7 +107,7 @@ pub fn replay_best(
             .filter(|r| r.task == Task::TMaze && r.synapse == s)
             .min_by(|a, b| a.final_stats.best.total_cmp(&b.final_stats.best));
         let Some(run) = best else { continue };
-        let mut recorder = VecRecorder::default();
+        let mut recorder = VecObserver::default();
         let (evaluation, genome) =
             rerun_best(best_genome, run, &inputs.config.reading, &mut recorder)?;
         out.push(Replayed {
@@ -179,7 +179,7 @@ pub fn reevaluate_best(
             evaluate_in_process(
                 &genomes[i],
                 &Plan::new(run.task, run.seed, fresh_individual(k)).under(&inputs.config.reading),
-                &mut NullRecorder,
+                &mut NullObserver,
             )
         })
         .collect::<Result<_, EvolverError>>()?;
@@ -293,7 +293,7 @@ mod tests {
                 .map(|k| {
                     let genome = &genomes[r.repeat as usize];
                     let id = fresh_individual(k);
-                    evaluate_in_process(genome, &Plan::new(r.task, r.seed, id), &mut NullRecorder)
+                    evaluate_in_process(genome, &Plan::new(r.task, r.seed, id), &mut NullObserver)
                         .unwrap()
                 })
                 .collect();

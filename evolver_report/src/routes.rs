@@ -17,10 +17,10 @@
 
 use snn_arena::reading::ArenaReading;
 use snn_arena::task::in_r1;
-use snn_arena::{Observation, TrialStatus};
+use snn_arena::{Observation, TrialProgress};
 
-use evolver::recorder::RunResult;
-use evolver::recorder::{Recorder, RunStart, StepRecord};
+use evolver::observer::RunResult;
+use evolver::observer::{ObservedStep, Observer, RunStart};
 use evolver::EvolverError;
 
 /// What one run of a T-maze evaluation did after phase 1.
@@ -103,17 +103,17 @@ impl RouteRecorder {
     }
 }
 
-impl Recorder for RouteRecorder {
+impl Observer for RouteRecorder {
     fn run_start(
         &mut self,
         _: &RunStart,
         _: &Observation,
-        _: &TrialStatus,
+        _: &TrialProgress,
     ) -> Result<(), EvolverError> {
         self.back_in_r1 = false;
         Ok(())
     }
-    fn step(&mut self, record: &StepRecord) -> Result<(), EvolverError> {
+    fn step(&mut self, record: &ObservedStep) -> Result<(), EvolverError> {
         // The step that reaches R1 is a phase-1 step, so a phase-2 pose in R1 is a return.
         self.back_in_r1 |= record.phase == 2 && in_r1(&record.observation.pose, &self.arena);
         Ok(())
@@ -184,7 +184,7 @@ mod tests {
     use snn_network::genome::Genome;
 
     use evolver::evaluation::Plan;
-    use evolver::recorder::VecRecorder;
+    use evolver::observer::VecObserver;
     use evolver::runner::evaluate_in_process;
 
     fn result(reached_r1: bool, reached_goal: bool) -> RunResult {
@@ -222,7 +222,7 @@ mod tests {
             snn_network::genome::SiteRule::NoIo,
         )
         .expect("shipped genome");
-        let mut vec = VecRecorder::default();
+        let mut vec = VecObserver::default();
         let evaluation = evaluate_in_process(&genome, &Plan::new(Task::TMaze, 1, 0), &mut vec)
             .expect("evaluation");
         // Fed the same calls, the route recorder agrees with the runs' own outcomes.

@@ -15,7 +15,7 @@
 # Checks: every round's generations.csv equals the in-process evolution of the same seed and
 # size (no lost or wrong evaluation); every process this script started has exited at the end
 # (none leaked) and no loss rule is left; the final best, recorded from a fresh /rec pair
-# (`trial --record --backend graph`), gives the in-process evaluation and replays identically
+# (`record --backend graph`), gives the in-process evaluation and replays identically
 # (`replay --check`). Bounded: no round starts after MINUTES, a round is stopped after 15
 # minutes, and everything is stopped by its traps. Loopback only, inside the test namespace.
 #
@@ -162,13 +162,13 @@ done
 
 # the best of the last round, recorded from the graph and in process
 best="$out/round-$round/graph/best_genome.json"
-trial=(trial --task tmaze --genome "$best" --seed "$((seed * 1000 + round))")
+job=(record --task tmaze --genome "$best" --seed "$((seed * 1000 + round))")
 start_node rec_sim /rec sim all
 start_node rec_ctl /rec ctl all
 sleep 3
 recorded=false replayed=false
-if "$bin/evolver_node" "${trial[@]}" --record "$out/best-local" >"$out/best-local.json" 2>"$out/best-local.err" &&
-  "$bin/evolver_node" "${trial[@]}" --record "$out/best-graph" --backend graph --workers /rec \
+if "$bin/evolver_node" "${job[@]}" "$out/best-local" >"$out/best-local.json" 2>"$out/best-local.err" &&
+  "$bin/evolver_node" "${job[@]}" "$out/best-graph" --backend graph --workers /rec \
     --domain-id "$domain" >"$out/best-graph.json" 2>"$out/best-graph.err" &&
   cmp -s "$out/best-local.json" "$out/best-graph.json"; then
   recorded=true

@@ -12,7 +12,7 @@
 
 use std::time::{Duration, Instant};
 
-use evolver::recorder::{RunStart, VecRecorder};
+use evolver::observer::{RunStart, VecObserver};
 use evolver::runner::run_trial;
 use futures::StreamExt;
 use graph_runtime::service::{call_idempotent, Resend};
@@ -198,7 +198,7 @@ fn bad_genomes_and_bad_readings_are_refused_or_clamped_and_the_old_genome_keeps_
         run: 0,
         seed: 77,
     };
-    let mut rec = VecRecorder::default();
+    let mut rec = VecObserver::default();
     let local = run_trial(&mut net, &start, ArenaReading::spec(), &mut rec, |_| None)
         .unwrap()
         .0;

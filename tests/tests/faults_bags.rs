@@ -14,7 +14,7 @@ use std::time::Duration;
 
 use graph_tests::bags::messages;
 use graph_tests::faults::Freeze;
-use graph_tests::graph::{bin as built, evolver, pair, strings, trial_starts, workspace};
+use graph_tests::graph::{bin as built, evolver, pair, strings, trial_starts};
 use graph_tests::{domains, require_loopback_netns, Proc};
 
 fn bin(name: &str) -> PathBuf {
@@ -40,30 +40,19 @@ fn a_recording_whose_recorder_is_frozen_still_holds_the_in_process_bag() {
         panic!("{e}");
     }
     let domain = domains::FAULTS_RECORD;
-    let genome = workspace().join("bags/tmaze_unipolar_genome.json");
-    let trial = [
-        "trial",
-        "--task",
-        "tmaze",
-        "--genome",
-        genome.to_str().unwrap(),
-        "--seed",
-        "1",
-        "--individual",
-        "324",
-    ];
+    let trial = graph_tests::bags::shipped_evaluation("record");
     let dir = std::env::temp_dir().join(format!("graph-faults-record-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let (local, graph) = (dir.join("local"), dir.join("graph"));
-    let mut args = trial.to_vec();
-    args.extend(["--record", local.to_str().unwrap()]);
+    let mut args: Vec<&str> = trial.iter().map(String::as_str).collect();
+    args.push(local.to_str().unwrap());
     evolver(&args);
 
     let (sim, _ctl) = pair(domain, "/rec", &["--topics", "all"], &["--topics", "all"]).unwrap();
     let d = domain.to_string();
-    let mut args = trial.to_vec();
-    args.extend(["--record", graph.to_str().unwrap()]);
+    let mut args: Vec<&str> = trial.iter().map(String::as_str).collect();
+    args.push(graph.to_str().unwrap());
     args.extend(["--backend", "graph", "--workers", "/rec", "--domain-id", &d]);
     let log_path = dir.join("recorder.log");
     let mut recorder = spawn_logged(&args, &log_path);

@@ -17,7 +17,7 @@
 
 use std::time::Duration;
 
-use evolver::recorder::{RunStart, VecRecorder};
+use evolver::observer::{RunStart, VecObserver};
 use evolver::runner::run_trial;
 use graph_runtime::service::{call_idempotent, Resend};
 use graph_runtime::{GraphNode, GraphOptions};
@@ -123,7 +123,7 @@ fn a_start_trial_served_after_the_next_attempts_set_genome_does_not_step_its_net
         run: 0,
         seed: SEED,
     };
-    let mut rec = VecRecorder::default();
+    let mut rec = VecObserver::default();
     let local = run_trial(&mut net, &run, ArenaReading::spec(), &mut rec, |_| None)
         .unwrap()
         .0;

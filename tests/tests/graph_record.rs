@@ -1,7 +1,7 @@
-//! Issue 4, recording from the graph: `evolver_node trial --backend graph --record DIR` (the
+//! Issue 4, recording from the graph: `evolver_node record --backend graph DIR` (the
 //! evolver subscribes to every topic of a lock-step worker pair, as `ros2 bag record` would)
 //! writes a bag that holds the same messages — topic, log time and CDR bytes, in the same
-//! order — as `evolver_node trial --record DIR` in process, for the shipped T-maze genome's
+//! order — as `evolver_node record DIR` in process, for the shipped T-maze genome's
 //! whole evaluation (run 0 reaches R1 then R2, so five retests follow: six `start_trial`s).
 //! The graph bag then replays identically (`replay --check --drive`).
 //!
@@ -10,7 +10,7 @@
 use std::path::Path;
 
 use graph_tests::bags::messages;
-use graph_tests::graph::{evolver, pair, workspace};
+use graph_tests::graph::{evolver, pair};
 use graph_tests::{domains, require_loopback_netns};
 
 const DOMAIN: u16 = domains::RECORD;
@@ -20,32 +20,20 @@ fn a_graph_recorded_trial_holds_the_same_messages_as_the_in_process_recording() 
     if let Err(e) = require_loopback_netns() {
         panic!("{e}");
     }
-    let genome = workspace().join("bags/tmaze_unipolar_genome.json");
-    let genome = genome.to_str().unwrap();
-    let trial = [
-        "trial",
-        "--task",
-        "tmaze",
-        "--genome",
-        genome,
-        "--seed",
-        "1",
-        "--individual",
-        "324",
-    ];
+    let trial = graph_tests::bags::shipped_evaluation("record");
     let dir = std::env::temp_dir().join(format!("graph-record-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let (local, graph) = (dir.join("local"), dir.join("graph"));
 
-    let mut args = trial.to_vec();
-    args.extend(["--record", local.to_str().unwrap()]);
+    let mut args: Vec<&str> = trial.iter().map(String::as_str).collect();
+    args.push(local.to_str().unwrap());
     let local_json = evolver(&args);
 
     let _pair = pair(DOMAIN, "/rec", &["--topics", "all"], &["--topics", "all"]).unwrap();
     let d = DOMAIN.to_string();
-    let mut args = trial.to_vec();
-    args.extend(["--record", graph.to_str().unwrap()]);
+    let mut args: Vec<&str> = trial.iter().map(String::as_str).collect();
+    args.push(graph.to_str().unwrap());
     args.extend(["--backend", "graph", "--workers", "/rec", "--domain-id", &d]);
     let graph_json = evolver(&args);
     assert_eq!(
@@ -193,13 +181,10 @@ fn recording_from_a_frame_only_pair_says_what_is_missing() {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let bag = dir.join("bag");
-    let genome = workspace().join("bags/tmaze_unipolar_genome.json");
     let d = DOMAIN.to_string();
     let exe = graph_tests::graph::bin("evolver_node").unwrap_or_else(|e| panic!("{e}"));
     let out = std::process::Command::new(exe)
-        .args(["trial", "--task", "tmaze", "--seed", "1", "--genome"])
-        .arg(&genome)
-        .arg("--record")
+        .args(graph_tests::bags::shipped_evaluation("record"))
         .arg(&bag)
         .args([
             "--backend",
@@ -237,32 +222,20 @@ fn a_graph_recording_under_a_reading_equals_the_in_process_one() {
         panic!("{e}");
     }
     let reading = "ir=4cm,retests=kept-state";
-    let genome = workspace().join("bags/tmaze_unipolar_genome.json");
-    let trial = [
-        "trial",
-        "--task",
-        "tmaze",
-        "--genome",
-        genome.to_str().unwrap(),
-        "--seed",
-        "1",
-        "--individual",
-        "324",
-        "--reading",
-        reading,
-    ];
+    let mut trial = graph_tests::bags::shipped_evaluation("record");
+    trial.extend(["--reading".to_string(), reading.to_string()]);
     let dir = std::env::temp_dir().join(format!("graph-record-reading-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     let (local, graph) = (dir.join("local"), dir.join("graph"));
-    let mut args = trial.to_vec();
-    args.extend(["--record", local.to_str().unwrap()]);
+    let mut args: Vec<&str> = trial.iter().map(String::as_str).collect();
+    args.push(local.to_str().unwrap());
     let local_json = evolver(&args);
 
     let _pair = pair(DOMAIN, "/rdg", &["--topics", "all"], &["--topics", "all"]).unwrap();
     let d = DOMAIN.to_string();
-    let mut args = trial.to_vec();
-    args.extend(["--record", graph.to_str().unwrap()]);
+    let mut args: Vec<&str> = trial.iter().map(String::as_str).collect();
+    args.push(graph.to_str().unwrap());
     args.extend(["--backend", "graph", "--workers", "/rdg", "--domain-id", &d]);
     let graph_json = evolver(&args);
     assert_eq!(

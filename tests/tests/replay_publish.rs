@@ -29,7 +29,7 @@ fn published_frames_drive_a_live_controller_to_the_recorded_commands() {
     let root = workspace();
     let bag_dir = root.join("bags/tmaze_unipolar");
     let genome = root.join("bags/tmaze_unipolar_genome.json");
-    let recorded: Vec<WheelCommand> = evolver_record::replay::RecordedTrial::load(&bag_dir)
+    let recorded: Vec<WheelCommand> = evolver_record::replay::RecordedEvaluation::load(&bag_dir)
         .expect("the shipped bag")
         .messages
         .into_iter()

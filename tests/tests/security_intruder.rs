@@ -24,7 +24,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
-use evolver::recorder::{RunStart, VecRecorder};
+use evolver::observer::{RunStart, VecObserver};
 use evolver::runner::run_trial;
 use graph_runtime::ros2_client::{Client, Subscription};
 use graph_runtime::service::{call_idempotent, Resend};
@@ -69,7 +69,7 @@ fn in_process(genome: &Genome, seed: u64) -> (u64, u64, [u64; 3]) {
         run: 0,
         seed,
     };
-    let mut rec = VecRecorder::default();
+    let mut rec = VecObserver::default();
     let local = run_trial(
         &mut controller,
         &start,

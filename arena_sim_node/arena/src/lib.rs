@@ -39,4 +39,4 @@ pub use sensors::SensorValues;
 /// Declares a reading option (the grammar's, [`snn_msgs::reading`]).
 pub use snn_msgs::reading_choice;
 pub use task::Task;
-pub use trial::{Observation, Trial, TrialPhases, TrialStatus};
+pub use trial::{Observation, Trial, TrialPhases, TrialProgress};

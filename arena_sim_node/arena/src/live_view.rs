@@ -35,7 +35,7 @@ use crate::reading::ArenaReading;
 use crate::robot::{Pose, BODY_RADIUS};
 use crate::sensors::MOUNTS;
 use crate::task::{Task, PHOTOTAXIS_GOAL};
-use crate::trial::{Observation, TrialStatus};
+use crate::trial::{Observation, TrialProgress};
 
 /// Markers and path are sent every this many robot steps (≈ 1 s of sim time), besides the
 /// run's first and final observation and a phase switch.
@@ -231,7 +231,7 @@ impl LiveView {
     pub fn observe(
         &mut self,
         obs: &Observation,
-        status: &TrialStatus,
+        status: &TrialProgress,
         stamp_ns: u64,
     ) -> LiveMessages {
         let stamp = Time::from_nanos(stamp_ns);
@@ -280,7 +280,7 @@ impl LiveView {
     }
 
     /// The scene's markers stamped `stamp`, and the text of `status`.
-    fn markers(&self, status: &TrialStatus, stamp: Time) -> MarkerArray {
+    fn markers(&self, status: &TrialProgress, stamp: Time) -> MarkerArray {
         let mut text = label(0, "", 0.0, -1.12);
         text.ns = "trial".to_string();
         text.scale.z = 0.07;

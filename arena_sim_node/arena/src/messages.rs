@@ -22,12 +22,11 @@
 use snn_msgs::units::{lux_from_light, range_from_ir, IR_FIELD_OF_VIEW, IR_MAX_RANGE};
 use snn_msgs::{
     Bumper, Clock, Header, Illuminance, Odometry, Point, Pose as PoseMsg, PoseWithCovariance,
-    Quaternion, Range, SensorFrame, Time, TrialStatus as TrialStatusMsg, Twist,
-    TwistWithCovariance, Vector3,
+    Quaternion, Range, SensorFrame, Time, TrialStatus, Twist, TwistWithCovariance, Vector3,
 };
 
 use crate::task::Task;
-use crate::trial::{Observation, TrialStatus};
+use crate::trial::{Observation, TrialProgress};
 
 /// Frame of the robot body (`sensor_frame`, `bumper`, `odom`'s child).
 pub const BASE_FRAME: &str = "base_link";
@@ -57,7 +56,7 @@ pub struct SimMessages {
     /// `clock`.
     pub clock: Clock,
     /// `trial_status`.
-    pub trial_status: TrialStatusMsg,
+    pub trial_status: TrialStatus,
 }
 
 fn header(stamp: Time, frame: &str) -> Header {
@@ -91,8 +90,8 @@ pub fn illuminance_message(light: f64, frame: &str, stamp: Time) -> Illuminance 
 
 /// The `snn_msgs/TrialStatus` of `status` for trial `trial_id`. `reached_r2` is the T-maze's
 /// goal; `reached_goal` is the goal of either task.
-pub fn trial_status_message(status: &TrialStatus, trial_id: u32, stamp: Time) -> TrialStatusMsg {
-    TrialStatusMsg {
+pub fn trial_status_message(status: &TrialProgress, trial_id: u32, stamp: Time) -> TrialStatus {
+    TrialStatus {
         header: header(stamp, ""),
         trial_id,
         task: status.task.as_str().to_string(),
@@ -110,7 +109,7 @@ pub fn trial_status_message(status: &TrialStatus, trial_id: u32, stamp: Time) ->
 /// status `status`, stamped `stamp_ns` (sim time, ns).
 pub fn sensor_messages(
     obs: &Observation,
-    status: &TrialStatus,
+    status: &TrialProgress,
     trial_id: u32,
     stamp_ns: u64,
 ) -> SimMessages {
@@ -197,8 +196,8 @@ mod tests {
         }
     }
 
-    fn status() -> TrialStatus {
-        TrialStatus {
+    fn status() -> TrialProgress {
+        TrialProgress {
             task: Task::TMaze,
             step: 12,
             phase: 2,

@@ -32,9 +32,11 @@ pub struct Observation {
     pub reversing: bool,
 }
 
-/// A summary of the run so far.
+/// A run's progress so far: its counters, phase, fitness and what it reached. (The
+/// `snn_msgs::TrialStatus` message is made from it, with the run index and a stamp, by
+/// `messages::trial_status_message`; the two were once both named `TrialStatus`.)
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct TrialStatus {
+pub struct TrialProgress {
     /// The task.
     pub task: Task,
     /// Robot steps taken (both phases).
@@ -387,9 +389,9 @@ impl Trial {
         self.world.max_move_per_step()
     }
 
-    /// A summary of the run so far.
-    pub fn status(&self) -> TrialStatus {
-        TrialStatus {
+    /// The run's progress so far.
+    pub fn status(&self) -> TrialProgress {
+        TrialProgress {
             task: self.task,
             step: self.obs.step,
             phase: self.obs.phase,

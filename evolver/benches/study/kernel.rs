@@ -6,7 +6,7 @@
 //! its evaluations of a cell in [`Kernel::evaluate`].
 
 use evolver::evaluation::{evaluate, Evaluation};
-use evolver::recorder::NullRecorder;
+use evolver::observer::NullObserver;
 use evolver::runner::{evaluate_in_process, InProcessRuns};
 use snn_network::controller::Controller;
 use snn_network::network::Network;
@@ -74,10 +74,10 @@ impl Kernel {
     /// `subject`'s evaluation, in full, as its plan says.
     pub fn evaluate(self, subject: &Subject) -> Evaluation {
         let made = match self {
-            Kernel::Today => evaluate_in_process(&subject.genome, &subject.plan, &mut NullRecorder),
+            Kernel::Today => evaluate_in_process(&subject.genome, &subject.plan, &mut NullObserver),
             _ => {
                 let low_low = subject.plan.reading.controller().low_low;
-                let mut recorder = NullRecorder;
+                let mut recorder = NullObserver;
                 let mut runs = InProcessRuns::with_controller(
                     Controller::with_network(self.network(subject), low_low),
                     subject.plan.reading.arena,

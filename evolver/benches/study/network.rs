@@ -10,10 +10,10 @@
 use std::hint::black_box;
 
 use evolver::evaluation::{evaluate, NetworkStart, RunFailure, RunMade, RunMaker, RunOrder};
-use evolver::recorder::{Recorder, RunStart, StepRecord};
+use evolver::observer::{ObservedStep, Observer, RunStart};
 use evolver::runner::InProcessRuns;
 use evolver::EvolverError;
-use snn_arena::{Observation, TrialStatus};
+use snn_arena::{Observation, TrialProgress};
 use snn_network::genome::SynapseType;
 use snn_network::network::{Network, StepCounts};
 
@@ -66,18 +66,18 @@ struct Tape {
     runs: Vec<(Vec<[f64; 6]>, Vec<StepCounts>)>,
 }
 
-impl Recorder for Tape {
+impl Observer for Tape {
     fn run_start(
         &mut self,
         _: &RunStart,
         _: &Observation,
-        _: &TrialStatus,
+        _: &TrialProgress,
     ) -> Result<(), EvolverError> {
         self.runs.push(Default::default());
         Ok(())
     }
 
-    fn step(&mut self, record: &StepRecord) -> Result<(), EvolverError> {
+    fn step(&mut self, record: &ObservedStep) -> Result<(), EvolverError> {
         let run = self.runs.last_mut().expect("a step before its run's start");
         let r = record.report;
         run.0.push(record.inputs);

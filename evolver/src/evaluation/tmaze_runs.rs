@@ -17,8 +17,8 @@
 use snn_arena::task::{tmaze_fitness, TMAZE_PHASE_STEPS};
 
 use super::{RunPhases, TMAZE_RETESTS};
+use crate::observer::RunResult;
 use crate::reading::{EvaluationReading, RetestState, SolvedRule, TMazeFitness};
-use crate::recorder::RunResult;
 
 /// Under `retests=per-phase`: the index of the first phase-2 run (after run 0 and its five
 /// phase-1 retests).

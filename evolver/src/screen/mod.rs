@@ -39,8 +39,8 @@ use paper::{share_constraint, wilson, UnipolarValue};
 
 use crate::evaluation::{Evaluation, Plan};
 use crate::ga::{better, initial_genomes};
+use crate::observer::NullObserver;
 use crate::reading::Reading;
-use crate::recorder::NullRecorder;
 use crate::replicate::run_seed;
 use crate::runner::evaluate_in_process;
 use crate::EvolverError;
@@ -111,7 +111,7 @@ impl Population {
         evaluate_in_process(
             &self.genomes[k],
             &Plan::new(self.task, self.seed, k as u64).under(reading),
-            &mut NullRecorder,
+            &mut NullObserver,
         )
     }
 }

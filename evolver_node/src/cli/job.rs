@@ -1,4 +1,4 @@
-//! The evaluation `trial` and `record` make and the JSON they print for it.
+//! The evaluation `evaluate` and `record` make and the JSON they print for it.
 
 use std::path::PathBuf;
 
@@ -8,7 +8,7 @@ use evolver::reading::Reading;
 use snn_arena::Task;
 use snn_network::genome::Genome;
 
-/// The evaluation `trial` and `record` make: a genome on a task, with the seeds of one
+/// The evaluation `evaluate` and `record` make: a genome on a task, with the seeds of one
 /// individual of one experiment (§10).
 #[derive(Debug, Args)]
 pub struct JobArgs {
@@ -26,7 +26,7 @@ pub struct JobArgs {
     pub individual: u64,
 }
 
-/// The JSON `trial` and `record` print for an evaluation of `genome`.
+/// The JSON `evaluate` and `record` print for an evaluation of `genome`.
 pub fn evaluation_json(
     task: Task,
     genome: &Genome,

@@ -35,14 +35,14 @@ use anyhow::{bail, Context as _};
 use evolver::evaluation::Plan;
 use evolver::evaluator::Evaluator;
 use evolver::ga::{better, Ga, GaConfig};
+use evolver::observer::{ObservedStep, Observer, RunResult, RunStart};
 use evolver::reading::Reading;
-use evolver::recorder::{Recorder, RunResult, RunStart, StepRecord};
 use evolver::runner::{evaluate_in_process, ROBOT_STEP_NS};
 use evolver::EvolverError;
 use evolver_graph::play::Pacer;
 use evolver_record::bag_recorder::{MessageSink, TrialMessages};
 use graph_runtime::foxglove::{FoxgloveAddress, FoxgloveError, FoxgloveSink, SinkChannel, DRAIN};
-use snn_arena::{Observation, Task, TrialStatus};
+use snn_arena::{Observation, Task, TrialProgress};
 use snn_msgs::topics::{visit_topics, TableMessage, Topic, TopicVisitor};
 use snn_msgs::AnyMessage;
 use snn_network::genome::Genome;
@@ -398,12 +398,12 @@ fn stopped() -> EvolverError {
     EvolverError::Stopped { what: "live view" }
 }
 
-impl Recorder for Switching<'_, '_> {
+impl Observer for Switching<'_, '_> {
     fn run_start(
         &mut self,
         start: &RunStart,
         first: &Observation,
-        status: &TrialStatus,
+        status: &TrialProgress,
     ) -> Result<(), EvolverError> {
         {
             let state = self.shared.lock();
@@ -423,7 +423,7 @@ impl Recorder for Switching<'_, '_> {
         self.runs += 1;
         self.inner.run_start(start, first, status)
     }
-    fn step(&mut self, record: &StepRecord) -> Result<(), EvolverError> {
+    fn step(&mut self, record: &ObservedStep) -> Result<(), EvolverError> {
         if self.shared.lock().stop_now {
             return Err(stopped());
         }

@@ -12,8 +12,8 @@ use std::time::Duration;
 use anyhow::bail;
 use clap::{ArgGroup, Args};
 use evolver::reading::Reading;
-use evolver_record::plot::plot_trial;
-use evolver_record::replay::{check, drive, Outcome, RecordedTrial};
+use evolver_record::plot::plot_evaluation;
+use evolver_record::replay::{check, drive, Outcome, RecordedEvaluation};
 
 /// Arguments of `replay`.
 #[derive(Debug, Args)]
@@ -70,7 +70,7 @@ pub struct ReplayArgs {
 
 /// Runs the requested actions; fails (exit code 1) when a comparison differs.
 pub fn run(args: ReplayArgs) -> anyhow::Result<()> {
-    let bag = RecordedTrial::load(&args.bag)?;
+    let bag = RecordedEvaluation::load(&args.bag)?;
     if let Some(reading) = &args.reading {
         reading.check_same(
             &bag.info.reading,
@@ -107,7 +107,7 @@ pub fn run(args: ReplayArgs) -> anyhow::Result<()> {
         show("drive", drive(&bag)?);
     }
     if let Some(out) = &args.plot {
-        plot_trial(&bag, out)?;
+        plot_evaluation(&bag, out)?;
         super::say(format_args!("plot: wrote {}", out.display()));
     }
     if failed {
@@ -174,7 +174,7 @@ fn foxglove(args: &ReplayArgs) -> anyhow::Result<()> {
 }
 
 /// `--publish`: plays the bag onto the graph with a progress bar; prints what went out.
-fn publish(args: &ReplayArgs, bag: &RecordedTrial) -> anyhow::Result<()> {
+fn publish(args: &ReplayArgs, bag: &RecordedEvaluation) -> anyhow::Result<()> {
     let env = graph_runtime::EnvSettings::from_process()?;
     let opts = args.graph.apply(
         graph_runtime::GraphOptions::new("bag_player")

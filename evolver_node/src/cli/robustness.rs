@@ -7,8 +7,8 @@ use std::fmt::Write as _;
 
 use clap::Args;
 use evolver::evaluation::Plan;
+use evolver::observer::NullObserver;
 use evolver::reading::Reading;
-use evolver::recorder::NullRecorder;
 use evolver::runner::evaluate_in_process;
 use evolver_report::reevaluation::fresh_individual;
 use snn_network::reading::DeviceReading;
@@ -67,7 +67,7 @@ pub fn run(args: RobustnessArgs) -> anyhow::Result<()> {
             let mut reading = base;
             reading.network.device = DeviceReading { seed: k, ..*device };
             let plan = Plan::new(args.job.task, args.job.seed, fresh_individual(k)).under(&reading);
-            let eval = evaluate_in_process(&genome, &plan, &mut NullRecorder)?;
+            let eval = evaluate_in_process(&genome, &plan, &mut NullObserver)?;
             let level = device.to_string();
             writeln!(out, "\"{level}\",{k},{k},{},{}", eval.fitness, eval.solved)?;
         }

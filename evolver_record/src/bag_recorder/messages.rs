@@ -1,14 +1,14 @@
-//! Trial messages: where they go ([`MessageSink`]: a bag or memory) and the [`Recorder`]
+//! Trial messages: where they go ([`MessageSink`]: a bag or memory) and the [`Observer`]
 //! that turns the runner's reports into exactly the messages the nodes publish
 //! ([`TrialMessages`]); see the [`super`] module docs for the timing.
 
 use snn_arena::live_view::{LiveMessages, LiveView};
 use snn_arena::messages::{sensor_messages, SimMessages};
-use snn_arena::{ArenaReading, Observation, TrialStatus};
+use snn_arena::{ArenaReading, Observation, TrialProgress};
 use snn_msgs::{topics, AnyMessage};
 use snn_network::messages::{controller_messages, ControllerMessages};
 
-use evolver::recorder::{Recorder, RunResult, RunStart, StepRecord};
+use evolver::observer::{ObservedStep, Observer, RunResult, RunStart};
 use evolver::runner::ROBOT_STEP_NS;
 use evolver::EvolverError;
 
@@ -171,7 +171,7 @@ pub struct PartialRun {
     pub start_ns: u64,
 }
 
-/// A [`Recorder`] that emits the nodes' messages into a [`MessageSink`] (see module docs).
+/// An [`Observer`] that emits the nodes' messages into a [`MessageSink`] (see module docs).
 pub struct TrialMessages<S: MessageSink> {
     sink: S,
     /// The arena reading the runs are made under (for the live view's markers).
@@ -216,7 +216,7 @@ impl<S: MessageSink> TrialMessages<S> {
     fn publish_observation(
         &mut self,
         obs: &Observation,
-        status: &TrialStatus,
+        status: &TrialProgress,
     ) -> Result<(), EvolverError> {
         let Some(id) = self.trial_id else {
             return Err(mismatch("a step came before run_start".into()));
@@ -231,12 +231,12 @@ impl<S: MessageSink> TrialMessages<S> {
     }
 }
 
-impl<S: MessageSink> Recorder for TrialMessages<S> {
+impl<S: MessageSink> Observer for TrialMessages<S> {
     fn run_start(
         &mut self,
         start: &RunStart,
         first: &Observation,
-        status: &TrialStatus,
+        status: &TrialProgress,
     ) -> Result<(), EvolverError> {
         self.start_ns = self.next_start_ns;
         self.trial_id = Some(start.run);
@@ -250,7 +250,7 @@ impl<S: MessageSink> Recorder for TrialMessages<S> {
         self.publish_observation(first, status)
     }
 
-    fn step(&mut self, r: &StepRecord) -> Result<(), EvolverError> {
+    fn step(&mut self, r: &ObservedStep) -> Result<(), EvolverError> {
         if self.trial_id != Some(r.run) {
             return Err(mismatch(format!(
                 "run {} step {}: a step outside its run",

@@ -1,17 +1,17 @@
 //! Trials as ROS 2 messages, and rosbag2 bags of them (INTERFACES.md "Bags").
 //!
 //! Three layers, so that a graph subscriber can feed the same writer as the runner:
-//! - [`MessageSink`]: where messages go — a bag ([`TrialBag`]) or memory ([`VecSink`], for
+//! - [`MessageSink`]: where messages go — a bag ([`EvaluationBag`]) or memory ([`VecSink`], for
 //!   `replay --check`). A graph recorder (`ros2 bag record` style) calls
 //!   [`MessageSink::message`] with what it receives, stamped with the message's sim time.
-//! - [`TrialMessages`]: a [`Recorder`] that turns the runner's reports into exactly the
+//! - [`TrialMessages`]: an [`Observer`] that turns the runner's reports into exactly the
 //!   messages the nodes publish, through `snn_arena::messages` and
 //!   `snn_network::messages`: the runner hands it each observation its trial made
-//!   (the first at the run's start, then the one after every step, in the [`StepRecord`]),
+//!   (the first at the run's start, then the one after every step, in the [`ObservedStep`]),
 //!   which is what the lock-step `arena_sim` node publishes; nothing is simulated again, so
 //!   a bag is recorded under any reading the runner runs.
-//! - [`BagRecorder`]: [`TrialMessages`] into a [`TrialBag`], plus the trial metadata
-//!   ([`TrialInfo`], MCAP metadata records `trial` and `runs`) and the genome as the
+//! - [`BagRecorder`]: [`TrialMessages`] into an [`EvaluationBag`], plus the trial metadata
+//!   ([`EvaluationInfo`], MCAP metadata records `trial` and `runs`) and the genome as the
 //!   attachment `genome.json`, so the bag is self-contained. What the evaluation is (the
 //!   record `trial_header`) and the genome are written and flushed *first*, so that a
 //!   recording killed by SIGKILL can be recovered (`evolver_node bag reindex`).
@@ -33,10 +33,10 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use snn_arena::{Observation, TrialStatus};
+use snn_arena::{Observation, TrialProgress};
 use snn_bag::BagSummary;
 
-use evolver::recorder::{Recorder, RunResult, RunStart, StepRecord};
+use evolver::observer::{ObservedStep, Observer, RunResult, RunStart};
 use evolver::trial_record::{RunRecord, RunsRecord, TrialRecord, RUNS, TRIAL};
 use evolver::EvolverError;
 
@@ -45,7 +45,7 @@ pub use messages::{
     VecSink, CONTROLLER_TOPICS, LIVE_VIEW_TOPICS,
 };
 pub use trial_bag::{
-    header_record, TrialBag, TrialInfo, GENOME_ATTACHMENT, READING_KEY, TRIAL_HEADER,
+    header_record, EvaluationBag, EvaluationInfo, GENOME_ATTACHMENT, READING_KEY, TRIAL_HEADER,
 };
 
 /// How a recording ended: the whole evaluation, or stopped (by a signal) inside a run.
@@ -71,7 +71,7 @@ pub enum Completion {
 /// first runs only): they count in `runs` and the fitness, `recorded_runs` says how many
 /// the messages hold, and they have no `start_ns`.
 pub fn metadata_records(
-    info: &TrialInfo,
+    info: &EvaluationInfo,
     runs: &[RunSpan],
     unrecorded: &[RunResult],
     completion: &Completion,
@@ -137,12 +137,12 @@ pub fn metadata_records(
     (trial, per_run)
 }
 
-/// Finishes a bag begun by [`TrialBag::start`] (which wrote the genome): the metadata
+/// Finishes a bag begun by [`EvaluationBag::start`] (which wrote the genome): the metadata
 /// records of [`metadata_records`]. Every recorder (in process, from the graph) ends its bag
 /// here.
 pub fn finish_bag(
-    mut bag: TrialBag,
-    info: &TrialInfo,
+    mut bag: EvaluationBag,
+    info: &EvaluationInfo,
     runs: &[RunSpan],
     unrecorded: &[RunResult],
     completion: &Completion,
@@ -160,8 +160,8 @@ pub fn finish_bag(
 /// (the runner then stops with [`EvolverError::Stopped`]); [`BagRecorder::finish_stopped`] then
 /// completes a valid bag marked `complete = false`.
 pub struct BagRecorder {
-    inner: TrialMessages<TrialBag>,
-    info: TrialInfo,
+    inner: TrialMessages<EvaluationBag>,
+    info: EvaluationInfo,
     stop: Option<Arc<AtomicBool>>,
     keep_runs: u32,
     skipping: bool,
@@ -170,8 +170,8 @@ pub struct BagRecorder {
 
 impl BagRecorder {
     /// Starts the bag `dir` for the evaluation described by `info`.
-    pub fn create(dir: &Path, info: TrialInfo) -> Result<BagRecorder, EvolverError> {
-        let bag = TrialBag::start(dir, "/", &info)?;
+    pub fn create(dir: &Path, info: EvaluationInfo) -> Result<BagRecorder, EvolverError> {
+        let bag = EvaluationBag::start(dir, "/", &info)?;
         let inner = TrialMessages::new(bag, info.reading.arena);
         Ok(BagRecorder {
             inner,
@@ -226,12 +226,12 @@ impl BagRecorder {
     }
 }
 
-impl Recorder for BagRecorder {
+impl Observer for BagRecorder {
     fn run_start(
         &mut self,
         start: &RunStart,
         first: &Observation,
-        status: &TrialStatus,
+        status: &TrialProgress,
     ) -> Result<(), EvolverError> {
         self.check_stop()?;
         self.skipping = start.run >= self.keep_runs;
@@ -240,7 +240,7 @@ impl Recorder for BagRecorder {
         }
         self.inner.run_start(start, first, status)
     }
-    fn step(&mut self, record: &StepRecord) -> Result<(), EvolverError> {
+    fn step(&mut self, record: &ObservedStep) -> Result<(), EvolverError> {
         self.check_stop()?;
         if self.skipping {
             return Ok(());

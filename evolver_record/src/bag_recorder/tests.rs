@@ -3,7 +3,7 @@
 
 use super::*;
 use evolver::evaluation::Plan;
-use evolver::recorder::VecRecorder;
+use evolver::observer::VecObserver;
 use evolver::runner::evaluate_in_process;
 use evolver::seeds::experiment_rng;
 use snn_arena::{ArenaReading, Task};
@@ -21,18 +21,18 @@ fn genome(seed: u64) -> Genome {
 }
 
 /// Two recorders on one evaluation: a tee so the same run feeds both.
-struct Tee<'a>(&'a mut dyn Recorder, &'a mut dyn Recorder);
-impl Recorder for Tee<'_> {
+struct Tee<'a>(&'a mut dyn Observer, &'a mut dyn Observer);
+impl Observer for Tee<'_> {
     fn run_start(
         &mut self,
         s: &RunStart,
         first: &Observation,
-        status: &TrialStatus,
+        status: &TrialProgress,
     ) -> Result<(), EvolverError> {
         self.0.run_start(s, first, status)?;
         self.1.run_start(s, first, status)
     }
-    fn step(&mut self, r: &StepRecord) -> Result<(), EvolverError> {
+    fn step(&mut self, r: &ObservedStep) -> Result<(), EvolverError> {
         self.0.step(r)?;
         self.1.step(r)
     }
@@ -52,7 +52,7 @@ fn bag_holds_every_step_record_and_is_self_contained() {
     let g = genome(4);
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("trial");
-    let info = TrialInfo {
+    let info = EvaluationInfo {
         task: Task::TMaze,
         genome: g.clone(),
         experiment_seed: 9,
@@ -62,7 +62,7 @@ fn bag_holds_every_step_record_and_is_self_contained() {
     };
     let mut rec = BagRecorder::create(&dir, info).unwrap();
     assert!(tmp.path().join("trial.partial").is_dir());
-    let mut vec = VecRecorder::default();
+    let mut vec = VecObserver::default();
     let eval = evaluate_in_process(
         &g,
         &Plan::new(Task::TMaze, 9, 1),
@@ -190,7 +190,7 @@ fn runs_follow_each_other_in_sim_time() {
 #[test]
 fn wrong_type_for_a_topic_is_refused() {
     let tmp = tempfile::tempdir().unwrap();
-    let mut bag = TrialBag::create(&tmp.path().join("b"), "/").unwrap();
+    let mut bag = EvaluationBag::create(&tmp.path().join("b"), "/").unwrap();
     let err = bag
         .message("odom", 0, snn_msgs::Clock::default().into())
         .unwrap_err();
@@ -203,16 +203,16 @@ fn wrong_type_for_a_topic_is_refused() {
 
 /// Sets `flag` when step `at` comes (stands in for the signal handler).
 struct StopAt(u64, Arc<AtomicBool>);
-impl Recorder for StopAt {
+impl Observer for StopAt {
     fn run_start(
         &mut self,
         _: &RunStart,
         _: &Observation,
-        _: &TrialStatus,
+        _: &TrialProgress,
     ) -> Result<(), EvolverError> {
         Ok(())
     }
-    fn step(&mut self, r: &StepRecord) -> Result<(), EvolverError> {
+    fn step(&mut self, r: &ObservedStep) -> Result<(), EvolverError> {
         if r.step == self.0 {
             self.1.store(true, Ordering::SeqCst);
         }
@@ -234,7 +234,7 @@ fn a_stopped_recording_is_a_valid_bag_marked_incomplete() {
     let g = genome(4);
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("stopped");
-    let info = TrialInfo {
+    let info = EvaluationInfo {
         task: Task::TMaze,
         genome: g.clone(),
         experiment_seed: 9,
@@ -281,7 +281,7 @@ fn a_stopped_recording_is_a_valid_bag_marked_incomplete() {
         ),
         ("100", "false", "0")
     );
-    let bag = crate::replay::RecordedTrial::load(&summary.dir).unwrap();
+    let bag = crate::replay::RecordedEvaluation::load(&summary.dir).unwrap();
     assert!(!bag.complete);
     assert_eq!(
         crate::replay::check(&bag).unwrap(),
@@ -292,12 +292,15 @@ fn a_stopped_recording_is_a_valid_bag_marked_incomplete() {
 }
 
 /// A trial bag declares every topic of the table (INTERFACES.md), with its type, each once:
-/// `TrialBag::create` lists its channels by hand, so this holds it to the table.
+/// `EvaluationBag::create` lists its channels by hand, so this holds it to the table.
 #[test]
 fn a_trial_bag_holds_every_topic_of_the_table() {
     let tmp = tempfile::tempdir().unwrap();
     let dir = tmp.path().join("bag");
-    TrialBag::create(&dir, "/robot").unwrap().finish().unwrap();
+    EvaluationBag::create(&dir, "/robot")
+        .unwrap()
+        .finish()
+        .unwrap();
     let mut found: Vec<(String, String)> = snn_bag::BagReader::open(&dir)
         .unwrap()
         .topics()

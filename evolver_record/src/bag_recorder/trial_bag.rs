@@ -1,5 +1,5 @@
-//! A rosbag2 bag of one trial's topics ([`TrialBag`]) and what makes it self-contained: the
-//! evaluation it holds ([`TrialInfo`]), written first as the `trial_header` record with the
+//! A rosbag2 bag of one trial's topics ([`EvaluationBag`]) and what makes it self-contained: the
+//! evaluation it holds ([`EvaluationInfo`]), written first as the `trial_header` record with the
 //! genome attachment, so a killed recording is recoverable.
 
 use std::collections::BTreeMap;
@@ -35,7 +35,7 @@ struct Channels {
 }
 
 /// A rosbag2 bag of one trial's topics (every topic of the table, in `namespace`).
-pub struct TrialBag {
+pub struct EvaluationBag {
     writer: BagWriter,
     ch: Channels,
     dir: PathBuf,
@@ -49,9 +49,9 @@ fn bag_error(dir: &Path, e: snn_bag::BagError) -> EvolverError {
     }
 }
 
-impl TrialBag {
-    /// Starts the bag folder `dir` (written as `<dir>.partial/` until [`TrialBag::finish`]).
-    pub fn create(dir: &Path, namespace: &str) -> Result<TrialBag, EvolverError> {
+impl EvaluationBag {
+    /// Starts the bag folder `dir` (written as `<dir>.partial/` until [`EvaluationBag::finish`]).
+    pub fn create(dir: &Path, namespace: &str) -> Result<EvaluationBag, EvolverError> {
         let err = |e| bag_error(dir, e);
         let mut w = BagWriter::create(dir).map_err(err)?;
         let add = |w: &mut BagWriter| -> Result<Channels, snn_bag::BagError> {
@@ -89,19 +89,23 @@ impl TrialBag {
             })
         };
         let ch = add(&mut w).map_err(err)?;
-        Ok(TrialBag {
+        Ok(EvaluationBag {
             writer: w,
             ch,
             dir: dir.to_path_buf(),
         })
     }
 
-    /// Starts the bag `dir` of the evaluation `info` describes: [`TrialBag::create`], then
+    /// Starts the bag `dir` of the evaluation `info` describes: [`EvaluationBag::create`], then
     /// the record [`TRIAL_HEADER`] and the genome attachment, flushed to the file, so that a
     /// recording killed at any later point leaves a bag `evolver_node bag reindex` recovers
     /// into a replayable one ([`crate::bag_recovery`]).
-    pub fn start(dir: &Path, namespace: &str, info: &TrialInfo) -> Result<TrialBag, EvolverError> {
-        let mut bag = TrialBag::create(dir, namespace)?;
+    pub fn start(
+        dir: &Path,
+        namespace: &str,
+        info: &EvaluationInfo,
+    ) -> Result<EvaluationBag, EvolverError> {
+        let mut bag = EvaluationBag::create(dir, namespace)?;
         bag.add_metadata(TRIAL_HEADER, header_record(info).to_record())?;
         bag.add_attachment(
             GENOME_ATTACHMENT,
@@ -142,7 +146,7 @@ impl TrialBag {
     }
 }
 
-impl MessageSink for TrialBag {
+impl MessageSink for EvaluationBag {
     fn message(
         &mut self,
         topic: &'static str,
@@ -195,7 +199,7 @@ impl MessageSink for TrialBag {
 
 /// What makes a bag self-contained: the evaluation it holds.
 #[derive(Debug, Clone, PartialEq)]
-pub struct TrialInfo {
+pub struct EvaluationInfo {
     /// The task.
     pub task: Task,
     /// The genome evaluated (its synapse type included).
@@ -204,7 +208,7 @@ pub struct TrialInfo {
     pub experiment_seed: u64,
     /// Individual id (feeds the trial seeds, §10).
     pub individual: u64,
-    /// How the bag was made, e.g. `"evolver_node trial (in process)"`.
+    /// How the bag was made, e.g. `"evolver_node record --runs all (in process)"`.
     pub source: String,
     /// The reading of the paper's open choices the evaluation ran under (key `reading`,
     /// written only when it is not `spec`: a bag without it was recorded under `spec`).
@@ -217,7 +221,7 @@ pub const GENOME_ATTACHMENT: &str = "genome.json";
 pub use evolver::trial_record::{READING as READING_KEY, TRIAL_HEADER};
 
 /// The [`TRIAL_HEADER`] record of `info` (the reading only when it is not `spec`).
-pub fn header_record(info: &TrialInfo) -> TrialHeader {
+pub fn header_record(info: &EvaluationInfo) -> TrialHeader {
     TrialHeader {
         task: info.task,
         synapse: Some(info.genome.synapse),

@@ -9,7 +9,7 @@ use snn_arena::geometry::Arena;
 use snn_arena::Task;
 use snn_msgs::{topics, AnyMessage};
 
-use crate::replay::RecordedTrial;
+use crate::replay::RecordedEvaluation;
 
 /// What can go wrong drawing.
 #[derive(Debug, thiserror::Error)]
@@ -35,7 +35,7 @@ pub type PathPoints = (u32, u8, Vec<(f64, f64)>);
 
 /// The paths of each run and phase from the bag: `odom` positions, split where
 /// `sensor_frame`'s trial id or phase changes.
-pub fn paths(bag: &RecordedTrial) -> Vec<PathPoints> {
+pub fn paths(bag: &RecordedEvaluation) -> Vec<PathPoints> {
     let mut out: Vec<PathPoints> = Vec::new();
     let mut current = (0u32, 1u8);
     for (topic, _, m) in &bag.messages {
@@ -57,7 +57,7 @@ pub fn paths(bag: &RecordedTrial) -> Vec<PathPoints> {
 }
 
 /// Draws the arena and the paths of `bag` to `out` (.png 900×900 or .svg).
-pub fn plot_trial(bag: &RecordedTrial, out: &Path) -> Result<(), PlotError> {
+pub fn plot_evaluation(bag: &RecordedEvaluation, out: &Path) -> Result<(), PlotError> {
     let path = out.display().to_string();
     let ext = out
         .extension()
@@ -92,7 +92,7 @@ type DrawResult = Result<(), Box<dyn std::error::Error>>;
 
 fn draw<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
-    bag: &RecordedTrial,
+    bag: &RecordedEvaluation,
 ) -> DrawResult
 where
     DB::ErrorType: 'static,

@@ -13,8 +13,8 @@
 //! [`crate::bag_recorder::BagRecorder`] writes it.
 //!
 //! ```no_run
-//! use evolver_record::replay::{check, RecordedTrial};
-//! let bag = RecordedTrial::load("bags/tmaze_unipolar".as_ref()).unwrap();
+//! use evolver_record::replay::{check, RecordedEvaluation};
+//! let bag = RecordedEvaluation::load("bags/tmaze_unipolar".as_ref()).unwrap();
 //! println!("{}", check(&bag).unwrap());
 //! ```
 
@@ -30,7 +30,7 @@ use snn_network::genome::{Genome, GenomeError};
 use snn_network::messages::controller_messages;
 
 use crate::bag_recorder::{
-    TrialInfo, TrialMessages, VecSink, CONTROLLER_TOPICS, GENOME_ATTACHMENT,
+    EvaluationInfo, TrialMessages, VecSink, CONTROLLER_TOPICS, GENOME_ATTACHMENT,
 };
 use crate::run_status::run_result;
 pub use compare::{first_difference, Difference};
@@ -60,9 +60,9 @@ pub enum ReplayError {
 
 /// A recorded trial: what it was (from the metadata) and every message, in file order.
 #[derive(Debug, Clone)]
-pub struct RecordedTrial {
+pub struct RecordedEvaluation {
     /// Task, genome, seeds.
-    pub info: TrialInfo,
+    pub info: EvaluationInfo,
     /// Start of each recorded run, ns, by run index (a bag may hold the first runs only).
     pub run_starts: Vec<u64>,
     /// Runs of the evaluation (recorded or not).
@@ -76,9 +76,9 @@ pub struct RecordedTrial {
     pub messages: Vec<(String, u64, AnyMessage)>,
 }
 
-impl RecordedTrial {
+impl RecordedEvaluation {
     /// Reads a bag folder or `.mcap` file.
-    pub fn load(path: &Path) -> Result<RecordedTrial, ReplayError> {
+    pub fn load(path: &Path) -> Result<RecordedEvaluation, ReplayError> {
         let reader = BagReader::open(path)?;
         let m = reader.metadata()?;
         let none = Record::new();
@@ -114,7 +114,7 @@ impl RecordedTrial {
                 messages.push((topic, msg.log_time, any));
             }
         }
-        let info = TrialInfo {
+        let info = EvaluationInfo {
             task: trial.header.task,
             genome,
             experiment_seed: trial.header.experiment_seed,
@@ -122,7 +122,7 @@ impl RecordedTrial {
             source: trial.header.source,
             reading,
         };
-        Ok(RecordedTrial {
+        Ok(RecordedEvaluation {
             info,
             run_starts,
             total_runs: trial.runs,
@@ -178,7 +178,7 @@ impl fmt::Display for Outcome {
     }
 }
 
-fn locate(bag: &RecordedTrial, found: Option<(u64, Difference)>, compared: usize) -> Outcome {
+fn locate(bag: &RecordedEvaluation, found: Option<(u64, Difference)>, compared: usize) -> Outcome {
     match found {
         None => Outcome::Identical { compared },
         Some((t, difference)) => {
@@ -195,7 +195,7 @@ fn locate(bag: &RecordedTrial, found: Option<(u64, Difference)>, compared: usize
 /// For an incomplete bag (a stopped recording, or one recovered by `bag reindex`): keeps of
 /// `msgs` only what lies up to the bag's last log time, and at that time only the topics the
 /// bag holds (the stop may fall between an observation and its answer, or inside one).
-fn trim_to_incomplete_bag(bag: &RecordedTrial, msgs: &mut Vec<(String, u64, AnyMessage)>) {
+fn trim_to_incomplete_bag(bag: &RecordedEvaluation, msgs: &mut Vec<(String, u64, AnyMessage)>) {
     if bag.complete {
         return;
     }
@@ -215,7 +215,7 @@ fn trim_to_incomplete_bag(bag: &RecordedTrial, msgs: &mut Vec<(String, u64, AnyM
 /// incomplete bag (stopped recording) is compared with the re-run's messages up to its
 /// last log time: at that time only the topics the bag holds (the stop may fall between
 /// an observation and its answer).
-pub fn check(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
+pub fn check(bag: &RecordedEvaluation) -> Result<Outcome, ReplayError> {
     let i = &bag.info;
     let mut msgs = TrialMessages::new(VecSink::default(), i.reading.arena);
     evaluate_in_process(
@@ -249,7 +249,7 @@ pub fn check(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
 /// (run 0, then the retests if the bag's run 0 reached R1), each started as the seam says: a
 /// fresh network, or under `retests=kept-state` the network as the previous run left it
 /// ([`DriveRuns`]). Only frames the bag holds an answer to are stepped.
-pub fn drive(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
+pub fn drive(bag: &RecordedEvaluation) -> Result<Outcome, ReplayError> {
     let i = &bag.info;
     let plan = Plan::new(i.task, i.experiment_seed, i.individual).under(&i.reading);
     let mut runs = DriveRuns {
@@ -284,7 +284,7 @@ pub fn drive(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
 /// does not hold ends the drive ([`EvolverError::Stopped`]: the bag holds the first runs, or
 /// a stopped recording).
 struct DriveRuns<'b> {
-    bag: &'b RecordedTrial,
+    bag: &'b RecordedEvaluation,
     controller: Controller,
     answered: std::collections::HashSet<u64>,
     driven: Vec<(String, u64, AnyMessage)>,

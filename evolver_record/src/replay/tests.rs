@@ -3,21 +3,21 @@
 //! is caught at that run, step, topic and field.
 
 use super::*;
-use crate::bag_recorder::{BagRecorder, TrialBag};
+use crate::bag_recorder::{BagRecorder, EvaluationBag};
 use evolver::evaluation::Plan;
-use evolver::recorder::Recorder;
+use evolver::observer::Observer;
 use evolver::runner::evaluate_in_process;
 use evolver::seeds::experiment_rng;
 use snn_arena::Task;
 use snn_network::genome::{SiteRule, SynapseType};
 
-fn record(dir: &Path) -> RecordedTrial {
+fn record(dir: &Path) -> RecordedEvaluation {
     let genome = evolver::mutation::random_genome(
         SynapseType::Unipolar,
         SiteRule::NoIo,
         &mut experiment_rng(4),
     );
-    let info = TrialInfo {
+    let info = EvaluationInfo {
         task: Task::TMaze,
         genome: genome.clone(),
         experiment_seed: 9,
@@ -29,17 +29,17 @@ fn record(dir: &Path) -> RecordedTrial {
     evaluate_in_process(
         &genome,
         &Plan::new(Task::TMaze, 9, 1),
-        &mut rec as &mut dyn Recorder,
+        &mut rec as &mut dyn Observer,
     )
     .unwrap();
     rec.finish().unwrap();
-    RecordedTrial::load(dir).unwrap()
+    RecordedEvaluation::load(dir).unwrap()
 }
 
 /// Copies `bag` to `dir` with the odometry of run 0 step `step` moved 1 mm in x.
-fn altered_copy(src: &Path, bag: &RecordedTrial, dir: &Path, step: u64) {
+fn altered_copy(src: &Path, bag: &RecordedEvaluation, dir: &Path, step: u64) {
     let reader = BagReader::open(src).unwrap();
-    let mut out = TrialBag::create(dir, "/").unwrap();
+    let mut out = EvaluationBag::create(dir, "/").unwrap();
     let names: Vec<&'static str> = snn_msgs::topics::TOPIC_TABLE
         .iter()
         .map(|e| e.name)
@@ -84,7 +84,7 @@ fn check_and_drive_say_identical_and_an_altered_bag_is_caught() {
 
     let bad_dir = tmp.path().join("altered");
     altered_copy(&src, &bag, &bad_dir, 1234);
-    let bad = RecordedTrial::load(&bad_dir).unwrap();
+    let bad = RecordedEvaluation::load(&bad_dir).unwrap();
     let Outcome::Differs {
         run,
         step,

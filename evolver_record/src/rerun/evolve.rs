@@ -13,7 +13,7 @@ use evolver::EvolverError;
 use snn_arena::Task;
 use snn_network::genome::Genome;
 
-use super::{arm, trial_info, InProcessRerun, RecordingStop, Rerun};
+use super::{arm, evaluation_info, InProcessRerun, RecordingStop, Rerun};
 
 /// Which evaluations `evolve` records.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -132,7 +132,7 @@ impl EvolveRecording {
         let stop = self.stop.as_deref();
         let _armed = stop.map(arm);
         let source = self.rerun.evolve_source(self.mode.as_str());
-        let info = trial_info(
+        let info = evaluation_info(
             genome,
             self.task,
             self.seed,
@@ -141,7 +141,7 @@ impl EvolveRecording {
             source,
         );
         self.rerun
-            .record(info, &self.dir.join(name), stop)
+            .record_bag(info, &self.dir.join(name), stop)
             .map(|_| ())
     }
 
@@ -213,7 +213,7 @@ impl<E: Evaluator> RecordingEvaluator<E> {
         let bags = jobs
             .iter()
             .map(|j| {
-                let info = trial_info(
+                let info = evaluation_info(
                     j.genome,
                     task,
                     seed,
@@ -224,7 +224,7 @@ impl<E: Evaluator> RecordingEvaluator<E> {
                 (info, every.dir.join(format!("ind{:06}", j.individual)))
             })
             .collect();
-        every.rerun.record_all(bags, stop)
+        every.rerun.record_bags(bags, stop)
     }
 }
 

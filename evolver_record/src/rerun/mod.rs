@@ -1,4 +1,5 @@
-//! Re-running an evaluation into a bag: `trial --record`, `record` and `evolve --record`.
+//! Re-running an evaluation into a bag (to *record*, in this project, is to write a bag):
+//! `record` (one evaluation) and `evolve --record` (the GA's).
 //!
 //! An evaluation is a pure function of (genome, task, experiment seed, individual id)
 //! (MODEL.md §10), so a re-run with a [`BagRecorder`] is the trial the GA made, and the GA
@@ -29,7 +30,7 @@ use rayon::prelude::*;
 use snn_arena::Task;
 use snn_network::genome::Genome;
 
-use crate::bag_recorder::{BagRecorder, TrialInfo};
+use crate::bag_recorder::{BagRecorder, EvaluationInfo};
 
 /// What stops a recording early, and says what did.
 pub trait RecordingStop: Send + Sync {
@@ -130,7 +131,7 @@ pub struct RecordedBag {
 /// and renamed when complete). With `stop` (armed by the caller), a set flag finishes the bag
 /// as incomplete and returns [`EvolverError::BagStopped`].
 pub fn record_in_process(
-    info: TrialInfo,
+    info: EvaluationInfo,
     dir: &Path,
     stop: Option<&dyn RecordingStop>,
     runs: RecordRuns,
@@ -188,21 +189,21 @@ pub fn in_bag(action: &'static str, dir: &Path, error: EvolverError) -> EvolverE
 pub trait Rerun: Send {
     /// Re-runs `info`'s job and records it into `dir`, as [`record_in_process`] does (its
     /// stop, its errors); `info.source` says how the bag was asked for.
-    fn record(
+    fn record_bag(
         &mut self,
-        info: TrialInfo,
+        info: EvaluationInfo,
         dir: &Path,
         stop: Option<&dyn RecordingStop>,
     ) -> Result<RecordedBag, EvolverError>;
     /// Re-runs every job of a batch, each into its own bag folder; one after another unless
     /// the backend can do better.
-    fn record_all(
+    fn record_bags(
         &mut self,
-        bags: Vec<(TrialInfo, PathBuf)>,
+        bags: Vec<(EvaluationInfo, PathBuf)>,
         stop: Option<&dyn RecordingStop>,
     ) -> Result<(), EvolverError> {
         bags.into_iter()
-            .try_for_each(|(info, dir)| self.record(info, &dir, stop).map(|_| ()))
+            .try_for_each(|(info, dir)| self.record_bag(info, &dir, stop).map(|_| ()))
     }
     /// The bag source `evolve --record MODE` writes for re-runs made here.
     fn evolve_source(&self, mode: &str) -> String;
@@ -215,17 +216,17 @@ pub trait Rerun: Send {
 pub struct InProcessRerun;
 
 impl Rerun for InProcessRerun {
-    fn record(
+    fn record_bag(
         &mut self,
-        info: TrialInfo,
+        info: EvaluationInfo,
         dir: &Path,
         stop: Option<&dyn RecordingStop>,
     ) -> Result<RecordedBag, EvolverError> {
         record_in_process(info, dir, stop, RecordRuns::All)
     }
-    fn record_all(
+    fn record_bags(
         &mut self,
-        bags: Vec<(TrialInfo, PathBuf)>,
+        bags: Vec<(EvaluationInfo, PathBuf)>,
         stop: Option<&dyn RecordingStop>,
     ) -> Result<(), EvolverError> {
         bags.into_par_iter().try_for_each(|(info, dir)| {
@@ -242,15 +243,15 @@ impl Rerun for InProcessRerun {
 
 /// The description of a bag's job: `genome` on `task` with experiment seed `seed`, as
 /// individual `individual`, under `reading`, made as `source` says.
-pub fn trial_info(
+pub fn evaluation_info(
     genome: &Genome,
     task: Task,
     seed: u64,
     individual: u64,
     reading: &Reading,
     source: String,
-) -> TrialInfo {
-    TrialInfo {
+) -> EvaluationInfo {
+    EvaluationInfo {
         task,
         genome: genome.clone(),
         experiment_seed: seed,

@@ -2,7 +2,7 @@
 //! to explain its results ([`Analyses`]).
 
 use evolver::evaluation::Evaluation;
-use evolver::recorder::{StepRecord, VecRecorder};
+use evolver::observer::{ObservedStep, VecObserver};
 use evolver::replicate::ReplicationConfig;
 use snn_network::genome::SynapseType;
 
@@ -17,7 +17,7 @@ pub struct Replayed {
     /// The evaluation the re-run gave (equal to the GA's).
     pub evaluation: Evaluation,
     /// Everything recorded.
-    pub recorder: VecRecorder,
+    pub recorder: VecObserver,
     /// Genome file.
     pub genome_json: String,
 }
@@ -46,7 +46,7 @@ pub struct Analyses<'a> {
     /// The best T-maze controller of each type (Figures 9 and 10).
     pub replayed: &'a [Replayed],
     /// Their run 0 steps.
-    pub run0: &'a [Vec<StepRecord>],
+    pub run0: &'a [Vec<ObservedStep>],
     /// Phase-2 routes of every T-maze repeat's final best controller.
     pub routes: &'a Routes,
     /// The re-created generation 0 of the first phototaxis repeats.

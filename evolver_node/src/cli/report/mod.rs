@@ -1,7 +1,7 @@
 //! `evolver_node report DIR [--out OUT]`: reads a replication (complete runs only), writes
 //! `REPORT.md` (Tables 1–4 beside the paper's, claim verdicts, the headline), `runs.csv`,
 //! `curves.csv`, `summary.json` and `figures/` (Figures 5–10 as PNG and SVG). Figures 9 and
-//! 10 re-run the best T-maze controllers in process with a `VecRecorder`; the phase-2 route
+//! 10 re-run the best T-maze controllers in process with an `VecObserver`; the phase-2 route
 //! table re-runs every T-maze repeat's final best controller with a `RouteRecorder`, the
 //! generation-0 table re-creates the first phototaxis repeats' random networks, and every
 //! final best is re-evaluated on fresh trial seeds (`reruns::reevaluate_best`). The

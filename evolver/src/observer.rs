@@ -1,24 +1,25 @@
-//! What the trial runner reports while it runs: the [`Recorder`] trait and its plain
-//! implementations.
+//! What the runner reports while it makes a run: the [`Observer`] trait and its plain
+//! implementations. (An observer sees steps; to *record* is to write a bag, which is one
+//! observer, `evolver_record`'s `BagRecorder`, among others.)
 //!
-//! The runner ([`crate::runner`]) calls [`Recorder::run_start`] once per run (the T-maze's
+//! The runner ([`crate::runner`]) calls [`Observer::run_start`] once per run (the T-maze's
 //! first run and each retest are separate runs) with the trial's first observation,
-//! [`Recorder::step`] once per robot step with a [`StepRecord`] (the observation after the
-//! move included), and [`Recorder::run_end`] with the run's [`RunResult`]. What is seen at
-//! the start and each [`StepRecord`] hold everything a rosbag needs, so a bag writer is just
+//! [`Observer::step`] once per robot step with an [`ObservedStep`] (the observation after the
+//! move included), and [`Observer::run_end`] with the run's [`RunResult`]. What is seen at
+//! the start and each [`ObservedStep`] hold everything a rosbag needs, so a bag writer is just
 //! another implementation, and nothing is simulated twice.
 //!
 //! This module knows nothing of the runner: the runner depends on it, not the reverse.
 //!
-//! - [`NullRecorder`]: records nothing (the GA's evaluations);
-//! - [`VecRecorder`]: keeps everything in memory (tests, replay comparison);
-//! - [`CsvPathRecorder`]: the robot's path as CSV `step,run,phase,x,y,heading,action`
-//!   (`evolver_node trial --path`). It writes to any `std::io::Write`; the binary opens the file.
+//! - [`NullObserver`]: observes nothing (the GA's evaluations);
+//! - [`VecObserver`]: keeps everything in memory (tests, replay comparison);
+//! - [`PathCsvWriter`]: the robot's path as CSV `step,run,phase,x,y,heading,action`
+//!   (`evolver_node evaluate --path`). It writes to any `std::io::Write`; the binary opens the file.
 
 use std::io::Write;
 
 use serde::{Deserialize, Serialize};
-use snn_arena::{Observation, Pose, SensorValues, Task, TrialStatus, WheelSpeeds};
+use snn_arena::{Observation, Pose, SensorValues, Task, TrialProgress, WheelSpeeds};
 use snn_network::network::StepReport;
 
 use crate::EvolverError;
@@ -66,7 +67,7 @@ pub struct RunStart {
 /// (pose, velocity, the sensors at the new pose, the bump flags, `reversing`) and `status`
 /// the trial after the move.
 #[derive(Debug, Clone, PartialEq)]
-pub struct StepRecord {
+pub struct ObservedStep {
     /// Run index (0 = first run, 1..=5 = retests).
     pub run: u32,
     /// Phase the step was taken in (1 or 2; phototaxis 1).
@@ -89,30 +90,30 @@ pub struct StepRecord {
     /// R1, after which `observation` is at the start zone); `None`: `observation.pose`.
     pub arrival: Option<Pose>,
     /// Trial status after the step.
-    pub status: TrialStatus,
+    pub status: TrialProgress,
 }
 
 /// A sink for what the runner does. All methods return errors so that writers can fail
 /// cleanly; the runner stops at the first error.
-pub trait Recorder {
-    /// Whether [`Recorder::step`] should be called at all (lets the runner skip building
-    /// step records nobody reads).
+pub trait Observer {
+    /// Whether [`Observer::step`] should be called at all (lets the runner skip building
+    /// observed steps nobody reads).
     fn wants_steps(&self) -> bool {
         true
     }
     /// A run starts; `first` and `status` are what its trial shows before any step (by
-    /// default nothing is done: a recorder of steps only need not say so).
+    /// default nothing is done: an observer of steps only need not say so).
     fn run_start(
         &mut self,
         start: &RunStart,
         first: &Observation,
-        status: &TrialStatus,
+        status: &TrialProgress,
     ) -> Result<(), EvolverError> {
         let _ = (start, first, status);
         Ok(())
     }
     /// One robot step was taken.
-    fn step(&mut self, record: &StepRecord) -> Result<(), EvolverError>;
+    fn step(&mut self, record: &ObservedStep) -> Result<(), EvolverError>;
     /// The run ended (by default nothing is done).
     fn run_end(&mut self, result: &RunResult) -> Result<(), EvolverError> {
         let _ = result;
@@ -120,44 +121,44 @@ pub trait Recorder {
     }
 }
 
-/// Records nothing.
+/// Observes nothing.
 #[derive(Debug, Clone, Copy, Default)]
-pub struct NullRecorder;
+pub struct NullObserver;
 
-impl Recorder for NullRecorder {
+impl Observer for NullObserver {
     fn wants_steps(&self) -> bool {
         false
     }
-    fn step(&mut self, _: &StepRecord) -> Result<(), EvolverError> {
+    fn step(&mut self, _: &ObservedStep) -> Result<(), EvolverError> {
         Ok(())
     }
 }
 
 /// Keeps every call in memory.
 #[derive(Debug, Clone, Default)]
-pub struct VecRecorder {
+pub struct VecObserver {
     /// Run starts, in order.
     pub starts: Vec<RunStart>,
     /// What each run's trial showed at its start (observation, status), in order.
-    pub firsts: Vec<(Observation, TrialStatus)>,
-    /// Step records, in order.
-    pub steps: Vec<StepRecord>,
+    pub firsts: Vec<(Observation, TrialProgress)>,
+    /// Observed steps, in order.
+    pub steps: Vec<ObservedStep>,
     /// Run results, in order.
     pub ends: Vec<RunResult>,
 }
 
-impl Recorder for VecRecorder {
+impl Observer for VecObserver {
     fn run_start(
         &mut self,
         start: &RunStart,
         first: &Observation,
-        status: &TrialStatus,
+        status: &TrialProgress,
     ) -> Result<(), EvolverError> {
         self.starts.push(start.clone());
         self.firsts.push((*first, *status));
         Ok(())
     }
-    fn step(&mut self, record: &StepRecord) -> Result<(), EvolverError> {
+    fn step(&mut self, record: &ObservedStep) -> Result<(), EvolverError> {
         self.steps.push(record.clone());
         Ok(())
     }
@@ -173,17 +174,17 @@ impl Recorder for VecRecorder {
 /// the next row, the first of phase 2).
 ///
 /// ```
-/// use evolver::recorder::CsvPathRecorder;
-/// let rec = CsvPathRecorder::new(Vec::new()).unwrap();
+/// use evolver::observer::PathCsvWriter;
+/// let rec = PathCsvWriter::new(Vec::new()).unwrap();
 /// let bytes = rec.finish().unwrap();
 /// assert_eq!(String::from_utf8(bytes).unwrap(), "step,run,phase,x,y,heading,action\n");
 /// ```
 #[derive(Debug)]
-pub struct CsvPathRecorder<W: Write> {
+pub struct PathCsvWriter<W: Write> {
     out: W,
 }
 
-/// The CSV header of [`CsvPathRecorder`].
+/// The CSV header of [`PathCsvWriter`].
 pub const PATH_CSV_HEADER: &str = "step,run,phase,x,y,heading,action";
 
 fn io_error(source: std::io::Error) -> EvolverError {
@@ -194,11 +195,11 @@ fn io_error(source: std::io::Error) -> EvolverError {
     }
 }
 
-impl<W: Write> CsvPathRecorder<W> {
+impl<W: Write> PathCsvWriter<W> {
     /// Writes the header.
     pub fn new(mut out: W) -> Result<Self, EvolverError> {
         writeln!(out, "{PATH_CSV_HEADER}").map_err(io_error)?;
-        Ok(CsvPathRecorder { out })
+        Ok(PathCsvWriter { out })
     }
 
     /// Flushes and hands the writer back.
@@ -208,16 +209,8 @@ impl<W: Write> CsvPathRecorder<W> {
     }
 }
 
-impl<W: Write> Recorder for CsvPathRecorder<W> {
-    fn run_start(
-        &mut self,
-        _: &RunStart,
-        _: &Observation,
-        _: &TrialStatus,
-    ) -> Result<(), EvolverError> {
-        Ok(())
-    }
-    fn step(&mut self, r: &StepRecord) -> Result<(), EvolverError> {
+impl<W: Write> Observer for PathCsvWriter<W> {
+    fn step(&mut self, r: &ObservedStep) -> Result<(), EvolverError> {
         let pose = r.arrival.unwrap_or(r.observation.pose);
         writeln!(
             self.out,
@@ -231,8 +224,5 @@ impl<W: Write> Recorder for CsvPathRecorder<W> {
             r.report.action.as_str()
         )
         .map_err(io_error)
-    }
-    fn run_end(&mut self, _: &RunResult) -> Result<(), EvolverError> {
-        Ok(())
     }
 }

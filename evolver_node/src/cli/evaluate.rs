@@ -1,4 +1,6 @@
-//! `evolver_node trial`: evaluate one genome as the GA would (§6, §7 retests) and print JSON.
+//! `evolver_node evaluate` (alias `trial`): evaluate one genome as the GA would (§6, §7
+//! retests) and print JSON. An evaluation is one or more trials (runs in the arena); a bag of
+//! one is written by `record`.
 
 use std::fs::File;
 use std::io::BufWriter;
@@ -7,32 +9,29 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 use evolver::evaluation::{Evaluation, Plan};
+use evolver::observer::{NullObserver, PathCsvWriter};
 use evolver::reading::Reading;
-use evolver::recorder::{CsvPathRecorder, NullRecorder};
 use evolver::runner::evaluate_in_process;
 use snn_arena::Task;
 use snn_network::genome::Genome;
 
-use super::evolve::{Backend, BackendArgs};
+use super::backend::{Backend, BackendArgs};
 use super::files::load_genome;
 use super::job::{evaluation_json, JobArgs};
-use super::record::SignalStop;
 use super::ReadingArgs;
-use evolver_record::rerun::{arm, record_in_process, trial_info, RecordRuns};
 
-/// Arguments of `trial`.
+/// Arguments of `evaluate`.
 #[derive(Debug, Args)]
-pub struct TrialArgs {
+pub struct EvaluateArgs {
     /// The evaluation.
     #[command(flatten)]
     pub job: JobArgs,
     /// Write the path as CSV (step,run,phase,x,y,heading,action) to this file.
     #[arg(long)]
     pub path: Option<PathBuf>,
-    /// Record the evaluation as a rosbag2 bag folder DIR (every topic; genome, seeds and
-    /// fitness as metadata); not together with --path. In process by default; with
-    /// `--backend graph`, from the graph (the first of --workers; arena_sim with --topics all).
-    #[arg(long, value_name = "DIR")]
+    /// Moved: a bag of one evaluation is written by `evolver_node record … DIR` (the same
+    /// options); kept only to say so.
+    #[arg(long, value_name = "DIR", hide = true)]
     pub record: Option<PathBuf>,
     /// Evaluation backend (graph: over the ROS 2 graph; same JSON).
     #[command(flatten)]
@@ -43,7 +42,7 @@ pub struct TrialArgs {
     /// Also count each synapse's weight changes (its wear: switches or steps) and add them
     /// to the JSON as `wear`, with their total, maximum, Gini coefficient, the busiest
     /// 10 %'s share and a projected life (evaluated in process on the device kernel: the
-    /// same evaluation). Not with --record, --path or --backend graph.
+    /// same evaluation). Not with --path or --backend graph.
     #[arg(long)]
     pub wear: bool,
     /// The device endurance (switching cycles) `wear`'s projected life is for.
@@ -51,55 +50,54 @@ pub struct TrialArgs {
     pub endurance: u64,
 }
 
-/// A validated `trial`: the genome is loaded and valid.
+/// A validated `evaluate`: the genome is loaded and valid.
 #[derive(Debug)]
-pub struct TrialConfig {
+pub struct EvaluateConfig {
     task: Task,
     genome: Genome,
     seed: u64,
     individual: u64,
     path: Option<PathBuf>,
-    record: Option<PathBuf>,
     backend: BackendArgs,
     reading: Reading,
     /// `--wear`'s endurance, when wear is counted.
     wear: Option<u64>,
 }
 
-impl TrialArgs {
+impl EvaluateArgs {
     /// Loads and validates the genome.
-    pub fn validate(self) -> anyhow::Result<TrialConfig> {
+    pub fn validate(self) -> anyhow::Result<EvaluateConfig> {
+        if let Some(dir) = &self.record {
+            anyhow::bail!(
+                "--record moved: a bag of one evaluation is written by `evolver_node record` with the same options and the bag folder last (`record … {}`)",
+                dir.display()
+            );
+        }
         let reading = self.reading.reading;
         let genome = load_genome(&self.job.genome, reading.network.sites)?;
-        if self.record.is_some() && self.path.is_some() {
-            anyhow::bail!("--record and --path both record the trial: choose one");
-        }
-        if self.wear
-            && (self.record.is_some()
-                || self.path.is_some()
-                || self.backend.backend == Backend::Graph)
-        {
-            anyhow::bail!("--wear counts in process on the device kernel: drop --record, --path and --backend graph");
+        if self.wear && (self.path.is_some() || self.backend.backend == Backend::Graph) {
+            anyhow::bail!(
+                "--wear counts in process on the device kernel: drop --path and --backend graph"
+            );
         }
         if self.backend.backend == Backend::Graph && self.path.is_some() {
-            anyhow::bail!("--path records in process only: drop it with --backend graph (record the graph with a bag instead)");
+            anyhow::bail!("--path writes in process only: drop it with --backend graph (`evolver_node record --backend graph` writes the graph's messages as a bag)");
         }
-        Ok(TrialConfig {
+        Ok(EvaluateConfig {
             task: self.job.task,
             genome,
             seed: self.job.seed,
             individual: self.job.individual,
             path: self.path,
             backend: self.backend,
-            record: self.record,
             reading,
             wear: self.wear.then_some(self.endurance),
         })
     }
 }
 
-/// The JSON printed by `trial`.
-pub fn report(config: &TrialConfig, eval: &Evaluation) -> serde_json::Value {
+/// The JSON printed by `evaluate`.
+pub fn report(config: &EvaluateConfig, eval: &Evaluation) -> serde_json::Value {
     evaluation_json(
         config.task,
         &config.genome,
@@ -110,42 +108,8 @@ pub fn report(config: &TrialConfig, eval: &Evaluation) -> serde_json::Value {
     )
 }
 
-/// Runs the trial and prints its JSON on stdout.
-pub fn run(config: TrialConfig) -> anyhow::Result<()> {
-    if let Some(dir) = &config.record {
-        let signals = SignalStop::install()?;
-        let _armed = arm(&signals);
-        let info = |source: &str| {
-            trial_info(
-                &config.genome,
-                config.task,
-                config.seed,
-                config.individual,
-                &config.reading,
-                source.to_string(),
-            )
-        };
-        let (bag, from) = if config.backend.backend == Backend::Graph {
-            let mut worker = config.backend.recording_worker("evolver")?;
-            let info = info("evolver_node trial --backend graph --record");
-            let bag = evolver_graph::record_bag(&mut worker, dir, info, Some(&signals))?;
-            (bag, " from the graph")
-        } else {
-            let info = info("evolver_node trial --record (in process)");
-            let bag = record_in_process(info, dir, Some(&signals), RecordRuns::All)?;
-            (bag, "")
-        };
-        eprintln!(
-            "recorded {} messages{from} to {}",
-            bag.message_count,
-            dir.display()
-        );
-        super::say(format_args!(
-            "{}",
-            serde_json::to_string_pretty(&report(&config, &bag.evaluation))?
-        ));
-        return Ok(());
-    }
+/// Makes the evaluation and prints its JSON on stdout.
+pub fn run(config: EvaluateConfig) -> anyhow::Result<()> {
     if let Some(endurance) = config.wear {
         let plan = Plan::new(config.task, config.seed, config.individual).under(&config.reading);
         let (eval, wear) = evolver::wear::evaluate_with_wear(&config.genome, &plan, endurance)?;
@@ -162,12 +126,12 @@ pub fn run(config: TrialConfig) -> anyhow::Result<()> {
         None => evaluate_in_process(
             &config.genome,
             &Plan::new(config.task, config.seed, config.individual).under(&config.reading),
-            &mut NullRecorder,
+            &mut NullObserver,
         )?,
         Some(path) => {
             let file = File::create(path)
                 .with_context(|| format!("cannot create --path {}", path.display()))?;
-            let mut recorder = CsvPathRecorder::new(BufWriter::new(file))?;
+            let mut recorder = PathCsvWriter::new(BufWriter::new(file))?;
             let eval = evaluate_in_process(
                 &config.genome,
                 &Plan::new(config.task, config.seed, config.individual).under(&config.reading),
@@ -194,7 +158,34 @@ mod tests {
     use clap::Parser;
 
     #[test]
-    fn parses_trial_arguments() {
+    fn parses_evaluate_arguments_under_both_names() {
+        for name in ["evaluate", "trial"] {
+            let cli = Cli::try_parse_from([
+                "evolver_node",
+                name,
+                "--task",
+                "tmaze",
+                "--genome",
+                "g.json",
+                "--seed",
+                "7",
+                "--path",
+                "p.csv",
+            ])
+            .unwrap();
+            let Command::Evaluate(args) = cli.command else {
+                panic!("{name}: not evaluate")
+            };
+            assert_eq!(args.job.task, Task::TMaze);
+            assert_eq!(args.job.seed, 7);
+            assert_eq!(args.job.individual, 0);
+            assert_eq!(args.path, Some(PathBuf::from("p.csv")));
+        }
+    }
+
+    /// `--record` moved to `record`: still parsed, refused with a message that names it.
+    #[test]
+    fn record_on_evaluate_points_to_record() {
         let cli = Cli::try_parse_from([
             "evolver_node",
             "trial",
@@ -203,22 +194,20 @@ mod tests {
             "--genome",
             "g.json",
             "--seed",
-            "7",
-            "--path",
-            "p.csv",
+            "1",
+            "--record",
+            "bag",
         ])
         .unwrap();
-        let Command::Trial(args) = cli.command else {
-            panic!("not trial")
+        let Command::Evaluate(args) = cli.command else {
+            panic!("not evaluate")
         };
-        assert_eq!(args.job.task, Task::TMaze);
-        assert_eq!(args.job.seed, 7);
-        assert_eq!(args.job.individual, 0);
-        assert_eq!(args.path, Some(PathBuf::from("p.csv")));
+        let error = args.validate().unwrap_err().to_string();
+        assert!(error.contains("evolver_node record"), "{error}");
     }
 
     #[test]
-    fn rejects_bad_trial_arguments() {
+    fn rejects_bad_evaluate_arguments() {
         let bad_task = Cli::try_parse_from([
             "evolver_node",
             "trial",
