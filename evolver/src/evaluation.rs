@@ -44,7 +44,7 @@ use snn_arena::{Task, Trial};
 use crate::cutoff::Cutoff;
 use crate::reading::{EvaluationReading, Reading, RetestState, TMazeFitness};
 use crate::recorder::{RunResult, RunStart};
-use crate::seeds::trial_seed;
+use crate::seeds::{device_seed, trial_seed};
 use crate::EvolverError;
 
 pub mod tmaze_runs;
@@ -112,6 +112,22 @@ impl Plan {
             reading: *reading,
             ..self
         }
+    }
+
+    /// The reading this evaluation's network is built under: the plan's, with the device
+    /// models' seed the evaluation's own, [`device_seed`] of (experiment seed, individual,
+    /// the reading's `device-seed`), when a device model is on; the plan's unchanged when
+    /// none is (so every text and result without device models stays as it was). Every
+    /// maker builds its network from it (in process, the controller node through
+    /// `SetGenome.reading`, replay), so each evaluated network is a new device population
+    /// and all its runs share it (docs/model-notes/devices.md, "The draws").
+    pub fn reading_with_devices(&self) -> Reading {
+        let mut reading = self.reading;
+        let device = &mut reading.network.device;
+        if !device.models_off() {
+            device.seed = device_seed(self.experiment_seed, self.individual, device.seed);
+        }
+        reading
     }
 
     /// The plan stopped at `cutoff`, if there is one.

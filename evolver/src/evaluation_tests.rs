@@ -336,3 +336,31 @@ fn tmaze_fitness_rules_per_phase() {
     assert!(combine_runs(Task::TMaze, &runs, &first).1);
     assert!(!combine_runs(Task::TMaze, &runs[..6], &first).1);
 }
+
+/// Under a device model each evaluated network draws its own devices: the seed is the
+/// evaluation's (experiment seed, individual, the study's `device-seed`), so two
+/// individuals, two experiments or two study seeds differ; with every model off the
+/// reading is the plan's unchanged (every text and result as before).
+#[test]
+fn each_evaluation_draws_its_own_devices() {
+    let spec = Plan::new(Task::TMaze, 5, 9);
+    assert_eq!(spec.reading_with_devices(), spec.reading);
+    let seed_only: Reading = "device-seed=3".parse().unwrap();
+    let off = spec.under(&seed_only);
+    assert_eq!(off.reading_with_devices(), seed_only);
+    let faults: Reading = "stuck-hrs=0.1".parse().unwrap();
+    let drawn = |e, i, study: u64| {
+        let mut reading = faults;
+        reading.network.device.seed = study;
+        let r = Plan::new(Task::TMaze, e, i)
+            .under(&reading)
+            .reading_with_devices();
+        assert_eq!(r.network.device.stuck_hrs, faults.network.device.stuck_hrs);
+        r.network.device.seed
+    };
+    assert_eq!(drawn(5, 9, 0), device_seed(5, 9, 0));
+    assert_eq!(drawn(5, 9, 0), drawn(5, 9, 0));
+    assert_ne!(drawn(5, 9, 0), drawn(5, 10, 0));
+    assert_ne!(drawn(5, 9, 0), drawn(6, 9, 0));
+    assert_ne!(drawn(5, 9, 0), drawn(5, 9, 1));
+}

@@ -65,7 +65,7 @@ impl<'r> InProcessRuns<'r> {
                 source,
             })?;
         Ok(InProcessRuns::with_controller(
-            Controller::new(genome, plan.reading.controller()),
+            Controller::new(genome, plan.reading_with_devices().controller()),
             plan.reading.arena,
             recorder,
         ))

@@ -9,7 +9,12 @@
 //! - the *trial* seeds ([`trial_seed`]): one `u64` per (experiment seed, individual, run index),
 //!   mixed with SplitMix64, handed to `snn_arena::trial::Trial::new`. A trial can so be
 //!   replayed alone, in process or over the ROS graph, and evaluations can run in parallel in
-//!   any order without changing a result.
+//!   any order without changing a result;
+//! - the *device* seed of an evaluation ([`device_seed`]): under a device model
+//!   (docs/model-notes/devices.md) the seed the network's devices are drawn from, one per
+//!   (experiment seed, individual, the reading's `device-seed`), so each evaluated network
+//!   is a freshly fabricated one and every run of the evaluation (the T-maze retests) the
+//!   same one.
 //!
 //! ```
 //! use evolver::seeds::trial_seed;
@@ -44,6 +49,29 @@ pub const fn splitmix64(state: u64) -> u64 {
 /// gives a different seed, and for a fixed experiment seed and run index every individual does.
 pub const fn trial_seed(experiment_seed: u64, individual: u64, run_index: u32) -> u64 {
     splitmix64(splitmix64(splitmix64(experiment_seed) ^ individual) ^ run_index as u64)
+}
+
+/// The third-stage input of [`device_seed`]: bit 63, which no run index (a `u32`) has, so
+/// a device seed is never a trial seed of the same experiment and individual.
+pub const DEVICE_STAGE: u64 = 1 << 63;
+
+/// The device seed of one evaluation: `splitmix64(splitmix64(splitmix64(splitmix64(e) ^ i)
+/// ^ 2⁶³) ^ d)` with `e` the experiment seed, `i` the individual's id and `d` the reading's
+/// `device-seed` (the study's device seed, 0 by default). The evaluation's network draws its
+/// devices from it (`NetworkReading::device.seed`): a new device population per evaluated
+/// network, the same over all of that evaluation's runs.
+///
+/// ```
+/// use evolver::seeds::{device_seed, trial_seed};
+/// assert_ne!(device_seed(7, 3, 0), device_seed(7, 4, 0));
+/// assert_ne!(device_seed(7, 3, 0), device_seed(7, 3, 1));
+/// assert!((0..6).all(|r| device_seed(7, 3, 0) != trial_seed(7, 3, r)));
+/// ```
+pub const fn device_seed(experiment_seed: u64, individual: u64, study_device_seed: u64) -> u64 {
+    splitmix64(
+        splitmix64(splitmix64(splitmix64(experiment_seed) ^ individual) ^ DEVICE_STAGE)
+            ^ study_device_seed,
+    )
 }
 
 /// The experiment generator for `experiment_seed` (`ChaCha8Rng::seed_from_u64`, which

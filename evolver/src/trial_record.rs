@@ -4,7 +4,11 @@
 //!   source, robot step), written and flushed when a recording starts;
 //! - [`TrialRecord`], record `trial`: the header's fields plus the outcome (fitness, solved,
 //!   run counts, `complete`, `stopped_by`), written when the recording ends;
-//! - [`RunsRecord`], record `runs`: one [`RunRecord`] per run, keys `<run>.<field>`.
+//! - [`RunsRecord`], record `runs`: one [`RunRecord`] per run, keys `<run>.<field>`;
+//! - [`Wear`], record `wear`: the network's wear over the evaluation (each synapse's
+//!   switches or steps, their total, maximum, Gini coefficient, the busiest 10 %'s share and
+//!   the projected life), only in a bag recorded with wear counted (`trial --record --wear`):
+//!   a bag without it is as before.
 //!
 //! The recorder ([`evolver_record::bag_recorder`]), the recovery ([`evolver_record::bag_recovery`]) and
 //! replay read and write these records through these types only. Numbers are written as
@@ -30,12 +34,16 @@ use std::str::FromStr;
 use snn_arena::Task;
 use snn_network::genome::SynapseType;
 
+use crate::wear::Wear;
+
 /// Name of the record written when a recording starts ([`TrialHeader`]).
 pub const TRIAL_HEADER: &str = "trial_header";
 /// Name of the record of the evaluation's outcome ([`TrialRecord`]).
 pub const TRIAL: &str = "trial";
 /// Name of the per-run record ([`RunsRecord`]).
 pub const RUNS: &str = "runs";
+/// Name of the wear record ([`Wear`]), written only when wear was counted.
+pub const WEAR: &str = "wear";
 /// The key of the reading in the [`TRIAL_HEADER`] and [`TRIAL`] records (absent: `spec`).
 pub const READING: &str = "reading";
 
@@ -324,6 +332,50 @@ impl RunsRecord {
     }
 }
 
+impl Wear {
+    /// The `wear` record's map: `per_synapse` (the counts, comma-separated, storage order),
+    /// `total`, `max`, `gini`, `top_decile_share`, `endurance` and `life_evaluations`
+    /// (`NaN` when nothing changed). The summary keys are for readers of the bag; reading
+    /// the record back rebuilds them from the counts and the endurance.
+    pub fn to_record(&self) -> Record {
+        let mut m = Record::new();
+        let counts: Vec<String> = self.per_synapse.iter().map(u64::to_string).collect();
+        put(&mut m, "per_synapse", counts.join(","));
+        put(&mut m, "total", self.total);
+        put(&mut m, "max", self.max);
+        put(&mut m, "gini", Exact(self.gini));
+        put(&mut m, "top_decile_share", Exact(self.top_decile_share));
+        put(&mut m, "endurance", self.endurance);
+        put(
+            &mut m,
+            "life_evaluations",
+            Exact(self.life_evaluations.unwrap_or(f64::NAN)),
+        );
+        m
+    }
+
+    /// Reads a `wear` record: the counts and the endurance, the rest derived from them
+    /// (and checked against the record's `total`).
+    pub fn from_record(map: &Record) -> Result<Wear, MetadataError> {
+        let r = Reader { record: WEAR, map };
+        let text: String = r.required("per_synapse")?;
+        let per_synapse = match text.as_str() {
+            "" => Vec::new(),
+            text => (text.split(','))
+                .map(|c| c.parse::<u64>())
+                .collect::<Result<Vec<u64>, _>>()
+                .map_err(|e| r.error("per_synapse", e.to_string()))?,
+        };
+        let wear = Wear::from_counts(per_synapse, r.required("endurance")?);
+        let total: u64 = r.required("total")?;
+        if total != wear.total {
+            let reason = format!("{total}, but the counts add up to {}", wear.total);
+            return Err(r.error("total", reason));
+        }
+        Ok(wear)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -391,5 +443,23 @@ mod tests {
         let mut bad = old;
         bad.insert("task".into(), "maze".into());
         assert_eq!(TrialRecord::from_record(&bad).unwrap_err().key, "task");
+    }
+
+    /// The wear record reads back to the wear it came from (none changed too), and a
+    /// total that is not the counts' sum is refused by key.
+    #[test]
+    fn wear_round_trips() {
+        for counts in [vec![3, 0, 9, 1], vec![0, 0], Vec::new()] {
+            let wear = Wear::from_counts(counts, 1_000);
+            let map = wear.to_record();
+            assert_eq!(Wear::from_record(&map).unwrap(), wear);
+        }
+        let mut map = Wear::from_counts(vec![1, 2], 10).to_record();
+        assert_eq!(
+            (map["per_synapse"].as_str(), map["total"].as_str()),
+            ("1,2", "3")
+        );
+        map.insert("total".into(), "4".into());
+        assert_eq!(Wear::from_record(&map).unwrap_err().key, "total");
     }
 }

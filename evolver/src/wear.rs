@@ -97,7 +97,7 @@ pub fn evaluate_with_wear(
             individual: plan.individual,
             source,
         })?;
-    let reading = plan.reading.controller();
+    let reading = plan.reading_with_devices().controller();
     let network = Network::new_device(genome, reading.network);
     let mut recorder = NullRecorder;
     let mut runs = InProcessRuns::with_controller(

@@ -129,7 +129,9 @@ fn evaluate_on(
     let plan = Plan::new(task, seed, individual)
         .under(reading)
         .with_cutoff(job.cutoff);
-    evaluate(&plan, &mut WorkerRuns::new(worker, genome, reading))
+    // The nodes build the network under the evaluation's device draws.
+    let reading = plan.reading_with_devices();
+    evaluate(&plan, &mut WorkerRuns::new(worker, genome, &reading))
 }
 
 impl Evaluator for GraphEvaluator {

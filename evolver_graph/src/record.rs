@@ -173,12 +173,14 @@ impl Worker {
         let tap = self
             .open_tap()
             .map_err(|e| failed(backend(e.to_string())))?;
+        // The controller builds the network under the evaluation's device draws.
+        let reading = plan.reading_with_devices();
         let mut runs = RecordingRuns {
             worker: self,
             tap,
             genome,
             genome_json: genome.to_json(),
-            reading: &plan.reading,
+            reading: &reading,
             sink,
             stop,
             spans: Vec::new(),

@@ -91,6 +91,7 @@ fn trial_bag_reads_back_in_rosbags_and_mcap_ros2_as_the_trial_ran() {
         individual: 1,
         source: "test".into(),
         reading: evolver::reading::Reading::spec(),
+        wear: None,
     };
     let mut bag = BagRecorder::create(&dir, info).unwrap();
     let mut vec = VecRecorder::default();

@@ -202,6 +202,39 @@ fn trial_reruns_identically_and_writes_its_path() {
     let total: u64 = per_synapse.iter().map(|c| c.as_u64().unwrap()).sum();
     assert_eq!(wear["total"].as_u64(), Some(total));
     assert_eq!(wear["endurance"].as_u64(), Some(1000));
+    // With `--record` the bag carries the same wear (its `wear` record) and the same JSON is
+    // printed; `replay --check` re-counts it.
+    let bag = dir.path().join("worn");
+    let recorded = run(
+        &[
+            &args[..9],
+            &[
+                "--wear",
+                "--endurance",
+                "1000",
+                "--record",
+                bag.to_str().unwrap(),
+            ],
+        ]
+        .concat(),
+        "1",
+    );
+    assert!(
+        recorded.status.success(),
+        "{}",
+        String::from_utf8_lossy(&recorded.stderr)
+    );
+    let mut recorded: serde_json::Value = serde_json::from_slice(&recorded.stdout).unwrap();
+    assert_eq!(recorded["wear"].take(), wear);
+    let record = bag_wear_record(&bag);
+    assert_eq!(record["total"], total.to_string());
+    let replayed = run(&["replay", bag.to_str().unwrap(), "--check"], "1");
+    let said = String::from_utf8_lossy(&replayed.stdout);
+    assert!(
+        replayed.status.success() && said.contains("check: identical"),
+        "{said}{}",
+        String::from_utf8_lossy(&replayed.stderr)
+    );
     // The robustness instrument: level `off`, fresh seed 0, is the trial of individual
     // 2⁶³ (the report's first re-evaluation); a device level is another evaluation.
     let robust = run(
@@ -233,7 +266,15 @@ fn trial_reruns_identically_and_writes_its_path() {
         fields[3].parse::<f64>().unwrap(),
         fresh["fitness"].as_f64().unwrap()
     );
-    assert!(rows[3].starts_with("\"stuck-hrs=1\",0,0,"));
+    // Under a device model each fresh evaluation draws its own devices: the seed of
+    // individual 2⁶³ + k's evaluation (`evolver::seeds::device_seed`), not the study's.
+    for (row, k) in [(rows[3], 0u64), (rows[4], 1)] {
+        let drawn = evolver::seeds::device_seed(4, (1 << 63) + k, 0);
+        assert!(
+            row.starts_with(&format!("\"stuck-hrs=1\",{k},{drawn},")),
+            "{row}"
+        );
+    }
     // A missing genome file is a clean error, not a panic.
     let bad = run(
         &[
@@ -249,6 +290,14 @@ fn trial_reruns_identically_and_writes_its_path() {
     );
     assert_eq!(bad.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("cannot read genome file"));
+}
+
+/// The `wear` metadata record of the bag `dir`.
+fn bag_wear_record(dir: &Path) -> std::collections::BTreeMap<String, String> {
+    let meta = snn_bag::BagReader::open(dir).unwrap().metadata().unwrap();
+    meta.get(evolver::trial_record::WEAR)
+        .expect("a bag recorded with --wear has a wear record")
+        .clone()
 }
 
 /// `screen` goes on after an interruption: given the populations an earlier screen had

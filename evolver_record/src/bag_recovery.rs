@@ -162,6 +162,7 @@ mod tests {
             individual: 324,
             source: "test".into(),
             reading: evolver::reading::Reading::spec(),
+            wear: None,
         };
         let mut rec = BagRecorder::create(&dir, info).unwrap();
         evolver::runner::evaluate_in_process(

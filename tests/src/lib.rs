@@ -83,6 +83,8 @@ pub mod domains {
     pub const FAULTS_RECORD: u16 = 79;
     /// A start_trial served late, after the next attempt's set_genome (tests/faults_stale.rs).
     pub const FAULTS_STALE: u16 = 80;
+    /// Trials under device models over the graph against in process (tests/graph_devices.rs).
+    pub const DEVICES: u16 = 86;
     /// DDS Security: two secured participants talk, an unsecured one hears nothing.
     pub const SECURE_TALK: u16 = 100;
     /// DDS Security: `evolve --backend graph` over a secured worker pair.

@@ -28,6 +28,10 @@ pub enum Kernel {
     /// (`evolver::lanes`, a cell's subjects as one batch), the network part replayed in
     /// lanes (`lane_replay.rs`).
     Lanes,
+    /// The device kernel (`network/device.rs`, one synapse at a time, which a network with
+    /// a device model takes) with every device model off (`Network::new_device`): what a
+    /// study under device models or counting wear pays, on the same work.
+    Device,
 }
 
 impl Kernel {
@@ -38,7 +42,10 @@ impl Kernel {
             "wide" => Kernel::Wide,
             "small" => Kernel::Small,
             "lanes" => Kernel::Lanes,
-            other => panic!("SNN_BENCH_KERNEL={other}: expected today, wide, small or lanes"),
+            "device" => Kernel::Device,
+            other => {
+                panic!("SNN_BENCH_KERNEL={other}: expected today, wide, small, lanes or device")
+            }
         }
     }
 
@@ -49,6 +56,7 @@ impl Kernel {
             Kernel::Wide => "wide",
             Kernel::Small => "small",
             Kernel::Lanes => "lanes",
+            Kernel::Device => "device",
         }
     }
 
@@ -59,7 +67,7 @@ impl Kernel {
             assert_eq!(
                 reading,
                 NetworkReading::spec(),
-                "{}: wide and small read spec only",
+                "{}: wide, small and device read spec only",
                 subject.label
             );
         }
@@ -67,6 +75,7 @@ impl Kernel {
             Kernel::Today => Network::with_reading(&subject.genome, reading),
             Kernel::Wide => Network::new_wide(&subject.genome, reading),
             Kernel::Small => Network::new_small(&subject.genome, reading),
+            Kernel::Device => Network::new_device(&subject.genome, reading),
             Kernel::Lanes => panic!("lanes step no single network"),
         }
     }

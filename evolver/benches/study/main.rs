@@ -15,7 +15,8 @@
 //!
 //! The reference is always today's kernel (`kernel.rs`, [`kernel::Kernel::Today`]); the
 //! candidate is `SNN_BENCH_KERNEL` (`today`, the default, which measures the spread of two
-//! identical runs; `wide`; `small`; `lanes`, the lane kernel and evaluator). They run
+//! identical runs; `wide`; `small`; `lanes`, the lane kernel and evaluator; `device`, the
+//! device kernel with every model off). They run
 //! alternately, their order swapped every round, and every candidate evaluation and replayed
 //! step is checked equal to the reference's. Sizes: `SNN_BENCH_BESTS` final bests per cell
 //! (repeats 00, 01, …; default 3), `SNN_BENCH_GEN0` generation-0 individuals of repeat 00

@@ -1,7 +1,8 @@
 //! `evolver_node robustness`: the robustness study's instrument. Re-evaluates a genome on
 //! fresh trial seeds under increasing device-model levels and prints one CSV row per
 //! (level, seed): the controller's fitness and whether it solved the task, each fresh seed a
-//! new set of devices (docs/model-notes/devices.md, "The robustness instrument").
+//! new set of devices (the evaluation's own device seed, `Plan::reading_with_devices`;
+//! docs/model-notes/devices.md, "The robustness instrument").
 
 use std::fmt::Write as _;
 
@@ -23,16 +24,17 @@ pub struct RobustnessArgs {
     /// The genome, task and experiment seed (the fresh trial seeds derive from it).
     #[command(flatten)]
     pub job: JobArgs,
-    /// The reading every evaluation is under (its device models are replaced by each level's).
+    /// The reading every evaluation is under (its device models are replaced by each level's;
+    /// its `device-seed`, the study's device seed, is kept).
     #[command(flatten)]
     pub reading: ReadingArgs,
     /// The device-model levels, separated by `;`, each `off` or the device keys' text
     /// (e.g. `off;d2d=0.1;d2d=0.3;stuck-hrs=0.1`); a level's own `device-seed` is refused
-    /// (each fresh seed k sets device-seed = k).
+    /// (each fresh evaluation draws its own devices; the study's seed goes in --reading).
     #[arg(long, default_value = "off")]
     pub levels: String,
-    /// Fresh evaluations per level (k = 0..N: trial seeds of individual 2⁶³ + k, as the
-    /// report's re-evaluations, and device-seed = k).
+    /// Fresh evaluations per level (k = 0..N: individual 2⁶³ + k, so the trial seeds of the
+    /// report's re-evaluations and the devices that individual's evaluation draws).
     #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u64).range(1..))]
     pub seeds: u64,
 }
@@ -45,7 +47,7 @@ fn levels(text: &str) -> anyhow::Result<Vec<DeviceReading>> {
                 .parse()
                 .map_err(|e| anyhow::anyhow!("--levels `{level}`: {e}"))?;
             if d.seed != 0 {
-                anyhow::bail!("--levels `{level}`: each fresh seed sets its own device-seed");
+                anyhow::bail!("--levels `{level}`: each fresh evaluation draws its own devices (the study's device-seed goes in --reading)");
             }
             Ok(d)
         })
@@ -65,11 +67,18 @@ pub fn run(args: RobustnessArgs) -> anyhow::Result<()> {
     for device in &levels {
         for k in 0..args.seeds {
             let mut reading = base;
-            reading.network.device = DeviceReading { seed: k, ..*device };
+            let seed = base.network.device.seed;
+            reading.network.device = DeviceReading { seed, ..*device };
             let plan = Plan::new(args.job.task, args.job.seed, fresh_individual(k)).under(&reading);
             let eval = evaluate_in_process(&genome, &plan, &mut NullRecorder)?;
             let level = device.to_string();
-            writeln!(out, "\"{level}\",{k},{k},{},{}", eval.fitness, eval.solved)?;
+            // The seed the evaluation's devices were drawn from (the study's when off).
+            let drawn = plan.reading_with_devices().network.device.seed;
+            writeln!(
+                out,
+                "\"{level}\",{k},{drawn},{},{}",
+                eval.fitness, eval.solved
+            )?;
         }
     }
     super::say(out.trim_end());

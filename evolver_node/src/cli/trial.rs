@@ -18,6 +18,7 @@ use super::files::load_genome;
 use super::job::{evaluation_json, JobArgs};
 use super::record::SignalStop;
 use super::ReadingArgs;
+use evolver_record::bag_recorder::TrialInfo;
 use evolver_record::rerun::{arm, record_in_process, trial_info, RecordRuns};
 
 /// Arguments of `trial`.
@@ -43,7 +44,9 @@ pub struct TrialArgs {
     /// Also count each synapse's weight changes (its wear: switches or steps) and add them
     /// to the JSON as `wear`, with their total, maximum, Gini coefficient, the busiest
     /// 10 %'s share and a projected life (evaluated in process on the device kernel: the
-    /// same evaluation). Not with --record, --path or --backend graph.
+    /// same evaluation); with --record also to the bag, as its `wear` metadata record. Not
+    /// with --path, nor with --backend graph unless recording (the bag's wear is then
+    /// counted in process, the same evaluation bit for bit).
     #[arg(long)]
     pub wear: bool,
     /// The device endurance (switching cycles) `wear`'s projected life is for.
@@ -75,11 +78,10 @@ impl TrialArgs {
             anyhow::bail!("--record and --path both record the trial: choose one");
         }
         if self.wear
-            && (self.record.is_some()
-                || self.path.is_some()
-                || self.backend.backend == Backend::Graph)
+            && (self.path.is_some()
+                || (self.backend.backend == Backend::Graph && self.record.is_none()))
         {
-            anyhow::bail!("--wear counts in process on the device kernel: drop --record, --path and --backend graph");
+            anyhow::bail!("--wear counts in process on the device kernel: drop --path, and --backend graph unless you --record");
         }
         if self.backend.backend == Backend::Graph && self.path.is_some() {
             anyhow::bail!("--path records in process only: drop it with --backend graph (record the graph with a bag instead)");
@@ -115,8 +117,9 @@ pub fn run(config: TrialConfig) -> anyhow::Result<()> {
     if let Some(dir) = &config.record {
         let signals = SignalStop::install()?;
         let _armed = arm(&signals);
-        let info = |source: &str| {
-            trial_info(
+        let info = |source: &str| TrialInfo {
+            wear: config.wear,
+            ..trial_info(
                 &config.genome,
                 config.task,
                 config.seed,
@@ -140,11 +143,13 @@ pub fn run(config: TrialConfig) -> anyhow::Result<()> {
             bag.message_count,
             dir.display()
         );
-        super::say(format_args!(
-            "{}",
-            serde_json::to_string_pretty(&report(&config, &bag.evaluation))?
-        ));
-        return Ok(());
+        if config.wear.is_none() {
+            super::say(format_args!(
+                "{}",
+                serde_json::to_string_pretty(&report(&config, &bag.evaluation))?
+            ));
+            return Ok(());
+        }
     }
     if let Some(endurance) = config.wear {
         let plan = Plan::new(config.task, config.seed, config.individual).under(&config.reading);

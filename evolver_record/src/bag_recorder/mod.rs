@@ -36,8 +36,10 @@ use std::sync::Arc;
 use snn_arena::{Observation, TrialStatus};
 use snn_bag::BagSummary;
 
+use evolver::evaluation::Plan;
 use evolver::recorder::{Recorder, RunResult, RunStart, StepRecord};
-use evolver::trial_record::{RunRecord, RunsRecord, TrialRecord, RUNS, TRIAL};
+use evolver::trial_record::{RunRecord, RunsRecord, TrialRecord, RUNS, TRIAL, WEAR};
+use evolver::wear::evaluate_with_wear;
 use evolver::EvolverError;
 
 pub use messages::{
@@ -138,8 +140,11 @@ pub fn metadata_records(
 }
 
 /// Finishes a bag begun by [`TrialBag::start`] (which wrote the genome): the metadata
-/// records of [`metadata_records`]. Every recorder (in process, from the graph) ends its bag
-/// here.
+/// records of [`metadata_records`], and, when `info` asks for wear and the evaluation is
+/// complete, the `wear` record: the evaluation made again in process on the device kernel
+/// ([`evaluate_with_wear`], the same evaluation bit for bit, which is checked against the
+/// recorded fitness), so a bag from the graph carries the same wear as one made in process.
+/// Every recorder (in process, from the graph) ends its bag here.
 pub fn finish_bag(
     mut bag: TrialBag,
     info: &TrialInfo,
@@ -148,8 +153,28 @@ pub fn finish_bag(
     completion: &Completion,
 ) -> Result<BagSummary, EvolverError> {
     let (trial, per_run) = metadata_records(info, runs, unrecorded, completion);
+    let wear = match (info.wear, completion) {
+        (Some(endurance), Completion::Complete) => {
+            let plan = Plan::new(info.task, info.experiment_seed, info.individual);
+            let (again, wear) =
+                evaluate_with_wear(&info.genome, &plan.under(&info.reading), endurance)?;
+            if again.fitness.to_bits() != trial.fitness.to_bits() {
+                return Err(EvolverError::Mismatch {
+                    what: format!(
+                        "wear: the device kernel's evaluation has fitness {}, the recorded one {}",
+                        again.fitness, trial.fitness
+                    ),
+                });
+            }
+            Some(wear)
+        }
+        _ => None,
+    };
     bag.add_metadata(TRIAL, trial.to_record())?;
     bag.add_metadata(RUNS, per_run.to_record())?;
+    if let Some(wear) = wear {
+        bag.add_metadata(WEAR, wear.to_record())?;
+    }
     bag.finish()
 }
 

@@ -59,6 +59,7 @@ fn bag_holds_every_step_record_and_is_self_contained() {
         individual: 1,
         source: "test".into(),
         reading: evolver::reading::Reading::spec(),
+        wear: None,
     };
     let mut rec = BagRecorder::create(&dir, info).unwrap();
     assert!(tmp.path().join("trial.partial").is_dir());
@@ -241,6 +242,7 @@ fn a_stopped_recording_is_a_valid_bag_marked_incomplete() {
         individual: 1,
         source: "test".into(),
         reading: evolver::reading::Reading::spec(),
+        wear: None,
     };
     let flag = Arc::new(AtomicBool::new(false));
     let mut rec = BagRecorder::create(&dir, info)

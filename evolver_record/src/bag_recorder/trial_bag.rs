@@ -209,6 +209,9 @@ pub struct TrialInfo {
     /// The reading of the paper's open choices the evaluation ran under (key `reading`,
     /// written only when it is not `spec`: a bag without it was recorded under `spec`).
     pub reading: Reading,
+    /// The device endurance (cycles) when the bag counts the network's wear (record
+    /// `wear`, written when the evaluation is complete); `None`: no wear record.
+    pub wear: Option<u64>,
 }
 
 /// Name of the genome attachment.

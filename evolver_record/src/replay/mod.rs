@@ -38,7 +38,10 @@ use evolver::evaluation::Plan;
 use evolver::evaluation::{evaluate, NetworkStart, RunFailure, RunMade, RunMaker, RunOrder};
 use evolver::reading::Reading;
 use evolver::runner::{evaluate_in_process, ROBOT_STEP_NS};
-use evolver::trial_record::{MetadataError, Record, RunsRecord, TrialRecord, READING, RUNS, TRIAL};
+use evolver::trial_record::{
+    MetadataError, Record, RunsRecord, TrialRecord, READING, RUNS, TRIAL, WEAR,
+};
+use evolver::wear::{evaluate_with_wear, Wear};
 use evolver::EvolverError;
 
 /// What can go wrong replaying a bag.
@@ -72,6 +75,8 @@ pub struct RecordedTrial {
     /// Whether the bag holds the whole evaluation (`false`: the recording was stopped, e.g.
     /// by SIGINT, and the bag holds a prefix of it). Bags without the key are complete.
     pub complete: bool,
+    /// The `wear` record, in a bag recorded with wear counted.
+    pub wear: Option<Wear>,
     /// `(relative topic, log time, message)`; messages of unknown types are skipped.
     pub messages: Vec<(String, u64, AnyMessage)>,
 }
@@ -93,6 +98,7 @@ impl RecordedTrial {
             })?,
             None => Reading::spec(),
         };
+        let wear = m.get(WEAR).map(Wear::from_record).transpose()?;
         let attachments = reader.attachments()?;
         let genome_text = attachments
             .iter()
@@ -121,6 +127,7 @@ impl RecordedTrial {
             individual: trial.header.individual,
             source: trial.header.source,
             reading,
+            wear: wear.as_ref().map(|w| w.endurance),
         };
         Ok(RecordedTrial {
             info,
@@ -128,6 +135,7 @@ impl RecordedTrial {
             total_runs: trial.runs,
             fitness: trial.fitness,
             complete: trial.complete,
+            wear,
             messages,
         })
     }
@@ -210,13 +218,25 @@ fn trim_to_incomplete_bag(bag: &RecordedTrial, msgs: &mut Vec<(String, u64, AnyM
 }
 
 /// Re-runs the recorded genome, task and seeds in process under the recorded reading and
-/// compares every message. An
+/// compares every message (and a bag's `wear` record, when it has one, with the re-run's
+/// wear: a difference is [`EvolverError::Mismatch`]). A
 /// bag of the first runs only is compared with the re-run's messages of those runs. An
 /// incomplete bag (stopped recording) is compared with the re-run's messages up to its
 /// last log time: at that time only the topics the bag holds (the stop may fall between
 /// an observation and its answer).
 pub fn check(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
     let i = &bag.info;
+    if let Some(recorded) = &bag.wear {
+        let plan = Plan::new(i.task, i.experiment_seed, i.individual).under(&i.reading);
+        let (_, wear) = evaluate_with_wear(&i.genome, &plan, recorded.endurance)?;
+        if wear != *recorded {
+            let what = format!(
+                "the bag's wear record (total {}) is not the re-run's (total {})",
+                recorded.total, wear.total
+            );
+            return Err(EvolverError::Mismatch { what }.into());
+        }
+    }
     let mut msgs = TrialMessages::new(VecSink::default(), i.reading.arena);
     evaluate_in_process(
         &i.genome,
@@ -254,7 +274,7 @@ pub fn drive(bag: &RecordedTrial) -> Result<Outcome, ReplayError> {
     let plan = Plan::new(i.task, i.experiment_seed, i.individual).under(&i.reading);
     let mut runs = DriveRuns {
         bag,
-        controller: Controller::try_new(&i.genome, i.reading.controller())?,
+        controller: Controller::try_new(&i.genome, plan.reading_with_devices().controller())?,
         answered: bag
             .messages
             .iter()

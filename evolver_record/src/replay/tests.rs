@@ -24,6 +24,7 @@ fn record(dir: &Path) -> RecordedTrial {
         individual: 1,
         source: "test".into(),
         reading: evolver::reading::Reading::spec(),
+        wear: None,
     };
     let mut rec = BagRecorder::create(dir, info).unwrap();
     evaluate_in_process(
@@ -98,6 +99,51 @@ fn check_and_drive_say_identical_and_an_altered_bag_is_caught() {
     assert_eq!(difference.log_time, 1234 * 64_000_000);
     // drive only reads frames and commands: the altered odometry does not concern it
     assert!(matches!(drive(&bad).unwrap(), Outcome::Identical { .. }));
+}
+
+/// A bag recorded with wear counted under a device model carries the `wear` record, which
+/// is the in-process `evaluate_with_wear`'s of the same evaluation; check and drive rebuild
+/// the evaluation's devices from the bag's seeds and say identical, and check re-counts the
+/// wear and refuses a bag whose record was altered. A bag without wear has no record.
+#[test]
+fn a_bag_recorded_with_wear_carries_it_and_replays() {
+    let tmp = tempfile::tempdir().unwrap();
+    assert!(record(&tmp.path().join("plain")).wear.is_none());
+    let genome = evolver::mutation::random_genome(
+        SynapseType::Unipolar,
+        SiteRule::NoIo,
+        &mut experiment_rng(4),
+    );
+    let reading: evolver::reading::Reading = "stuck-hrs=0.2,d2d=0.3".parse().unwrap();
+    let info = TrialInfo {
+        task: Task::TMaze,
+        genome: genome.clone(),
+        experiment_seed: 9,
+        individual: 1,
+        source: "test".into(),
+        reading,
+        wear: Some(1_000),
+    };
+    let dir = tmp.path().join("worn");
+    crate::rerun::record_in_process(info, &dir, None, crate::rerun::RecordRuns::All).unwrap();
+    let bag = RecordedTrial::load(&dir).unwrap();
+    let plan = Plan::new(Task::TMaze, 9, 1).under(&reading);
+    let (eval, wear) = evolver::wear::evaluate_with_wear(&genome, &plan, 1_000).unwrap();
+    assert!(wear.total > 0, "a busy network");
+    assert_eq!(bag.wear.as_ref(), Some(&wear));
+    assert_eq!(bag.fitness, eval.fitness);
+    let n = bag.messages.len();
+    assert_eq!(check(&bag).unwrap(), Outcome::Identical { compared: n });
+    assert!(matches!(drive(&bag).unwrap(), Outcome::Identical { .. }));
+    let mut altered = bag.clone();
+    let mut counts = wear.per_synapse.clone();
+    counts[0] += 1;
+    altered.wear = Some(evolver::wear::Wear::from_counts(counts, 1_000));
+    let e = check(&altered).unwrap_err();
+    assert!(
+        matches!(&e, ReplayError::Run(EvolverError::Mismatch { what }) if what.contains("wear record")),
+        "{e:?}"
+    );
 }
 
 /// A message missing on one side is named as missing.

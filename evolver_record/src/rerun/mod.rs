@@ -241,7 +241,8 @@ impl Rerun for InProcessRerun {
 }
 
 /// The description of a bag's job: `genome` on `task` with experiment seed `seed`, as
-/// individual `individual`, under `reading`, made as `source` says.
+/// individual `individual`, under `reading`, made as `source` says (wear not counted: set
+/// [`TrialInfo::wear`] for it).
 pub fn trial_info(
     genome: &Genome,
     task: Task,
@@ -257,5 +258,6 @@ pub fn trial_info(
         individual,
         source,
         reading: *reading,
+        wear: None,
     }
 }
