@@ -42,7 +42,8 @@ pub struct EvaluateArgs {
     /// Also count each synapse's weight changes (its wear: switches or steps) and add them
     /// to the JSON as `wear`, with their total, maximum, Gini coefficient, the busiest
     /// 10 %'s share and a projected life (evaluated in process on the device kernel: the
-    /// same evaluation). Not with --path or --backend graph.
+    /// same evaluation). Not with --path or --backend graph (`evolver_node record --wear`
+    /// writes it into a bag, from the graph too).
     #[arg(long)]
     pub wear: bool,
     /// The device endurance (switching cycles) `wear`'s projected life is for.

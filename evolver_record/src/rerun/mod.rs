@@ -242,7 +242,8 @@ impl Rerun for InProcessRerun {
 }
 
 /// The description of a bag's job: `genome` on `task` with experiment seed `seed`, as
-/// individual `individual`, under `reading`, made as `source` says.
+/// individual `individual`, under `reading`, made as `source` says (wear not counted: set
+/// [`EvaluationInfo::wear`] for it).
 pub fn evaluation_info(
     genome: &Genome,
     task: Task,
@@ -258,5 +259,6 @@ pub fn evaluation_info(
         individual,
         source,
         reading: *reading,
+        wear: None,
     }
 }
