@@ -82,7 +82,7 @@ fn device_models_give_the_same_trial_over_the_graph_as_in_process() {
         (
             "tmaze",
             &unipolar,
-            "sn=2..6,d2d=0.1,device-seed=5",
+            "d2d=0.1,sn=2..6,device-seed=5",
             &["0"][..],
         ),
         (

@@ -118,7 +118,7 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
         bag.message_count,
         args.dir.display()
     );
-    let report = evaluation_json(
+    let mut report = evaluation_json(
         job.task,
         &genome,
         job.seed,
@@ -126,6 +126,16 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
         &reading,
         &bag.evaluation,
     );
+    if wear.is_some() {
+        // The wear as the bag holds it (its `wear` record), beside the evaluation, as
+        // `evaluate --wear` prints it.
+        let metadata = snn_bag::BagReader::open(&args.dir)?.metadata()?;
+        let record = metadata
+            .get(evolver::trial_record::WEAR)
+            .ok_or_else(|| anyhow::anyhow!("{}: no wear record", args.dir.display()))?;
+        let counted = evolver::wear::Wear::from_record(record)?;
+        report["wear"] = serde_json::to_value(&counted)?;
+    }
     super::say(format_args!("{}", serde_json::to_string_pretty(&report)?));
     Ok(())
 }
