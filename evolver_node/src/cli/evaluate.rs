@@ -39,16 +39,33 @@ pub struct EvaluateArgs {
     /// The reading of the paper's open choices.
     #[command(flatten)]
     pub reading: ReadingArgs,
-    /// Also count each synapse's weight changes (its wear: switches or steps) and add them
-    /// to the JSON as `wear`, with their total, maximum, Gini coefficient, the busiest
-    /// 10 %'s share and a projected life (evaluated in process on the device kernel: the
-    /// same evaluation). Not with --path or --backend graph (`evolver_node record --wear`
-    /// writes it into a bag, from the graph too).
+    /// Wear counting.
+    #[command(flatten)]
+    pub wear: WearArgs,
+}
+
+/// `--wear [--endurance E]`, shared by `evaluate` (the wear in its JSON) and `record` (also in
+/// the bag, as its `wear` metadata record).
+#[derive(Debug, Args)]
+pub struct WearArgs {
+    /// Also count each synapse's weight changes (its wear: switches or steps), with their
+    /// total, maximum, Gini coefficient, the busiest 10 %'s share and a projected life,
+    /// evaluated in process on the device kernel (the same evaluation): `evaluate` adds them
+    /// to its JSON as `wear` (not with --path or --backend graph); `record` also writes them
+    /// into the bag as its `wear` record (from the graph too), which `replay --check` counts
+    /// again.
     #[arg(long)]
     pub wear: bool,
-    /// The device endurance (switching cycles) `wear`'s projected life is for.
+    /// The device endurance (switching cycles) `--wear`'s projected life is for.
     #[arg(long, default_value_t = 1_000_000, value_parser = clap::value_parser!(u64).range(1..), requires = "wear")]
     pub endurance: u64,
+}
+
+impl WearArgs {
+    /// The endurance when wear is counted.
+    pub fn endurance(&self) -> Option<u64> {
+        self.wear.then_some(self.endurance)
+    }
 }
 
 /// A validated `evaluate`: the genome is loaded and valid.
@@ -76,7 +93,7 @@ impl EvaluateArgs {
         }
         let reading = self.reading.reading;
         let genome = load_genome(&self.job.genome, reading.network.sites)?;
-        if self.wear && (self.path.is_some() || self.backend.backend == Backend::Graph) {
+        if self.wear.wear && (self.path.is_some() || self.backend.backend == Backend::Graph) {
             anyhow::bail!(
                 "--wear counts in process on the device kernel: drop --path and --backend graph"
             );
@@ -92,7 +109,7 @@ impl EvaluateArgs {
             path: self.path,
             backend: self.backend,
             reading,
-            wear: self.wear.then_some(self.endurance),
+            wear: self.wear.endurance(),
         })
     }
 }

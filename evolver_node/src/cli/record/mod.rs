@@ -23,6 +23,7 @@ use evolver_record::rerun::{arm, evaluation_info, record_in_process, RecordRuns}
 pub use signals::SignalStop;
 
 use super::backend::{Backend, BackendArgs};
+use super::evaluate::WearArgs;
 use super::job::{evaluation_json, JobArgs};
 use super::ReadingArgs;
 
@@ -57,16 +58,9 @@ pub struct RecordArgs {
     /// The reading of the paper's open choices (stored in the bag unless `spec`).
     #[command(flatten)]
     pub reading: ReadingArgs,
-    /// Also write the evaluation's wear (each synapse's switches or steps, their total,
-    /// maximum, Gini coefficient, the busiest 10 %'s share and a projected life) as the bag's
-    /// `wear` metadata record: counted by making the evaluation again in process on the
-    /// device kernel, checked bit for bit against the recorded fitness (from the graph too);
-    /// `replay --check` counts it again.
-    #[arg(long)]
-    pub wear: bool,
-    /// The device endurance (switching cycles) `--wear`'s projected life is for.
-    #[arg(long, default_value_t = 1_000_000, value_parser = clap::value_parser!(u64).range(1..), requires = "wear")]
-    pub endurance: u64,
+    /// Wear counting, written into the bag.
+    #[command(flatten)]
+    pub wear: WearArgs,
     /// The bag folder to write (must not exist).
     pub dir: PathBuf,
 }
@@ -88,7 +82,7 @@ pub fn run(args: RecordArgs) -> anyhow::Result<()> {
     let genome = super::files::load_genome(&job.genome, reading.network.sites)?;
     let signals = SignalStop::install()?;
     let _armed = arm(&signals);
-    let wear = args.wear.then_some(args.endurance);
+    let wear = args.wear.endurance();
     let info = |source: String| EvaluationInfo {
         wear,
         ..evaluation_info(
